@@ -1,0 +1,23 @@
+// The `porodem` subcommands. Each takes the arguments after its name and returns the
+// process exit status (0 ok, 1 run failed, 2 bad usage or bad value).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace porodem::cli {
+
+using Args = std::vector<std::string>;
+
+int run_command(const Args& args);           // run_command.cpp: the tension test
+int specimen_command(const Args& args);      // run_command.cpp: generate / export a specimen
+int permeability_command(const Args& args);  // fluid_commands.cpp
+int eos_command(const Args& args);           // fluid_commands.cpp
+int serve_command(const Args& args);         // serve_command.cpp: the HTTP service
+int submit_command(const Args& args);        // client_commands.cpp: REST client
+int study_command(const Args& args);
+int status_command(const Args& args);
+int cancel_command(const Args& args);
+int fetch_command(const Args& args);
+
+}  // namespace porodem::cli

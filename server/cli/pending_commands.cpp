@@ -1,0 +1,24 @@
+// Commands whose owners have not landed yet; each owner deletes its entry when its
+// command lands, and this file goes when it is empty.
+#include <iostream>
+
+#include "cli/commands.hpp"
+
+namespace porodem::cli {
+namespace {
+int not_yet(const char* name) {
+  std::cerr << "porodem " << name << ": not available in this build yet\n";
+  return 2;
+}
+}  // namespace
+int run_command(const Args&) { return not_yet("run"); }
+int specimen_command(const Args&) { return not_yet("specimen"); }
+int permeability_command(const Args&) { return not_yet("permeability"); }
+int eos_command(const Args&) { return not_yet("eos"); }
+int serve_command(const Args&) { return not_yet("serve"); }
+int submit_command(const Args&) { return not_yet("submit"); }
+int study_command(const Args&) { return not_yet("study"); }
+int status_command(const Args&) { return not_yet("status"); }
+int cancel_command(const Args&) { return not_yet("cancel"); }
+int fetch_command(const Args&) { return not_yet("fetch"); }
+}  // namespace porodem::cli

@@ -1,0 +1,57 @@
+// porodem: one executable for every use: local runs, the service, and its REST client.
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "cli/commands.hpp"
+#include "simulation.hpp"
+
+namespace {
+
+const char* kUsage = R"(usage: porodem COMMAND [FLAGS]
+
+Local runs:
+  run           uniaxial tension test (dry or wet) -> HDF5 result + XDMF
+  specimen      generate a specimen and write it as CSV (x,y,r,weak,role)
+  permeability  Darcy permeability of a rigid specimen
+  eos           Peng-Robinson density and compressibility of water or gas
+
+Service:
+  serve         start the HTTP service (REST API, browser front end, worker pool)
+
+Client of a running service (--server URL, default http://127.0.0.1:8080):
+  submit        submit one job
+  study         submit a parameter study (--wait prints its summary table)
+  status        show a job or study
+  cancel        cancel a job or study
+  fetch         download a job's curve (CSV) or result (HDF5)
+
+`porodem COMMAND --help` lists the command's flags and every parameter field.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace porodem::cli;
+  const std::map<std::string, int (*)(const Args&)> commands = {
+      {"run", run_command},           {"specimen", specimen_command},
+      {"permeability", permeability_command}, {"eos", eos_command},
+      {"serve", serve_command},       {"submit", submit_command},
+      {"study", study_command},       {"status", status_command},
+      {"cancel", cancel_command},     {"fetch", fetch_command},
+  };
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::cout << kUsage;
+    return argc < 2 ? 2 : 0;
+  }
+  if (std::string(argv[1]) == "--version") {
+    std::cout << porodem::code_version() << "\n";
+    return 0;
+  }
+  auto it = commands.find(argv[1]);
+  if (it == commands.end()) {
+    std::cerr << "porodem: unknown command \"" << argv[1] << "\"\n" << kUsage;
+    return 2;
+  }
+  return it->second(Args(argv + 2, argv + argc));
+}

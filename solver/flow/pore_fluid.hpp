@@ -1,0 +1,86 @@
+// The two-phase pore fluid on the virtual pore network (paper Appendix B, model-notes 3),
+// as the DEM loop sees it. The DEM owns the particles and interactions and passes read-only
+// views; PoreFluid owns the triangulation, pores, channels and the phase masses.
+//
+// Per DEM step the tension test calls:
+//   fluid.advance(dt_advance, particles, interactions)   // every m-th step (sub-cycling)
+//   fluid.add_forces(particles, fx, fy, torque)           // every step
+// where m is chosen from stable_time_step(). advance() re-triangulates itself when a
+// particle has moved more than remesh_distance since the last triangulation.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "model_parameters.hpp"
+#include "result_sink.hpp"
+
+namespace porodem {
+
+struct ParticleView {
+  std::size_t n = 0;
+  const double* x = nullptr;       // current centre [m]
+  const double* y = nullptr;
+  const double* radius = nullptr;  // [m]
+  const double* vx = nullptr;      // [m/s] (for dV/dt, B19)
+  const double* vy = nullptr;
+};
+
+enum class InteractionState : std::uint8_t { contact = 0, bonded = 1, broken = 2 };
+
+// Every DEM interaction (candidate pair) of this step. Pairs not listed do not touch.
+struct InteractionView {
+  std::size_t n = 0;
+  const std::int32_t* a = nullptr;     // particle indices, a < b
+  const std::int32_t* b = nullptr;
+  const double* normal_force = nullptr;  // Fn [N], compression positive (0 when apart)
+  const std::uint8_t* state = nullptr;   // InteractionState
+  std::uint64_t version = 0;             // changes whenever the list itself is rebuilt
+};
+
+struct FluidTotals {
+  double mean_pressure = 0;         // pore-volume-weighted [Pa]
+  double mean_fluid_speed = 0;      // mean over channels of |flow speed| [m/s]
+  double max_fluid_speed = 0;       // [m/s]
+  double liquid_mass = 0;           // [kg] (unit third dimension)
+  double gas_mass = 0;              // [kg]
+  double mean_liquid_fraction = 0;  // pore-volume-weighted [-]
+};
+
+struct FluidStatistics {
+  std::int64_t remeshes = 0;
+  std::int64_t fluid_steps = 0;
+  double time_fluid = 0;   // wall seconds in the flow update
+  double time_remesh = 0;  // wall seconds in re-triangulation and state transfer
+};
+
+class PoreFluid {
+ public:
+  // Triangulates the initial configuration and fills every pore with saturation alpha_q at
+  // P0. `box_width`/`box_height` is the specimen box (for boundary trimming), `thickness`
+  // the specimen thickness t used for fluid forces (B27, B28).
+  PoreFluid(const FluidParameters& params, double box_width, double box_height, double thickness,
+            const ParticleView& particles, const InteractionView& interactions);
+  ~PoreFluid();
+  PoreFluid(PoreFluid&&) noexcept;
+  PoreFluid& operator=(PoreFluid&&) noexcept;
+
+  // Largest stable explicit fluid step for the current state [s].
+  double stable_time_step() const;
+  // Advance the fluid by dt (sub-steps internally if dt exceeds the stable step).
+  void advance(double dt, const ParticleView& particles, const InteractionView& interactions);
+  // Add the pressure (B26, B27) and channel shear (B25, B28) forces, gauge pressure P - P0.
+  void add_forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy,
+                  std::span<double> torque) const;
+
+  FluidTotals totals() const;
+  FluidSnapshot snapshot() const;
+  FluidStatistics statistics() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace porodem

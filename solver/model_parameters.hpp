@@ -1,0 +1,73 @@
+// The physics' own parameter structs, all SI (m, s, kg, Pa, K). Built once from the
+// user-facing Parameters by to_model(); the solver never sees mm or MPa.
+#pragma once
+
+#include <cstdint>
+
+#include "parameters.hpp"
+
+namespace porodem {
+
+struct SpecimenParameters {
+  double width = 0.05;          // W0 [m]
+  double height = 0.05;         // H0 [m]
+  double d_min = 1.0e-3;        // [m]
+  double d_max = 1.8e-3;        // [m]
+  double porosity = 0.05;       // 2D void fraction [-]
+  std::uint64_t seed = 1;
+  double notch_depth = 2.5e-3;  // [m]
+  double notch_height = 1.4e-3; // [m]
+  double thickness = 1.4e-3;    // t [m], stress and fluid forces
+};
+
+struct ContactParameters {
+  double modulus = 27e9;              // E_c [Pa] (A3)
+  double poisson_ratio = 0.2;         // nu_c [-] (A3)
+  double cohesion = 120e6;            // C [Pa] (A6)
+  double tensile_strength = 24e6;     // T [Pa] (A6)
+  double friction_angle = 0.3141592653589793;  // mu_c [rad] (A4, A5)
+  double density = 2600.0;            // rho [kg/m3]
+  double damping = 0.08;              // alpha_d [-] (A7)
+};
+
+struct LoadingParameters {
+  double strain_rate = 0.01;          // [1/s]
+  double max_strain = 5e-4;           // [-]
+  double stop_stress_fraction = 0.3;  // [-]
+  double time_step_safety = 0.2;      // [-]
+  double dt_cap = 0.0;                // [s], 0 = none
+  double curve_interval_strain = 2e-6;     // [-]
+  double snapshot_interval_strain = 5e-5;  // [-]
+  int threads = 1;
+};
+
+enum class FluidBoundary { sealed, drained };
+
+struct FluidParameters {
+  bool enabled = false;               // saturation > 0
+  double saturation = 0.0;            // alpha_q initial [-]
+  double liquid_viscosity = 10.02e-4; // mu_q [Pa s]
+  double gas_viscosity = 2.0507e-5;   // mu_p [Pa s]
+  double initial_pressure = 0.1e6;    // P0 [Pa]
+  double temperature = 293.15;        // T [K]
+  FluidBoundary boundary = FluidBoundary::sealed;
+  double h_inf = 4.5e-7;              // [m] (B1)
+  double h0 = 3.25e-6;                // [m] (B1)
+  double beta = 1.0;                  // [-] (B1)
+  double gamma = 0.012;               // [-] (B2)
+  double remesh_distance = 5e-5;      // [m]
+  double time_step_safety = 0.5;      // [-]
+  double pressure_difference = 0.01e6;  // [Pa], permeability test
+};
+
+struct ModelParameters {
+  SpecimenParameters specimen;
+  ContactParameters contact;
+  LoadingParameters loading;
+  FluidParameters fluid;
+};
+
+// Validates (validate()) and converts. Throws ParameterError.
+ModelParameters to_model(const Parameters& p);
+
+}  // namespace porodem

@@ -1,0 +1,312 @@
+#include "parameters.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "model_parameters.hpp"
+
+namespace porodem {
+namespace {
+
+using P = Parameters;
+
+std::vector<FieldSpec> build_fields() {
+  std::vector<FieldSpec> f;
+  auto real = [&](std::string_view name, double P::*m, double lo, double hi,
+                  std::string_view unit, std::string_view group, std::string_view desc) {
+    f.push_back(FieldSpec{name, unit, desc, group, m, lo, hi, {}});
+  };
+  auto integer = [&](std::string_view name, std::int64_t P::*m, double lo, double hi,
+                     std::string_view unit, std::string_view group, std::string_view desc) {
+    f.push_back(FieldSpec{name, unit, desc, group, m, lo, hi, {}});
+  };
+  auto choice = [&](std::string_view name, std::string P::*m,
+                    std::vector<std::string_view> choices, std::string_view group,
+                    std::string_view desc) {
+    f.push_back(FieldSpec{name, "", desc, group, m, 0, 0, std::move(choices)});
+  };
+
+  integer("seed", &P::seed, 0, 9.0e15, "", "specimen", "random seed of the specimen generator");
+  real("width_mm", &P::width_mm, 2, 1000, "mm", "specimen", "specimen width W0");
+  real("height_mm", &P::height_mm, 2, 1000, "mm", "specimen", "specimen height H0");
+  real("d_min_mm", &P::d_min_mm, 0.05, 50, "mm", "specimen", "smallest sphere diameter");
+  real("d_max_mm", &P::d_max_mm, 0.05, 50, "mm", "specimen", "largest sphere diameter");
+  real("porosity", &P::porosity, 0.01, 0.30, "-", "specimen",
+       "target 2D void fraction of the specimen (0.05 = 5 %)");
+  real("notch_depth_mm", &P::notch_depth_mm, 0, 500, "mm", "specimen",
+       "depth of each weak element (notch) from the side edge; 0 = no notches");
+  real("notch_height_mm", &P::notch_height_mm, 0, 100, "mm", "specimen",
+       "height of the weak elements, centred at mid-height");
+  real("thickness_mm", &P::thickness_mm, 0, 100, "mm", "specimen",
+       "specimen thickness t for stress and fluid forces; 0 = mean diameter");
+
+  real("contact_modulus_gpa", &P::contact_modulus_gpa, 0.1, 1000, "GPa", "contact",
+       "modulus of elasticity of contact E_c (A3)");
+  real("contact_poisson_ratio", &P::contact_poisson_ratio, 0, 1, "-", "contact",
+       "Poisson's ratio of contact nu_c, Ks = nu_c Kn (A3)");
+  real("cohesion_mpa", &P::cohesion_mpa, 0, 10000, "MPa", "contact",
+       "cohesion at contact C, F_max^s = C Rs^2 (A6)");
+  real("contact_tensile_strength_mpa", &P::contact_tensile_strength_mpa, 0, 10000, "MPa",
+       "contact", "tensile strength of contact T, F_min^n = T Rs^2 (A6)");
+  real("friction_angle_deg", &P::friction_angle_deg, 0, 89, "deg", "contact",
+       "inter-particle friction angle mu_c (A4, A5)");
+  real("density_kg_m3", &P::density_kg_m3, 100, 50000, "kg/m3", "contact",
+       "mass density of the spheres");
+  real("damping", &P::damping, 0, 0.99, "-", "contact", "Cundall damping factor alpha_d (A7)");
+
+  real("strain_rate_per_s", &P::strain_rate_per_s, 1e-4, 100, "1/s", "loading",
+       "vertical strain rate of the top row (0.01 quasi-static, 1.0 dynamic)");
+  real("max_strain_percent", &P::max_strain_percent, 1e-4, 10, "%", "loading",
+       "stop at this vertical strain");
+  real("stop_stress_fraction", &P::stop_stress_fraction, 0, 1, "-", "loading",
+       "stop once the stress has fallen below this fraction of the peak; 0 = run to max strain");
+  real("time_step_safety", &P::time_step_safety, 0.01, 1, "-", "loading",
+       "DEM time step as a fraction of sqrt(m_min / k_max)");
+  real("dt_cap_s", &P::dt_cap_s, 0, 1e-3, "s", "loading",
+       "upper limit of the time step; 0 = none (the paper used 1e-8)");
+  real("curve_interval_strain_percent", &P::curve_interval_strain_percent, 1e-7, 1, "%",
+       "output", "strain between two recorded points of the curve");
+  real("snapshot_interval_strain_percent", &P::snapshot_interval_strain_percent, 1e-5, 10, "%",
+       "output", "strain between two periodic particle snapshots");
+  integer("threads", &P::threads, 1, 256, "", "loading", "worker threads of this one run");
+
+  real("saturation", &P::saturation, 0, 1, "-", "fluid",
+       "initial liquid fraction alpha_q; 0 = dry (fluid model off)");
+  real("liquid_viscosity_pa_s", &P::liquid_viscosity_pa_s, 1e-6, 10, "Pa s", "fluid",
+       "dynamic viscosity of the liquid mu_q");
+  real("gas_viscosity_pa_s", &P::gas_viscosity_pa_s, 1e-7, 1, "Pa s", "fluid",
+       "dynamic viscosity of the gas mu_p");
+  real("initial_pressure_mpa", &P::initial_pressure_mpa, 0.001, 100, "MPa", "fluid",
+       "initial pore pressure P0 (also the ambient pressure)");
+  real("temperature_k", &P::temperature_k, 250, 600, "K", "fluid", "fluid temperature T");
+  choice("boundary", &P::boundary, {"sealed", "drained"}, "fluid",
+         "outer fluid boundary: sealed (no flow) or drained (outer pores held at P0)");
+  real("aperture_h_inf_m", &P::aperture_h_inf_m, 1e-9, 1e-3, "m", "fluid",
+       "S2S aperture at infinite normal stress h_inf (B1)");
+  real("aperture_h0_m", &P::aperture_h0_m, 1e-9, 1e-3, "m", "fluid",
+       "S2S aperture at zero normal stress h0 (B1)");
+  real("aperture_beta", &P::aperture_beta, 1e-3, 1e3, "-", "fluid",
+       "aperture coefficient beta (B1)");
+  real("aperture_gamma", &P::aperture_gamma, 1e-5, 1, "-", "fluid",
+       "T2T reduction factor gamma (B2)");
+  real("remesh_distance_mm", &P::remesh_distance_mm, 1e-4, 10, "mm", "fluid",
+       "re-triangulate when a particle has moved this far since the last triangulation");
+  real("fluid_time_step_safety", &P::fluid_time_step_safety, 0.01, 1, "-", "fluid",
+       "fluid time step as a fraction of its explicit stability limit");
+  real("pressure_difference_mpa", &P::pressure_difference_mpa, 1e-6, 10, "MPa", "permeability",
+       "pressure difference across the permeability specimen");
+  return f;
+}
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string range_text(const FieldSpec& f) {
+  if (!f.choices.empty()) {
+    std::string s = "one of";
+    for (auto c : f.choices) s += std::string(" \"") + std::string(c) + "\"";
+    return s;
+  }
+  std::string unit = (f.unit.empty() || f.unit == "-") ? "" : " " + std::string(f.unit);
+  return "a " + std::string(std::holds_alternative<std::int64_t P::*>(f.member) ? "whole " : "") +
+         "number in [" + format_number(f.min) + ", " + format_number(f.max) + "]" + unit;
+}
+
+[[noreturn]] void fail(const FieldSpec& f, const std::string& got) {
+  throw ParameterError(std::string(f.name), std::string(f.name) + " must be " + range_text(f) +
+                                                ", got " + got);
+}
+
+void set_number(Parameters& p, const FieldSpec& f, double v, const std::string& shown) {
+  if (!std::isfinite(v) || v < f.min || v > f.max) fail(f, shown);
+  if (auto m = std::get_if<double P::*>(&f.member)) {
+    p.*(*m) = v;
+  } else if (auto mi = std::get_if<std::int64_t P::*>(&f.member)) {
+    if (std::floor(v) != v) fail(f, shown);
+    p.*(*mi) = static_cast<std::int64_t>(v);
+  }
+}
+
+const FieldSpec& require_field(std::string_view name) {
+  const FieldSpec* f = find_field(name);
+  if (!f) {
+    throw ParameterError(std::string(name), "unknown parameter \"" + std::string(name) +
+                                                "\" (see `porodem run --help` or the OpenAPI schema)");
+  }
+  return *f;
+}
+
+}  // namespace
+
+const std::vector<FieldSpec>& parameter_fields() {
+  static const std::vector<FieldSpec> fields = build_fields();
+  return fields;
+}
+
+const FieldSpec* find_field(std::string_view name) {
+  for (const auto& f : parameter_fields())
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+void set_field(Parameters& p, std::string_view name, const nlohmann::json& value) {
+  const FieldSpec& f = require_field(name);
+  if (auto m = std::get_if<std::string P::*>(&f.member)) {
+    if (!value.is_string()) fail(f, value.dump());
+    const auto s = value.get<std::string>();
+    for (auto c : f.choices)
+      if (c == s) {
+        p.*(*m) = s;
+        return;
+      }
+    fail(f, value.dump());
+  }
+  if (!value.is_number() || value.is_boolean()) fail(f, value.dump());
+  set_number(p, f, value.get<double>(), value.dump());
+}
+
+void set_field_from_string(Parameters& p, std::string_view name, std::string_view text) {
+  const FieldSpec& f = require_field(name);
+  if (std::holds_alternative<std::string P::*>(f.member)) {
+    set_field(p, name, nlohmann::json(std::string(text)));
+    return;
+  }
+  double v = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end) fail(f, "\"" + std::string(text) + "\"");
+  set_number(p, f, v, std::string(text));
+}
+
+Parameters parameters_from_json(const nlohmann::json& j, const std::vector<std::string_view>& ignored) {
+  if (!j.is_object()) throw ParameterError("", "parameters must be a JSON object");
+  Parameters p;
+  for (const auto& [key, value] : j.items()) {
+    bool skip = false;
+    for (auto i : ignored) skip = skip || i == key;
+    if (!skip) set_field(p, key, value);
+  }
+  validate(p);
+  return p;
+}
+
+nlohmann::json to_json(const Parameters& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& f : parameter_fields()) {
+    std::visit([&](auto m) { j[std::string(f.name)] = p.*m; }, f.member);
+  }
+  return j;
+}
+
+double estimated_particle_count(const Parameters& p) {
+  const double d_mean = 0.5 * (p.d_min_mm + p.d_max_mm);
+  // Overlapping packing at a few % void fraction holds about 1.2 disks' area per unit area.
+  return 1.2 * p.width_mm * p.height_mm / (std::numbers::pi * 0.25 * d_mean * d_mean);
+}
+
+void validate(const Parameters& p) {
+  if (p.d_min_mm > p.d_max_mm)
+    throw ParameterError("d_min_mm", "d_min_mm must not exceed d_max_mm (" +
+                                         format_number(p.d_max_mm) + "), got " +
+                                         format_number(p.d_min_mm));
+  const double size = std::min(p.width_mm, p.height_mm);
+  if (p.d_max_mm * 4 > size)
+    throw ParameterError("d_max_mm", "d_max_mm must be at most a quarter of the smaller specimen "
+                                     "side (" + format_number(size / 4) + " mm), got " +
+                                         format_number(p.d_max_mm));
+  if (2 * p.notch_depth_mm >= p.width_mm)
+    throw ParameterError("notch_depth_mm", "notch_depth_mm must be below half the width (" +
+                                               format_number(p.width_mm / 2) + " mm), got " +
+                                               format_number(p.notch_depth_mm));
+  const double n = estimated_particle_count(p);
+  if (n > kMaxParticlesPerJob)
+    throw ParameterError("width_mm", "specimen too large: about " + format_number(std::round(n)) +
+                                         " particles, the limit is " +
+                                         format_number(kMaxParticlesPerJob) +
+                                         " (reduce width_mm/height_mm or raise d_min_mm)");
+  if (p.aperture_h_inf_m > p.aperture_h0_m)
+    throw ParameterError("aperture_h_inf_m", "aperture_h_inf_m must not exceed aperture_h0_m (" +
+                                                 format_number(p.aperture_h0_m) + "), got " +
+                                                 format_number(p.aperture_h_inf_m));
+}
+
+nlohmann::json parameters_schema() {
+  nlohmann::json props = nlohmann::json::object();
+  const Parameters defaults;
+  for (const auto& f : parameter_fields()) {
+    nlohmann::json s;
+    s["description"] = std::string(f.description) +
+                       (f.unit.empty() || f.unit == "-" ? "" : " [" + std::string(f.unit) + "]");
+    std::visit([&](auto m) { s["default"] = defaults.*m; }, f.member);
+    if (!f.choices.empty()) {
+      s["type"] = "string";
+      for (auto c : f.choices) s["enum"].push_back(std::string(c));
+    } else {
+      s["type"] = std::holds_alternative<std::int64_t P::*>(f.member) ? "integer" : "number";
+      s["minimum"] = f.min;
+      s["maximum"] = f.max;
+    }
+    s["x-unit"] = std::string(f.unit);
+    s["x-group"] = std::string(f.group);
+    props[std::string(f.name)] = s;
+  }
+  return {{"type", "object"}, {"additionalProperties", false}, {"properties", props}};
+}
+
+ModelParameters to_model(const Parameters& p) {
+  validate(p);
+  ModelParameters m;
+  auto& s = m.specimen;
+  s.width = p.width_mm * 1e-3;
+  s.height = p.height_mm * 1e-3;
+  s.d_min = p.d_min_mm * 1e-3;
+  s.d_max = p.d_max_mm * 1e-3;
+  s.porosity = p.porosity;
+  s.seed = static_cast<std::uint64_t>(p.seed);
+  s.notch_depth = p.notch_depth_mm * 1e-3;
+  s.notch_height = p.notch_height_mm * 1e-3;
+  s.thickness = (p.thickness_mm > 0 ? p.thickness_mm : 0.5 * (p.d_min_mm + p.d_max_mm)) * 1e-3;
+
+  auto& c = m.contact;
+  c.modulus = p.contact_modulus_gpa * 1e9;
+  c.poisson_ratio = p.contact_poisson_ratio;
+  c.cohesion = p.cohesion_mpa * 1e6;
+  c.tensile_strength = p.contact_tensile_strength_mpa * 1e6;
+  c.friction_angle = p.friction_angle_deg * std::numbers::pi / 180.0;
+  c.density = p.density_kg_m3;
+  c.damping = p.damping;
+
+  auto& l = m.loading;
+  l.strain_rate = p.strain_rate_per_s;
+  l.max_strain = p.max_strain_percent * 1e-2;
+  l.stop_stress_fraction = p.stop_stress_fraction;
+  l.time_step_safety = p.time_step_safety;
+  l.dt_cap = p.dt_cap_s;
+  l.curve_interval_strain = p.curve_interval_strain_percent * 1e-2;
+  l.snapshot_interval_strain = p.snapshot_interval_strain_percent * 1e-2;
+  l.threads = static_cast<int>(p.threads);
+
+  auto& fl = m.fluid;
+  fl.enabled = p.saturation > 0.0;
+  fl.saturation = p.saturation;
+  fl.liquid_viscosity = p.liquid_viscosity_pa_s;
+  fl.gas_viscosity = p.gas_viscosity_pa_s;
+  fl.initial_pressure = p.initial_pressure_mpa * 1e6;
+  fl.temperature = p.temperature_k;
+  fl.boundary = p.boundary == "drained" ? FluidBoundary::drained : FluidBoundary::sealed;
+  fl.h_inf = p.aperture_h_inf_m;
+  fl.h0 = p.aperture_h0_m;
+  fl.beta = p.aperture_beta;
+  fl.gamma = p.aperture_gamma;
+  fl.remesh_distance = p.remesh_distance_mm * 1e-3;
+  fl.time_step_safety = p.fluid_time_step_safety;
+  fl.pressure_difference = p.pressure_difference_mpa * 1e6;
+  return m;
+}
+
+}  // namespace porodem

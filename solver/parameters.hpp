@@ -1,0 +1,118 @@
+// Job parameters: the one list of fields shared by the CLI flags, the JSON files, the REST
+// API and its OpenAPI schema. Fields carry user-facing units in their names (`width_mm`,
+// `initial_pressure_mpa`); `to_model()` converts them once, at the edge, into the SI
+// structs the physics uses (model_parameters.hpp).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace porodem {
+
+// Every user-settable field of a job. Defaults: the paper's Table 1 and model-notes.
+struct Parameters {
+  // Specimen (model-notes section 1)
+  std::int64_t seed = 1;
+  double width_mm = 50.0;
+  double height_mm = 50.0;
+  double d_min_mm = 1.0;
+  double d_max_mm = 1.8;
+  double porosity = 0.05;          // 2D void fraction, 0-1
+  double notch_depth_mm = 2.5;
+  double notch_height_mm = 1.4;
+  double thickness_mm = 0.0;       // 0: the mean diameter (d_min + d_max) / 2
+
+  // DEM contact law (Appendix A, Table 1)
+  double contact_modulus_gpa = 27.0;     // E_c
+  double contact_poisson_ratio = 0.2;    // nu_c
+  double cohesion_mpa = 120.0;           // C
+  double contact_tensile_strength_mpa = 24.0;  // T
+  double friction_angle_deg = 18.0;      // mu_c
+  double density_kg_m3 = 2600.0;         // rho
+  double damping = 0.08;                 // alpha_d (A7)
+
+  // Loading and run control
+  double strain_rate_per_s = 0.01;
+  double max_strain_percent = 0.05;
+  double stop_stress_fraction = 0.3;     // stop once stress < this x peak after the peak; 0 = never
+  double time_step_safety = 0.2;         // dt = safety x sqrt(m_min / k_max)
+  double dt_cap_s = 0.0;                 // 0: no cap (the paper capped at 1e-8 s)
+  double curve_interval_strain_percent = 0.0002;
+  double snapshot_interval_strain_percent = 0.005;
+  std::int64_t threads = 1;
+
+  // Pore fluid (Appendix B). saturation = 0 switches the fluid off entirely (pure DEM).
+  double saturation = 0.0;                     // alpha_q, 0-1
+  double liquid_viscosity_pa_s = 10.02e-4;     // mu_q
+  double gas_viscosity_pa_s = 2.0507e-5;       // mu_p
+  double initial_pressure_mpa = 0.1;           // P0
+  double temperature_k = 293.15;               // T
+  std::string boundary = "sealed";             // sealed | drained
+  double aperture_h_inf_m = 4.5e-7;            // B1
+  double aperture_h0_m = 3.25e-6;              // B1
+  double aperture_beta = 1.0;                  // B1
+  double aperture_gamma = 0.012;               // B2
+  double remesh_distance_mm = 0.05;
+  double fluid_time_step_safety = 0.5;         // fraction of the explicit fluid stability limit
+
+  // Permeability test (section 3)
+  double pressure_difference_mpa = 0.01;
+};
+
+// A bad value: names the field and the allowed range. The CLI prints it and exits non-zero;
+// the API answers 400 with {"error": {"code", "message", "field"}}.
+class ParameterError : public std::invalid_argument {
+ public:
+  ParameterError(std::string field, const std::string& message)
+      : std::invalid_argument(message), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+// One row of the field table. Exactly one of the member pointers is set.
+struct FieldSpec {
+  std::string_view name;
+  std::string_view unit;
+  std::string_view description;
+  std::string_view group;  // specimen, contact, loading, output, fluid, permeability
+  std::variant<double Parameters::*, std::int64_t Parameters::*, std::string Parameters::*> member;
+  double min = 0.0;        // inclusive range for numbers
+  double max = 0.0;
+  std::vector<std::string_view> choices;  // allowed values for strings
+};
+
+// All fields, in display order.
+const std::vector<FieldSpec>& parameter_fields();
+const FieldSpec* find_field(std::string_view name);
+
+// Set one field from JSON (type and range checked). Throws ParameterError.
+void set_field(Parameters& p, std::string_view name, const nlohmann::json& value);
+// Set one field from a command-line string ("0.3", "sealed"). Throws ParameterError.
+void set_field_from_string(Parameters& p, std::string_view name, std::string_view text);
+
+// Parse a JSON object of fields over the defaults. Unknown fields, wrong types and
+// out-of-range values throw ParameterError; `ignored` names keys to skip (e.g. "kind").
+Parameters parameters_from_json(const nlohmann::json& j,
+                                const std::vector<std::string_view>& ignored = {});
+nlohmann::json to_json(const Parameters& p);
+
+// Cross-field checks (d_min <= d_max, notch fits, particle count under the limit).
+void validate(const Parameters& p);
+
+// Estimated particle count of the specimen these parameters describe.
+double estimated_particle_count(const Parameters& p);
+// Refusal limit for one job, so that a request cannot exhaust the machine.
+inline constexpr double kMaxParticlesPerJob = 200000.0;
+
+// The JSON schema (OpenAPI 3 flavour) of the parameter object, built from the table.
+nlohmann::json parameters_schema();
+
+}  // namespace porodem

@@ -1,0 +1,135 @@
+// What a run reports, and the interface it reports through. The solver does no I/O of its
+// own: jobs/hdf5_result_writer implements ResultSink (and XDMF beside it); tests implement
+// it in memory. Every quantity is SI; stress is positive in tension.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace porodem {
+
+enum class BreakMode : std::uint8_t { tension = 1, shear = 2 };
+
+// The run's inputs and identity, written once before anything else.
+struct RunHeader {
+  std::string kind;              // "tension" or "permeability"
+  nlohmann::json parameters;     // to_json(Parameters), every field
+  std::string code_version;
+  // The specimen: particle table and bond table at t = 0.
+  std::vector<double> x, y, radius;             // [m]
+  std::vector<std::uint8_t> weak, role;         // role: 0 free, 1 bottom, 2 top, 3 fixed
+  std::vector<std::int32_t> bond_a, bond_b;     // particle indices, a < b
+  std::vector<double> bond_u0;                  // reference overlap U0 [m]
+  std::vector<double> bond_tensile_limit;       // T Rs^2 [N]
+  std::vector<double> bond_shear_limit;         // C Rs^2 [N]
+  double width = 0, height = 0, thickness = 0;  // [m]
+  double dt = 0;                                // DEM time step [s]
+  double dt_fluid = 0;                          // fluid time step [s], 0 when dry
+};
+
+// One row of the curve, written at the curve interval (and at the peak and the end).
+struct CurvePoint {
+  double time = 0;            // [s]
+  double strain = 0;          // eps_y = top displacement / H0 [-]
+  double stress = 0;          // sigma_y [Pa], tension positive
+  std::int64_t broken_tension = 0;
+  std::int64_t broken_shear = 0;
+  double kinetic_energy = 0;  // [J]
+  // Fluid, zero when dry.
+  double mean_pressure = 0;        // volume-weighted mean pore pressure [Pa]
+  double mean_fluid_speed = 0;     // mean channel speed [m/s]
+  double max_fluid_speed = 0;      // [m/s]
+  double liquid_mass = 0;          // [kg] per unit depth... per specimen (unit third dimension)
+  double gas_mass = 0;             // [kg]
+  double mean_liquid_fraction = 0; // volume-weighted [-]
+};
+
+struct BondBreak {
+  double time = 0, strain = 0;
+  std::int32_t bond = 0;       // index into the header's bond table
+  std::int32_t particle_a = 0, particle_b = 0;
+  double x = 0, y = 0;         // contact point [m]
+  BreakMode mode = BreakMode::tension;
+};
+
+// The pore fluid at one instant (empty when dry).
+struct FluidSnapshot {
+  std::vector<std::int32_t> pore_a, pore_b, pore_c;  // the pore's three particles
+  std::vector<double> pore_x, pore_y;                // centroid [m]
+  std::vector<double> pressure;                      // [Pa]
+  std::vector<double> liquid_fraction;               // [-]
+  std::vector<double> velocity_x, velocity_y;        // pore fluid velocity [m/s]
+  std::vector<double> volume;                        // void area x unit depth [m3]
+  std::vector<std::int32_t> channel_pore_a, channel_pore_b;
+  std::vector<double> channel_aperture;              // [m]
+  std::vector<std::uint8_t> channel_type;            // 1 S2S, 2 T2T, 3 opened (broken bond)
+};
+
+struct Snapshot {
+  std::string label;   // "initial", "pre_peak", "peak", "post_peak", "strain_0.0050pct", "final"
+  double time = 0, strain = 0, stress = 0;
+  std::vector<double> x, y;            // current positions [m]
+  std::vector<double> ux, uy;          // displacement since t = 0 [m]
+  std::vector<double> rotation;        // [rad]
+  std::vector<double> vx, vy;          // [m/s]
+  std::vector<std::uint8_t> bond_intact;  // per header bond: 1 intact, 0 broken
+  FluidSnapshot fluid;
+};
+
+// Normal and shear forces of every interaction at an instant (Fig. 8).
+struct ForceNetwork {
+  double time = 0, strain = 0;
+  std::vector<std::int32_t> particle_a, particle_b;
+  std::vector<double> normal_force;  // [N], compression positive
+  std::vector<double> shear_force;   // [N]
+  std::vector<std::uint8_t> bonded;  // 1 intact bond
+};
+
+struct Summary {
+  double tensile_strength = 0;      // f_t [Pa]
+  double strain_at_peak = 0;        // [-]
+  double elastic_modulus = 0;       // E from the initial linear part [Pa]
+  double broken_fraction_at_peak = 0;
+  std::int64_t particles = 0, bonds = 0, steps = 0;
+  double dt = 0, dt_fluid = 0, wall_time = 0;  // [s]
+  double achieved_porosity = 0, coordination_number = 0;
+  std::string stop_reason;          // "max_strain", "softened", "cancelled"
+  // Fluid figures (zero when dry).
+  double mean_pressure_max = 0, mean_pressure_min = 0;  // [Pa]
+  double mean_fluid_speed_max = 0, max_fluid_speed_at_peak = 0;  // [m/s]
+  double liquid_mass_drift_rel = 0, gas_mass_drift_rel = 0;
+  std::int64_t remeshes = 0;
+  double time_dem = 0, time_fluid = 0, time_remesh = 0;  // [s] wall split
+  nlohmann::json extra = nlohmann::json::object();  // anything else worth keeping
+};
+
+class ResultSink {
+ public:
+  virtual ~ResultSink() = default;
+  virtual void begin(const RunHeader& header) = 0;
+  virtual void curve_point(const CurvePoint& point) = 0;
+  virtual void bond_break(const BondBreak& event) = 0;
+  virtual void snapshot(const Snapshot& snap) = 0;
+  virtual void force_network(const ForceNetwork& network) = 0;
+  // Last call of a complete run: the file becomes visible as complete only now.
+  virtual void finish(const Summary& summary) = 0;
+};
+
+// A sink that keeps nothing (benchmarks, quick checks).
+class NullResultSink final : public ResultSink {
+ public:
+  void begin(const RunHeader&) override {}
+  void curve_point(const CurvePoint&) override {}
+  void bond_break(const BondBreak&) override {}
+  void snapshot(const Snapshot&) override {}
+  void force_network(const ForceNetwork&) override {}
+  void finish(const Summary&) override {}
+};
+
+// JSON of the summary with the field names of `porodem run --json` and the API (mm, MPa, GPa, %).
+nlohmann::json summary_to_json(const Summary& s);
+
+}  // namespace porodem
