@@ -123,8 +123,8 @@ EOF
   : >"$dir/log/jobcomp.txt"
   export SLURM_CONF="$dir/slurm.conf"
 
-  # -i: ignore state left by an earlier cluster in this folder.
-  slurmctld -i -f "$SLURM_CONF" || { log_tails "$dir"; die "slurmctld did not start"; }
+  # -c: start clean, whatever an earlier cluster in this folder left.
+  slurmctld -c -f "$SLURM_CONF" || { log_tails "$dir"; die "slurmctld did not start"; }
   slurmd -N localhost -f "$SLURM_CONF" || { stop_cluster "$dir"; log_tails "$dir"; die "slurmd did not start"; }
 
   local state=""
