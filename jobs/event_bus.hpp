@@ -1,0 +1,72 @@
+// Job events for live followers (the API's Server-Sent Events): a status change or a
+// progress report of one job. Subscribers filter by job or study and read from a bounded
+// queue of their own, so a slow reader never holds up a worker.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace porodem {
+
+struct JobEvent {
+  std::uint64_t seq = 0;               // increasing over the bus's life
+  std::string type;                    // "status" or "progress"
+  std::int64_t job_id = 0;
+  std::optional<std::int64_t> study_id;
+  nlohmann::json data;                 // {id, study_id, status, progress{...}, error, ...}
+};
+
+class EventSubscription {
+ public:
+  static constexpr std::size_t kCapacity = 2000;
+
+  // Events waiting, oldest first; empties the queue.
+  std::vector<JobEvent> drain();
+  // Blocks up to `timeout` for an event; true when one is waiting.
+  bool wait(std::chrono::milliseconds timeout);
+  // Called (from the publishing thread) after each event queued; keep it short.
+  void set_notify(std::function<void()> notify);
+  // Events dropped because the reader fell more than kCapacity behind.
+  std::uint64_t dropped() const;
+
+  bool matches(const JobEvent& e) const;
+
+ private:
+  friend class EventBus;
+  EventSubscription(std::optional<std::int64_t> job, std::optional<std::int64_t> study)
+      : job_(job), study_(study) {}
+  void push(const JobEvent& e);
+
+  const std::optional<std::int64_t> job_, study_;
+  mutable std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<JobEvent> events_;
+  std::function<void()> notify_;
+  std::uint64_t dropped_ = 0;
+};
+
+class EventBus {
+ public:
+  std::shared_ptr<EventSubscription> subscribe(std::optional<std::int64_t> job,
+                                               std::optional<std::int64_t> study);
+  // Gives the event its sequence number and queues it for every matching subscriber.
+  void publish(JobEvent e);
+  std::size_t subscribers();
+
+ private:
+  std::mutex mutex_;
+  std::uint64_t next_seq_ = 1;
+  std::vector<std::weak_ptr<EventSubscription>> subscribers_;
+};
+
+}  // namespace porodem

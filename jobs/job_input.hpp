@@ -1,0 +1,45 @@
+// Turning submitted JSON into validated Parameters, with refusals that say what is wrong
+// and where: the API maps each code to a 4xx status. Also the result-reuse key.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "jobs/job_record.hpp"
+#include "solver/parameters.hpp"
+
+namespace porodem {
+
+// A refused input. `code` is one of: unknown_field, wrong_type, out_of_range, invalid_value,
+// too_many_particles, too_many_jobs, queue_full, invalid_json. `field` names the JSON field
+// ("saturation", "sweep.seed", "base.width_mm") or is empty.
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string code, std::string field, const std::string& message)
+      : std::runtime_error(message), code_(std::move(code)), field_(std::move(field)) {}
+  const std::string& code() const { return code_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string code_, field_;
+};
+
+// Checks one field (known name, JSON type, range) and sets it. `shown` is the name used in
+// the error (e.g. "sweep.saturation"). Throws InputError.
+void set_checked_field(Parameters& p, const std::string& name, const nlohmann::json& value,
+                       const std::string& shown);
+
+// Every key of `fields` over the defaults, then the cross-field checks (validate()).
+// `prefix` is put before field names in errors ("base."). Throws InputError.
+Parameters parse_parameters(const nlohmann::json& fields, const std::string& prefix = "");
+
+// The cross-field checks on a built parameter set, as InputError.
+void validate_checked(const Parameters& p, const std::string& prefix = "");
+
+// Hex FNV-1a 64 of kind, code version and the canonical parameter JSON: jobs with equal keys
+// and equal inputs share a result.
+std::string reuse_key(JobKind kind, const nlohmann::json& params, const std::string& code_version);
+
+}  // namespace porodem

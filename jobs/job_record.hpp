@@ -1,0 +1,71 @@
+// What the service knows about a job and a study: the rows of the job store, in memory.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace porodem {
+
+enum class JobKind { tension, permeability };
+enum class JobStatus { queued, running, succeeded, failed, cancelled };
+
+std::string_view to_string(JobKind kind);
+std::string_view to_string(JobStatus status);
+std::optional<JobKind> parse_job_kind(std::string_view text);
+std::optional<JobStatus> parse_job_status(std::string_view text);
+inline bool is_finished(JobStatus s) {
+  return s == JobStatus::succeeded || s == JobStatus::failed || s == JobStatus::cancelled;
+}
+
+// Progress in user units, as the API shows it.
+struct JobProgress {
+  double fraction = 0;
+  double strain_percent = 0;
+  double stress_mpa = 0;
+  std::int64_t steps = 0;
+  double steps_per_s = 0;
+  double eta_s = 0;
+};
+
+struct JobRecord {
+  std::int64_t id = 0;
+  JobKind kind = JobKind::tension;
+  JobStatus status = JobStatus::queued;
+  JobProgress progress;
+  nlohmann::json params;          // to_json(Parameters): every field
+  std::int64_t seed = 0;
+  std::string code_version;
+  std::string reuse_key;          // hash of kind + params + code version
+  std::optional<std::int64_t> study_id;
+  std::optional<std::int64_t> reused_from;  // the job whose result this one shares
+  std::string created_at, started_at, finished_at;  // ISO 8601 UTC; empty when not yet
+  std::string error;
+  nlohmann::json summary;         // null until succeeded
+  std::string result_path;        // empty when the kind writes no result file
+  std::int64_t attempts = 0;      // runs started (more than 1 after a restart)
+};
+
+struct StudyRecord {
+  std::int64_t id = 0;
+  JobKind kind = JobKind::tension;
+  nlohmann::json base;            // as submitted
+  nlohmann::json sweep;           // axis -> list of values, as expanded
+  std::int64_t job_count = 0;
+  std::string created_at;
+};
+
+// Job counts by status (of one study, or of the whole store).
+struct StatusCounts {
+  std::int64_t queued = 0, running = 0, succeeded = 0, failed = 0, cancelled = 0;
+  std::int64_t total() const { return queued + running + succeeded + failed + cancelled; }
+};
+
+// Current UTC time as "2026-12-14T18:58:02.123Z".
+std::string utc_now_iso();
+
+}  // namespace porodem

@@ -1,0 +1,107 @@
+// The job store: jobs and studies in SQLite (WAL, synchronous=FULL so that a committed
+// job survives a crash of the process or the machine), with versioned schema migrations.
+// Thread-safe: one writer connection and one reader connection, each behind its mutex,
+// so that readers (status requests) never wait for a writer's fsync.
+#pragma once
+
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "job_record.hpp"
+#include "sqlite_database.hpp"
+
+namespace porodem {
+
+struct Migration {
+  int version;
+  const char* description;
+  const char* sql;
+};
+// Every migration in order; a database records the versions it has applied.
+const std::vector<Migration>& job_store_migrations();
+
+struct NewJob {
+  JobKind kind = JobKind::tension;
+  nlohmann::json params;
+  std::int64_t seed = 0;
+  std::string code_version;
+  std::string reuse_key;
+  std::optional<std::int64_t> study_id;
+};
+
+struct JobFilter {
+  std::optional<JobStatus> status;
+  std::optional<std::int64_t> study_id;
+  std::int64_t limit = 100;
+  std::int64_t offset = 0;
+};
+
+// Figures for /metrics, straight from the table.
+struct StoreMetrics {
+  StatusCounts counts;
+  std::vector<double> duration_bucket_le;          // upper bounds [s]
+  std::vector<std::int64_t> duration_bucket_count;  // cumulative, as Prometheus wants
+  std::int64_t duration_count = 0;
+  double duration_sum_s = 0;
+};
+
+class JobStore {
+ public:
+  // Opens (creating if needed) and migrates to the newest schema.
+  explicit JobStore(const std::string& path);
+
+  int schema_version();
+
+  // Committed before it returns. Returns the new job's id.
+  std::int64_t insert_job(const NewJob& job);
+  // The study and all its jobs in one transaction; returns the study id, fills job ids.
+  // reuse[i], when not null, is the succeeded job whose result jobs[i] shares.
+  std::int64_t insert_study(JobKind kind, const nlohmann::json& base, const nlohmann::json& sweep,
+                            const std::vector<NewJob>& jobs,
+                            const std::vector<const JobRecord*>& reuse,
+                            std::vector<std::int64_t>& job_ids);
+  // A job that shares the result of `source` (already succeeded): stored as succeeded.
+  std::int64_t insert_reused_job(const NewJob& job, const JobRecord& source);
+
+  std::optional<JobRecord> job(std::int64_t id);
+  std::vector<JobRecord> jobs(const JobFilter& filter);
+  std::int64_t count_jobs(const JobFilter& filter);
+  std::optional<StudyRecord> study(std::int64_t id);
+  std::vector<StudyRecord> studies(std::int64_t limit, std::int64_t offset);
+  std::int64_t count_studies();
+  StatusCounts status_counts(std::optional<std::int64_t> study_id = std::nullopt);
+
+  // The newest succeeded job with this reuse key and exactly these parameters.
+  std::optional<JobRecord> find_reusable(const std::string& reuse_key, const nlohmann::json& params,
+                                         JobKind kind, const std::string& code_version);
+
+  // State transitions; each applies only from the state it names and returns whether it did.
+  bool mark_running(std::int64_t id, const std::string& result_path);
+  bool mark_succeeded(std::int64_t id, const nlohmann::json& summary);
+  bool mark_failed(std::int64_t id, const std::string& error);
+  bool mark_cancelled(std::int64_t id);      // from queued or running
+  bool requeue(std::int64_t id);             // running -> queued (shutdown interrupted it)
+  void update_progress(std::int64_t id, const JobProgress& progress);
+
+  // On start: every job left running by a killed process goes back to queued.
+  std::vector<std::int64_t> requeue_interrupted();
+  // Queued jobs in submission order.
+  std::vector<JobRecord> queued_jobs();
+
+  StoreMetrics metrics();
+
+ private:
+  void migrate();
+  std::int64_t insert_locked(const NewJob& job, const JobRecord* source, const std::string& now);
+  JobRecord read_job(Statement& s);
+
+  std::mutex write_mutex_;
+  Database writer_;
+  std::mutex read_mutex_;
+  Database reader_;
+};
+
+}  // namespace porodem
