@@ -1,0 +1,214 @@
+// A stand-in for `porodem serve` while developing the front end: serves web/dist and the
+// REST routes with synthetic results in the shapes of api/api.cpp and jobs/result_file.hpp
+// (SI units, column arrays). Jobs "run" for a few seconds and report progress by SSE.
+//   node tests/web/mock_server.mjs [port] [dist]
+import http from 'node:http';
+import { readFile } from 'node:fs/promises';
+import { extname, join, resolve, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const port = Number(process.argv[2] || 8099);
+const dist = resolve(process.argv[3] || join(here, '../../web/dist'));
+const fields = JSON.parse(await readFile(join(here, 'fixtures/parameters.json'), 'utf8')).fields;
+const defaults = Object.fromEntries(fields.map((f) => [f.name, f.default]));
+
+const jobs = new Map(); const studies = new Map(); const clients = new Set();
+let nextJob = 1, nextStudy = 1, seq = 1;
+const now = () => new Date().toISOString();
+
+function rng(seed) { let s = seed >>> 0 || 1; return () => ((s = (s * 1664525 + 1013904223) >>> 0) / 4294967296); }
+
+// A square-packed specimen with jitter, notches at mid-height, bonds between neighbours.
+function specimen(p) {
+  const r = rng(p.seed), W = p.width_mm * 1e-3, H = p.height_mm * 1e-3, d = 0.5 * (p.d_min_mm + p.d_max_mm) * 1e-3;
+  const nx = Math.max(2, Math.round(W / d)), ny = Math.max(2, Math.round(H / d));
+  const x = [], y = [], radius = [], role = [], weak = [];
+  for (let j = 0; j < ny; j++) for (let i = 0; i < nx; i++) {
+    x.push((i + 0.5) * (W / nx) + (r() - 0.5) * d * 0.1); y.push((j + 0.5) * (H / ny) + (r() - 0.5) * d * 0.1);
+    radius.push(0.5 * d * (0.9 + 0.2 * r()));
+    role.push(j === 0 ? 1 : j === ny - 1 ? 2 : 0);
+    const midRow = j === Math.floor(ny / 2), edge = (i + 0.5) * (W / nx) < p.notch_depth_mm * 1e-3 || (nx - i - 0.5) * (W / nx) < p.notch_depth_mm * 1e-3;
+    weak.push(midRow && edge ? 1 : 0);
+  }
+  const a = [], b = [];
+  for (let j = 0; j < ny; j++) for (let i = 0; i < nx; i++) {
+    const k = j * nx + i;
+    if (i + 1 < nx) { a.push(k); b.push(k + 1); }
+    if (j + 1 < ny) { a.push(k); b.push(k + nx); }
+  }
+  return { nx, ny, x, y, radius, role, weak, a, b, W, H };
+}
+
+function curveOf(p) {
+  const n = 120, peak = 0.0002, ft = 2.7e6 * (1 - 0.05 * p.saturation);
+  const cols = { time: [], strain: [], stress: [], broken_tension: [], broken_shear: [], kinetic_energy: [], mean_pressure: [], mean_fluid_speed: [], max_fluid_speed: [], liquid_mass: [], gas_mass: [], mean_liquid_fraction: [] };
+  for (let i = 0; i < n; i++) {
+    const e = (i / (n - 1)) * 0.0003;
+    const s = e < peak ? ft * (e / peak) : ft * Math.exp(-(e - peak) / 0.00002);
+    cols.time.push(e / p.strain_rate_per_s); cols.strain.push(e); cols.stress.push(s);
+    cols.broken_tension.push(Math.round(e < peak ? 20 * (e / peak) ** 4 : 20 + 300 * (1 - Math.exp(-(e - peak) / 0.00003))));
+    cols.broken_shear.push(0); cols.kinetic_energy.push(1e-9);
+    const wet = p.saturation > 0;
+    cols.mean_pressure.push(wet ? 1e5 * (1 + 0.04 * Math.sin(e * 2e4)) : 0);
+    cols.mean_fluid_speed.push(wet ? 0.0018 * (e / 0.0003) : 0);
+    cols.max_fluid_speed.push(wet ? 0.16 * (e / 0.0003) : 0);
+    cols.liquid_mass.push(0); cols.gas_mass.push(0); cols.mean_liquid_fraction.push(p.saturation);
+  }
+  return cols;
+}
+
+function snapshotOf(job, index) {
+  const p = job.params, sp = specimen(p), strain = [0, 0.00018, 0.0002, 0.00023][index];
+  const mid = sp.H / 2, open = index >= 2 ? (strain - 0.00015) * sp.H * 3 : 0;
+  const ux = sp.x.map(() => 0), uy = sp.y.map((yy) => strain * yy + (yy > mid ? open : 0));
+  const intact = sp.a.map((a, k) => { const b = sp.b[k]; const crossing = (sp.y[a] - mid) * (sp.y[b] - mid) < 0; return crossing && index >= 2 ? 0 : 1; });
+  const names = ['000_initial', '001_strain_0.0180pct', '002_peak', '003_post_peak'];
+  const out = {
+    name: names[index], label: names[index].slice(4), time: strain / p.strain_rate_per_s, strain, stress: 2.7e6 * (index === 2 ? 1 : strain / 0.0002),
+    particles: { count: sp.x.length, x: sp.x.map((v, i) => v + ux[i]), y: sp.y.map((v, i) => v + uy[i]), ux, uy, radius: sp.radius, role: sp.role, weak: sp.weak },
+    bonds: { count: sp.a.length, a: sp.a, b: sp.b, intact },
+  };
+  if (p.saturation > 0) {
+    const pa = [], pb = [], pc = [], px = [], py = [], pr = [], lf = [], vx = [], vy = [];
+    for (let j = 0; j + 1 < sp.ny; j++) for (let i = 0; i + 1 < sp.nx; i++) {
+      const k = j * sp.nx + i;
+      for (const [q, r2, s2] of [[k, k + 1, k + sp.nx], [k + 1, k + sp.nx + 1, k + sp.nx]]) {
+        pa.push(q); pb.push(r2); pc.push(s2);
+        const cx = (sp.x[q] + sp.x[r2] + sp.x[s2]) / 3, cy = (sp.y[q] + sp.y[r2] + sp.y[s2]) / 3;
+        px.push(cx); py.push(cy); pr.push(1e5 * (1 + 0.05 * Math.cos(cx * 500))); lf.push(p.saturation * (0.8 + 0.2 * Math.sin(cy * 700)));
+        vx.push(0.01 * Math.sin(cy * 300)); vy.push(0.01 * (cy - mid) * 100);
+      }
+    }
+    out.fluid = { pores: { count: pa.length, a: pa, b: pb, c: pc, x: px, y: py, pressure: pr, liquid_fraction: lf, velocity_x: vx, velocity_y: vy, volume: pa.map(() => 1e-9) } };
+  }
+  return out;
+}
+
+function jobJson(j) { return { ...j }; }
+function studyJson(s) {
+  const list = s.job_ids.map((id) => jobs.get(id));
+  const counts = { queued: 0, running: 0, succeeded: 0, failed: 0, cancelled: 0 };
+  for (const j of list) counts[j.status]++;
+  const done = counts.succeeded + counts.failed + counts.cancelled;
+  const status = done === list.length ? (counts.succeeded === list.length ? 'succeeded' : 'failed') : (counts.running || done ? 'running' : 'queued');
+  return { ...s, status, job_count: list.length, counts, progress: { fraction: done / list.length } };
+}
+
+function send(ev, data) {
+  const text = `id: ${seq++}\nevent: ${ev}\ndata: ${JSON.stringify(data)}\n\n`;
+  for (const c of clients) c.write(text);
+}
+
+function refuse(res, status, code, message, field = null) { json(res, status, { error: { code, message, field } }); }
+function json(res, status, body) { res.writeHead(status, { 'Content-Type': 'application/json' }); res.end(JSON.stringify(body)); }
+
+function validate(params, prefix = '') {
+  for (const [k, v] of Object.entries(params)) {
+    const f = fields.find((x) => x.name === k);
+    if (!f) return [400, 'unknown_field', `unknown parameter "${k}"`, prefix + k];
+    if (f.choices) { if (!f.choices.includes(v)) return [400, 'out_of_range', `${k} must be one of ${f.choices.join(' ')}, got ${JSON.stringify(v)}`, prefix + k]; continue; }
+    if (typeof v !== 'number') return [400, 'wrong_type', `${k} must be a number in [${f.min}, ${f.max}]${f.unit && f.unit !== '-' ? ' ' + f.unit : ''}, got ${JSON.stringify(v)}`, prefix + k];
+    if (v < f.min || v > f.max) return [400, 'out_of_range', `${k} must be a number in [${f.min}, ${f.max}]${f.unit && f.unit !== '-' ? ' ' + f.unit : ''}, got ${v}`, prefix + k];
+  }
+  return null;
+}
+
+function submit(params, studyId = null) {
+  const id = nextJob++;
+  const full = { ...defaults, ...params };
+  const j = { id, kind: 'tension', status: 'queued', progress: { fraction: 0, strain_percent: 0, stress_mpa: 0, steps: 0, steps_per_s: 0, eta_s: 0 }, params: full, summary: null, error: null, created_at: now(), started_at: null, finished_at: null, study_id: studyId, seed: full.seed };
+  jobs.set(id, j);
+  let t = 0;
+  const c = curveOf(full);
+  const tick = setInterval(() => {
+    if (j.status === 'cancelled') { clearInterval(tick); return; }
+    t += 0.1;
+    if (j.status === 'queued') { j.status = 'running'; j.started_at = now(); send('status', { id, study_id: studyId, status: 'running', progress: j.progress, error: null }); }
+    const i = Math.min(c.strain.length - 1, Math.floor(t * c.strain.length));
+    j.progress = { fraction: Math.min(1, t), strain_percent: c.strain[i] * 100, stress_mpa: c.stress[i] * 1e-6, steps: Math.round(t * 20000), steps_per_s: 20000, eta_s: Math.max(0, 1 - t) };
+    if (t >= 1) {
+      clearInterval(tick);
+      j.status = 'succeeded'; j.finished_at = now();
+      const sp = specimen(full);
+      j.summary = { tensile_strength_mpa: 2.7 * (1 - 0.05 * full.saturation) + 0.02 * full.seed, strain_at_peak_percent: 0.02, elastic_modulus_gpa: 16, broken_fraction_at_peak: 0.006, particles: sp.x.length, bonds: sp.a.length, steps: 20000, dt_s: 2e-8, dt_fluid_s: full.saturation > 0 ? 1e-8 : 0, wall_s: 1.0, stop_reason: 'softened', mean_pressure_max_mpa: full.saturation > 0 ? 0.104 : 0 };
+      send('status', { id, study_id: studyId, status: 'succeeded', progress: j.progress, error: null });
+    } else send('progress', { id, study_id: studyId, status: 'running', progress: j.progress });
+  }, 300);
+  return j;
+}
+
+const TYPES = { '.html': 'text/html; charset=utf-8', '.js': 'text/javascript', '.css': 'text/css', '.map': 'application/json' };
+
+http.createServer(async (req, res) => {
+  const url = new URL(req.url, 'http://x');
+  const seg = url.pathname.split('/').filter(Boolean);
+  let body = '';
+  for await (const chunk of req) body += chunk;
+  if (seg[0] !== 'api') {
+    const file = join(dist, url.pathname === '/' ? 'index.html' : url.pathname);
+    if (!file.startsWith(dist)) return refuse(res, 404, 'not_found', 'no file');
+    try { const data = await readFile(file); res.writeHead(200, { 'Content-Type': TYPES[extname(file)] || 'application/octet-stream' }); return res.end(data); } catch { return refuse(res, 404, 'not_found', 'no file'); }
+  }
+  const [, , what, id, sub, name] = seg;
+  if (what === 'parameters') return json(res, 200, { fields });
+  if (what === 'events') {
+    res.writeHead(200, { 'Content-Type': 'text/event-stream', 'Cache-Control': 'no-cache' });
+    res.write('retry: 2000\n\n');
+    clients.add(res); req.on('close', () => clients.delete(res));
+    return;
+  }
+  if (what === 'jobs' && !id) {
+    if (req.method === 'POST') {
+      const p = JSON.parse(body || '{}'); delete p.kind; delete p.recompute;
+      const bad = validate(p); if (bad) return refuse(res, ...bad);
+      return json(res, 201, jobJson(submit(p)));
+    }
+    return json(res, 200, { jobs: [...jobs.values()].reverse().map(jobJson), total: jobs.size });
+  }
+  if (what === 'jobs') {
+    const j = jobs.get(Number(id)); if (!j) return refuse(res, 404, 'job_not_found', `no job ${id}`);
+    if (!sub) {
+      if (req.method === 'DELETE') { if (j.status === 'succeeded') return refuse(res, 409, 'already_finished', 'done'); j.status = 'cancelled'; j.error = 'cancelled by request'; send('status', { id: j.id, study_id: j.study_id, status: 'cancelled' }); }
+      return json(res, 200, jobJson(j));
+    }
+    if (j.status !== 'succeeded') return refuse(res, 409, 'not_ready', `job ${id} is ${j.status}; results are served once it has succeeded`);
+    if (sub === 'curve') {
+      const c = curveOf(j.params);
+      if (url.searchParams.get('format') === 'csv') { res.writeHead(200, { 'Content-Type': 'text/csv' }); return res.end(Object.keys(c).join(',') + '\n'); }
+      return json(res, 200, { columns: Object.keys(c), units: [], count: c.strain.length, data: c, job_id: j.id });
+    }
+    if (sub === 'snapshots' && !name) return json(res, 200, { job_id: j.id, snapshots: [0, 1, 2, 3].map((i) => { const s = snapshotOf(j, i); return { name: s.name, label: s.label, time: s.time, strain: s.strain, stress: s.stress, particles: s.particles.count, fluid: !!s.fluid }; }) });
+    if (sub === 'snapshots') { const i = ['000_initial', '001_strain_0.0180pct', '002_peak', '003_post_peak'].indexOf(name); if (i < 0) return refuse(res, 404, 'snapshot_not_found', 'no snapshot'); return json(res, 200, snapshotOf(j, i)); }
+    if (sub === 'force_network') {
+      const sp = specimen(j.params);
+      const fn = sp.a.map((a, k) => { const vert = Math.abs(sp.y[a] - sp.y[sp.b[k]]) > Math.abs(sp.x[a] - sp.x[sp.b[k]]); return vert ? -0.5 * (1 + Math.sin(k)) : 0.3 * Math.cos(k * 0.7); });
+      return json(res, 200, { time: 0, strain: 0.0002, count: sp.a.length, particle_a: sp.a, particle_b: sp.b, normal_force: fn, shear_force: fn.map(() => 0), bonded: fn.map(() => 1) });
+    }
+    if (sub === 'breaks') return json(res, 200, { count: 0, data: { time: [], strain: [], bond: [], particle_a: [], particle_b: [], x: [], y: [], mode: [] } });
+    if (sub === 'result.h5') { res.writeHead(200, { 'Content-Type': 'application/x-hdf5' }); return res.end('HDF'); }
+  }
+  if (what === 'studies' && !id) {
+    if (req.method === 'POST') {
+      const b = JSON.parse(body || '{}');
+      const bad = validate(b.base || {}, 'base.'); if (bad) return refuse(res, ...bad);
+      const axes = Object.entries(b.sweep || {});
+      for (const [k, vs] of axes) for (const v of vs) { const e = validate({ [k]: v }, 'sweep.'); if (e) return refuse(res, ...e); }
+      let combos = [{}];
+      for (const [k, vs] of axes) combos = combos.flatMap((c) => vs.map((v) => ({ ...c, [k]: v })));
+      const sid = nextStudy++;
+      const s = { id: sid, kind: 'tension', base: b.base || {}, sweep: b.sweep || {}, created_at: now(), job_ids: [] };
+      studies.set(sid, s);
+      s.job_ids = combos.map((c) => submit({ ...(b.base || {}), ...c }, sid).id);
+      return json(res, 201, studyJson(s));
+    }
+    return json(res, 200, { studies: [...studies.values()].reverse().map(studyJson) });
+  }
+  if (what === 'studies') {
+    const s = studies.get(Number(id)); if (!s) return refuse(res, 404, 'study_not_found', `no study ${id}`);
+    if (!sub) return json(res, 200, studyJson(s));
+    const axes = Object.keys(s.sweep);
+    return json(res, 200, { study_id: s.id, axes, jobs: s.job_ids.map((jid) => { const j = jobs.get(jid); const row = { job_id: jid, status: j.status }; for (const a of axes) row[a] = j.params[a]; for (const f of ['tensile_strength_mpa', 'strain_at_peak_percent', 'elastic_modulus_gpa']) row[f] = j.summary ? j.summary[f] : null; return row; }), groups: [], series: [], spread: 'sample standard deviation over the seeds (n - 1); 0 for one job' });
+  }
+  refuse(res, 404, 'not_found', `no route ${url.pathname}`);
+}).listen(port, '127.0.0.1', () => console.log(`mock PoroDEM on http://127.0.0.1:${port}`));

@@ -1,0 +1,50 @@
+// Live updates: one EventSource on /api/v1/events shared by every page. Listeners get
+// normalised {type, id, data} events (adapt.event). The connection is reopened after an
+// error with a growing delay; pages also refresh on a slow timer, so nothing depends on a
+// single event arriving.
+import { BASE } from './api.js';
+import * as adapt from './adapt.js';
+
+const listeners = new Set();
+let source = null;
+let retry = 1000;
+let connected = false;
+const EVENT_NAMES = ['job', 'progress', 'status', 'job_progress', 'job_status', 'job_update',
+  'study', 'study_progress', 'study_status', 'study_update'];
+
+function dispatch(name, text) {
+  const ev = adapt.event(name, text);
+  if (!ev) return;
+  for (const fn of listeners) fn(ev);
+}
+
+function open() {
+  if (source || typeof EventSource === 'undefined') return;
+  source = new EventSource(`${BASE}/events`);
+  source.onopen = () => { connected = true; retry = 1000; setIndicator(true); };
+  source.onmessage = (e) => dispatch('message', e.data);
+  for (const n of EVENT_NAMES) source.addEventListener(n, (e) => dispatch(n, e.data));
+  source.onerror = () => {
+    connected = false;
+    setIndicator(false);
+    source.close();
+    source = null;
+    setTimeout(open, retry);
+    retry = Math.min(retry * 2, 15000);
+  };
+}
+
+function setIndicator(on) {
+  const el = document.getElementById('live-indicator');
+  if (!el) return;
+  el.textContent = on ? 'live' : 'reconnecting…';
+  el.className = on ? 'live on' : 'live off';
+}
+
+export function subscribe(fn) {
+  listeners.add(fn);
+  open();
+  return () => listeners.delete(fn);
+}
+
+export function isConnected() { return connected; }

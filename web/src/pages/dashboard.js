@@ -1,0 +1,173 @@
+// Dashboard: every job and study with status and live progress (Server-Sent Events, with
+// a slow refresh behind them), filters, and cancel.
+import { api } from '../api.js';
+import { h, clear, note, progressBar, setProgress, statusBadge } from '../dom.js';
+import { num, time } from '../format.js';
+import * as live from '../live.js';
+import * as adapt from '../adapt.js';
+
+const ACTIVE = new Set(['queued', 'running']);
+
+export function dashboard(root) {
+  const state = { jobs: new Map(), studies: new Map(), filter: { status: 'all', kind: 'all', text: '', study: 'all' } };
+  const jobBody = h('tbody');
+  const studyBody = h('tbody');
+  const jobNote = h('div');
+  const studyNote = h('div');
+  const rowsById = new Map();
+
+  const statusSel = h('select', { id: 'filter-status', onchange: () => { state.filter.status = statusSel.value; renderJobs(); } },
+    ['all', 'active', 'queued', 'running', 'succeeded', 'failed', 'cancelled'].map((s) => h('option', { value: s }, s)));
+  const kindSel = h('select', { id: 'filter-kind', onchange: () => { state.filter.kind = kindSel.value; renderJobs(); } },
+    ['all', 'tension', 'permeability'].map((s) => h('option', { value: s }, s)));
+  const studySel = h('select', { id: 'filter-study', onchange: () => { state.filter.study = studySel.value; renderJobs(); } },
+    h('option', { value: 'all' }, 'all'), h('option', { value: 'none' }, 'no study'));
+  const textIn = h('input', { id: 'filter-text', type: 'search', placeholder: 'id, status, parameter…',
+    oninput: () => { state.filter.text = textIn.value.trim().toLowerCase(); renderJobs(); } });
+
+  clear(root,
+    h('h1', { tabindex: '-1' }, 'Dashboard'),
+    h('p', { class: 'actions' },
+      h('a', { class: 'button primary', href: '#/jobs/new' }, 'New job'),
+      h('a', { class: 'button', href: '#/studies/new' }, 'New study')),
+    h('section', { class: 'panel', 'aria-labelledby': 'studies-h' },
+      h('h2', { id: 'studies-h' }, 'Studies'),
+      studyNote,
+      h('table', { class: 'data', id: 'studies-table' },
+        h('caption', { class: 'visually-hidden' }, 'Parameter studies'),
+        h('thead', null, h('tr', null, ['Study', 'Status', 'Jobs', 'Progress', 'Swept', 'Created', ''].map((t) => h('th', { scope: 'col' }, t)))),
+        studyBody)),
+    h('section', { class: 'panel', 'aria-labelledby': 'jobs-h' },
+      h('h2', { id: 'jobs-h' }, 'Jobs'),
+      h('div', { class: 'filters', role: 'group', 'aria-label': 'Filter jobs' },
+        h('label', { for: 'filter-status' }, 'Status'), statusSel,
+        h('label', { for: 'filter-kind' }, 'Kind'), kindSel,
+        h('label', { for: 'filter-study' }, 'Study'), studySel,
+        h('label', { for: 'filter-text' }, 'Search'), textIn),
+      jobNote,
+      h('table', { class: 'data', id: 'jobs-table' },
+        h('caption', { class: 'visually-hidden' }, 'Jobs'),
+        h('thead', null, h('tr', null, ['Job', 'Kind', 'Status', 'Progress', 'Strain [%]', 'Stress [MPa]', 'fₜ [MPa]', 'Saturation', 'Rate [1/s]', 'Study', 'Created', ''].map((t) => h('th', { scope: 'col' }, t)))),
+        jobBody)));
+
+  function matches(j) {
+    const f = state.filter;
+    if (f.status === 'active' ? !ACTIVE.has(j.status) : f.status !== 'all' && j.status !== f.status) return false;
+    if (f.kind !== 'all' && j.kind !== f.kind) return false;
+    if (f.study === 'none' ? j.study_id != null : f.study !== 'all' && String(j.study_id) !== f.study) return false;
+    if (f.text) {
+      const hay = `#${j.id} ${j.id} ${j.status} ${j.kind} study ${j.study_id ?? ''} ${JSON.stringify(j.params)}`.toLowerCase();
+      if (!hay.includes(f.text)) return false;
+    }
+    return true;
+  }
+
+  function jobRow(j) {
+    const bar = progressBar(j.progress.fraction, `progress of job ${j.id}`);
+    const cancel = ACTIVE.has(j.status)
+      ? h('button', { type: 'button', class: 'small', 'aria-label': `Cancel job ${j.id}`, onclick: () => cancelJob(j.id, cancel) }, 'Cancel')
+      : null;
+    const tr = h('tr', { 'data-job': j.id },
+      h('td', null, h('a', { href: `#/jobs/${j.id}` }, `#${j.id}`)),
+      h('td', null, j.kind),
+      h('td', { class: 'status-cell' }, statusBadge(j.status)),
+      h('td', null, bar),
+      h('td', { class: 'num strain' }, num(j.progress.strain_percent, 3)),
+      h('td', { class: 'num stress' }, num(j.progress.stress_mpa, 3)),
+      h('td', { class: 'num' }, num(j.summary?.tensile_strength_mpa, 4)),
+      h('td', { class: 'num' }, num(j.params.saturation ?? 0, 3)),
+      h('td', { class: 'num' }, num(j.params.strain_rate_per_s, 3)),
+      h('td', null, j.study_id != null ? h('a', { href: `#/studies/${j.study_id}` }, `#${j.study_id}`) : '–'),
+      h('td', null, time(j.created_at)),
+      h('td', null, cancel));
+    tr._bar = bar;
+    return tr;
+  }
+
+  function renderJobs() {
+    const list = [...state.jobs.values()].sort((a, b) => Number(b.id) - Number(a.id)).filter(matches);
+    rowsById.clear();
+    clear(jobBody, list.map((j) => { const tr = jobRow(j); rowsById.set(String(j.id), tr); return tr; }));
+    clear(jobNote, !state.jobs.size ? note('No jobs yet. Submit one with “New job”.', 'empty')
+      : !list.length ? note('No job matches the filters.', 'empty') : null);
+  }
+
+  function renderStudies() {
+    const list = [...state.studies.values()].sort((a, b) => Number(b.id) - Number(a.id));
+    const ids = new Set(list.map((s) => String(s.id)));
+    const cur = studySel.value;
+    clear(studySel, h('option', { value: 'all' }, 'all'), h('option', { value: 'none' }, 'no study'),
+      list.map((s) => h('option', { value: String(s.id) }, `#${s.id}`)));
+    studySel.value = ids.has(cur) || cur === 'none' ? cur : 'all';
+    clear(studyBody, list.map((s) => {
+      const done = s.counts.succeeded + s.counts.failed + s.counts.cancelled;
+      return h('tr', { 'data-study': s.id },
+        h('td', null, h('a', { href: `#/studies/${s.id}` }, `#${s.id}`)),
+        h('td', null, statusBadge(s.status)),
+        h('td', { class: 'num' }, `${done} / ${s.job_count}`),
+        h('td', null, progressBar(s.fraction, `progress of study ${s.id}`)),
+        h('td', null, Object.entries(s.sweep).map(([k, v]) => `${k}: ${Array.isArray(v) ? v.join(', ') : v}`).join('; ') || '–'),
+        h('td', null, time(s.created_at)),
+        h('td', null, ACTIVE.has(s.status)
+          ? h('button', { type: 'button', class: 'small', 'aria-label': `Cancel study ${s.id}`, onclick: (e) => cancelStudy(s.id, e.target) }, 'Cancel')
+          : null));
+    }));
+    clear(studyNote, list.length ? null : note('No studies yet. Start one with “New study”.', 'empty'));
+  }
+
+  async function cancelJob(id, btn) {
+    btn.disabled = true;
+    try { await api.cancelJob(id); await refreshJob(id); } catch (e) { clear(jobNote, note(`Cancel failed: ${e.message}`, 'error')); btn.disabled = false; }
+  }
+  async function cancelStudy(id, btn) {
+    btn.disabled = true;
+    try { await api.cancelStudy(id); await load(); } catch (e) { clear(studyNote, note(`Cancel failed: ${e.message}`, 'error')); btn.disabled = false; }
+  }
+
+  async function refreshJob(id) {
+    const j = await api.job(id);
+    state.jobs.set(String(j.id), j);
+    renderJobs();
+  }
+
+  async function load() {
+    try {
+      const [jobs, studies] = await Promise.all([api.jobs(), api.studies().catch(() => [])]);
+      state.jobs = new Map(jobs.map((j) => [String(j.id), j]));
+      state.studies = new Map(studies.map((s) => [String(s.id), s]));
+      renderStudies();
+      renderJobs();
+    } catch (e) {
+      clear(jobNote, note(`Could not load the jobs: ${e.message}`, 'error'));
+    }
+  }
+
+  // A live event patches the job's row in place; an unknown job or a status change
+  // reloads the lists (studies count their jobs' states).
+  let reloadTimer = null;
+  const scheduleReload = () => { if (!reloadTimer) reloadTimer = setTimeout(() => { reloadTimer = null; load(); }, 400); };
+  const off = live.subscribe((ev) => {
+    if (ev.type !== 'job') { scheduleReload(); return; }
+    const id = String(ev.id);
+    const old = state.jobs.get(id);
+    if (!old) { scheduleReload(); return; }
+    const merged = adapt.job({ ...rawOf(old), ...ev.data, progress: { ...old.progress, ...(ev.data.progress || {}) } });
+    state.jobs.set(id, merged);
+    const tr = rowsById.get(id);
+    if (merged.status !== old.status || !tr) { scheduleReload(); return; }
+    setProgress(tr._bar, merged.progress.fraction);
+    tr.querySelector('.strain').textContent = num(merged.progress.strain_percent, 3);
+    tr.querySelector('.stress').textContent = num(merged.progress.stress_mpa, 3);
+  });
+  const timer = setInterval(() => {
+    const active = [...state.jobs.values()].some((j) => ACTIVE.has(j.status));
+    if (active || !live.isConnected()) load();
+  }, 5000);
+
+  load();
+  return () => { off(); clearInterval(timer); clearTimeout(reloadTimer); };
+}
+
+function rawOf(j) {
+  return { ...j, progress: { ...j.progress } };
+}

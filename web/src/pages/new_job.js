@@ -1,0 +1,53 @@
+// New job: every parameter of the table with its unit, default and range. The API checks
+// the values; a refusal is shown at the field it names.
+import { api } from '../api.js';
+import { h, clear, note } from '../dom.js';
+import { parameterFields, parameterTable } from '../params.js';
+
+export function newJob(root) {
+  clear(root, h('h1', { tabindex: '-1' }, 'New job'), note('Loading the parameter table…'));
+  let alive = true;
+  parameterTable().then((table) => { if (alive) render(root, table); })
+    .catch((e) => { if (alive) clear(root, h('h1', null, 'New job'), note(`Could not load the parameters: ${e.message}`, 'error')); });
+  return () => { alive = false; };
+}
+
+function render(root, table) {
+  const fields = parameterFields(table, 'job');
+  const kind = h('select', { id: 'job-kind', name: 'kind' },
+    h('option', { value: 'tension' }, 'tension (uniaxial tension test)'),
+    h('option', { value: 'permeability' }, 'permeability (rigid specimen, Darcy)'));
+  const formError = h('div', { 'aria-live': 'assertive' });
+  const submit = h('button', { type: 'submit', class: 'primary', id: 'job-submit' }, 'Submit job');
+  const form = h('form', { id: 'job-form', novalidate: true, onsubmit: onSubmit },
+    h('div', { class: 'field' }, h('label', { for: 'job-kind' }, 'Kind'), kind),
+    fields.element,
+    formError,
+    h('p', { class: 'actions' }, submit, h('button', { type: 'reset', onclick: () => { fields.clearErrors(); clear(formError); } }, 'Reset to defaults')));
+
+  clear(root,
+    h('h1', { tabindex: '-1' }, 'New job'),
+    h('p', { class: 'lede' }, 'Defaults are the paper’s (Table 1 and the model notes): a 50 × 50 mm specimen of about 1,600 spheres. Only the fields you change are sent. Saturation 0 runs pure DEM; above 0 the pore fluid is coupled in.'),
+    form);
+
+  async function onSubmit(e) {
+    e.preventDefault();
+    fields.clearErrors();
+    clear(formError);
+    submit.disabled = true;
+    submit.textContent = 'Submitting…';
+    try {
+      const body = { ...fields.values() };
+      if (kind.value !== 'tension') body.kind = kind.value;
+      const job = await api.createJob(body);
+      location.hash = `#/jobs/${job.id}`;
+    } catch (err) {
+      const shown = err.field && fields.showError(err.field.replace(/^params\./, ''), err.message);
+      if (shown) fields.fieldInput(err.field.replace(/^params\./, '')).focus();
+      clear(formError, note(shown ? `Not submitted: ${err.message}` : `Not submitted: ${err.message}`, 'error'));
+    } finally {
+      submit.disabled = false;
+      submit.textContent = 'Submit job';
+    }
+  }
+}
