@@ -1,0 +1,91 @@
+// Shared helpers of the pore-fluid tests: reference data files (tests/data) and small
+// hand-built particle packings.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace porodem::test {
+
+// "key value" lines (and "# comments") -> map. Rows with more columns: see read_rows.
+inline std::map<std::string, double> read_values(const std::string& file) {
+  std::ifstream in(std::string(PORODEM_TEST_DATA) + "/" + file);
+  if (!in) throw std::runtime_error("cannot read test data " + file);
+  std::map<std::string, double> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    std::string key;
+    double v = 0;
+    if (s >> key >> v) out[key] = v;
+  }
+  return out;
+}
+
+inline std::vector<std::vector<std::string>> read_rows(const std::string& file) {
+  std::ifstream in(std::string(PORODEM_TEST_DATA) + "/" + file);
+  if (!in) throw std::runtime_error("cannot read test data " + file);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    std::vector<std::string> row;
+    std::string w;
+    while (s >> w) row.push_back(w);
+    if (!row.empty()) rows.push_back(row);
+  }
+  return rows;
+}
+
+// splitmix64: a portable deterministic stream of uniform doubles in [0, 1).
+struct Random {
+  std::uint64_t state;
+  explicit Random(std::uint64_t seed) : state(seed) {}
+  double uniform() {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * 0x1.0p-53;
+  }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+};
+
+struct Packing {
+  double width = 0, height = 0;
+  std::vector<double> x, y, radius;
+  std::size_t size() const { return x.size(); }
+};
+
+// A jittered triangular lattice of overlapping disks filling [0, width] x [0, height]:
+// spacing s, radii uniform in [r_min, r_max], centres jittered by up to `jitter` x s.
+// With r_min >= s / 2 neighbouring disks overlap and the void fraction is a few percent.
+inline Packing lattice_packing(double width, double height, double spacing, double r_min,
+                               double r_max, double jitter, std::uint64_t seed) {
+  Packing p;
+  p.width = width;
+  p.height = height;
+  Random rng(seed);
+  const double dy = spacing * std::sqrt(3.0) / 2.0;
+  const int rows = static_cast<int>(std::floor((height - spacing) / dy)) + 1;
+  for (int j = 0; j < rows; ++j) {
+    const double y0 = 0.5 * spacing + j * dy;
+    const double x_start = 0.5 * spacing + ((j % 2) ? 0.5 * spacing : 0.0);
+    for (double x0 = x_start; x0 <= width - 0.5 * spacing + 1e-12; x0 += spacing) {
+      p.x.push_back(x0 + jitter * spacing * rng.uniform(-1, 1));
+      p.y.push_back(y0 + jitter * spacing * rng.uniform(-1, 1));
+      p.radius.push_back(rng.uniform(r_min, r_max));
+    }
+  }
+  return p;
+}
+
+}  // namespace porodem::test
