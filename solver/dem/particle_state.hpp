@@ -1,0 +1,30 @@
+// Particle state of the DEM as a structure of arrays (SI). Spheres of radius R with their
+// centres on z = 0 that move in x, y and spin about z only (model-notes 2):
+//   m = rho (4/3) pi R^3 [kg],  I = (2/5) m R^2 [kg m^2],  rho the mass density [kg/m3].
+// Velocities are leap-frog half-step values v(t - dt/2).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "specimen/specimen.hpp"
+
+namespace porodem {
+
+struct ParticleState {
+  std::vector<double> x, y, rotation;   // centre [m], rotation about z [rad]
+  std::vector<double> vx, vy, spin;     // [m/s], [rad/s]
+  std::vector<double> fx, fy, torque;   // resultant of this step [N], [N m]
+  std::vector<double> radius, mass, inertia, inv_mass, inv_inertia;
+  // Prescribed velocity components: the component keeps its value and ignores forces.
+  std::vector<std::uint8_t> fix_x, fix_y;
+  // Positions at the last contact-list build (Verlet skin check).
+  std::vector<double> x_built, y_built;
+
+  std::size_t size() const { return x.size(); }
+};
+
+// Particles of a specimen at rest, with sphere mass and inertia for density rho [kg/m3].
+ParticleState make_particle_state(const Specimen& specimen, double density);
+
+}  // namespace porodem
