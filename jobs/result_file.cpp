@@ -81,7 +81,7 @@ ResultFile ResultFile::open(const std::string& path) {
     throw ResultFileError(Reason::missing, "no result file at " + path);
   return guarded(path, [&] {
     if (H5Fis_hdf5(path.c_str()) <= 0)
-      throw ResultFileError(Reason::incomplete, path + " is not an HDF5 file");
+      throw ResultFileError(Reason::invalid, path + " is not an HDF5 file");
     auto impl = std::make_shared<Impl>();
     impl->path = path;
     const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -89,7 +89,7 @@ ResultFile ResultFile::open(const std::string& path) {
     impl->file = Handle(f, H5Fclose);
     if (!hdf5::has_attribute(f, "format") ||
         hdf5::read_attribute_string(f, "format") != result_layout::kFormat)
-      throw ResultFileError(Reason::incomplete, path + " is not a PoroDEM result file");
+      throw ResultFileError(Reason::invalid, path + " is not a PoroDEM result file");
     if (hdf5::read_attribute_int(f, "format_version") > result_layout::kFormatVersion)
       throw ResultFileError(Reason::invalid, path + " was written by a newer PoroDEM (format " +
                                                  std::to_string(hdf5::read_attribute_int(

@@ -21,9 +21,9 @@ class ResultFileError : public std::runtime_error {
  public:
   enum class Reason {
     missing,     // no file at the path
-    incomplete,  // the run never reached finish() (or the file is not a PoroDEM result)
+    incomplete,  // a PoroDEM result whose run never reached finish()
     not_found,   // no such snapshot, or no force network in this run
-    invalid,     // unreadable or inconsistent HDF5
+    invalid,     // not HDF5, not a PoroDEM result, newer format, or unreadable
   };
   ResultFileError(Reason reason, const std::string& message)
       : std::runtime_error(message), reason_(reason) {}
@@ -36,8 +36,8 @@ class ResultFileError : public std::runtime_error {
 class ResultFile {
  public:
   // Opens a complete result file read-only. Throws ResultFileError: `missing` when nothing
-  // is at `path`, `incomplete` when its root attribute complete is not 1 or it is not a
-  // PoroDEM result, `invalid` when HDF5 cannot read it.
+  // is at `path`, `incomplete` when its root attribute complete is not 1, `invalid` when it
+  // is not a PoroDEM result HDF5 file or cannot be read.
   static ResultFile open(const std::string& path);
 
   bool complete() const;
