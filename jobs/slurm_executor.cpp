@@ -396,7 +396,7 @@ std::vector<std::string> SlurmCluster::submit(const std::vector<SlurmJob>& jobs,
          << "[ -n \"$job\" ] || { echo \"no job for task $SLURM_ARRAY_TASK_ID\" >&2; exit 2; }\n"
          << "cd " << shell_quote(settings_.results_dir.string()) << "/job-\"$job\" || exit 2\n"
          << "rm -f exit summary.json progress.json\n"
-         << "echo \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} ${SLURM_JOB_ID} $(hostname)\" > started.tmp"
+         << "echo \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} ${SLURM_JOB_ID} $(hostname) $$\" > started.tmp"
          << " && mv -f started.tmp started\n"
          << "export OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"
          << "bin=" << shell_quote(settings_.porodem_binary) << "\n"
@@ -600,7 +600,11 @@ std::map<std::int64_t, SlurmTaskState> SlurmCluster::observe(
       if (auto what = describe_exit(row->second.exit_code); !what.empty()) why += ", " + what;
       if (auto meaning = explain_slurm_state(s.slurm_state); !meaning.empty()) why += ": " + meaning;
       const std::string& reason = row->second.reason;
-      if (!reason.empty() && reason != "None" && reason != "NonZeroExitCode")
+      // Slurm gives a batch script killed by a signal the reason JobLaunchFailure even when
+      // it ran for hours; the started file says whether it did.
+      const bool launched = fs::exists(job_dir(job) / "started");
+      if (!reason.empty() && reason != "None" && reason != "NonZeroExitCode" &&
+          !(launched && reason == "JobLaunchFailure"))
         why += " (reason " + reason + ")";
       if (auto tail = log_tail(job, id); !tail.empty()) why += ":\n" + tail;
       s.error = why;

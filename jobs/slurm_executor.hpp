@@ -5,7 +5,7 @@
 //   <results>/job-<id>/params.json    the job's parameters (what `porodem run --params` reads)
 //   <results>/job-<id>/batch          the submission it belongs to (its token)
 //   <results>/job-<id>/slurm_id       "<array job id>_<task index>", written after sbatch
-//   <results>/job-<id>/started        "<array id>_<index> <raw job id> <host>", by the task
+//   <results>/job-<id>/started        "<array>_<index> <raw job id> <host> <pid>", by the task
 //   <results>/job-<id>/progress.json  the run's latest progress, by `porodem run`
 //   <results>/job-<id>/result.h5      the HDF5 result (written as .part, renamed at the end)
 //   <results>/job-<id>/summary.json   `porodem run --json` output, once the run succeeded

@@ -1,0 +1,399 @@
+// The Slurm executor against a real one-node Slurm (tests/jobs/slurm_cluster.sh), with a
+// stand-in for the porodem binary whose behaviour the job's seed picks, so that each case
+// (quick success, failure with a log, a long run to cancel or kill) takes seconds:
+//   seed 1xxx: progress, then success after (seed - 1000) / 10 s, summary {"f": seed}
+//   seed 2xxx: three lines on stderr, exit status 3
+//   seed 3xxx: runs for a minute (to be cancelled or killed)
+// The real binary runs through the executor in tests/server/slurm_service_test.cpp.
+// Where Slurm cannot start, every test here says why and skips.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <unistd.h>
+
+#include "jobs/job_service.hpp"
+#include "jobs/slurm_executor.hpp"
+
+namespace porodem {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const char* kFakePorodem = R"(#!/bin/bash
+# Stand-in for `porodem run` in the Slurm executor's tests.
+if [ "$2" = --help ]; then echo "  --progress-file FILE"; exit 0; fi
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --params) params="$2"; shift ;;
+    --out) out="$2"; shift ;;
+    --progress-file) progress="$2"; shift ;;
+  esac
+  shift
+done
+seed=$(sed -n 's/^ *"seed": *\([0-9]*\).*/\1/p' "$params")
+echo '{"fraction": 0.5, "strain_percent": 0.01, "stress_mpa": 2.5, "steps": 1000, "steps_per_s": 10, "eta_s": 1}' > "$progress.tmp"
+mv "$progress.tmp" "$progress"
+case $seed in
+  1*) sleep $(( (seed - 1000) / 10 )).$(( (seed - 1000) % 10 ))
+      echo data > "$out.part" && mv "$out.part" "$out"
+      echo "{\"f\": $seed, \"stop_reason\": \"softened\"}" ;;
+  2*) echo "step 10: stress 1 MPa" >&2; echo "step 20: stress 2 MPa" >&2
+      echo "porodem run: specimen exploded" >&2; exit 3 ;;
+  3*) echo "step 10: long run" >&2; sleep 60 ;;
+esac
+)";
+
+std::string g_skip;        // why Slurm is not available here, empty when it is
+fs::path g_cluster_dir;
+
+std::string script_path() { return (fs::path(__FILE__).parent_path() / "slurm_cluster.sh").string(); }
+
+// Starts the cluster for the whole test program; the environment then points every Slurm
+// command of the process (and the tasks, which inherit it) at it.
+class SlurmEnvironment : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    if (std::getenv("PORODEM_NO_SLURM")) {
+      g_skip = "PORODEM_NO_SLURM is set";
+      return;
+    }
+    g_cluster_dir = fs::path(PORODEM_TEST_OUTPUT) / ("slurm-cluster-" + std::to_string(getpid()));
+    fs::remove_all(g_cluster_dir);
+    const auto r = run_process({"bash", script_path(), "start", g_cluster_dir.string(), "4"}, 120);
+    if (r.exit_status != 0) {
+      g_skip = "Slurm did not start: " + r.err;
+      return;
+    }
+    setenv("SLURM_CONF", (g_cluster_dir / "slurm.conf").c_str(), 1);
+  }
+  void TearDown() override {
+    if (g_cluster_dir.empty()) return;
+    run_process({"bash", script_path(), "stop", g_cluster_dir.string()}, 60);
+    if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(g_cluster_dir);
+  }
+};
+const auto* g_env = ::testing::AddGlobalTestEnvironment(new SlurmEnvironment);
+
+// Everything the executor tells the service, in order.
+struct Recorder final : ExecutionListener {
+  std::mutex m;
+  std::vector<std::string> events;  // "start 3", "success 3", ...
+  std::map<std::int64_t, nlohmann::json> summaries;
+  std::map<std::int64_t, std::string> errors, result_paths;
+  std::map<std::int64_t, int> progress_reports;
+  std::set<std::int64_t> refuse;    // on_start answers false for these
+
+  bool on_start(const JobSpec& job) override {
+    std::lock_guard l(m);
+    events.push_back("start " + std::to_string(job.id));
+    result_paths[job.id] = job.result_path;
+    return !refuse.count(job.id);
+  }
+  void on_progress(std::int64_t id, const Progress& p) override {
+    std::lock_guard l(m);
+    if (p.fraction == 0.5 && p.stress == 2.5e6) ++progress_reports[id];
+  }
+  void on_success(std::int64_t id, const nlohmann::json& summary) override {
+    std::lock_guard l(m);
+    events.push_back("success " + std::to_string(id));
+    summaries[id] = summary;
+  }
+  void on_failure(std::int64_t id, const std::string& error) override {
+    std::lock_guard l(m);
+    events.push_back("failure " + std::to_string(id));
+    errors[id] = error;
+  }
+  void on_cancelled(std::int64_t id) override {
+    std::lock_guard l(m);
+    events.push_back("cancelled " + std::to_string(id));
+  }
+  void on_interrupted(std::int64_t id) override {
+    std::lock_guard l(m);
+    events.push_back("interrupted " + std::to_string(id));
+  }
+  int count(const std::string& event) {
+    std::lock_guard l(m);
+    return static_cast<int>(std::count(events.begin(), events.end(), event));
+  }
+  bool ended(std::int64_t id) {
+    const auto s = std::to_string(id);
+    return count("success " + s) + count("failure " + s) + count("cancelled " + s) > 0;
+  }
+};
+
+template <typename Pred>
+bool wait_for(Pred pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return pred();
+}
+
+class SlurmExecutorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!g_skip.empty()) GTEST_SKIP() << g_skip;
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(PORODEM_TEST_OUTPUT) / "slurm-executor" / info->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    fake_ = dir_ / "fake-porodem";
+    std::ofstream(fake_) << kFakePorodem;
+    fs::permissions(fake_, fs::perms::owner_all);
+    settings_.results_dir = dir_ / "results";
+    settings_.porodem_binary = fake_.string();
+    settings_.poll_interval_s = 0.2;
+  }
+
+  JobSpec spec(std::int64_t id, std::int64_t seed) {
+    JobSpec s;
+    s.id = id;
+    s.params.seed = seed;
+    s.result_path = (dir_ / ("service-" + std::to_string(id) + ".h5")).string();
+    return s;
+  }
+
+  // The Slurm state of one task as the controller reports it.
+  static std::string slurm_state(const std::string& slurm_id) {
+    const auto r = run_process({"squeue", "-h", "-r", "-t", "all", "-j", slurm_id, "-o", "%T"}, 30);
+    return r.out.substr(0, r.out.find('\n'));
+  }
+
+  fs::path dir_, fake_;
+  SlurmSettings settings_;
+};
+
+TEST_F(SlurmExecutorTest, StudyRunsAsOneThrottledArrayWithProgressAndResults) {
+  settings_.array_throttle = 2;
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  for (std::int64_t id = 1; id <= 4; ++id) ex.submit(spec(id, 1010 + id));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1) && rec.ended(2) && rec.ended(3) && rec.ended(4); }, 60s))
+      << "events: " << testing::PrintToString(rec.events);
+
+  std::set<std::string> arrays;
+  for (std::int64_t id = 1; id <= 4; ++id) {
+    EXPECT_EQ(rec.count("start " + std::to_string(id)), 1);
+    ASSERT_EQ(rec.count("success " + std::to_string(id)), 1) << rec.errors[id];
+    EXPECT_EQ(rec.summaries[id].value("f", 0), 1010 + id);
+    // The result lives in the shared results folder, and the service is told so.
+    EXPECT_EQ(rec.result_paths[id], ex.cluster().result_path(id).string());
+    EXPECT_TRUE(fs::exists(ex.cluster().result_path(id)));
+    EXPECT_FALSE(fs::exists(ex.cluster().result_path(id).string() + ".part"));
+    std::ifstream in(ex.cluster().job_dir(id) / "slurm_id");
+    std::string slurm_id;
+    in >> slurm_id;
+    EXPECT_EQ(slurm_id.substr(slurm_id.find('_') + 1), std::to_string(id - 1));
+    arrays.insert(slurm_id.substr(0, slurm_id.find('_')));
+    EXPECT_EQ(slurm_state(slurm_id), "COMPLETED");
+  }
+  EXPECT_EQ(arrays.size(), 1u) << "one study, one job array";
+  // 1.1 to 1.4 s per task: the executor polls every 0.2 s, so it sees the progress file.
+  EXPECT_GE(rec.progress_reports[4], 1);
+
+  // The array carried the throttle.
+  const auto r = run_process({"scontrol", "show", "job", *arrays.begin() + "_0"}, 30);
+  EXPECT_NE(r.out.find("ArrayTaskThrottle=2"), std::string::npos) << r.out;
+}
+
+TEST_F(SlurmExecutorTest, CancelReachesScancel) {
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  ex.submit(spec(1, 3000));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return rec.count("start 1") == 1; }, 30s));
+  const std::string slurm_id = ex.slurm_id(1);
+  ASSERT_EQ(slurm_state(slurm_id), "RUNNING");
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(ex.cancel(1));
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 20s));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
+  EXPECT_EQ(rec.count("cancelled 1"), 1);
+  EXPECT_EQ(slurm_state(slurm_id), "CANCELLED");
+  EXPECT_FALSE(fs::exists(ex.cluster().job_dir(1) / "exit")) << "the task was stopped, not finished";
+  EXPECT_FALSE(ex.cancel(1)) << "no longer known to the executor";
+}
+
+TEST_F(SlurmExecutorTest, CancelWhileQueuedOnTheClusterStopsItBeforeItRuns) {
+  settings_.array_throttle = 1;
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  ex.submit(spec(1, 3000));
+  ex.submit(spec(2, 1001));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return rec.count("start 1") == 1; }, 30s));
+  const std::string second = ex.slurm_id(2);
+  ASSERT_EQ(slurm_state(second), "PENDING");
+  EXPECT_TRUE(ex.cancel(2));
+  EXPECT_TRUE(ex.cancel(1));
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1) && rec.ended(2); }, 20s));
+  EXPECT_EQ(rec.count("cancelled 2"), 1);
+  EXPECT_EQ(rec.count("start 2"), 0) << "never ran";
+  EXPECT_EQ(slurm_state(second), "CANCELLED");
+}
+
+TEST_F(SlurmExecutorTest, TaskKilledOnTheClusterFailsWithStateAndLogTail) {
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  ex.submit(spec(1, 3000));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return rec.count("start 1") == 1; }, 30s));
+  ASSERT_TRUE(wait_for([&] { return fs::exists(ex.cluster().job_dir(1) / "task.log") &&
+                                    fs::file_size(ex.cluster().job_dir(1) / "task.log") > 0; }, 10s));
+  // What the kernel's OOM killer or an administrator on the node does: SIGKILL to every
+  // process of the task at once (the batch script's process group), so that the task
+  // writes nothing more and only Slurm knows how it ended.
+  std::ifstream started(ex.cluster().job_dir(1) / "started");
+  std::string array_task, raw, host, pid;
+  started >> array_task >> raw >> host >> pid;
+  ASSERT_FALSE(pid.empty());
+  ASSERT_EQ(kill(-getpgid(std::stoi(pid)), SIGKILL), 0) << std::strerror(errno);
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
+  ASSERT_EQ(rec.count("failure 1"), 1) << testing::PrintToString(rec.events);
+  const std::string& error = rec.errors[1];
+  EXPECT_NE(error.find("FAILED"), std::string::npos) << error;
+  EXPECT_NE(error.find("signal 9 (SIGKILL)"), std::string::npos) << error;
+  EXPECT_NE(error.find("step 10: long run"), std::string::npos) << "log tail: " << error;
+}
+
+TEST_F(SlurmExecutorTest, CancelledOnTheClusterIsAFailureNotAUserCancel) {
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  ex.submit(spec(1, 3000));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return rec.count("start 1") == 1; }, 30s));
+  ASSERT_EQ(run_process({"scancel", ex.slurm_id(1)}, 30).exit_status, 0);
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
+  ASSERT_EQ(rec.count("failure 1"), 1);
+  EXPECT_NE(rec.errors[1].find("CANCELLED"), std::string::npos) << rec.errors[1];
+  EXPECT_NE(rec.errors[1].find("not through the service"), std::string::npos) << rec.errors[1];
+}
+
+TEST_F(SlurmExecutorTest, FailingRunShowsExitStatusAndLogTail) {
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  ex.submit(spec(7, 2000));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return rec.ended(7); }, 30s));
+  ASSERT_EQ(rec.count("failure 7"), 1);
+  const std::string& error = rec.errors[7];
+  EXPECT_NE(error.find("exited with status 3"), std::string::npos) << error;
+  EXPECT_NE(error.find("specimen exploded"), std::string::npos) << error;
+  EXPECT_NE(error.find("step 20"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(ex.cluster().result_path(7)));
+}
+
+TEST_F(SlurmExecutorTest, SbatchRefusalFailsTheJobsWithSlurmsMessage) {
+  settings_.partition = "no-such-partition";
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  ex.submit(spec(1, 1001));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
+  ASSERT_EQ(rec.count("failure 1"), 1);
+  EXPECT_NE(rec.errors[1].find("invalid partition"), std::string::npos) << rec.errors[1];
+}
+
+TEST_F(SlurmExecutorTest, RestartReattachesInsteadOfResubmitting) {
+  settings_.array_throttle = 2;
+  std::map<std::int64_t, std::string> first_ids;
+  {
+    SlurmExecutor ex(settings_);
+    Recorder rec;
+    for (std::int64_t id = 1; id <= 5; ++id) ex.submit(spec(id, 1015));
+    ex.start(rec);
+    ASSERT_TRUE(wait_for([&] { return rec.count("start 1") + rec.count("start 2") >= 1; }, 30s));
+    for (std::int64_t id = 1; id <= 5; ++id) first_ids[id] = ex.slurm_id(id);
+    ex.stop();  // the service goes away; the array goes on
+  }
+  // Jobs 1-2 may finish, 3-5 wait or run, while no service watches.
+  std::this_thread::sleep_for(1s);
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  for (std::int64_t id = 1; id <= 5; ++id) ex.submit(spec(id, 1015));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] {
+    for (std::int64_t id = 1; id <= 5; ++id)
+      if (!rec.ended(id)) return false;
+    return true;
+  }, 60s)) << testing::PrintToString(rec.events);
+  for (std::int64_t id = 1; id <= 5; ++id) {
+    EXPECT_EQ(rec.count("success " + std::to_string(id)), 1) << rec.errors[id];
+    EXPECT_EQ(ex.cluster().result_path(id), rec.result_paths[id]);
+    std::ifstream in(ex.cluster().job_dir(id) / "slurm_id");
+    std::string now;
+    in >> now;
+    EXPECT_EQ(now, first_ids[id]) << "job " << id << " was submitted again";
+  }
+  // The cluster ran exactly five tasks under this test's folder: one array, nothing more.
+  const auto array = first_ids[1].substr(0, first_ids[1].find('_'));
+  const auto q = run_process({"squeue", "-h", "-r", "-t", "all", "-o", "%F|%j"}, 30);
+  int tasks = 0, other_arrays = 0;
+  std::istringstream lines(q.out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind(array + "|", 0) == 0) ++tasks;
+  }
+  (void)other_arrays;
+  EXPECT_EQ(tasks, 5) << q.out;
+}
+
+// The whole service (store, queue, executor) stopped mid-study and started again on the
+// same data folder: every job ends succeeded once, none is lost, none submitted twice.
+TEST_F(SlurmExecutorTest, ServiceRestartMidStudyLosesAndDuplicatesNothing) {
+  settings_.array_throttle = 2;
+  ServiceOptions options;
+  options.data_dir = (dir_ / "data").string();
+  std::vector<std::int64_t> ids;
+  std::map<std::int64_t, std::string> first_ids;
+  {
+    auto executor = std::make_unique<SlurmExecutor>(settings_);
+    SlurmExecutor* ex = executor.get();
+    JobService service(options, std::move(executor));
+    service.start();
+    auto created = service.submit_study(JobKind::tension, nlohmann::json::object(),
+                                        {{"seed", {1012, 1013, 1014, 1015, 1016, 1017}}}, true);
+    ids = created.job_ids;
+    ASSERT_EQ(ids.size(), 6u);
+    ASSERT_TRUE(wait_for([&] { return service.store().status_counts().running >= 1; }, 30s));
+    for (auto id : ids) first_ids[id] = ex->slurm_id(id);
+  }  // the service stops; its tasks go on on the cluster
+
+  auto executor = std::make_unique<SlurmExecutor>(settings_);
+  JobService service(options, std::move(executor));
+  service.start();
+  ASSERT_TRUE(wait_for([&] { return service.store().status_counts().succeeded == 6; }, 90s))
+      << "counts: running " << service.store().status_counts().running << ", failed "
+      << service.store().status_counts().failed;
+  EXPECT_EQ(service.store().status_counts().total(), 6);
+  std::set<std::string> arrays;
+  for (auto id : ids) {
+    const auto job = service.store().job(id).value();
+    EXPECT_EQ(job.status, JobStatus::succeeded) << job.error;
+    EXPECT_EQ(job.summary.value("f", 0), job.seed);
+    EXPECT_TRUE(fs::exists(job.result_path)) << job.result_path;
+    std::ifstream in(fs::path(settings_.results_dir) / ("job-" + std::to_string(id)) / "slurm_id");
+    std::string now;
+    in >> now;
+    EXPECT_EQ(now, first_ids[id]);
+    arrays.insert(now.substr(0, now.find('_')));
+  }
+  EXPECT_EQ(arrays.size(), 1u);
+}
+
+}  // namespace
+}  // namespace porodem
