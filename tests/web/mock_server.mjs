@@ -145,6 +145,7 @@ http.createServer(async (req, res) => {
   const seg = url.pathname.split('/').filter(Boolean);
   let body = '';
   for await (const chunk of req) body += chunk;
+  if (url.pathname === '/healthz') return json(res, 200, { status: 'ok' });
   if (seg[0] !== 'api') {
     const file = join(dist, url.pathname === '/' ? 'index.html' : url.pathname);
     if (!file.startsWith(dist)) return refuse(res, 404, 'not_found', 'no file');

@@ -43,7 +43,7 @@ const FLUID_SUMMARY = new Set(['dt_fluid_s', 'mean_pressure_max_mpa', 'mean_pres
 export function jobPage(root, id) {
   const st = {
     job: null, curve: null, livePts: { strain: [], stress: [] }, snapshots: [], snaps: new Map(),
-    plots: {}, views: {}, alive: true, lastCurve: 0, curveBusy: false, finishedLoaded: false,
+    plots: {}, views: {}, alive: true, curveBusy: false, finishedLoaded: false,
   };
   const head = h('div', { class: 'job-head' });
   const body = h('div', { class: 'job-body' });
@@ -170,13 +170,13 @@ export function jobPage(root, id) {
       fluidRow = h('div', { class: 'grid2' }, pSec, vSec);
       wetSecs.push(pSec, vSec);
     }
-    crackBox = h('div', null, note('The crack viewer appears when the first snapshot is written.', 'empty'));
-    forceBox = h('div', null, note('The force network is recorded at the peak; it appears when the run has finished.', 'empty'));
+    crackBox = h('div', null, note('The crack viewer shows the snapshots once the run has finished.', 'empty'));
+    forceBox = h('div', null, note('The force network is recorded at the peak; it appears once the run has finished.', 'empty'));
     const crackSec = section('Crack viewer', 'Figs. 3-6, 11-14', crackBox);
     const forceSec = section('Force network at the peak', 'Fig. 8', forceBox);
     const parts = [plotsRow, fluidRow, crackSec, forceSec];
     if (wet) {
-      fluidBox = h('div', null, note('The pore-fluid view appears when a snapshot with pore fluid is written.', 'empty'));
+      fluidBox = h('div', null, note('The pore-fluid view shows the snapshots once the run has finished.', 'empty'));
       fluidSec = section('Pore fluid', 'Fig. 18', fluidBox);
       parts.push(fluidSec);
     }
@@ -204,23 +204,31 @@ export function jobPage(root, id) {
   async function loadCurve() {
     if (st.curveBusy) return;
     st.curveBusy = true;
-    st.lastCurve = performance.now();
     try {
       const c = await api.curve(id);
       if (c.n) st.curve = c;
     } catch (e) {
-      // While the job runs its result file is not complete; the live points stand in.
-      if (!ACTIVE.has(st.job.status)) clear(curveNote, fail('Could not load the curve', e));
+      clear(curveNote, fail('Could not load the curve', e));
     } finally {
       st.curveBusy = false;
     }
     if (st.alive) plotCurve();
   }
 
+  // Results are served once a job has succeeded (its result file is complete); until then
+  // the progress reports draw the curve.
   async function loadResults() {
     plotCurve();
+    if (st.job.status !== 'succeeded') {
+      if (!ACTIVE.has(st.job.status)) {
+        const why = `No results: the job ${st.job.status}.`;
+        for (const box of [crackBox, forceBox, fluidBox]) if (box) clear(box, note(why, 'empty'));
+      }
+      return;
+    }
+    st.finishedLoaded = true;
     await Promise.all([loadCurve(), loadSnapshotList()]);
-    if (st.job.status === 'succeeded') { st.finishedLoaded = true; loadForceNetwork(); }
+    loadForceNetwork();
   }
 
   // --- snapshots: crack viewer and fluid view ------------------------------------------------
@@ -228,13 +236,13 @@ export function jobPage(root, id) {
   async function loadSnapshotList() {
     let list;
     try { list = await api.snapshots(id); } catch (e) {
-      if (!ACTIVE.has(st.job.status)) clear(crackBox, e.status === 404 || e.status === 409 ? note('This job has no snapshots.', 'empty') : fail('Could not load the snapshots', e));
+      clear(crackBox, e.status === 404 ? note('This job has no snapshots.', 'empty') : fail('Could not load the snapshots', e));
       return;
     }
-    if (!st.alive || !list.length) return;
-    const changed = list.length !== st.snapshots.length;
+    if (!st.alive) return;
+    if (!list.length) { clear(crackBox, note('This job recorded no snapshots.', 'empty')); return; }
     st.snapshots = list;
-    if (!viewer) buildViewer(); else if (changed) updateSlider();
+    if (!viewer) buildViewer();
   }
 
   async function getSnapshot(name) {
@@ -278,12 +286,6 @@ export function jobPage(root, id) {
       h('p', { class: 'hint' }, 'Wheel or + / − to zoom, drag or arrow keys to pan, 0 to fit (click the picture first). Magnification 0 shows the non-deformed specimen as in Figs. 5, 6 and 13, 14.'));
     cleanups.push(() => viewer.destroy());
     showSnap();
-  }
-
-  function updateSlider() {
-    const atEnd = Number(slider.value) === Number(slider.max);
-    slider.max = String(st.snapshots.length - 1);
-    if (atEnd) { slider.value = slider.max; showSnap(); }
   }
 
   let snapSeq = 0;
@@ -400,11 +402,11 @@ export function jobPage(root, id) {
       }
     }
     if (ACTIVE.has(st.job.status)) {
-      if (performance.now() - st.lastCurve > 1500) { loadCurve(); loadSnapshotList(); } else plotCurve();
-    } else if (before !== st.job.status || !st.finishedLoaded) {
+      plotCurve();
+    } else if (before !== st.job.status && !st.finishedLoaded) {
       // Finished: the summary and the complete result are there now.
-      api.job(id).then((j) => { st.job = j; updateHead(); st.curve = null; loadResults(); }).catch(() => {});
       st.finishedLoaded = true;
+      api.job(id).then((j) => { st.job = j; updateHead(); loadResults(); }).catch(() => {});
     }
   }
   cleanups.push(live.subscribe((ev) => { if (ev.type === 'job' && String(ev.id) === String(id) && st.job) onJobUpdate(ev.data); }));

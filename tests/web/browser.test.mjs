@@ -1,0 +1,405 @@
+// Browser test of the front end against the real server, in Debian's headless Chromium
+// driven by playwright-core (no browser download). Starts `porodem serve` on a free port
+// with a fresh data folder and 2 workers, then: a bad value shows the API's error at its
+// field; a tiny job submitted through the form reaches 100 %; the curve plot and the crack
+// viewer really drew (canvas pixels); a wet job shows the fluid figures; a small study
+// shows its table and Fig. 10; a running job is cancelled from the dashboard; the first
+// paint of a finished job's page is timed; 100,000 particles are drawn and timed.
+//   node tests/web/browser.test.mjs <path to porodem> <output folder>
+// Screenshots, the server log and results.json go to the output folder.
+import { spawn } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, rmSync, createWriteStream, writeFileSync } from 'node:fs';
+import { createServer } from 'node:net';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const [binary, outArg] = process.argv.slice(2);
+const out = resolve(outArg || join(here, '../../build/test-output/web'));
+const chromiumPath = process.env.PORODEM_CHROMIUM || '/usr/bin/chromium';
+const results = { screenshots: [], steps: [] };
+let passed = 0, failed = 0;
+
+function die(message) {
+  console.error(`web.browser: ${message}`);
+  console.log('0 passed, 1 failed');
+  process.exit(1);
+}
+
+if (!binary || !existsSync(binary)) die(`the porodem binary was not found (argument: ${binary}). Usage: node browser.test.mjs <porodem> <output folder>`);
+if (!existsSync(chromiumPath)) die(`Chromium was not found at ${chromiumPath}. Install Debian's package: apt-get install -y chromium (cmake/setup.sh --tests does), or set PORODEM_CHROMIUM.`);
+const pwEntry = join(here, '../../web/node_modules/playwright-core/index.mjs');
+if (!existsSync(pwEntry)) die(`playwright-core is not installed in web/node_modules: build the project first (cmake --build runs npm ci in web/).`);
+const { chromium } = await import(pathToFileURL(pwEntry).href);
+mkdirSync(out, { recursive: true });
+
+const guard = setTimeout(() => { console.error('web.browser: overall time limit (18 min) reached'); finish(1); }, 18 * 60 * 1000);
+
+async function step(name, fn) {
+  const t0 = Date.now();
+  try {
+    const info = await fn();
+    passed++;
+    results.steps.push({ name, ok: true, seconds: (Date.now() - t0) / 1000, ...(info || {}) });
+    console.log(`ok ${passed + failed} - ${name} (${((Date.now() - t0) / 1000).toFixed(1)} s)${info ? ' ' + JSON.stringify(info) : ''}`);
+    return info;
+  } catch (e) {
+    failed++;
+    results.steps.push({ name, ok: false, error: String(e && e.stack || e) });
+    console.log(`not ok ${passed + failed} - ${name}\n  ${String(e && e.message || e).split('\n').join('\n  ')}`);
+    try { await page.screenshot({ path: join(out, `failure-${passed + failed}.png`), fullPage: true }); } catch { /* the page may be gone */ }
+    return null;
+  }
+}
+
+function check(cond, message) { if (!cond) throw new Error(message); }
+
+async function freePort() {
+  return new Promise((res, rej) => {
+    const s = createServer();
+    s.once('error', rej);
+    s.listen(0, '127.0.0.1', () => { const p = s.address().port; s.close(() => res(p)); });
+  });
+}
+
+// --- the server --------------------------------------------------------------------------
+const port = await freePort();
+const dataDir = mkdtempSync(join(tmpdir(), 'porodem-web-test-'));
+const base = `http://127.0.0.1:${port}`;
+const log = createWriteStream(join(out, 'server.log'));
+const server = spawn(binary, ['serve', '--port', String(port), '--data', dataDir, '--workers', '2'], { stdio: ['ignore', 'pipe', 'pipe'] });
+server.stdout.pipe(log); server.stderr.pipe(log);
+let serverExit = null;
+server.on('exit', (code, sig) => { serverExit = `exit code ${code}, signal ${sig}`; });
+
+async function api(method, path, body) {
+  const res = await fetch(base + path, { method, headers: { 'Content-Type': 'application/json' }, body: body === undefined ? undefined : JSON.stringify(body) });
+  const text = await res.text();
+  let json = null;
+  try { json = JSON.parse(text); } catch { /* not JSON */ }
+  return { status: res.status, json, text };
+}
+
+async function waitJob(id, seconds) {
+  const t0 = Date.now();
+  for (;;) {
+    const r = await api('GET', `/api/v1/jobs/${id}`);
+    if (r.json && ['succeeded', 'failed', 'cancelled'].includes(r.json.status)) return r.json;
+    if (Date.now() - t0 > seconds * 1000) throw new Error(`job ${id} still ${r.json?.status} after ${seconds} s`);
+    await new Promise((res) => setTimeout(res, 250));
+  }
+}
+
+let browser, context, page;
+
+async function finish(code) {
+  clearTimeout(guard);
+  try { if (context) await context.close(); } catch { /* already closed */ }
+  if (server.exitCode === null) server.kill('SIGTERM');
+  await new Promise((res) => { if (server.exitCode !== null) res(); else { server.once('exit', res); setTimeout(res, 5000); } });
+  if (server.exitCode === null) server.kill('SIGKILL');
+  rmSync(dataDir, { recursive: true, force: true });
+  writeFileSync(join(out, 'results.json'), JSON.stringify(results, null, 2));
+  console.log(`screenshots and results.json in ${out}`);
+  console.log(`${passed} passed, ${failed} failed`);
+  process.exit(code ?? (failed ? 1 : 0));
+}
+
+await step('server starts and answers /healthz', async () => {
+  const t0 = Date.now();
+  for (;;) {
+    if (serverExit) throw new Error(`porodem serve stopped (${serverExit}); see ${join(out, 'server.log')}`);
+    try { const r = await fetch(`${base}/healthz`); if (r.ok) break; } catch { /* not up yet */ }
+    if (Date.now() - t0 > 60000) throw new Error('no answer on /healthz within 60 s');
+    await new Promise((res) => setTimeout(res, 200));
+  }
+  const index = await fetch(`${base}/`);
+  check(index.ok && (await index.text()).includes('assets/app.js'), 'GET / does not serve the front end (web/dist/index.html)');
+  return { port };
+});
+if (failed) await finish(1);
+
+// --- the browser -------------------------------------------------------------------------
+const userDataDir = mkdtempSync(join(tmpdir(), 'porodem-chromium-'));
+context = await chromium.launchPersistentContext(userDataDir, {
+  executablePath: chromiumPath,
+  headless: true,
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  viewport: { width: 1400, height: 1000 },
+});
+page = context.pages()[0] || await context.newPage();
+const pageErrors = [];
+page.on('pageerror', (e) => pageErrors.push(e.message));
+// Refusals the test provokes (400) show as console errors of the resource load; only
+// script errors and other console errors count.
+page.on('console', (m) => { if (m.type() === 'error' && !/status of 400/.test(m.text())) pageErrors.push(m.text()); });
+
+async function shot(name, opts = {}) {
+  const path = join(out, `${name}.png`);
+  await page.screenshot({ path, fullPage: true, ...opts });
+  results.screenshots.push(path);
+}
+
+// Pixel statistics of a canvas: drawn (non-white, non-transparent) pixels and, per wanted
+// colour, the pixels within a tolerance of it.
+async function canvasPixels(selector, colors = {}) {
+  return page.$eval(selector, (c, colors) => {
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    const want = Object.entries(colors).map(([k, hex]) => [k, parseInt(hex.slice(1, 3), 16), parseInt(hex.slice(3, 5), 16), parseInt(hex.slice(5, 7), 16)]);
+    const counts = Object.fromEntries(want.map(([k]) => [k, 0]));
+    let drawn = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i + 3] < 20) continue;
+      if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) drawn++;
+      for (const [k, r, g, b] of want) if (Math.abs(d[i] - r) < 28 && Math.abs(d[i + 1] - g) < 28 && Math.abs(d[i + 2] - b) < 28) counts[k]++;
+    }
+    return { width: c.width, height: c.height, drawn, ...counts };
+  }, colors);
+}
+
+const STRESS_BLUE = '#1f4e9c';
+const ROLE = { weak: '#e377c2', top: '#2f6fdb', bottom: '#2ca02c', other: '#b8b8b8', broken: '#e00000' };
+
+await step('dashboard renders with its empty state', async () => {
+  await page.goto(`${base}/#/`);
+  await page.waitForSelector('#jobs-table');
+  await page.getByText('No jobs yet').waitFor({ timeout: 10000 });
+  await shot('dashboard-empty');
+});
+
+await step('a bad value shows the API error at its field', async () => {
+  await page.goto(`${base}/#/jobs/new`);
+  await page.waitForSelector('#job-width_mm');
+  check((await page.inputValue('#job-width_mm')) === '50', 'width_mm does not show the paper default 50');
+  check((await page.textContent('label[for="job-width_mm"]')).includes('mm'), 'the width_mm label shows no unit');
+  await page.fill('#job-width_mm', '0.5');
+  await page.click('#job-submit');
+  await page.waitForFunction(() => document.querySelector('#job-width_mm-error')?.textContent.length > 0, null, { timeout: 10000 });
+  const msg = await page.textContent('#job-width_mm-error');
+  check(/width_mm/.test(msg), `the error at width_mm does not name the field: "${msg}"`);
+  check((await page.getAttribute('#job-width_mm', 'aria-invalid')) === 'true', 'width_mm is not marked invalid');
+  check(/#\/jobs\/new$/.test(page.url()), 'a refused job left the form');
+  await shot('new-job-error');
+  return { message: msg };
+});
+
+let dryId = null;
+await step('a tiny job submitted through the form reaches 100 %', async () => {
+  await page.goto(`${base}/#/jobs/new`);
+  await page.waitForSelector('#job-width_mm');
+  await page.fill('#job-width_mm', '8');
+  await page.fill('#job-height_mm', '8');
+  await page.fill('#job-strain_rate_per_s', '1.0');
+  await shot('new-job');
+  await page.click('#job-submit');
+  await page.waitForURL(/#\/jobs\/\d+$/, { timeout: 15000 });
+  dryId = Number(/#\/jobs\/(\d+)$/.exec(page.url())[1]);
+  const seen = new Set();
+  const t0 = Date.now();
+  for (;;) {
+    const v = await page.getAttribute('.progress-line [role="progressbar"]', 'aria-valuenow').catch(() => null);
+    if (v !== null) seen.add(Number(v));
+    const status = await page.textContent('#job-status').catch(() => '');
+    if (status === 'failed' || status === 'cancelled') throw new Error(`the job ${status}: ${await page.textContent('.job-head')}`);
+    if (status === 'succeeded' && v === '100') break;
+    if (Date.now() - t0 > 300000) throw new Error(`no 100 % within 300 s (seen ${[...seen].join(', ')})`);
+    await page.waitForTimeout(150);
+  }
+  await page.waitForSelector('#summary');
+  const ft = await page.textContent('#summary [data-key="tensile_strength_mpa"] dd');
+  return { job: dryId, progress_seen: [...seen].sort((a, b) => a - b), tensile_strength: ft };
+});
+
+await step('the stress-strain plot drew its curve (canvas pixels)', async () => {
+  check(dryId, 'no job');
+  const sel = 'section[aria-labelledby="sec-stress-against-strain"] canvas';
+  await page.waitForFunction((s) => {
+    const c = document.querySelector(s); if (!c) return false;
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0; for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 20 && Math.abs(d[i] - 31) < 28 && Math.abs(d[i + 1] - 78) < 28 && Math.abs(d[i + 2] - 156) < 28) n++;
+    return n > 50;
+  }, sel, { timeout: 20000 });
+  const px = await canvasPixels(sel, { curve: STRESS_BLUE });
+  check(px.curve > 50, `the curve has only ${px.curve} pixels`);
+  const broken = await canvasPixels('section[aria-labelledby="sec-broken-bonds-against-strain"] canvas', { all: '#c0392b' });
+  return { stress_plot: px, broken_plot: broken };
+});
+
+await step('the crack viewer drew particles by role and redraws on magnification', async () => {
+  await page.waitForSelector('canvas.specimen-canvas[data-painted]', { timeout: 20000 });
+  await page.waitForFunction(() => !/loading/.test(document.querySelector('#snap-label')?.value || 'loading'), null, { timeout: 20000 });
+  const sel = 'section[aria-labelledby="sec-crack-viewer"] canvas';
+  const px = await canvasPixels(sel, ROLE);
+  check(px.drawn > 1000, `the crack viewer drew only ${px.drawn} pixels`);
+  check(px.other > 100 && px.top > 20 && px.bottom > 20, `roles not all drawn: ${JSON.stringify(px)}`);
+  const label = await page.$eval('#snap-label', (o) => o.value);
+  // The last snapshot: broken bonds, if the run broke any, must show in red.
+  await page.$eval('#snap-slider', (s) => { s.value = s.max; s.dispatchEvent(new Event('input')); });
+  await page.waitForFunction(() => !/loading/.test(document.querySelector('#snap-label').value), null, { timeout: 20000 });
+  await page.waitForTimeout(200);
+  const lastLabel = await page.$eval('#snap-label', (o) => o.value);
+  const brokenCount = Number((/([\d,]+) broken of/.exec(lastLabel) || [0, '0'])[1].replace(/,/g, ''));
+  const last = await canvasPixels(sel, ROLE);
+  if (brokenCount > 0) check(last.broken > 5, `${brokenCount} broken bonds but ${last.broken} red pixels`);
+  const before = await page.$eval(sel, (c) => Number(c.dataset.painted));
+  await page.fill('#magnification', '0');
+  await page.waitForFunction(([s, n]) => Number(document.querySelector(s).dataset.painted) > n, [sel, before], { timeout: 5000 });
+  await page.fill('#magnification', '100');
+  await page.$eval(sel, (c) => c.scrollIntoView());
+  await page.locator(sel).screenshot({ path: join(out, 'crack-viewer-dry.png') });
+  results.screenshots.push(join(out, 'crack-viewer-dry.png'));
+  return { peak: label, last: lastLabel, pixels_peak: px, pixels_last: last };
+});
+
+await step('the force network at the peak drew both kinds of force', async () => {
+  await page.waitForSelector('section[aria-labelledby="sec-force-network-at-the-peak"] canvas', { timeout: 20000 });
+  await page.waitForTimeout(300);
+  const comp = await canvasPixels('section[aria-labelledby="sec-force-network-at-the-peak"] figure:nth-of-type(1) canvas', { line: '#1b2a6b' });
+  const tens = await canvasPixels('section[aria-labelledby="sec-force-network-at-the-peak"] figure:nth-of-type(2) canvas', { line: '#d62728' });
+  check(comp.line + tens.line > 50, `force lines not drawn: ${JSON.stringify({ comp, tens })}`);
+  await shot('job-dry');
+  check(!pageErrors.length, `errors in the page: ${pageErrors.join(' | ')}`);
+  return { compressive: comp.line, tensile: tens.line };
+});
+
+await step('first paint of the finished job page is under a second (cold cache)', async () => {
+  check(dryId, 'no job');
+  const runs = [];
+  for (let i = 0; i < 3; i++) {
+    const p = await context.newPage();
+    const cdp = await context.newCDPSession(p);
+    await cdp.send('Network.setCacheDisabled', { cacheDisabled: true });
+    await p.goto(`${base}/#/jobs/${dryId}`);
+    await p.waitForFunction(() => {
+      const c = document.querySelector('section[aria-labelledby="sec-stress-against-strain"] canvas');
+      if (!c) return false;
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0; for (let k = 0; k < d.length; k += 4) if (d[k + 3] > 20 && Math.abs(d[k] - 31) < 28 && Math.abs(d[k + 1] - 78) < 28 && Math.abs(d[k + 2] - 156) < 28) n++;
+      if (n > 50 && !window.__curveAt) window.__curveAt = performance.now();
+      return n > 50;
+    }, null, { polling: 'raf', timeout: 10000 });
+    await p.waitForFunction(() => {
+      const c = document.querySelector('section[aria-labelledby="sec-crack-viewer"] canvas[data-painted]');
+      if (c && !window.__crackAt) window.__crackAt = performance.now();
+      return !!c;
+    }, null, { polling: 'raf', timeout: 10000 });
+    runs.push(await p.evaluate(() => ({
+      first_contentful_paint_ms: performance.getEntriesByName('first-contentful-paint')[0]?.startTime,
+      summary_and_curve_drawn_ms: window.__curveAt,
+      crack_viewer_drawn_ms: window.__crackAt,
+      dom_content_loaded_ms: performance.getEntriesByType('navigation')[0]?.domContentLoadedEventEnd,
+    })));
+    await p.close();
+  }
+  const med = (k) => runs.map((r) => r[k]).sort((a, b) => a - b)[1];
+  const info = { runs, median_fcp_ms: med('first_contentful_paint_ms'), median_curve_ms: med('summary_and_curve_drawn_ms'), median_crack_ms: med('crack_viewer_drawn_ms') };
+  results.first_paint = info;
+  check(info.median_fcp_ms < 1000, `first contentful paint ${info.median_fcp_ms} ms`);
+  check(info.median_curve_ms < 1000, `curve drawn after ${info.median_curve_ms} ms`);
+  return info;
+});
+
+await step('a wet job shows pore pressure, fluid speed and the pore-fluid view', async () => {
+  const r = await api('POST', '/api/v1/jobs', { width_mm: 8, height_mm: 8, strain_rate_per_s: 1.0, saturation: 1.0 });
+  check(r.status === 201, `POST /api/v1/jobs answered ${r.status}: ${r.text}`);
+  const job = await waitJob(r.json.id, 400);
+  check(job.status === 'succeeded', `the wet job ${job.status}: ${job.error}`);
+  await page.goto(`${base}/#/jobs/${job.id}`);
+  await page.waitForSelector('section[aria-labelledby="sec-mean-pore-pressure-against-strain"] canvas');
+  await page.waitForSelector('section[aria-labelledby="sec-pore-fluid"] canvas.specimen-canvas[data-painted]', { timeout: 20000 });
+  await page.waitForTimeout(500);
+  const pressure = await canvasPixels('section[aria-labelledby="sec-mean-pore-pressure-against-strain"] canvas', { line: '#16a085' });
+  const fluid = await canvasPixels('section[aria-labelledby="sec-pore-fluid"] canvas.specimen-canvas');
+  check(pressure.line > 30, `Fig. 16 plot drew ${pressure.line} pixels`);
+  check(fluid.drawn > 1000, `the fluid view drew ${fluid.drawn} pixels`);
+  await shot('job-wet');
+  return { job: job.id, pressure_pixels: pressure.line, fluid_pixels: fluid.drawn };
+});
+
+await step('a bad sweep value shows its error at the sweep field', async () => {
+  await page.goto(`${base}/#/studies/new`);
+  await page.waitForSelector('#sweep-saturation');
+  await page.fill('#sweep-saturation', '0, 2');
+  await page.click('#study-submit');
+  await page.waitForFunction(() => document.querySelector('#sweep-saturation-error')?.textContent.length > 0, null, { timeout: 10000 });
+  return { message: await page.textContent('#sweep-saturation-error') };
+});
+
+let studyId = null;
+await step('a small study shows its job count, table and Fig. 10', async () => {
+  await page.goto(`${base}/#/studies/new`);
+  await page.waitForSelector('#sweep-saturation');
+  await page.fill('#sweep-saturation', '0, 1');
+  await page.fill('#sweep-seed', '1, 2');
+  await page.fill('#base-width_mm', '8');
+  await page.fill('#base-height_mm', '8');
+  await page.fill('#base-strain_rate_per_s', '1.0');
+  const count = await page.textContent('#study-count');
+  check(/create 4 jobs/.test(count), `the form announces "${count}"`);
+  await shot('new-study');
+  await page.click('#study-submit');
+  await page.waitForURL(/#\/studies\/\d+$/, { timeout: 15000 });
+  studyId = Number(/#\/studies\/(\d+)$/.exec(page.url())[1]);
+  await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#study-status')?.textContent), null, { timeout: 600000, polling: 500 });
+  const status = await page.textContent('#study-status');
+  check(status === 'succeeded', `the study ${status}`);
+  await page.waitForFunction(() => document.querySelectorAll('#study-jobs tbody tr').length === 4, null, { timeout: 15000 });
+  await page.waitForSelector('#fig10 canvas', { timeout: 15000 });
+  await page.waitForTimeout(500);
+  const fig10 = await canvasPixels('#fig10 canvas', { mean: STRESS_BLUE });
+  check(fig10.mean > 20, `Fig. 10 drew ${fig10.mean} pixels of its mean line`);
+  await page.waitForSelector('#fig9 canvas', { timeout: 20000 });
+  const rows = await page.$$eval('#study-jobs tbody tr', (trs) => trs.map((tr) => tr.innerText.replace(/\s+/g, ' ')));
+  await shot('study');
+  return { study: studyId, count, fig10_pixels: fig10.mean, rows };
+});
+
+await step('a running job is cancelled from the dashboard', async () => {
+  const r = await api('POST', '/api/v1/jobs', { width_mm: 60, height_mm: 60, strain_rate_per_s: 0.01, seed: 7 });
+  check(r.status === 201, `POST answered ${r.status}: ${r.text}`);
+  const id = r.json.id;
+  await page.goto(`${base}/#/`);
+  const btn = page.locator(`button[aria-label="Cancel job ${id}"]`);
+  await btn.waitFor({ timeout: 15000 });
+  await shot('dashboard');
+  await btn.click();
+  await page.waitForFunction((jid) => document.querySelector(`tr[data-job="${jid}"] .status-cell`)?.textContent === 'cancelled', id, { timeout: 15000 });
+  return { job: id };
+});
+
+await step('100,000 particles: crack viewer repaint time', async () => {
+  const timing = await page.evaluate(() => {
+    const n = 100000, side = Math.ceil(Math.sqrt(n)), d = 1.4e-3;
+    const x0 = new Float64Array(n), y0 = new Float64Array(n), ux = new Float64Array(n), uy = new Float64Array(n), radius = new Float64Array(n);
+    const role = new Uint8Array(n), weak = new Uint8Array(n);
+    const a = [], b = [];
+    for (let i = 0; i < n; i++) {
+      const cx = i % side, cy = Math.floor(i / side);
+      x0[i] = cx * d; y0[i] = cy * d; radius[i] = 0.55 * d; uy[i] = 1e-7 * cy;
+      role[i] = cy === 0 ? 1 : cy === side - 1 ? 2 : 0; weak[i] = cy === side >> 1 && (cx < 3 || cx > side - 4) ? 1 : 0;
+      if (cx + 1 < side && i + 1 < n) { a.push(i); b.push(i + 1); }
+      if (i + side < n) { a.push(i); b.push(i + side); }
+    }
+    const intact = new Uint8Array(a.length).map((_, k) => (Math.abs(y0[a[k]] - y0[b[k]]) > 0 && Math.floor(a[k] / side) === side >> 1 ? 0 : 1));
+    const v = new window.PoroDEM.CrackViewer('benchmark');
+    v.canvas.style.width = '1000px';
+    document.body.append(v.canvas);
+    v.setSnapshot({ n, x0, y0, ux, uy, radius, role, weak, bondA: Int32Array.from(a), bondB: Int32Array.from(b), intact });
+    v.resize();
+    const times = (show) => { Object.assign(v.show, show); const t = []; for (let k = 0; k < 5; k++) { v.setMagnification(100 + k); v.draw(); t.push(v.lastPaintMs); } return t.sort((p, q) => p - q)[2]; };
+    const res = { particles: n, bonds: a.length, canvas: `${v.canvas.width}x${v.canvas.height}`,
+      particles_ms: times({ particles: true, bonds: false, broken: true }),
+      particles_bonds_ms: times({ particles: true, bonds: true, broken: true }) };
+    v.zoom = 6;
+    res.zoomed_x6_particles_bonds_ms = times({ particles: true, bonds: true, broken: true });
+    v.canvas.remove();
+    return res;
+  });
+  results.particles_100k = timing;
+  check(timing.particles_ms < 500, `repaint of 100,000 particles took ${timing.particles_ms} ms`);
+  return timing;
+});
+
+await finish();
