@@ -1,5 +1,6 @@
 #include "result_layout.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -72,7 +73,15 @@ void attribute(std::ostream& out, const char* name, const char* kind, const char
 }  // namespace
 
 std::string xdmf_document(const std::string& h5_name, std::size_t particles,
-                          const std::vector<XdmfStep>& steps) {
+                          const std::vector<XdmfStep>& written) {
+  // The solver writes the peak snapshots after the fixed strain steps, and "final" may be
+  // the instant of the last strain step: ParaView wants one grid per time, in order.
+  std::vector<XdmfStep> steps = written;
+  std::stable_sort(steps.begin(), steps.end(),
+                   [](const XdmfStep& a, const XdmfStep& b) { return a.time < b.time; });
+  steps.erase(std::unique(steps.begin(), steps.end(),
+                          [](const XdmfStep& a, const XdmfStep& b) { return a.time == b.time; }),
+              steps.end());
   std::ostringstream out;
   const std::string n = std::to_string(particles);
   const std::string n3 = n + " 3";

@@ -38,7 +38,8 @@ struct XdmfStep {
 // radius, role, weak, displacement, rotation, velocity) and, when any snapshot holds pore
 // fluid, a temporal collection "pores" (triangles over that snapshot's particle positions,
 // cell attributes pressure, liquid_fraction, velocity). `h5_name` is the HDF5 file's name
-// relative to the XDMF file (they sit in the same folder).
+// relative to the XDMF file (they sit in the same folder). Steps are put in time order and
+// a step at the same time as an earlier one is left out (the same state, written twice).
 std::string xdmf_document(const std::string& h5_name, std::size_t particles,
                           const std::vector<XdmfStep>& steps);
 
