@@ -48,3 +48,6 @@ export function subscribe(fn) {
 }
 
 export function isConnected() { return connected; }
+
+// Opens the stream at start-up, so the header's indicator tells the truth on every page.
+export function start() { open(); }

@@ -7,6 +7,7 @@ import { newStudy } from './pages/new_study.js';
 import { jobPage } from './pages/job.js';
 import { studyPage } from './pages/study.js';
 import { CrackViewer } from './views/crack_viewer.js';
+import * as live from './live.js';
 
 const routes = [
   [/^#?\/?$/, dashboard, 'Dashboard'],
@@ -51,7 +52,9 @@ window.PoroDEM = { CrackViewer };
 document.querySelector('.skip')?.addEventListener('click', (e) => { e.preventDefault(); document.getElementById('app').focus(); });
 
 window.addEventListener('hashchange', () => {
-  route();
+  live.start();
+route();
   document.querySelector('#app h1')?.focus({ preventScroll: true });
 });
+live.start();
 route();

@@ -15,6 +15,7 @@ export function dashboard(root) {
   const jobNote = h('div');
   const studyNote = h('div');
   const rowsById = new Map();
+  let loaded = false;
 
   const statusSel = h('select', { id: 'filter-status', onchange: () => { state.filter.status = statusSel.value; renderJobs(); } },
     ['all', 'active', 'queued', 'running', 'succeeded', 'failed', 'cancelled'].map((s) => h('option', { value: s }, s)));
@@ -133,10 +134,23 @@ export function dashboard(root) {
   async function load() {
     try {
       const [jobs, studies] = await Promise.all([api.jobs(), api.studies().catch(() => [])]);
+      // Rebuild the tables only when a job or study appeared or changed state; otherwise
+      // patch the numbers in place, so focus and scroll stay where the reader left them.
+      const sig = (m) => [...m.values()].map((x) => `${x.id}:${x.status}`).join(',');
+      const oldSig = sig(state.jobs) + '|' + sig(state.studies);
       state.jobs = new Map(jobs.map((j) => [String(j.id), j]));
       state.studies = new Map(studies.map((s) => [String(s.id), s]));
-      renderStudies();
-      renderJobs();
+      if (sig(state.jobs) + '|' + sig(state.studies) !== oldSig || !loaded) {
+        renderStudies();
+        renderJobs();
+        loaded = true;
+      } else {
+        for (const j of state.jobs.values()) patchRow(j);
+        for (const s of state.studies.values()) {
+          const bar = studyBody.querySelector(`tr[data-study="${s.id}"] [role="progressbar"]`);
+          if (bar) setProgress(bar, s.fraction);
+        }
+      }
     } catch (e) {
       clear(jobNote, note(`Could not load the jobs: ${e.message}`, 'error'));
     }
@@ -153,12 +167,17 @@ export function dashboard(root) {
     if (!old) { scheduleReload(); return; }
     const merged = adapt.job({ ...rawOf(old), ...ev.data, progress: { ...old.progress, ...(ev.data.progress || {}) } });
     state.jobs.set(id, merged);
-    const tr = rowsById.get(id);
-    if (merged.status !== old.status || !tr) { scheduleReload(); return; }
-    setProgress(tr._bar, merged.progress.fraction);
-    tr.querySelector('.strain').textContent = num(merged.progress.strain_percent, 3);
-    tr.querySelector('.stress').textContent = num(merged.progress.stress_mpa, 3);
+    if (merged.status !== old.status || !rowsById.get(id)) { scheduleReload(); return; }
+    patchRow(merged);
   });
+
+  function patchRow(j) {
+    const tr = rowsById.get(String(j.id));
+    if (!tr) return;
+    setProgress(tr._bar, j.progress.fraction);
+    tr.querySelector('.strain').textContent = num(j.progress.strain_percent, 3);
+    tr.querySelector('.stress').textContent = num(j.progress.stress_mpa, 3);
+  }
   const timer = setInterval(() => {
     const active = [...state.jobs.values()].some((j) => ACTIVE.has(j.status));
     if (active || !live.isConnected()) load();

@@ -84,7 +84,7 @@ export function jobPage(root, id) {
       errBox,
       summaryBox,
       h('details', { class: 'params' }, h('summary', null, 'Parameters of this job'), paramsTable(j.params)),
-      h('p', { class: 'downloads', id: 'downloads' }, 'Downloads: ',
+      j.kind !== 'tension' ? null : h('p', { class: 'downloads', id: 'downloads' }, 'Downloads: ',
         h('a', { href: downloads.curveCsv(j.id), download: `job-${j.id}-curve.csv` }, 'curve (CSV)'), ' · ',
         h('a', { href: downloads.curveJson(j.id), download: `job-${j.id}-curve.json` }, 'curve (JSON)'), ' · ',
         h('a', { href: downloads.breaks(j.id), download: `job-${j.id}-breaks.json` }, 'bond breaks (JSON)'), ' · ',
@@ -139,6 +139,10 @@ export function jobPage(root, id) {
   // --- figures ---------------------------------------------------------------------------
   let curveNote, brokenNote, crackBox, forceBox, fluidBox, fluidSec, wetSecs;
   function buildBody() {
+    if (st.job.kind !== 'tension') {
+      clear(body, note(`A ${st.job.kind} job reports its figures in the summary above; it records no curve or snapshots.`, 'empty'));
+      return;
+    }
     const wet = Number(st.job.params.saturation) > 0;
     const stressSec = section('Stress against strain', 'Fig. 2');
     const brokenSec = section('Broken bonds against strain', 'Figs. 7, 15');
@@ -184,6 +188,7 @@ export function jobPage(root, id) {
   }
 
   function plotCurve() {
+    if (!st.plots.stress) return;
     const c = st.curve;
     let x, y;
     if (c && c.n) { x = c.strain_percent; y = c.stress_mpa; } else { x = st.livePts.strain; y = st.livePts.stress; }
@@ -218,6 +223,7 @@ export function jobPage(root, id) {
   // Results are served once a job has succeeded (its result file is complete); until then
   // the progress reports draw the curve.
   async function loadResults() {
+    if (st.job.kind !== 'tension') return;
     plotCurve();
     if (st.job.status !== 'succeeded') {
       if (!ACTIVE.has(st.job.status)) {
