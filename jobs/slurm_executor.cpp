@@ -193,6 +193,59 @@ std::optional<JobProgress> parse_progress(const std::string& text) {
   return p;
 }
 
+// The last `bytes` of a file that may be long (a log).
+std::optional<std::string> read_tail(const fs::path& p, std::size_t bytes) {
+  std::ifstream in(p, std::ios::binary | std::ios::ate);
+  if (!in) return std::nullopt;
+  const auto size = static_cast<std::size_t>(in.tellg());
+  const std::size_t from = size > bytes ? size - bytes : 0;
+  in.seekg(static_cast<std::streamoff>(from));
+  std::string text(size - from, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return text;
+}
+
+// A log as a terminal shows it: of a line rewritten with carriage returns (the progress
+// line of `porodem run`), only the last version.
+std::string as_shown(const std::string& text) {
+  std::string out;
+  for (const auto& line : split(text, '\n')) {
+    std::string shown = line;
+    for (auto cr = shown.find_last_of('\r'); cr != std::string::npos; cr = shown.find_last_of('\r')) {
+      const std::string after = shown.substr(cr + 1);
+      if (!trim(after).empty()) {
+        shown = after;
+        break;
+      }
+      shown.erase(cr);
+    }
+    out += trim(shown).empty() ? "" : shown + "\n";
+  }
+  return out;
+}
+
+// The latest complete progress line `porodem run` wrote to stderr:
+// "strain 0.01234 %  stress 2.345 MPa  12345 steps/s  ETA 12 s". The fraction is the
+// strain over the run's maximum strain (a run that softens early ends sooner).
+std::optional<JobProgress> progress_from_log(const std::string& tail, double max_strain_percent) {
+  std::vector<std::string> records;
+  for (const auto& line : split(tail, '\n'))
+    for (const auto& r : split(line, '\r')) records.push_back(r);
+  for (auto it = records.rbegin(); it != records.rend(); ++it) {
+    const std::string r = trim(*it);
+    if (r.rfind("strain ", 0) != 0 || !r.ends_with(" s")) continue;  // partly written
+    JobProgress p;
+    if (std::sscanf(r.c_str(), "strain %lf %% stress %lf MPa %lf steps/s ETA %lf s",
+                    &p.strain_percent, &p.stress_mpa, &p.steps_per_s, &p.eta_s) != 4)
+      continue;
+    if (max_strain_percent > 0)
+      p.fraction = std::clamp(p.strain_percent / max_strain_percent, 0.0, 1.0);
+    return p;
+  }
+  return std::nullopt;
+}
+
 // The summary object `porodem run --json` printed: the whole output, or its last JSON line.
 nlohmann::json parse_summary(const std::string& out) {
   auto j = nlohmann::json::parse(out, nullptr, false);
@@ -509,16 +562,16 @@ std::map<std::string, SlurmCluster::ClusterRow> SlurmCluster::query_cluster(
 
 std::string SlurmCluster::log_tail(std::int64_t job_id, const std::string& slurm_id) const {
   std::string tail;
-  if (auto log = read_file(job_dir(job_id) / "task.log"); log && !trim(*log).empty())
-    tail = last_lines(*log, 20, 2000);
+  if (auto log = read_tail(job_dir(job_id) / "task.log", 64 * 1024); log && !trim(as_shown(*log)).empty())
+    tail = last_lines(as_shown(*log), 20, 2000);
   // The batch output holds what went wrong before porodem ran (and Slurm's own messages,
   // such as "DUE TO TIME LIMIT").
   if (auto token = read_file(job_dir(job_id) / "batch")) {
     const std::string index = slurm_id.substr(slurm_id.find('_') + 1);
     const fs::path out =
         settings_.results_dir / "batches" / trim(*token) / ("task-" + index + ".out");
-    if (auto text = read_file(out); text && !trim(*text).empty())
-      tail += (tail.empty() ? "" : "\n") + last_lines(*text, 10, 1000);
+    if (auto text = read_tail(out, 16 * 1024); text && !trim(*text).empty())
+      tail += (tail.empty() ? "" : "\n") + last_lines(as_shown(*text), 10, 1000);
   }
   return tail;
 }
@@ -527,7 +580,16 @@ SlurmTaskState SlurmCluster::from_files(std::int64_t job_id, const std::string& 
   SlurmTaskState s;
   const fs::path dir = job_dir(job_id);
   s.result_path = result_path(job_id).string();
-  if (auto p = read_file(dir / "progress.json")) s.progress = parse_progress(*p);
+  if (auto p = read_file(dir / "progress.json")) {
+    s.progress = parse_progress(*p);
+  } else if (auto tail = read_tail(dir / "task.log", 4096)) {
+    double max_strain = 0;
+    if (auto params = read_file(dir / "params.json")) {
+      const auto j = nlohmann::json::parse(*params, nullptr, false);
+      if (j.is_object()) max_strain = j.value("max_strain_percent", 0.0);
+    }
+    s.progress = progress_from_log(*tail, max_strain);
+  }
   const auto exit_text = read_file(dir / "exit");
   if (!exit_text) return s;
   const int rc = std::atoi(trim(*exit_text).c_str());

@@ -4,6 +4,7 @@
 //   seed 1xxx: progress, then success after (seed - 1000) / 10 s, summary {"f": seed}
 //   seed 2xxx: three lines on stderr, exit status 3
 //   seed 3xxx: runs for a minute (to be cancelled or killed)
+//   seed 4xxx: no progress file, but porodem run's progress line on stderr; success after 2 s
 // The real binary runs through the executor in tests/server/slurm_service_test.cpp.
 // Where Slurm cannot start, every test here says why and skips.
 #include <gtest/gtest.h>
@@ -43,15 +44,19 @@ while [ $# -gt 0 ]; do
   shift
 done
 seed=$(sed -n 's/^ *"seed": *\([0-9]*\).*/\1/p' "$params")
-echo '{"fraction": 0.5, "strain_percent": 0.01, "stress_mpa": 2.5, "steps": 1000, "steps_per_s": 10, "eta_s": 1}' > "$progress.tmp"
-mv "$progress.tmp" "$progress"
 case $seed in
-  1*) sleep $(( (seed - 1000) / 10 )).$(( (seed - 1000) % 10 ))
+  1*) echo '{"fraction": 0.5, "strain_percent": 0.01, "stress_mpa": 2.5, "steps": 1000, "steps_per_s": 10, "eta_s": 1}' > "$progress.tmp"
+      mv "$progress.tmp" "$progress"
+      sleep $(( (seed - 1000) / 10 )).$(( (seed - 1000) % 10 ))
       echo data > "$out.part" && mv "$out.part" "$out"
       echo "{\"f\": $seed, \"stop_reason\": \"softened\"}" ;;
   2*) echo "step 10: stress 1 MPa" >&2; echo "step 20: stress 2 MPa" >&2
       echo "porodem run: specimen exploded" >&2; exit 3 ;;
   3*) echo "step 10: long run" >&2; sleep 60 ;;
+  4*) printf '\rstrain 0.01000 %%  stress 1.000 MPa  400 steps/s  ETA 3 s   ' >&2
+      printf '\rstrain 0.02500 %%  stress 3.000 MPa  500 steps/s  ETA 1 s   ' >&2
+      sleep 2; printf '\r%78s\r' "" >&2
+      echo data > "$out.part" && mv "$out.part" "$out"; echo "{\"f\": $seed}" ;;
 esac
 )";
 
@@ -93,6 +98,7 @@ struct Recorder final : ExecutionListener {
   std::map<std::int64_t, nlohmann::json> summaries;
   std::map<std::int64_t, std::string> errors, result_paths;
   std::map<std::int64_t, int> progress_reports;
+  std::map<std::int64_t, Progress> last_progress;
   std::set<std::int64_t> refuse;    // on_start answers false for these
 
   bool on_start(const JobSpec& job) override {
@@ -104,6 +110,7 @@ struct Recorder final : ExecutionListener {
   void on_progress(std::int64_t id, const Progress& p) override {
     std::lock_guard l(m);
     if (p.fraction == 0.5 && p.stress == 2.5e6) ++progress_reports[id];
+    last_progress[id] = p;
   }
   void on_success(std::int64_t id, const nlohmann::json& summary) override {
     std::lock_guard l(m);
@@ -209,6 +216,23 @@ TEST_F(SlurmExecutorTest, StudyRunsAsOneThrottledArrayWithProgressAndResults) {
   // The array carried the throttle.
   const auto r = run_process({"scontrol", "show", "job", *arrays.begin() + "_0"}, 30);
   EXPECT_NE(r.out.find("ArrayTaskThrottle=2"), std::string::npos) << r.out;
+}
+
+TEST_F(SlurmExecutorTest, ProgressFromTheRunsStderrLineWithoutAProgressFile) {
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  ex.submit(spec(1, 4000));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
+  ASSERT_EQ(rec.count("success 1"), 1) << rec.errors[1];
+  std::lock_guard l(rec.m);
+  ASSERT_TRUE(rec.last_progress.count(1));
+  const Progress& p = rec.last_progress[1];
+  EXPECT_DOUBLE_EQ(p.strain, 0.025e-2);
+  EXPECT_DOUBLE_EQ(p.stress, 3e6);
+  EXPECT_DOUBLE_EQ(p.steps_per_s, 500);
+  EXPECT_DOUBLE_EQ(p.eta_s, 1);
+  EXPECT_DOUBLE_EQ(p.fraction, 0.5) << "strain over max_strain_percent (0.05 % by default)";
 }
 
 TEST_F(SlurmExecutorTest, CancelReachesScancel) {
