@@ -52,16 +52,19 @@ log_tails() {
 
 pid_alive() { [[ -f "$1" ]] && kill -0 "$(cat "$1")" 2>/dev/null; }
 
+# Both at once (each takes a second or two to shut down), SIGKILL after 5 s.
 stop_cluster() {
-  local dir="$1" f pid
+  local dir="$1" f pids=()
   for f in "$dir"/run/slurmd.pid "$dir"/run/slurmctld.pid; do
     [[ -f "$f" ]] || continue
-    pid="$(cat "$f")"
-    kill -TERM "$pid" 2>/dev/null || true
+    pids+=("$(cat "$f")")
+    kill -TERM "${pids[-1]}" 2>/dev/null || true
+  done
+  for pid in "${pids[@]}"; do
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -KILL "$pid" 2>/dev/null || true
-    rm -f "$f"
   done
+  rm -f "$dir"/run/slurmd.pid "$dir"/run/slurmctld.pid
 }
 
 start_cluster() {
