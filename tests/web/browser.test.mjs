@@ -246,8 +246,18 @@ await step('the crack viewer drew particles by role and redraws on magnification
   const before = await page.$eval(sel, (c) => Number(c.dataset.painted));
   await page.fill('#magnification', '0');
   await page.waitForFunction(([s, n]) => Number(document.querySelector(s).dataset.painted) > n, [sel, before], { timeout: 5000 });
+  // Figs. 5, 6: the bond network and the broken bonds over the non-deformed specimen.
+  await page.check('#show-bonds');
+  await page.uncheck('#show-particles');
+  await page.waitForTimeout(200);
+  await page.locator(sel).screenshot({ path: join(out, 'crack-viewer-dry-bonds.png') });
+  results.screenshots.push(join(out, 'crack-viewer-dry-bonds.png'));
+  await page.uncheck('#show-bonds');
+  await page.check('#show-particles');
+  // Figs. 3, 4: the deformed specimen, displacements magnified 100 times.
   await page.fill('#magnification', '100');
   await page.$eval(sel, (c) => c.scrollIntoView());
+  await page.waitForTimeout(200);
   await page.locator(sel).screenshot({ path: join(out, 'crack-viewer-dry.png') });
   results.screenshots.push(join(out, 'crack-viewer-dry.png'));
   return { peak: label, last: lastLabel, pixels_peak: px, pixels_last: last };

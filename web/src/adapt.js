@@ -211,7 +211,18 @@ export function curve(json) {
     mean_liquid_fraction: col(c, [['mean_liquid_fraction', 1]]),
     bonds: isObj(json) ? Number(json.bonds ?? json.bond_count ?? NaN) : NaN,
   };
-  return out;
+  return inTimeOrder(out);
+}
+
+// Points in time order (a peak point recorded late would otherwise fold the plotted line).
+function inTimeOrder(c) {
+  const t = c.time_s || c.strain_percent;
+  let sorted = true;
+  for (let i = 1; i < c.n && sorted; i++) sorted = t[i] >= t[i - 1];
+  if (sorted) return c;
+  const order = Array.from({ length: c.n }, (_, i) => i).sort((a, b) => t[a] - t[b]);
+  for (const [k, v] of Object.entries(c)) if (Array.isArray(v) && v.length === c.n) c[k] = order.map((i) => v[i]);
+  return c;
 }
 
 // GET /jobs/{id}/snapshots: [{name, strain_percent, stress_mpa, time_s}], sorted by strain.
