@@ -375,6 +375,31 @@ void set_slurm_setting(SlurmSettings& s, std::string_view flag, const std::strin
   }
 }
 
+bool is_slurm_setting_flag(std::string_view flag) {
+  const auto& f = slurm_setting_fields();
+  return std::any_of(f.begin(), f.end(), [&](const SlurmSettingField& x) { return x.flag == flag; });
+}
+
+SlurmSettings slurm_settings_for_serve(const std::map<std::string, std::string>& flags,
+                                       const std::string& data_dir) {
+  SlurmSettings s;
+  s.results_dir = fs::path(data_dir) / "results" / "slurm";
+  s = SlurmSettings::from_environment(s);
+  for (const auto& [name, value] : flags)
+    if (is_slurm_setting_flag(name)) set_slurm_setting(s, name, value);
+  return s;
+}
+
+std::string slurm_settings_help() {
+  std::string out;
+  for (const auto& f : slurm_setting_fields()) {
+    std::string flag = "  --" + std::string(f.flag) + " V";
+    flag.resize(std::max<std::size_t>(flag.size() + 1, 26), ' ');
+    out += flag + std::string(f.help) + " (env " + std::string(f.env) + ")\n";
+  }
+  return out;
+}
+
 SlurmSettings SlurmSettings::from_environment(SlurmSettings s) {
   for (const auto& f : slurm_setting_fields()) {
     const char* v = std::getenv(std::string(f.env).c_str());

@@ -69,6 +69,14 @@ const std::vector<SlurmSettingField>& slurm_setting_fields();
 // Sets the field named by `flag` (as in the table). Throws std::invalid_argument for an
 // unknown flag or a bad value.
 void set_slurm_setting(SlurmSettings& s, std::string_view flag, const std::string& value);
+bool is_slurm_setting_flag(std::string_view flag);
+// For `porodem serve --executor slurm`: its flags (name without "--" -> value; keys that
+// are not Slurm settings are ignored) over the environment over the defaults, the results
+// folder defaulting to <data_dir>/results/slurm. Throws std::invalid_argument.
+SlurmSettings slurm_settings_for_serve(const std::map<std::string, std::string>& flags,
+                                       const std::string& data_dir);
+// The settings' lines for `porodem serve --help`.
+std::string slurm_settings_help();
 
 // What the cluster and the task's files say about one task.
 struct SlurmTaskState {
