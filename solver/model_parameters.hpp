@@ -58,6 +58,9 @@ struct FluidParameters {
   double remesh_distance = 5e-5;      // [m]
   double time_step_safety = 0.5;      // [-]
   double pressure_difference = 0.01e6;  // [Pa], permeability test
+  // Pores whose void is below this fraction of the mean pore void are merged with their
+  // best-connected neighbour into one fluid cell (flow/pore_fluid.cpp) [-].
+  double min_cell_volume_fraction = 0.05;
 };
 
 struct ModelParameters {

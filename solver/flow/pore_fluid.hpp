@@ -53,6 +53,23 @@ struct FluidStatistics {
   std::int64_t fluid_steps = 0;
   double time_fluid = 0;   // wall seconds in the flow update
   double time_remesh = 0;  // wall seconds in re-triangulation and state transfer
+  // Network and step figures (the latest triangulation / advance).
+  std::int64_t pores = 0, cells = 0, channels = 0, trimmed_faces = 0, hidden_particles = 0;
+  double stable_time_step = 0;  // explicit limit at the end of the last advance [s]
+  double last_sub_step = 0;     // sub-step used in the last advance [s]
+  // Mass put in (negative: taken out) by held boundary pores, per phase [kg].
+  double held_liquid_added = 0, held_gas_added = 0;
+};
+
+// Sides of the specimen box; a pore belongs to a side through its outer edges (by the
+// edge's outward normal).
+enum class BoundarySide : std::uint8_t { left = 0, right = 1, bottom = 2, top = 3 };
+
+// Flow from the held pores of one side into the rest of the network (last step).
+struct SideFlow {
+  double liquid_mass = 0, gas_mass = 0;      // [kg/s]
+  double liquid_volume = 0, gas_volume = 0;  // [m3/s]
+  std::int64_t pores = 0;                    // pores on that side
 };
 
 class PoreFluid {
@@ -77,6 +94,11 @@ class PoreFluid {
   FluidTotals totals() const;
   FluidSnapshot snapshot() const;
   FluidStatistics statistics() const;
+
+  // Hold the pores of one side at `pressure` [Pa] from now on (the permeability test's inlet
+  // and outlet); the boundary parameter (sealed / drained) applies to the other sides.
+  void hold_side(BoundarySide side, double pressure);
+  SideFlow side_flow(BoundarySide side) const;
 
  private:
   struct State;

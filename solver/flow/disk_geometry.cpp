@@ -1,0 +1,197 @@
+#include "flow/disk_geometry.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace porodem {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+struct Interval {
+  double lo, hi;
+};
+
+// A small fixed-capacity list of angular intervals, relative to a reference angle, in
+// [0, 2 pi]. Capacity covers 3 triangle edges and 13 other disks, two pieces each.
+struct IntervalList {
+  std::array<Interval, 40> v;
+  int n = 0;
+  bool full = false;
+  void push(double lo, double hi) {
+    if (n < static_cast<int>(v.size())) v[n++] = {lo, hi};
+  }
+};
+
+double wrap(double a) {
+  a = std::fmod(a, kTwoPi);
+  if (a < 0) a += kTwoPi;
+  return a;
+}
+
+// Exclude the arc centred at absolute angle `mid` with half-width `half`.
+void exclude_arc(IntervalList& ex, double ref, double mid, double half) {
+  if (half >= kPi) {
+    ex.full = true;
+    return;
+  }
+  if (half <= 0) return;
+  const double lo = wrap(mid - half - ref);
+  const double hi = lo + 2.0 * half;
+  if (hi <= kTwoPi) {
+    ex.push(lo, hi);
+  } else {
+    ex.push(lo, kTwoPi);
+    ex.push(0.0, hi - kTwoPi);
+  }
+}
+
+// Part of circle i covered by disk k.
+void exclude_disk(IntervalList& ex, double ref, const Disk& i, const Disk& k, bool k_first) {
+  const double dx = k.x - i.x, dy = k.y - i.y;
+  const double d = std::hypot(dx, dy);
+  if (d >= i.r + k.r) return;
+  if (d + k.r <= i.r) {
+    // k lies inside i (or coincides with it: then only the first copy keeps its circle).
+    if (d == 0 && k.r == i.r && k_first) ex.full = true;
+    return;
+  }
+  if (d + i.r <= k.r) {
+    ex.full = true;
+    return;
+  }
+  const double c = std::clamp((d * d + i.r * i.r - k.r * k.r) / (2.0 * d * i.r), -1.0, 1.0);
+  exclude_arc(ex, ref, std::atan2(dy, dx), std::acos(c));
+}
+
+// Part of circle i outside the half-plane left of p -> q.
+void exclude_outside_edge(IntervalList& ex, double ref, const Disk& i, double px, double py,
+                          double qx, double qy) {
+  const double ex_ = qx - px, ey = qy - py;
+  const double len = std::hypot(ex_, ey);
+  if (len == 0) return;
+  const double nx = -ey / len, ny = ex_ / len;  // inward normal of a CCW triangle
+  const double delta = nx * (i.x - px) + ny * (i.y - py);
+  if (delta >= i.r) return;
+  if (delta <= -i.r) {
+    ex.full = true;
+    return;
+  }
+  exclude_arc(ex, ref, std::atan2(ny, nx) + kPi, kPi - std::acos(-delta / i.r));
+}
+
+// Calls f(lo, hi) for each maximal sub-interval of [0, span] not excluded.
+template <class F>
+void for_each_included(IntervalList& ex, double span, F&& f) {
+  if (ex.full || span <= 0) return;
+  std::sort(ex.v.begin(), ex.v.begin() + ex.n,
+            [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
+  double cursor = 0;
+  for (int k = 0; k < ex.n && cursor < span; ++k) {
+    const Interval& iv = ex.v[k];
+    if (iv.lo > cursor) f(cursor, std::min(iv.lo, span));
+    cursor = std::max(cursor, iv.hi);
+  }
+  if (cursor < span) f(cursor, span);
+}
+
+}  // namespace
+
+double triangle_void_area(const double px_in[3], const double py_in[3], const Disk* disks, int n) {
+  // Work relative to the centroid (round-off) and in CCW order.
+  const double ox = (px_in[0] + px_in[1] + px_in[2]) / 3.0;
+  const double oy = (py_in[0] + py_in[1] + py_in[2]) / 3.0;
+  double px[3], py[3];
+  for (int k = 0; k < 3; ++k) {
+    px[k] = px_in[k] - ox;
+    py[k] = py_in[k] - oy;
+  }
+  double area2 = (px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]);
+  if (area2 < 0) {
+    std::swap(px[1], px[2]);
+    std::swap(py[1], py[2]);
+    area2 = -area2;
+  }
+  const double area = 0.5 * area2;
+  if (area == 0) return 0;
+
+  constexpr int kMaxDisks = 16;
+  std::array<Disk, kMaxDisks> d;
+  const int m = std::min(n, kMaxDisks);
+  for (int k = 0; k < m; ++k) d[k] = {disks[k].x - ox, disks[k].y - oy, disks[k].r};
+
+  double covered = 0;
+  // Arcs: circle k inside the triangle and outside every other disk (CCW).
+  for (int k = 0; k < m; ++k) {
+    const Disk& c = d[k];
+    if (c.r <= 0) continue;
+    IntervalList ex;
+    const double ref = 0;
+    for (int e = 0; e < 3 && !ex.full; ++e)
+      exclude_outside_edge(ex, ref, c, px[e], py[e], px[(e + 1) % 3], py[(e + 1) % 3]);
+    for (int j = 0; j < m && !ex.full; ++j)
+      if (j != k) exclude_disk(ex, ref, c, d[j], j < k);
+    for_each_included(ex, kTwoPi, [&](double a, double b) {
+      covered += 0.5 * (c.r * c.r * (b - a) + c.r * c.x * (std::sin(b) - std::sin(a)) -
+                        c.r * c.y * (std::cos(b) - std::cos(a)));
+    });
+  }
+  // Edges: the pieces of each edge inside the union of the disks (CCW).
+  for (int e = 0; e < 3; ++e) {
+    const double ax = px[e], ay = py[e], bx = px[(e + 1) % 3], by = py[(e + 1) % 3];
+    const double dx = bx - ax, dy = by - ay;
+    const double A = dx * dx + dy * dy;
+    std::array<Interval, kMaxDisks> in;
+    int ni = 0;
+    for (int k = 0; k < m; ++k) {
+      const double fx = ax - d[k].x, fy = ay - d[k].y;
+      const double B = 2.0 * (dx * fx + dy * fy);
+      const double C = fx * fx + fy * fy - d[k].r * d[k].r;
+      const double disc = B * B - 4.0 * A * C;
+      if (disc <= 0) continue;
+      const double s = std::sqrt(disc);
+      // Numerically stable pair of roots.
+      const double q = -0.5 * (B + std::copysign(s, B));
+      double t1 = q / A, t2 = (q != 0) ? C / q : -t1;
+      if (t1 > t2) std::swap(t1, t2);
+      t1 = std::max(t1, 0.0);
+      t2 = std::min(t2, 1.0);
+      if (t2 > t1) in[ni++] = {t1, t2};
+    }
+    std::sort(in.begin(), in.begin() + ni,
+              [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
+    auto piece = [&](double t1, double t2) {
+      const double x1 = ax + t1 * dx, y1 = ay + t1 * dy, x2 = ax + t2 * dx, y2 = ay + t2 * dy;
+      covered += 0.5 * (x1 * y2 - x2 * y1);
+    };
+    double lo = 0, hi = -1;
+    for (int k = 0; k < ni; ++k) {
+      if (in[k].lo > hi) {
+        if (hi > lo) piece(lo, hi);
+        lo = in[k].lo;
+        hi = in[k].hi;
+      } else {
+        hi = std::max(hi, in[k].hi);
+      }
+    }
+    if (hi > lo) piece(lo, hi);
+  }
+  return std::clamp(area - covered, 0.0, area);
+}
+
+ArcIntegral exposed_arc(const Disk& c, double start, double span, const Disk* others, int n) {
+  ArcIntegral out;
+  IntervalList ex;
+  for (int j = 0; j < n && !ex.full; ++j) exclude_disk(ex, start, c, others[j], false);
+  for_each_included(ex, std::min(span, kTwoPi), [&](double a, double b) {
+    out.angle += b - a;
+    out.sin_integral += -(std::cos(start + b) - std::cos(start + a));
+    out.cos_integral += std::sin(start + b) - std::sin(start + a);
+  });
+  return out;
+}
+
+}  // namespace porodem

@@ -1,0 +1,29 @@
+// Exact plane geometry of circles (the projected spheres) used by the pore volumes and the
+// pressure forces. Everything is exact up to round-off: areas come from Green's theorem,
+// A = 1/2 \oint (x dy - y dx), over the boundary of the covered region, made of circular
+// arcs (each circle's part inside the triangle and outside every other disk) and straight
+// pieces (the triangle's edges inside the union of the disks). Pairwise and triple overlaps
+// are therefore counted once, whatever the configuration (a disk poking through the
+// opposite edge, one disk inside another, three disks over one point).
+// Lengths [m], areas [m2], angles [rad].
+#pragma once
+
+namespace porodem {
+
+struct Disk {
+  double x = 0, y = 0, r = 0;
+};
+
+// Area of the triangle (CCW or CW) not covered by the union of `disks` [m2].
+double triangle_void_area(const double px[3], const double py[3], const Disk* disks, int n);
+
+// Integrals over the part of the circle of `c` that lies in the angular sector
+// [start, start + span] (span in [0, 2 pi]) and outside every disk of `others`:
+// angle = its total angle, cos_integral = \int cos(theta), sin_integral = \int sin(theta).
+// The outward-normal integral of that arc is r (cos_integral, sin_integral).
+struct ArcIntegral {
+  double angle = 0, cos_integral = 0, sin_integral = 0;
+};
+ArcIntegral exposed_arc(const Disk& c, double start, double span, const Disk* others, int n);
+
+}  // namespace porodem

@@ -1,0 +1,113 @@
+#include "flow/fluid_forces.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "flow/disk_geometry.hpp"
+
+namespace porodem {
+
+void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
+                         std::span<const double> face_gauge, std::span<const double> edge_gauge,
+                         double thickness, ForceAccumulator out) {
+  const std::int64_t n = static_cast<std::int64_t>(p.x.size());
+  if (net.neighbour_offset.size() != p.x.size() + 1) return;
+  for (std::int64_t jj = 0; jj < n; ++jj) {
+    const auto j = static_cast<std::size_t>(jj);
+    const std::int32_t nb0 = net.neighbour_offset[j], nb1 = net.neighbour_offset[j + 1];
+    if (nb1 == nb0) continue;
+    constexpr int kMax = 40;
+    std::array<Disk, kMax> others;
+    const int m = std::min(nb1 - nb0, kMax);
+    for (int k = 0; k < m; ++k) {
+      const auto q = net.neighbours[nb0 + k];
+      others[k] = {p.x[q], p.y[q], p.radius[q]};
+    }
+    const Disk c{p.x[j], p.y[j], p.radius[j]};
+    double fx = 0, fy = 0, tz = 0;
+    // Arcs, pore by pore (sector of each incident face at j).
+    for (auto s = net.incident_offset[j]; s < net.incident_offset[j + 1]; ++s) {
+      const auto f = net.incident_face[s];
+      const double g = face_gauge[f];
+      if (g == 0) continue;
+      std::int32_t next = 0, prev = 0;
+      if (net.face_a[f] == static_cast<std::int32_t>(j)) { next = net.face_b[f]; prev = net.face_c[f]; }
+      else if (net.face_b[f] == static_cast<std::int32_t>(j)) { next = net.face_c[f]; prev = net.face_a[f]; }
+      else { next = net.face_a[f]; prev = net.face_b[f]; }
+      const double a0 = std::atan2(p.y[next] - c.y, p.x[next] - c.x);
+      const double a1 = std::atan2(p.y[prev] - c.y, p.x[prev] - c.x);
+      double span = a1 - a0;
+      if (span < 0) span += 2 * std::numbers::pi;
+      const auto arc = exposed_arc(c, a0, span, others.data(), m);
+      fx -= g * thickness * c.r * arc.cos_integral;
+      fy -= g * thickness * c.r * arc.sin_integral;
+    }
+    // Contact faces: radical-line pieces inside D_j and inside the power cell.
+    for (int k = 0; k < m; ++k) {
+      const double g = edge_gauge[net.neighbour_edge[nb0 + k]];
+      if (g == 0) continue;
+      const double wx = others[k].x - c.x, wy = others[k].y - c.y;
+      const double d = std::hypot(wx, wy);
+      if (d == 0 || d >= c.r + others[k].r) continue;
+      const double nx = wx / d, ny = wy / d, tx = -ny, ty = nx;
+      const double dj = (d * d + c.r * c.r - others[k].r * others[k].r) / (2 * d);
+      const double l2 = c.r * c.r - dj * dj;
+      if (l2 <= 0) continue;
+      double s1 = -std::sqrt(l2), s2 = -s1;
+      for (int l = 0; l < m && s2 > s1; ++l) {
+        if (l == k) continue;
+        const double ux = others[l].x - c.x, uy = others[l].y - c.y;
+        const double rhs = ux * ux + uy * uy - others[l].r * others[l].r + c.r * c.r -
+                           2 * dj * (nx * ux + ny * uy);
+        const double coef = 2 * (tx * ux + ty * uy);
+        if (coef > 0) s2 = std::min(s2, rhs / coef);
+        else if (coef < 0) s1 = std::max(s1, rhs / coef);
+        else if (rhs < 0) s2 = s1;
+      }
+      if (s2 <= s1) continue;
+      const double len = s2 - s1;
+      fx -= g * thickness * len * nx;
+      fy -= g * thickness * len * ny;
+      tz += g * thickness * len * 0.5 * (s1 + s2);
+    }
+    out.fx[j] += fx;
+    out.fy[j] += fy;
+    out.torque[j] += tz;
+  }
+}
+
+void add_shear_forces(const PoreNetwork& net, const ParticleCoordinates& p, const PoreGeometry& g,
+                      std::span<const double> shear_stress, double thickness, ForceAccumulator out) {
+  for (std::size_t k = 0; k < net.channel_edge.size(); ++k) {
+    const double tau = shear_stress[k];
+    if (tau == 0) continue;
+    const auto e = net.channel_edge[k];
+    const auto a = net.edge_a[e], b = net.edge_b[e];
+    const auto i = net.face_pore[net.edge_left[e]], j = net.face_pore[net.edge_right[e]];
+    const double d = g.centre_distance[k];
+    if (d == 0) continue;
+    const double nx = (p.x[b] - p.x[a]) / d, ny = (p.y[b] - p.y[a]) / d;
+    double tx = g.centroid_x[j] - g.centroid_x[i], ty = g.centroid_y[j] - g.centroid_y[i];
+    const double along = tx * nx + ty * ny;
+    tx -= along * nx;
+    ty -= along * ny;
+    const double tl = std::hypot(tx, ty);
+    if (tl == 0) continue;
+    const double force = tau * thickness * g.length[k];
+    const double fx = force * tx / tl, fy = force * ty / tl;
+    // Contact points: on the radical line for overlapping disks, else on each surface.
+    const double ra = p.radius[a], rb = p.radius[b];
+    const double da = std::min(ra, (d * d + ra * ra - rb * rb) / (2 * d));
+    const double db = std::min(rb, d - da);
+    out.fx[a] += fx;
+    out.fy[a] += fy;
+    out.fx[b] += fx;
+    out.fy[b] += fy;
+    out.torque[a] += da * (nx * fy - ny * fx);
+    out.torque[b] -= db * (nx * fy - ny * fx);
+  }
+}
+
+}  // namespace porodem

@@ -1,0 +1,583 @@
+// PoreFluid: the two-phase pore fluid on the virtual pore network, tying together the
+// network (virtual_pore_network), its geometry (pore_geometry), apertures
+// (channel_aperture), the mass balance (pore_mass_balance), forces (fluid_forces) and
+// remeshing (remesh). See docs/MODEL.md, "Pore fluid (Appendix B)".
+//
+// Fluid cells. A face whose three disks overlap heavily has almost no void; as an explicit
+// cell its limit V / (K sum C) would force a step orders of magnitude below that of a
+// typical pore (with water, K = 7 GPa in Peng-Robinson). Such pores are merged, at every
+// (re)triangulation, with their best-connected neighbour (largest h^3 / L) until each cell
+// holds at least min_cell_volume_fraction x the mean pore void. A cell is one well-mixed
+// volume: its pores share pressure, liquid fraction and densities, and the channels inside
+// it carry no resistance. Volumes stay exact (the cell's volume is the sum of its pores'),
+// so merging changes no pressure; it removes resistance only across the channels inside
+// cells.
+#include "flow/pore_fluid.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "flow/channel_aperture.hpp"
+#include "flow/fluid_forces.hpp"
+#include "flow/pore_geometry.hpp"
+#include "flow/pore_mass_balance.hpp"
+#include "flow/remesh.hpp"
+#include "flow/two_layer_channel.hpp"
+#include "flow/virtual_pore_network.hpp"
+
+namespace porodem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+ParticleCoordinates coordinates(const ParticleView& p) {
+  return {std::span<const double>(p.x, p.n), std::span<const double>(p.y, p.n),
+          std::span<const double>(p.radius, p.n)};
+}
+
+std::uint64_t pair_key(std::int32_t a, std::int32_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
+struct UnionFind {
+  std::vector<std::int32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  std::int32_t find(std::int32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+};
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
+
+struct PoreFluid::State {
+  FluidParameters params;
+  PhaseEos eos;
+  Viscosities mu;
+  ApertureLaw law;
+  double width = 0, height = 0, thickness = 0;
+  std::size_t particles = 0;
+
+  PoreNetwork net;
+  PoreGeometry geom;
+  std::vector<double> x_ref, y_ref;  // positions at the last triangulation
+
+  // Per network channel (net.channel_edge order).
+  std::vector<double> aperture;
+  std::vector<std::uint8_t> channel_type;
+  std::vector<std::int32_t> interaction;  // index into the InteractionView, -1 none
+  std::vector<std::int32_t> fluid_channel;  // -1: inside one cell
+  std::uint64_t interaction_version = std::numeric_limits<std::uint64_t>::max();
+  std::size_t interaction_count = std::numeric_limits<std::size_t>::max();
+
+  // Cells.
+  std::vector<std::int32_t> pore_cell;
+  FluidCells cells;
+  FluidChannels channels;
+  std::vector<std::int32_t> channel_net;  // fluid channel -> network channel
+  std::vector<double> volume_end;
+  MassBalanceScratch scratch;
+
+  // Boundary: per pore a bit mask of the sides its outer edges face; held pressure per side.
+  std::vector<std::uint8_t> pore_sides;
+  std::array<double, 4> side_pressure{kNaN, kNaN, kNaN, kNaN};
+
+  // Fluid forces at the last advance.
+  std::vector<double> force_x, force_y, force_t;
+
+  FluidStatistics stats;
+
+  State(const FluidParameters& p, double w, double h, double t)
+      : params(p), eos(p.temperature), mu{p.liquid_viscosity, p.gas_viscosity},
+        law(ApertureLaw::from(p)), width(w), height(h), thickness(t) {
+    if (p.boundary == FluidBoundary::drained)
+      side_pressure = {p.initial_pressure, p.initial_pressure, p.initial_pressure, p.initial_pressure};
+  }
+
+  void triangulate(const ParticleCoordinates& pc) {
+    net = build_pore_network(pc.x, pc.y, pc.radius);
+    compute_pore_geometry(net, pc, geom);
+    x_ref.assign(pc.x.begin(), pc.x.end());
+    y_ref.assign(pc.y.begin(), pc.y.end());
+    interaction_version = std::numeric_limits<std::uint64_t>::max();
+    classify_boundary(pc);
+    stats.pores = static_cast<std::int64_t>(net.pores());
+    stats.trimmed_faces = static_cast<std::int64_t>(net.trimmed_faces);
+    stats.hidden_particles = static_cast<std::int64_t>(net.hidden_particles);
+  }
+
+  void classify_boundary(const ParticleCoordinates& pc) {
+    pore_sides.assign(net.pores(), 0);
+    for (auto e : net.outer_edge) {
+      const auto a = net.edge_a[e], b = net.edge_b[e];
+      const double dx = pc.x[b] - pc.x[a], dy = pc.y[b] - pc.y[a];
+      const std::int32_t left_pore = net.face_pore[net.edge_left[e]];
+      const bool left = left_pore >= 0;
+      const std::int32_t pore = left ? left_pore : net.face_pore[net.edge_right[e]];
+      // Outward normal: to the right of a -> b when the pore is on its left.
+      const double nx = left ? dy : -dy, ny = left ? -dx : dx;
+      int side = 0;
+      if (std::fabs(nx) >= std::fabs(ny)) side = nx < 0 ? 0 : 1;
+      else side = ny < 0 ? 2 : 3;
+      pore_sides[pore] |= static_cast<std::uint8_t>(1u << side);
+    }
+  }
+
+  void update_interactions(const InteractionView& iv) {
+    if (iv.version == interaction_version && iv.n == interaction_count &&
+        interaction.size() == net.channel_edge.size())
+      return;
+    std::unordered_map<std::uint64_t, std::int32_t> index;
+    index.reserve(2 * iv.n + 1);
+    for (std::size_t k = 0; k < iv.n; ++k) index.emplace(pair_key(iv.a[k], iv.b[k]), static_cast<std::int32_t>(k));
+    interaction.assign(net.channel_edge.size(), -1);
+    for (std::size_t k = 0; k < net.channel_edge.size(); ++k) {
+      const auto e = net.channel_edge[k];
+      auto it = index.find(pair_key(net.edge_a[e], net.edge_b[e]));
+      if (it != index.end()) interaction[k] = it->second;
+    }
+    interaction_version = iv.version;
+    interaction_count = iv.n;
+  }
+
+  void update_apertures(const ParticleCoordinates& pc, const InteractionView& iv) {
+    update_interactions(iv);
+    const std::size_t nc = net.channel_edge.size();
+    aperture.resize(nc);
+    channel_type.resize(nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+      const auto e = net.channel_edge[k];
+      const auto a = net.edge_a[e], b = net.edge_b[e];
+      const std::int32_t q = interaction[k];
+      const int state = q >= 0 ? static_cast<int>(iv.state[q]) : -1;
+      const double fn = q >= 0 ? iv.normal_force[q] : 0.0;
+      const auto r = channel_aperture(law, state, fn, pc.radius[a], pc.radius[b],
+                                      geom.centre_distance[k], geom.sin_omega[k]);
+      aperture[k] = r.aperture;
+      channel_type[k] = static_cast<std::uint8_t>(r.type);
+    }
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      const auto k = channel_net[c];
+      channels.aperture[c] = aperture[k];
+      channels.length[c] = geom.length[k];
+    }
+  }
+
+  // Groups pores into cells and sets up the fluid channels. Cell masses come from
+  // `pore_liquid` / `pore_gas`.
+  void build_cells(const std::vector<double>& pore_liquid, const std::vector<double>& pore_gas) {
+    const std::size_t np = net.pores();
+    const std::size_t nc = net.channel_edge.size();
+    double mean = 0;
+    for (double v : geom.volume) mean += v;
+    mean = np ? mean / static_cast<double>(np) : 0.0;
+    const double threshold = std::max(params.min_cell_volume_fraction * mean, 1e-12 * mean);
+    // Pore -> network channels.
+    std::vector<std::array<std::int32_t, 3>> pc(np, {-1, -1, -1});
+    for (std::size_t k = 0; k < nc; ++k) {
+      const auto e = net.channel_edge[k];
+      for (auto f : {net.edge_left[e], net.edge_right[e]}) {
+        auto& slot = pc[net.face_pore[f]];
+        for (auto& s : slot)
+          if (s < 0) { s = static_cast<std::int32_t>(k); break; }
+      }
+    }
+    UnionFind uf(np);
+    std::vector<double> vol(geom.volume);
+    std::vector<std::int32_t> order(np);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return geom.volume[a] < geom.volume[b]; });
+    for (int pass = 0; pass < 8; ++pass) {
+      bool changed = false;
+      for (auto p : order) {
+        const auto root = uf.find(p);
+        if (vol[root] >= threshold) continue;
+        double best = -1;
+        std::int32_t other = -1;
+        for (auto k : pc[p]) {
+          if (k < 0) continue;
+          const auto e = net.channel_edge[k];
+          const auto i = net.face_pore[net.edge_left[e]], j = net.face_pore[net.edge_right[e]];
+          const auto q = i == p ? j : i;
+          if (uf.find(q) == root) continue;
+          const double h = aperture.empty() ? 1.0 : aperture[k];
+          const double g = h * h * h / std::max(geom.length[k], 1e-30);
+          if (g > best) { best = g; other = q; }
+        }
+        if (other < 0) continue;
+        const auto r2 = uf.find(other);
+        uf.parent[root] = r2;
+        vol[r2] += vol[root];
+        changed = true;
+      }
+      if (!changed) break;
+    }
+    // Number the cells.
+    std::vector<std::int32_t> cell_of_root(np, -1);
+    pore_cell.assign(np, -1);
+    std::int32_t ncells = 0;
+    for (std::size_t p = 0; p < np; ++p) {
+      const auto r = uf.find(static_cast<std::int32_t>(p));
+      if (cell_of_root[r] < 0) cell_of_root[r] = ncells++;
+      pore_cell[p] = cell_of_root[r];
+    }
+    const double p0 = params.initial_pressure;
+    FluidCells fresh;
+    fresh.resize(ncells);
+    for (std::size_t p = 0; p < np; ++p) {
+      const auto c = pore_cell[p];
+      fresh.volume[c] += geom.volume[p];
+      fresh.liquid_mass[c] += pore_liquid[p];
+      fresh.gas_mass[c] += pore_gas[p];
+    }
+    for (std::int32_t c = 0; c < ncells; ++c) {
+      fresh.liquid_fraction[c] = params.saturation;
+      fresh.pressure[c] = p0;
+      fresh.liquid_density[c] = eos.liquid.density(p0);
+      fresh.gas_density[c] = eos.gas.density(p0);
+    }
+    cells = std::move(fresh);
+    volume_end = cells.volume;
+    update_states(eos, cells);
+    apply_holds_to_cells();
+
+    fluid_channel.assign(nc, -1);
+    channel_net.clear();
+    for (std::size_t k = 0; k < nc; ++k) {
+      const auto e = net.channel_edge[k];
+      const auto a = pore_cell[net.face_pore[net.edge_left[e]]];
+      const auto b = pore_cell[net.face_pore[net.edge_right[e]]];
+      if (a == b) continue;
+      fluid_channel[k] = static_cast<std::int32_t>(channel_net.size());
+      channel_net.push_back(static_cast<std::int32_t>(k));
+    }
+    channels = FluidChannels{};
+    channels.resize(channel_net.size());
+    for (std::size_t c = 0; c < channel_net.size(); ++c) {
+      const auto k = channel_net[c];
+      const auto e = net.channel_edge[k];
+      channels.cell_a[c] = pore_cell[net.face_pore[net.edge_left[e]]];
+      channels.cell_b[c] = pore_cell[net.face_pore[net.edge_right[e]]];
+      channels.aperture[c] = aperture.empty() ? 0.0 : aperture[k];
+      channels.length[c] = geom.length[k];
+    }
+    stats.cells = ncells;
+    stats.channels = static_cast<std::int64_t>(channel_net.size());
+  }
+
+  void apply_holds_to_cells() {
+    std::fill(cells.held.begin(), cells.held.end(), 0);
+    for (std::size_t p = 0; p < net.pores(); ++p) {
+      for (int s = 0; s < 4; ++s) {
+        if (!(pore_sides[p] & (1u << s)) || std::isnan(side_pressure[s])) continue;
+        const auto c = pore_cell[p];
+        cells.held[c] = 1;
+        cells.held_pressure[c] = side_pressure[s];
+      }
+    }
+    double l = 0, g = 0;
+    hold_pressures(eos, cells, l, g);
+    stats.held_liquid_added += l;
+    stats.held_gas_added += g;
+  }
+
+  // Cell masses shared among the cell's pores in proportion to volume (a cell is uniform).
+  void pore_masses(std::vector<double>& liquid, std::vector<double>& gas) const {
+    const std::size_t np = net.pores();
+    liquid.assign(np, 0.0);
+    gas.assign(np, 0.0);
+    std::vector<std::vector<std::int32_t>> members(cells.size());
+    for (std::size_t p = 0; p < np; ++p) members[pore_cell[p]].push_back(static_cast<std::int32_t>(p));
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const auto& m = members[c];
+      if (m.empty()) continue;
+      double vsum = 0;
+      for (auto p : m) vsum += geom.volume[p];
+      double gl = 0, gg = 0;
+      for (std::size_t k = 0; k + 1 < m.size(); ++k) {
+        const double w = vsum > 0 ? geom.volume[m[k]] / vsum : 1.0 / static_cast<double>(m.size());
+        liquid[m[k]] = cells.liquid_mass[c] * w;
+        gas[m[k]] = cells.gas_mass[c] * w;
+        gl += liquid[m[k]];
+        gg += gas[m[k]];
+      }
+      liquid[m.back()] = cells.liquid_mass[c] - gl;
+      gas[m.back()] = cells.gas_mass[c] - gg;
+    }
+  }
+
+  void remesh(const ParticleCoordinates& pc, const InteractionView& iv) {
+    const auto t0 = Clock::now();
+    std::vector<double> old_liquid, old_gas;
+    pore_masses(old_liquid, old_gas);
+    PoreNetwork old_net = std::move(net);
+    triangulate(pc);
+    std::vector<double> new_liquid, new_gas;
+    transfer_pore_masses(old_net, old_liquid, old_gas, net, pc, geom.volume, new_liquid, new_gas);
+    channels = FluidChannels{};
+    channel_net.clear();
+    update_apertures(pc, iv);
+    build_cells(new_liquid, new_gas);
+    update_apertures(pc, iv);
+    ++stats.remeshes;
+    stats.time_remesh += seconds_since(t0);
+  }
+
+  void compute_forces(const ParticleCoordinates& pc) {
+    force_x.assign(particles, 0.0);
+    force_y.assign(particles, 0.0);
+    force_t.assign(particles, 0.0);
+    const double p0 = params.initial_pressure;
+    std::vector<double> face_gauge(net.faces(), 0.0), edge_gauge(net.edges(), 0.0);
+    for (std::size_t p = 0; p < net.pores(); ++p)
+      face_gauge[net.pore_face[p]] = cells.pressure[pore_cell[p]] - p0;
+    for (std::size_t e = 0; e < net.edges(); ++e) {
+      const auto l = net.edge_left[e], r = net.edge_right[e];
+      const bool pl = net.face_pore[l] >= 0, pr = r >= 0 && net.face_pore[r] >= 0;
+      if (pl && pr) edge_gauge[e] = 0.5 * (face_gauge[l] + face_gauge[r]);
+      else if (pl) edge_gauge[e] = face_gauge[l];
+      else if (pr) edge_gauge[e] = face_gauge[r];
+    }
+    ForceAccumulator out{force_x, force_y, force_t};
+    add_pressure_forces(net, pc, face_gauge, edge_gauge, thickness, out);
+    std::vector<double> shear(net.channel_edge.size(), 0.0);
+    for (std::size_t k = 0; k < shear.size(); ++k) {
+      if (fluid_channel[k] < 0) continue;
+      const auto e = net.channel_edge[k];
+      const double pi = cells.pressure[pore_cell[net.face_pore[net.edge_left[e]]]];
+      const double pj = cells.pressure[pore_cell[net.face_pore[net.edge_right[e]]]];
+      shear[k] = wall_shear_stress(aperture[k], pi - pj, geom.length[k]);
+    }
+    add_shear_forces(net, pc, geom, shear, thickness, out);
+  }
+
+  void cell_volumes(std::vector<double>& v) const {
+    v.assign(cells.size(), 0.0);
+    for (std::size_t p = 0; p < net.pores(); ++p) v[pore_cell[p]] += geom.volume[p];
+  }
+
+  double current_stability_limit() const {
+    FluidChannels ch = channels;
+    channel_flows(mu, cells, ch);
+    return params.time_step_safety * stability_limit(eos, cells, ch);
+  }
+
+  void advance(double dt, const ParticleView& particles_view, const InteractionView& iv) {
+    const auto pc = coordinates(particles_view);
+    if (needs_remesh(pc, x_ref, y_ref, params.remesh_distance)) {
+      remesh(pc, iv);
+    } else {
+      compute_pore_geometry(net, pc, geom);
+      update_apertures(pc, iv);
+    }
+    const auto t0 = Clock::now();
+    const std::vector<double> volume_start = cells.volume;
+    cell_volumes(volume_end);
+    double t = 0;
+    double last_h = 0;
+    while (t < dt) {
+      channel_flows(mu, cells, channels);
+      const double limit = params.time_step_safety * stability_limit(eos, cells, channels);
+      stats.stable_time_step = limit;
+      double h = std::min(dt - t, limit);
+      if (dt - t - h < 1e-6 * h) h = dt - t;
+      if (!(h > 0)) throw std::runtime_error("PoreFluid: fluid time step is not positive");
+      update_masses(h, cells, channels, scratch);
+      t += h;
+      const double w = std::min(t / dt, 1.0);
+      for (std::size_t c = 0; c < cells.size(); ++c)
+        cells.volume[c] = volume_start[c] + (volume_end[c] - volume_start[c]) * w;
+      update_states(eos, cells);
+      double l = 0, g = 0;
+      hold_pressures(eos, cells, l, g);
+      stats.held_liquid_added += l;
+      stats.held_gas_added += g;
+      ++stats.fluid_steps;
+      last_h = h;
+    }
+    channel_flows(mu, cells, channels);
+    stats.stable_time_step = params.time_step_safety * stability_limit(eos, cells, channels);
+    stats.last_sub_step = last_h;
+    compute_forces(pc);
+    stats.time_fluid += seconds_since(t0);
+  }
+};
+
+PoreFluid::PoreFluid(const FluidParameters& params, double box_width, double box_height,
+                     double thickness, const ParticleView& particles,
+                     const InteractionView& interactions)
+    : state_(std::make_unique<State>(params, box_width, box_height, thickness)) {
+  auto& s = *state_;
+  if (!(params.saturation >= 0 && params.saturation <= 1))
+    throw std::invalid_argument("PoreFluid: saturation must be in [0, 1]");
+  s.particles = particles.n;
+  const auto pc = coordinates(particles);
+  const auto t0 = Clock::now();
+  s.triangulate(pc);
+  s.update_apertures(pc, interactions);
+  // Initial fill: alpha_q uniform at P0, densities from the EOS (model-notes 3).
+  const double p0 = params.initial_pressure;
+  const double rq = s.eos.liquid.density(p0), rp = s.eos.gas.density(p0);
+  std::vector<double> liquid(s.net.pores()), gas(s.net.pores());
+  for (std::size_t p = 0; p < s.net.pores(); ++p) {
+    liquid[p] = params.saturation * rq * s.geom.volume[p];
+    gas[p] = (1.0 - params.saturation) * rp * s.geom.volume[p];
+  }
+  s.build_cells(liquid, gas);
+  s.update_apertures(pc, interactions);
+  channel_flows(s.mu, s.cells, s.channels);
+  s.stats.stable_time_step = params.time_step_safety * stability_limit(s.eos, s.cells, s.channels);
+  s.compute_forces(pc);
+  s.stats.time_remesh += seconds_since(t0);
+}
+
+PoreFluid::~PoreFluid() = default;
+PoreFluid::PoreFluid(PoreFluid&&) noexcept = default;
+PoreFluid& PoreFluid::operator=(PoreFluid&&) noexcept = default;
+
+double PoreFluid::stable_time_step() const { return state_->current_stability_limit(); }
+
+void PoreFluid::advance(double dt, const ParticleView& particles, const InteractionView& interactions) {
+  if (!(dt > 0)) return;
+  state_->advance(dt, particles, interactions);
+}
+
+void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy,
+                           std::span<double> torque) const {
+  const auto& s = *state_;
+  const std::size_t n = std::min({particles.n, s.force_x.size(), fx.size(), fy.size(), torque.size()});
+  for (std::size_t i = 0; i < n; ++i) {
+    fx[i] += s.force_x[i];
+    fy[i] += s.force_y[i];
+    torque[i] += s.force_t[i];
+  }
+}
+
+FluidTotals PoreFluid::totals() const {
+  const auto& s = *state_;
+  FluidTotals t;
+  double vsum = 0;
+  for (std::size_t c = 0; c < s.cells.size(); ++c) {
+    const double v = s.cells.volume[c];
+    t.liquid_mass += s.cells.liquid_mass[c];
+    t.gas_mass += s.cells.gas_mass[c];
+    if (!(v > 0)) continue;
+    vsum += v;
+    t.mean_pressure += v * s.cells.pressure[c];
+    t.mean_liquid_fraction += v * s.cells.liquid_fraction[c];
+  }
+  if (vsum > 0) {
+    t.mean_pressure /= vsum;
+    t.mean_liquid_fraction /= vsum;
+  }
+  double speed_sum = 0;
+  for (std::size_t c = 0; c < s.channels.size(); ++c) {
+    const double h = s.channels.aperture[c];
+    const double u = h > 0 ? std::fabs(s.channels.liquid_flow[c] + s.channels.gas_flow[c]) / h : 0.0;
+    speed_sum += u;
+    t.max_fluid_speed = std::max(t.max_fluid_speed, u);
+  }
+  if (s.channels.size() > 0) t.mean_fluid_speed = speed_sum / static_cast<double>(s.channels.size());
+  return t;
+}
+
+FluidSnapshot PoreFluid::snapshot() const {
+  const auto& s = *state_;
+  FluidSnapshot out;
+  const std::size_t np = s.net.pores();
+  out.pore_a.resize(np);
+  out.pore_b.resize(np);
+  out.pore_c.resize(np);
+  out.pore_x = s.geom.centroid_x;
+  out.pore_y = s.geom.centroid_y;
+  out.pressure.resize(np);
+  out.liquid_fraction.resize(np);
+  out.velocity_x.assign(np, 0.0);
+  out.velocity_y.assign(np, 0.0);
+  out.volume = s.geom.volume;
+  std::vector<int> count(np, 0);
+  for (std::size_t p = 0; p < np; ++p) {
+    const auto f = s.net.pore_face[p];
+    out.pore_a[p] = s.net.face_a[f];
+    out.pore_b[p] = s.net.face_b[f];
+    out.pore_c[p] = s.net.face_c[f];
+    out.pressure[p] = s.cells.pressure[s.pore_cell[p]];
+    out.liquid_fraction[p] = s.cells.liquid_fraction[s.pore_cell[p]];
+  }
+  const std::size_t nc = s.net.channel_edge.size();
+  out.channel_pore_a.resize(nc);
+  out.channel_pore_b.resize(nc);
+  out.channel_aperture = s.aperture;
+  out.channel_type = s.channel_type;
+  for (std::size_t k = 0; k < nc; ++k) {
+    const auto e = s.net.channel_edge[k];
+    const auto i = s.net.face_pore[s.net.edge_left[e]], j = s.net.face_pore[s.net.edge_right[e]];
+    out.channel_pore_a[k] = i;
+    out.channel_pore_b[k] = j;
+    // Pore velocity: mean over its channels of the channel's mean velocity vector.
+    const auto c = s.fluid_channel[k];
+    if (c < 0) continue;
+    const double h = s.channels.aperture[c];
+    const double u = h > 0 ? (s.channels.liquid_flow[c] + s.channels.gas_flow[c]) / h : 0.0;
+    const double dx = s.geom.centroid_x[j] - s.geom.centroid_x[i], dy = s.geom.centroid_y[j] - s.geom.centroid_y[i];
+    const double l = std::hypot(dx, dy);
+    if (l == 0) continue;
+    for (auto p : {i, j}) {
+      out.velocity_x[p] += u * dx / l;
+      out.velocity_y[p] += u * dy / l;
+      ++count[p];
+    }
+  }
+  for (std::size_t p = 0; p < np; ++p)
+    if (count[p]) {
+      out.velocity_x[p] /= count[p];
+      out.velocity_y[p] /= count[p];
+    }
+  return out;
+}
+
+FluidStatistics PoreFluid::statistics() const { return state_->stats; }
+
+void PoreFluid::hold_side(BoundarySide side, double pressure) {
+  auto& s = *state_;
+  s.side_pressure[static_cast<int>(side)] = pressure;
+  s.apply_holds_to_cells();
+}
+
+SideFlow PoreFluid::side_flow(BoundarySide side) const {
+  const auto& s = *state_;
+  SideFlow f;
+  const auto bit = static_cast<std::uint8_t>(1u << static_cast<int>(side));
+  std::vector<std::uint8_t> on_side(s.cells.size(), 0);
+  for (std::size_t p = 0; p < s.net.pores(); ++p)
+    if (s.pore_sides[p] & bit) {
+      on_side[s.pore_cell[p]] = 1;
+      ++f.pores;
+    }
+  for (std::size_t c = 0; c < s.channels.size(); ++c) {
+    const auto a = s.channels.cell_a[c], b = s.channels.cell_b[c];
+    const bool ia = on_side[a] && s.cells.held[a], ib = on_side[b] && s.cells.held[b];
+    if (ia == ib) continue;
+    const double sign = ia ? 1.0 : -1.0;  // from the side into the rest
+    f.liquid_mass += sign * s.channels.liquid_mass_flow[c];
+    f.gas_mass += sign * s.channels.gas_mass_flow[c];
+    f.liquid_volume += sign * s.channels.liquid_flow[c];
+    f.gas_volume += sign * s.channels.gas_flow[c];
+  }
+  return f;
+}
+
+}  // namespace porodem

@@ -1,0 +1,241 @@
+#include "flow/pore_mass_balance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "flow/monotone_root.hpp"
+#include "flow/two_layer_channel.hpp"
+
+namespace porodem {
+
+void FluidCells::resize(std::size_t n) {
+  volume.resize(n);
+  liquid_mass.resize(n);
+  gas_mass.resize(n);
+  liquid_fraction.resize(n);
+  pressure.resize(n);
+  liquid_density.resize(n);
+  gas_density.resize(n);
+  held.resize(n, 0);
+  held_pressure.resize(n, 0.0);
+}
+
+void FluidChannels::resize(std::size_t n) {
+  cell_a.resize(n);
+  cell_b.resize(n);
+  length.resize(n);
+  aperture.resize(n);
+  liquid_flow.resize(n);
+  gas_flow.resize(n);
+  liquid_mass_flow.resize(n);
+  gas_mass_flow.resize(n);
+  conductance.resize(n);
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// P on the branch, guarded at its ends: +inf at (or past) the dense end, the branch
+// minimum below its light end.
+void branch_pressure(const PengRobinson& eos, double rho, double& p, double& dp) {
+  if (rho >= eos.max_density()) {
+    p = kInf;
+    dp = kInf;
+    return;
+  }
+  if (rho <= eos.min_density()) {
+    p = eos.min_pressure();
+    dp = 0;
+    return;
+  }
+  eos.pressure_and_slope(rho, p, dp);
+}
+
+double safe_density(const PengRobinson& eos, double p, double fallback) {
+  if (!(p > eos.min_pressure())) return fallback;
+  try {
+    return eos.density(p);
+  } catch (const std::domain_error&) {
+    return fallback;
+  }
+}
+
+}  // namespace
+
+CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, double v,
+                                     double alpha_guess) {
+  CellEquilibrium s;
+  if (!(v > 0)) {
+    s.liquid_fraction = std::clamp(alpha_guess, 0.0, 1.0);
+    return s;
+  }
+  double p = 0, dp = 0;
+  if (mp <= 0 && mq <= 0) {
+    s.liquid_fraction = std::clamp(alpha_guess, 0.0, 1.0);
+    s.pressure = 0;
+    s.liquid_density = 0;
+    s.gas_density = 0;
+    return s;
+  }
+  if (mp <= 0) {
+    s.liquid_fraction = 1;
+    s.liquid_density = mq / v;
+    branch_pressure(eos.liquid, std::min(s.liquid_density, eos.liquid.max_density() * (1 - 1e-15)), p, dp);
+    s.pressure = p;
+    s.gas_density = safe_density(eos.gas, p, 0.0);
+    return s;
+  }
+  if (mq <= 0) {
+    s.liquid_fraction = 0;
+    s.gas_density = mp / v;
+    branch_pressure(eos.gas, std::min(s.gas_density, eos.gas.max_density() * (1 - 1e-15)), p, dp);
+    s.pressure = p;
+    s.liquid_density = safe_density(eos.liquid, p, 0.0);
+    return s;
+  }
+  // Bracket: liquid density below its maximum, gas density below its maximum, liquid
+  // density above its branch minimum.
+  const double lo = mq / (eos.liquid.max_density() * v);
+  double hi = 1.0 - mp / (eos.gas.max_density() * v);
+  if (eos.liquid.min_density() > 0) hi = std::min(hi, mq / (eos.liquid.min_density() * v));
+  auto f = [&](double a, double& fv, double& dv) {
+    double pq = 0, dq = 0, pp = 0, dpp = 0;
+    const double rq = mq / (a * v), rp = mp / ((1.0 - a) * v);
+    branch_pressure(eos.liquid, rq, pq, dq);
+    branch_pressure(eos.gas, rp, pp, dpp);
+    if (pq == kInf) {
+      fv = kInf;
+      dv = -kInf;
+      return;
+    }
+    if (pp == kInf) {
+      fv = -kInf;
+      dv = -kInf;
+      return;
+    }
+    fv = pq - pp;
+    dv = -dq * rq / a - dpp * rp / (1.0 - a);
+  };
+  if (!(hi > lo)) {
+    // Both phases compressed to their dense limits: no state fits the volume. Split the
+    // volume in proportion to the phases' densest volumes and report the divergent pressure.
+    const double vq = mq / eos.liquid.max_density(), vp = mp / eos.gas.max_density();
+    s.liquid_fraction = vq / (vq + vp);
+    s.pressure = kInf;
+    s.liquid_density = eos.liquid.max_density();
+    s.gas_density = eos.gas.max_density();
+    return s;
+  }
+  const auto r = solve_monotone(f, lo, hi, alpha_guess, 4e-16);
+  s.liquid_fraction = std::clamp(r.x, 0.0, 1.0);
+  s.iterations = r.iterations;
+  s.liquid_density = mq / (s.liquid_fraction * v);
+  s.gas_density = mp / ((1.0 - s.liquid_fraction) * v);
+  branch_pressure(eos.liquid, s.liquid_density, p, dp);
+  s.pressure = p;
+  return s;
+}
+
+void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch) {
+  const std::size_t n = ch.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
+    const double alpha_f = 0.5 * (cells.liquid_fraction[a] + cells.liquid_fraction[b]);
+    const auto c = two_layer_conductance(ch.aperture[k], alpha_f, mu.liquid, mu.gas);
+    const double grad = (cells.pressure[a] - cells.pressure[b]) / ch.length[k];
+    const double qq = c.liquid * grad, qp = c.gas * grad;  // unit depth
+    const std::int32_t up = grad >= 0 ? a : b;
+    ch.liquid_flow[k] = qq;
+    ch.gas_flow[k] = qp;
+    ch.liquid_mass_flow[k] = cells.liquid_density[up] * qq;
+    ch.gas_mass_flow[k] = cells.gas_density[up] * qp;
+    ch.conductance[k] = (c.liquid + c.gas) / ch.length[k];
+  }
+}
+
+void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s) {
+  const std::size_t nc = cells.size(), n = ch.size();
+  s.out_liquid.assign(nc, 0.0);
+  s.out_gas.assign(nc, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double mq = ch.liquid_mass_flow[k] * dt, mp = ch.gas_mass_flow[k] * dt;
+    s.out_liquid[mq >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mq);
+    s.out_gas[mp >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mp);
+  }
+  // Scale factors (stored in place of the outflows): 1, or m / outflow shaved by a few
+  // ulps so that the sender cannot dip below zero through round-off.
+  auto factor = [](double held, double out) {
+    if (out <= held) return 1.0;
+    return held > 0 ? (held / out) * (1.0 - 8 * std::numeric_limits<double>::epsilon()) : 0.0;
+  };
+  for (std::size_t i = 0; i < nc; ++i) {
+    s.out_liquid[i] = factor(cells.liquid_mass[i], s.out_liquid[i]);
+    s.out_gas[i] = factor(cells.gas_mass[i], s.out_gas[i]);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
+    double mq = ch.liquid_mass_flow[k] * dt, mp = ch.gas_mass_flow[k] * dt;
+    mq *= s.out_liquid[mq >= 0 ? a : b];
+    mp *= s.out_gas[mp >= 0 ? a : b];
+    cells.liquid_mass[a] -= mq;
+    cells.liquid_mass[b] += mq;
+    cells.gas_mass[a] -= mp;
+    cells.gas_mass[b] += mp;
+  }
+  // Guard against a last-ulp negative (never seen with the shaved factors).
+  for (std::size_t i = 0; i < nc; ++i) {
+    cells.liquid_mass[i] = std::max(0.0, cells.liquid_mass[i]);
+    cells.gas_mass[i] = std::max(0.0, cells.gas_mass[i]);
+  }
+}
+
+void update_states(const PhaseEos& eos, FluidCells& cells) {
+  const std::size_t n = cells.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto s = equal_pressure_state(eos, cells.liquid_mass[i], cells.gas_mass[i],
+                                        cells.volume[i], cells.liquid_fraction[i]);
+    cells.liquid_fraction[i] = s.liquid_fraction;
+    cells.pressure[i] = s.pressure;
+    if (s.liquid_density > 0) cells.liquid_density[i] = s.liquid_density;
+    if (s.gas_density > 0) cells.gas_density[i] = s.gas_density;
+  }
+}
+
+void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added, double& gas_added) {
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (!cells.held[i]) continue;
+    const double p = cells.held_pressure[i];
+    const double rq = eos.liquid.density(p), rp = eos.gas.density(p);
+    const double a = cells.liquid_fraction[i];
+    const double mq = a * rq * cells.volume[i], mp = (1.0 - a) * rp * cells.volume[i];
+    liquid_added += mq - cells.liquid_mass[i];
+    gas_added += mp - cells.gas_mass[i];
+    cells.liquid_mass[i] = mq;
+    cells.gas_mass[i] = mp;
+    cells.pressure[i] = p;
+    cells.liquid_density[i] = rq;
+    cells.gas_density[i] = rp;
+  }
+}
+
+double stability_limit(const PhaseEos& eos, const FluidCells& cells, const FluidChannels& ch) {
+  std::vector<double> sum(cells.size(), 0.0);
+  for (std::size_t k = 0; k < ch.size(); ++k) {
+    sum[ch.cell_a[k]] += ch.conductance[k];
+    sum[ch.cell_b[k]] += ch.conductance[k];
+  }
+  double dt = kInf;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (cells.held[i] || sum[i] <= 0 || !(cells.volume[i] > 0)) continue;
+    const double a = cells.liquid_fraction[i];
+    double compliance = 0;  // 1 / K_mix
+    if (a > 0) compliance += a / eos.liquid.bulk_modulus(cells.liquid_density[i]);
+    if (a < 1) compliance += (1.0 - a) / eos.gas.bulk_modulus(cells.gas_density[i]);
+    dt = std::min(dt, cells.volume[i] * compliance / sum[i]);
+  }
+  return dt;
+}
+
+}  // namespace porodem

@@ -1,0 +1,195 @@
+#include "flow/remesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+
+namespace porodem {
+
+bool needs_remesh(const ParticleCoordinates& now, std::span<const double> x_ref,
+                  std::span<const double> y_ref, double distance) {
+  const double d2 = distance * distance;
+  for (std::size_t i = 0; i < now.x.size(); ++i) {
+    const double dx = now.x[i] - x_ref[i], dy = now.y[i] - y_ref[i];
+    if (dx * dx + dy * dy > d2) return true;
+  }
+  return false;
+}
+
+std::uint64_t face_key(std::int32_t a, std::int32_t b, std::int32_t c) {
+  std::int32_t v[3] = {a, b, c};
+  std::sort(v, v + 3);
+  return (static_cast<std::uint64_t>(v[0]) << 42) | (static_cast<std::uint64_t>(v[1]) << 21) |
+         static_cast<std::uint64_t>(v[2]);
+}
+
+namespace {
+
+struct UnionFind {
+  std::vector<std::int32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  std::int32_t find(std::int32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void unite(std::int32_t a, std::int32_t b) { parent[find(a)] = find(b); }
+};
+
+// Shares `total` among `members` in proportion to `weight` (equally when all are zero);
+// the last member takes the remainder so that the shares add up to total exactly... to
+// round-off of one subtraction.
+void share(double total, const std::vector<std::int32_t>& members, std::span<const double> weight,
+           std::vector<double>& out) {
+  if (members.empty()) return;
+  double wsum = 0;
+  for (auto m : members) wsum += weight[m];
+  double given = 0;
+  for (std::size_t k = 0; k + 1 < members.size(); ++k) {
+    const double w = wsum > 0 ? weight[members[k]] / wsum : 1.0 / static_cast<double>(members.size());
+    const double part = total * w;
+    out[members[k]] += part;
+    given += part;
+  }
+  out[members.back()] += total - given;
+}
+
+}  // namespace
+
+RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const double> old_liquid,
+                                  std::span<const double> old_gas, const PoreNetwork& new_net,
+                                  const ParticleCoordinates& p, std::span<const double> new_volume,
+                                  std::vector<double>& new_liquid, std::vector<double>& new_gas) {
+  RemeshReport rep;
+  const std::size_t nn = new_net.pores();
+  new_liquid.assign(nn, 0.0);
+  new_gas.assign(nn, 0.0);
+  if (nn == 0) return rep;
+
+  auto pore_key = [](const PoreNetwork& net, std::size_t i) {
+    const auto f = net.pore_face[i];
+    return face_key(net.face_a[f], net.face_b[f], net.face_c[f]);
+  };
+  std::unordered_map<std::uint64_t, std::int32_t> index;
+  index.reserve(2 * nn);
+  for (std::size_t i = 0; i < nn; ++i) index.emplace(pore_key(new_net, i), static_cast<std::int32_t>(i));
+
+  std::vector<std::uint8_t> kept(nn, 0);
+  std::vector<std::int32_t> vanished;
+  for (std::size_t i = 0; i < old_net.pores(); ++i) {
+    auto it = index.find(pore_key(old_net, i));
+    if (it != index.end()) {
+      kept[it->second] = 1;
+      new_liquid[it->second] += old_liquid[i];
+      new_gas[it->second] += old_gas[i];
+      ++rep.kept;
+    } else {
+      vanished.push_back(static_cast<std::int32_t>(i));
+    }
+  }
+  rep.vanished = vanished.size();
+
+  // Cavities: connected groups of new pores without an old counterpart.
+  std::vector<std::int32_t> fresh;
+  for (std::size_t i = 0; i < nn; ++i)
+    if (!kept[i]) fresh.push_back(static_cast<std::int32_t>(i));
+  rep.created = fresh.size();
+  UnionFind uf(nn);
+  for (auto e : new_net.channel_edge) {
+    const auto a = new_net.face_pore[new_net.edge_left[e]], b = new_net.face_pore[new_net.edge_right[e]];
+    if (!kept[a] && !kept[b]) uf.unite(a, b);
+  }
+
+  auto centroid = [&](const PoreNetwork& net, std::size_t i, double& cx, double& cy) {
+    const auto f = net.pore_face[i];
+    cx = (p.x[net.face_a[f]] + p.x[net.face_b[f]] + p.x[net.face_c[f]]) / 3.0;
+    cy = (p.y[net.face_a[f]] + p.y[net.face_b[f]] + p.y[net.face_c[f]]) / 3.0;
+  };
+  auto contains = [&](std::size_t i, double x, double y) {
+    const auto f = new_net.pore_face[i];
+    const std::int32_t v[3] = {new_net.face_a[f], new_net.face_b[f], new_net.face_c[f]};
+    for (int k = 0; k < 3; ++k) {
+      const auto a = v[k], b = v[(k + 1) % 3];
+      if ((p.x[b] - p.x[a]) * (y - p.y[a]) - (p.y[b] - p.y[a]) * (x - p.x[a]) < 0) return false;
+    }
+    return true;
+  };
+  std::vector<double> fresh_x(fresh.size()), fresh_y(fresh.size());
+  for (std::size_t k = 0; k < fresh.size(); ++k) centroid(new_net, fresh[k], fresh_x[k], fresh_y[k]);
+
+  // Mass received per cavity root, and direct deposits when there is no cavity.
+  std::vector<double> cavity_liquid(nn, 0.0), cavity_gas(nn, 0.0);
+  std::vector<std::uint8_t> received(nn, 0);
+  for (auto o : vanished) {
+    double cx = 0, cy = 0;
+    centroid(old_net, o, cx, cy);
+    std::int32_t target = -1;
+    for (std::size_t k = 0; k < fresh.size() && target < 0; ++k)
+      if (contains(fresh[k], cx, cy)) target = fresh[k];
+    if (target < 0 && !fresh.empty()) {
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < fresh.size(); ++k) {
+        const double d = std::hypot(fresh_x[k] - cx, fresh_y[k] - cy);
+        if (d < best) { best = d; target = fresh[k]; }
+      }
+    }
+    if (target >= 0) {
+      const auto root = uf.find(target);
+      cavity_liquid[root] += old_liquid[o];
+      cavity_gas[root] += old_gas[o];
+      received[root] = 1;
+    } else {
+      // No cavity: the nearest new pore.
+      double best = std::numeric_limits<double>::infinity();
+      std::int32_t near = 0;
+      for (std::size_t i = 0; i < nn; ++i) {
+        double x = 0, y = 0;
+        centroid(new_net, i, x, y);
+        const double d = std::hypot(x - cx, y - cy);
+        if (d < best) { best = d; near = static_cast<std::int32_t>(i); }
+      }
+      new_liquid[near] += old_liquid[o];
+      new_gas[near] += old_gas[o];
+    }
+  }
+
+  // Share within cavities.
+  std::unordered_map<std::int32_t, std::vector<std::int32_t>> members;
+  for (auto i : fresh) members[uf.find(i)].push_back(i);
+  std::vector<std::int32_t> starving;
+  for (auto& [root, list] : members) {
+    if (received[root]) {
+      share(cavity_liquid[root], list, new_volume, new_liquid);
+      share(cavity_gas[root], list, new_volume, new_gas);
+    } else {
+      starving.push_back(root);
+    }
+  }
+  // Cavities that received nothing: pool with their neighbouring pores.
+  for (auto root : starving) {
+    const auto& list = members[root];
+    std::vector<std::int32_t> pool = list;
+    for (auto e : new_net.channel_edge) {
+      const auto a = new_net.face_pore[new_net.edge_left[e]], b = new_net.face_pore[new_net.edge_right[e]];
+      const bool ia = uf.find(a) == root && !kept[a], ib = uf.find(b) == root && !kept[b];
+      if (ia && !ib) pool.push_back(b);
+      if (ib && !ia) pool.push_back(a);
+    }
+    std::sort(pool.begin(), pool.end());
+    pool.erase(std::unique(pool.begin(), pool.end()), pool.end());
+    double ml = 0, mg = 0;
+    for (auto i : pool) {
+      ml += new_liquid[i];
+      mg += new_gas[i];
+      new_liquid[i] = 0;
+      new_gas[i] = 0;
+    }
+    share(ml, pool, new_volume, new_liquid);
+    share(mg, pool, new_volume, new_gas);
+    ++rep.refilled;
+  }
+  return rep;
+}
+
+}  // namespace porodem

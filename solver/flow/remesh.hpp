@@ -1,0 +1,48 @@
+// Remeshing: a new triangulation once any particle has moved more than the remesh distance
+// since the last one (paper section 2.2; model-notes section 3), with the phase masses
+// carried from the old pores to the new ones.
+//
+// Transfer rule (each phase separately, masses [kg]):
+//  - a new pore with the same three particles as an old one keeps that pore's masses;
+//  - the new pores that have no old counterpart form cavities (connected groups of such
+//    pores); the mass of every vanished old pore goes to the cavity that contains its
+//    centroid (at the current positions), or to the nearest new pore of a cavity, and each
+//    cavity shares what it received among its pores in proportion to their volumes (equal
+//    density and liquid fraction across the cavity);
+//  - a cavity that received nothing (a face that opens where the trimmed boundary layer
+//    changed) is filled from its neighbouring pores: their masses and its own volume are
+//    pooled and shared in proportion to volume;
+//  - if the new network has no cavity at all, vanished mass goes to the nearest new pore.
+// The last pore of every share takes the remainder, so each phase's total is conserved to
+// round-off whatever happens.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "flow/pore_geometry.hpp"
+#include "flow/virtual_pore_network.hpp"
+
+namespace porodem {
+
+// True when any particle is more than `distance` [m] from its position at the last
+// triangulation.
+bool needs_remesh(const ParticleCoordinates& now, std::span<const double> x_ref,
+                  std::span<const double> y_ref, double distance);
+
+struct RemeshReport {
+  std::size_t kept = 0, vanished = 0, created = 0, refilled = 0;
+};
+
+// old_*: masses per old pore; new_volume: the new pores' volumes at the current positions.
+// Fills new_liquid / new_gas (resized to the new pore count).
+RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const double> old_liquid,
+                                  std::span<const double> old_gas, const PoreNetwork& new_net,
+                                  const ParticleCoordinates& p, std::span<const double> new_volume,
+                                  std::vector<double>& new_liquid, std::vector<double>& new_gas);
+
+// Key of a face by its three particles, independent of their order.
+std::uint64_t face_key(std::int32_t a, std::int32_t b, std::int32_t c);
+
+}  // namespace porodem

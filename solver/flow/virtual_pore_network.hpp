@@ -1,0 +1,57 @@
+// The virtual pore network (paper section 2.2, Appendix B; model-notes section 3): the
+// faces of the 2D regular (weighted Delaunay) triangulation of the particle centres with
+// weights R^2, trimmed at the specimen boundary. One virtual pore (VP) per kept face; one
+// channel per edge shared by two kept faces.
+//
+// Trimming rule: a face is dropped when its void is part of the open space outside the
+// specimen, i.e. when it can be reached from the outside (the infinite face) by crossing
+// only open edges (edges whose two circles do not overlap, so that their gap leads outside),
+// every face on the way having a particle on the convex hull. An edge whose circles overlap
+// is closed: the segment between two overlapping circles' centres is covered by the two
+// disks, so a face behind it holds an enclosed pore. The hull condition keeps the flood in
+// the outermost layer, so a chain of gaps cannot drain the interior.
+//
+// Topology only: coordinates change every step and the geometry (void areas, lengths,
+// apertures, forces) is evaluated from the current positions by pore_geometry.
+// CGAL is included only in virtual_pore_network.cpp.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace porodem {
+
+struct PoreNetwork {
+  // Every finite face of the triangulation, counter-clockwise.
+  std::vector<std::int32_t> face_a, face_b, face_c;
+  // Per face and edge k (the edge opposite vertex k): the particle on the other side
+  // (the neighbouring face's third vertex), -1 on the convex hull. Three per face.
+  std::vector<std::int32_t> face_apex;
+  std::vector<std::int32_t> face_pore;   // pore index, or -1 for a trimmed face
+  std::vector<std::int32_t> pore_face;   // pore -> face
+
+  // Every finite edge (a, b): the face on the left of a -> b and on the right (-1 = none).
+  std::vector<std::int32_t> edge_a, edge_b, edge_left, edge_right;
+  std::vector<std::int32_t> channel_edge;  // edges with a pore on both sides
+  std::vector<std::int32_t> outer_edge;    // edges with a pore on exactly one side
+
+  // Neighbours of each particle in the triangulation (CSR), with the edge to each.
+  std::vector<std::int32_t> neighbour_offset, neighbours, neighbour_edge;
+  // Faces incident to each particle (CSR).
+  std::vector<std::int32_t> incident_offset, incident_face;
+
+  std::size_t hidden_particles = 0;  // weighted points the regular triangulation hides
+  std::size_t trimmed_faces = 0;
+
+  std::size_t faces() const { return face_a.size(); }
+  std::size_t pores() const { return pore_face.size(); }
+  std::size_t edges() const { return edge_a.size(); }
+};
+
+// Triangulates the particles (x, y, radius: equal lengths, metres).
+PoreNetwork build_pore_network(std::span<const double> x, std::span<const double> y,
+                               std::span<const double> radius);
+
+}  // namespace porodem

@@ -1,0 +1,95 @@
+#include "flow/virtual_pore_network.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "flow/pore_geometry.hpp"
+#include "flow_test_support.hpp"
+
+namespace porodem {
+namespace {
+
+test::Packing small_packing(std::uint64_t seed) {
+  return test::lattice_packing(6e-3, 6e-3, 1.2e-3, 0.62e-3, 0.85e-3, 0.15, seed);
+}
+
+ParticleCoordinates coords(const test::Packing& p) { return {p.x, p.y, p.radius}; }
+
+TEST(VirtualPoreNetwork, TopologyIsConsistent) {
+  const auto p = small_packing(1);
+  const auto net = build_pore_network(p.x, p.y, p.radius);
+  ASSERT_GT(net.pores(), 10u);
+  EXPECT_EQ(net.face_pore.size(), net.faces());
+  // Euler for a triangulated point set with h hull vertices: F = 2n - h - 2, E = 3n - h - 3.
+  const std::size_t n = p.size() - net.hidden_particles;
+  std::size_t hull = 0;
+  for (std::size_t e = 0; e < net.edges(); ++e) hull += net.edge_right[e] < 0;
+  EXPECT_EQ(net.faces(), 2 * n - hull - 2);
+  EXPECT_EQ(net.edges(), 3 * n - hull - 3);
+  EXPECT_EQ(net.channel_edge.size() + net.outer_edge.size() <= net.edges(), true);
+  for (std::size_t k = 0; k < net.channel_edge.size(); ++k) {
+    const auto e = net.channel_edge[k];
+    EXPECT_GE(net.face_pore[net.edge_left[e]], 0);
+    EXPECT_GE(net.face_pore[net.edge_right[e]], 0);
+  }
+  // Each face is counter-clockwise.
+  for (std::size_t f = 0; f < net.faces(); ++f) {
+    const auto a = net.face_a[f], b = net.face_b[f], c = net.face_c[f];
+    EXPECT_GT((p.x[b] - p.x[a]) * (p.y[c] - p.y[a]) - (p.x[c] - p.x[a]) * (p.y[b] - p.y[a]), 0);
+  }
+  // Neighbour lists are symmetric.
+  std::set<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (auto k = net.neighbour_offset[i]; k < net.neighbour_offset[i + 1]; ++k)
+      pairs.insert({static_cast<int>(i), net.neighbours[k]});
+  for (auto [a, b] : pairs) EXPECT_TRUE(pairs.count({b, a}));
+}
+
+TEST(VirtualPoreNetwork, TrimmingOnlyTouchesTheHullLayer) {
+  const auto p = small_packing(2);
+  const auto net = build_pore_network(p.x, p.y, p.radius);
+  for (std::size_t f = 0; f < net.faces(); ++f) {
+    if (net.face_pore[f] >= 0) continue;
+    // A trimmed face has a particle within one spacing of the box edge.
+    double m = 1e9;
+    for (auto v : {net.face_a[f], net.face_b[f], net.face_c[f]})
+      m = std::min({m, p.x[v], p.y[v], p.width - p.x[v], p.height - p.y[v]});
+    EXPECT_LT(m, 1.2e-3);
+  }
+}
+
+TEST(VirtualPoreNetwork, VoidOfAllFacesIsHullMinusUnion) {
+  const auto p = small_packing(3);
+  const auto net = build_pore_network(p.x, p.y, p.radius);
+  double faces_void = 0;
+  for (std::size_t f = 0; f < net.faces(); ++f) faces_void += face_void_area(net, coords(p), f);
+  // Sample: points inside some face and outside every disk.
+  const int grid = 1500;
+  double sampled = 0;
+  const double h = p.width / grid;
+  for (std::size_t f = 0; f < net.faces(); ++f) {
+    const int v[3] = {net.face_a[f], net.face_b[f], net.face_c[f]};
+    const double x0 = std::min({p.x[v[0]], p.x[v[1]], p.x[v[2]]}), x1 = std::max({p.x[v[0]], p.x[v[1]], p.x[v[2]]});
+    const double y0 = std::min({p.y[v[0]], p.y[v[1]], p.y[v[2]]}), y1 = std::max({p.y[v[0]], p.y[v[1]], p.y[v[2]]});
+    for (double x = (std::floor(x0 / h) + 0.5) * h; x < x1; x += h)
+      for (double y = (std::floor(y0 / h) + 0.5) * h; y < y1; y += h) {
+        bool inside = true;
+        for (int k = 0; k < 3 && inside; ++k) {
+          const int a = v[k], b = v[(k + 1) % 3];
+          inside = (p.x[b] - p.x[a]) * (y - p.y[a]) - (p.y[b] - p.y[a]) * (x - p.x[a]) >= 0;
+        }
+        if (!inside) continue;
+        bool covered = false;
+        for (std::size_t i = 0; i < p.size() && !covered; ++i)
+          covered = (x - p.x[i]) * (x - p.x[i]) + (y - p.y[i]) * (y - p.y[i]) < p.radius[i] * p.radius[i];
+        sampled += covered ? 0 : h * h;
+      }
+  }
+  EXPECT_GT(faces_void, 0);
+  EXPECT_NEAR(faces_void, sampled, 0.01 * sampled);
+}
+
+}  // namespace
+}  // namespace porodem
