@@ -63,7 +63,8 @@ Handle fresh_attribute(hid_t loc, const std::string& name, hid_t file_type) {
 // Reads a string stored either variable-length (ours) or fixed-length (other tools).
 std::string read_string(hid_t obj, hid_t file_type, bool attribute) {
   const auto read = [&](hid_t mem, void* buf) {
-    return attribute ? H5Aread(obj, mem, buf) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+    return attribute ? H5Aread(obj, mem, buf)
+                     : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
   };
   if (H5Tget_class(file_type) != H5T_STRING) throw Error("expected a string");
   if (check(H5Tis_variable_str(file_type), "inspecting a string type") > 0) {

@@ -109,7 +109,8 @@ bool ResultFile::complete() const { return impl_->complete; }
 const std::string& ResultFile::path() const { return impl_->path; }
 
 std::string ResultFile::kind() const {
-  return guarded(impl_->path, [&] { return hdf5::read_attribute_string(impl_->file.get(), "kind"); });
+  return guarded(impl_->path,
+                 [&] { return hdf5::read_attribute_string(impl_->file.get(), "kind"); });
 }
 
 std::string ResultFile::code_version() const {

@@ -368,9 +368,10 @@ print("ok")
 TEST_F(Hdf5ResultLayout, ReadableWithH5dump) {
   if (std::system("h5dump --version >/dev/null 2>&1") != 0) GTEST_SKIP() << "no h5dump";
   const fs::path out = path_->parent_path() / "h5dump.txt";
-  const std::string cmd = "h5dump -A " + path_->string() + " > " + out.string() +
-                          " 2>&1 && h5dump -d /curve/stress -d /snapshots/001_peak/fluid/pressure " +
-                          path_->string() + " >> " + out.string() + " 2>&1";
+  const std::string file = path_->string();
+  const std::string cmd = "h5dump -A " + file + " > " + out.string() + " 2>&1 && " +
+                          "h5dump -d /curve/stress -d /snapshots/001_peak/fluid/pressure " +
+                          file + " >> " + out.string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(out);
   const std::string dump = read_text(out);
   EXPECT_NE(dump.find("ATTRIBUTE \"complete\""), std::string::npos);
