@@ -185,21 +185,23 @@ std::optional<std::size_t> JobService::cancel_study(std::int64_t id) {
   return n;
 }
 
-void JobService::publish_status(std::int64_t id) {
-  auto r = job(id);
-  if (!r) return;
+JobEvent JobService::status_event(const JobRecord& r) const {
   JobEvent e;
   e.type = "status";
-  e.job_id = id;
-  e.study_id = r->study_id;
-  e.data = {{"id", id},
-            {"study_id", r->study_id ? nlohmann::json(*r->study_id) : nlohmann::json()},
-            {"status", to_string(r->status)},
-            {"progress", progress_to_json(r->progress)},
-            {"error", r->error.empty() ? nlohmann::json() : nlohmann::json(r->error)},
-            {"summary", r->summary},
-            {"reused_from", r->reused_from ? nlohmann::json(*r->reused_from) : nlohmann::json()}};
-  events_.publish(std::move(e));
+  e.job_id = r.id;
+  e.study_id = r.study_id;
+  e.data = {{"id", r.id},
+            {"study_id", r.study_id ? nlohmann::json(*r.study_id) : nlohmann::json()},
+            {"status", to_string(r.status)},
+            {"progress", progress_to_json(r.progress)},
+            {"error", r.error.empty() ? nlohmann::json() : nlohmann::json(r.error)},
+            {"summary", r.summary},
+            {"reused_from", r.reused_from ? nlohmann::json(*r.reused_from) : nlohmann::json()}};
+  return e;
+}
+
+void JobService::publish_status(std::int64_t id) {
+  if (auto r = job(id)) events_.publish(status_event(*r));
 }
 
 bool JobService::on_start(const JobSpec& job) {

@@ -66,6 +66,8 @@ class JobService final : public ExecutionListener {
   const Executor& executor() const { return *executor_; }
   const ServiceOptions& options() const { return options_; }
   std::string result_path(std::int64_t id) const;
+  // The "status" event of a job as it stands (also what followers get first).
+  JobEvent status_event(const JobRecord& job) const;
 
   // ExecutionListener
   bool on_start(const JobSpec& job) override;

@@ -15,10 +15,4 @@ int run_command(const Args&) { return not_yet("run"); }
 int specimen_command(const Args&) { return not_yet("specimen"); }
 int permeability_command(const Args&) { return not_yet("permeability"); }
 int eos_command(const Args&) { return not_yet("eos"); }
-int serve_command(const Args&) { return not_yet("serve"); }
-int submit_command(const Args&) { return not_yet("submit"); }
-int study_command(const Args&) { return not_yet("study"); }
-int status_command(const Args&) { return not_yet("status"); }
-int cancel_command(const Args&) { return not_yet("cancel"); }
-int fetch_command(const Args&) { return not_yet("fetch"); }
 }  // namespace porodem::cli

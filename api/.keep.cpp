@@ -1,1 +1,0 @@
-#include "parameters.hpp"

@@ -1,0 +1,590 @@
+#include "api.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "api/event_stream.hpp"
+#include "jobs/study.hpp"
+#include "solver/parameters.hpp"
+#include "solver/simulation.hpp"
+
+namespace porodem::api {
+namespace {
+
+// A refusal, thrown anywhere below dispatch() and turned into the error JSON there.
+struct ApiError {
+  int status;
+  std::string code, message, field;
+  Headers headers;
+};
+
+[[noreturn]] void refuse(int status, std::string code, std::string message, std::string field = "") {
+  throw ApiError{status, std::move(code), std::move(message), std::move(field), {}};
+}
+
+Response error_response(const ApiError& e) {
+  Response r = Response::json(
+      e.status, {{"error", {{"code", e.code},
+                            {"message", e.message},
+                            {"field", e.field.empty() ? nlohmann::json() : nlohmann::json(e.field)}}}});
+  for (const auto& [k, v] : e.headers) r.headers[k] = v;
+  return r;
+}
+
+int status_of(const InputError& e) {
+  const auto& c = e.code();
+  if (c == "too_many_particles" || c == "too_many_jobs") return 422;
+  if (c == "queue_full") return 429;
+  return 400;
+}
+
+bool is_get(const Request& r) { return r.method == "GET" || r.method == "HEAD"; }
+
+void allow(const Request& r, std::initializer_list<const char*> methods) {
+  std::string list;
+  for (const char* m : methods) {
+    if (r.method == m || (r.method == "HEAD" && std::string_view(m) == "GET")) return;
+    list += (list.empty() ? "" : ", ") + std::string(m);
+  }
+  ApiError e{405, "method_not_allowed", r.method + " is not allowed here; use " + list, "", {}};
+  e.headers["Allow"] = list;
+  throw e;
+}
+
+std::optional<std::int64_t> parse_id(const std::string& s) {
+  if (s.empty() || s.size() > 18) return std::nullopt;
+  std::int64_t v = 0;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size() || v <= 0) return std::nullopt;
+  return v;
+}
+
+std::int64_t require_id(const std::string& s, const char* what) {
+  auto id = parse_id(s);
+  if (!id) refuse(404, std::string(what) + "_not_found", std::string("no ") + what + " \"" + s + "\"");
+  return *id;
+}
+
+std::optional<double> query_number(const Target& t, const std::string& name) {
+  auto it = t.query.find(name);
+  if (it == t.query.end() || it->second.empty()) return std::nullopt;
+  double v = 0;
+  const auto& s = it->second;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v))
+    refuse(400, "invalid_query", name + " must be a number, got \"" + s + "\"", name);
+  return v;
+}
+
+std::int64_t query_count(const Target& t, const std::string& name, std::int64_t fallback,
+                         std::int64_t max) {
+  auto v = query_number(t, name);
+  if (!v) return fallback;
+  if (*v < 0 || *v > static_cast<double>(max) || std::floor(*v) != *v)
+    refuse(400, "invalid_query",
+           name + " must be a whole number in [0, " + std::to_string(max) + "]", name);
+  return static_cast<std::int64_t>(*v);
+}
+
+std::optional<std::int64_t> query_id(const Target& t, const std::string& name) {
+  auto it = t.query.find(name);
+  if (it == t.query.end()) return std::nullopt;
+  auto id = parse_id(it->second);
+  if (!id) refuse(400, "invalid_query", name + " must be a job or study id", name);
+  return id;
+}
+
+bool wants_csv(const Request& r, const Target& t) {
+  auto f = t.query.find("format");
+  if (f != t.query.end()) {
+    if (f->second == "csv") return true;
+    if (f->second == "json") return false;
+    refuse(400, "invalid_query", "format must be json or csv", "format");
+  }
+  return r.header("Accept").find("text/csv") != std::string::npos;
+}
+
+// Nesting deeper than this is refused before parsing (a deep document would exhaust
+// the stack of anything that walks it recursively).
+constexpr int kMaxJsonDepth = 64;
+
+nlohmann::json parse_body(const Request& r) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (char c : r.body) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        refuse(400, "invalid_json", "the body nests deeper than " + std::to_string(kMaxJsonDepth));
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  auto j = nlohmann::json::parse(r.body, nullptr, false);
+  if (j.is_discarded()) refuse(400, "invalid_json", "the body is not valid JSON");
+  if (!j.is_object()) refuse(400, "invalid_json", "the body must be a JSON object");
+  return j;
+}
+
+JobKind take_kind(nlohmann::json& body) {
+  if (!body.contains("kind")) return JobKind::tension;
+  const auto v = body["kind"];
+  body.erase("kind");
+  if (!v.is_string()) refuse(400, "wrong_type", "kind must be a string", "kind");
+  auto k = parse_job_kind(v.get<std::string>());
+  if (!k) refuse(400, "out_of_range", "kind must be \"tension\" or \"permeability\"", "kind");
+  return *k;
+}
+
+bool take_recompute(nlohmann::json& body) {
+  if (!body.contains("recompute")) return false;
+  const auto v = body["recompute"];
+  body.erase("recompute");
+  if (!v.is_boolean()) refuse(400, "wrong_type", "recompute must be true or false", "recompute");
+  return v.get<bool>();
+}
+
+nlohmann::json or_null(const std::string& s) { return s.empty() ? nlohmann::json() : nlohmann::json(s); }
+nlohmann::json or_null(const std::optional<std::int64_t>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json();
+}
+
+std::string study_status(const StatusCounts& c) {
+  if (c.total() == 0) return "succeeded";
+  if (c.queued + c.running > 0)
+    return c.running + c.succeeded + c.failed + c.cancelled > 0 ? "running" : "queued";
+  if (c.succeeded == c.total()) return "succeeded";
+  return c.failed > 0 ? "failed" : "cancelled";
+}
+
+// Comparison time does not depend on where the strings differ (only on their length).
+bool constant_time_equal(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+nlohmann::json parameter_table() {
+  nlohmann::json rows = nlohmann::json::array();
+  const Parameters defaults;
+  for (const auto& f : parameter_fields()) {
+    nlohmann::json row = {{"name", std::string(f.name)},
+                          {"unit", std::string(f.unit)},
+                          {"description", std::string(f.description)},
+                          {"group", std::string(f.group)}};
+    std::visit([&](auto m) { row["default"] = defaults.*m; }, f.member);
+    if (!f.choices.empty()) {
+      row["type"] = "string";
+      for (auto c : f.choices) row["choices"].push_back(std::string(c));
+    } else {
+      row["type"] = std::holds_alternative<std::int64_t Parameters::*>(f.member) ? "integer" : "number";
+      row["min"] = f.min;
+      row["max"] = f.max;
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+nlohmann::json job_to_json(const JobRecord& j) {
+  return {{"id", j.id},
+          {"kind", to_string(j.kind)},
+          {"status", to_string(j.status)},
+          {"progress", progress_to_json(j.progress)},
+          {"params", j.params},
+          {"summary", j.summary},
+          {"error", or_null(j.error)},
+          {"created_at", or_null(j.created_at)},
+          {"started_at", or_null(j.started_at)},
+          {"finished_at", or_null(j.finished_at)},
+          {"study_id", or_null(j.study_id)},
+          {"code_version", j.code_version},
+          {"seed", j.seed},
+          {"reused_from", or_null(j.reused_from)},
+          {"attempts", j.attempts}};
+}
+
+nlohmann::json study_to_json(const StudyRecord& s, const StatusCounts& c,
+                             const std::vector<JobRecord>* jobs) {
+  const auto done = c.succeeded + c.failed + c.cancelled;
+  double fraction = s.job_count ? static_cast<double>(done) / static_cast<double>(s.job_count) : 1.0;
+  nlohmann::json out = {
+      {"id", s.id},
+      {"kind", to_string(s.kind)},
+      {"status", study_status(c)},
+      {"base", s.base},
+      {"sweep", s.sweep},
+      {"job_count", s.job_count},
+      {"counts", {{"queued", c.queued}, {"running", c.running}, {"succeeded", c.succeeded},
+                  {"failed", c.failed}, {"cancelled", c.cancelled}}},
+      {"created_at", s.created_at}};
+  if (jobs) {
+    double running_part = 0;
+    nlohmann::json ids = nlohmann::json::array();
+    for (const auto& j : *jobs) {
+      ids.push_back(j.id);
+      if (j.status == JobStatus::running) running_part += j.progress.fraction;
+    }
+    if (s.job_count) fraction += running_part / static_cast<double>(s.job_count);
+    out["job_ids"] = ids;
+  }
+  out["progress"] = {{"fraction", std::min(1.0, fraction)}};
+  return out;
+}
+
+Api::Api(JobService& service, ApiOptions options) : service_(service), options_(std::move(options)) {}
+
+Response Api::dispatch(const Request& request) {
+  Response r;
+  try {
+    r = route(request);
+  } catch (const ApiError& e) {
+    r = error_response(e);
+  } catch (const InputError& e) {
+    ApiError a{status_of(e), e.code(), e.what(), e.field(), {}};
+    if (e.code() == "queue_full") a.headers["Retry-After"] = "10";
+    r = error_response(a);
+  } catch (const ResultFileError& e) {
+    using R = ResultFileError::Reason;
+    const int status = e.reason() == R::invalid ? 500 : e.reason() == R::incomplete ? 409 : 404;
+    const char* code = e.reason() == R::not_found  ? "not_found"
+                       : e.reason() == R::missing  ? "result_missing"
+                       : e.reason() == R::incomplete ? "result_incomplete"
+                                                     : "result_unreadable";
+    r = error_response(ApiError{status, code, e.what(), "", {}});
+  } catch (const std::exception& e) {
+    r = error_response(ApiError{500, "internal", e.what(), "", {}});
+  }
+  (r.status >= 500 ? responses_5xx_ : r.status >= 400 ? responses_4xx_ : responses_2xx_)++;
+  return r;
+}
+
+Response Api::route(const Request& request) {
+  const Target target = parse_target(request.target);
+  const auto seg = split_path(target.path);
+
+  const bool mutating = request.method == "POST" || request.method == "PUT" ||
+                        request.method == "PATCH" || request.method == "DELETE";
+  if (mutating && !options_.token.empty()) {
+    const std::string auth = request.header("Authorization");
+    const std::string prefix = "Bearer ";
+    if (auth.rfind(prefix, 0) != 0 ||
+        !constant_time_equal(std::string_view(auth).substr(prefix.size()), options_.token)) {
+      ApiError e{401, "unauthorized", "this request needs the header Authorization: Bearer <token>",
+                 "", {}};
+      e.headers["WWW-Authenticate"] = "Bearer";
+      throw e;
+    }
+  }
+  if (request.body.size() > options_.max_body_bytes)
+    refuse(413, "body_too_large",
+           "the body is " + std::to_string(request.body.size()) + " bytes; the limit is " +
+               std::to_string(options_.max_body_bytes));
+
+  if (seg.size() == 1 && seg[0] == "healthz") {
+    allow(request, {"GET"});
+    return health();
+  }
+  if (seg.size() == 1 && seg[0] == "metrics") {
+    allow(request, {"GET"});
+    return metrics();
+  }
+  if (seg.size() < 3 || seg[0] != "api" || seg[1] != "v1")
+    refuse(404, "not_found", "no route " + target.path);
+  const std::string& what = seg[2];
+  if (what == "jobs") {
+    if (seg.size() == 3) return jobs_collection(request, target);
+    return job_resource(request, target, seg);
+  }
+  if (what == "studies") {
+    if (seg.size() == 3) return studies_collection(request, target);
+    return study_resource(request, target, seg);
+  }
+  if (seg.size() == 3 && what == "events") {
+    allow(request, {"GET"});
+    return events(target);
+  }
+  if (seg.size() == 3 && what == "openapi.json") {
+    allow(request, {"GET"});
+    return Response::json(200, openapi_document());
+  }
+  if (seg.size() == 3 && what == "parameters") {
+    allow(request, {"GET"});
+    return Response::json(200, {{"fields", parameter_table()},
+                                {"limits", {{"max_particles_per_job", kMaxParticlesPerJob},
+                                            {"max_jobs_per_study", service_.options().max_jobs_per_study},
+                                            {"max_queue", service_.options().max_queue},
+                                            {"max_body_bytes", options_.max_body_bytes}}}});
+  }
+  refuse(404, "not_found", "no route " + target.path);
+}
+
+Response Api::jobs_collection(const Request& r, const Target& t) {
+  allow(r, {"GET", "POST"});
+  if (is_get(r)) {
+    JobFilter f;
+    if (auto it = t.query.find("status"); it != t.query.end()) {
+      f.status = parse_job_status(it->second);
+      if (!f.status)
+        refuse(400, "invalid_query",
+               "status must be queued, running, succeeded, failed or cancelled", "status");
+    }
+    f.study_id = query_id(t, "study");
+    f.limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
+    f.offset = query_count(t, "offset", 0, INT64_MAX / 2);
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& j : service_.jobs(f)) list.push_back(job_to_json(j));
+    JobFilter all = f;
+    return Response::json(200, {{"jobs", list},
+                                {"total", service_.store().count_jobs(all)},
+                                {"limit", f.limit},
+                                {"offset", f.offset}});
+  }
+  nlohmann::json body = parse_body(r);
+  const JobKind kind = take_kind(body);
+  const bool recompute = take_recompute(body);
+  const JobRecord job = service_.submit(kind, body, recompute);
+  Response out = Response::json(201, job_to_json(job));
+  out.headers["Location"] = "/api/v1/jobs/" + std::to_string(job.id);
+  return out;
+}
+
+ResultFile Api::result_of(const JobRecord& job) {
+  if (job.kind != JobKind::tension || job.result_path.empty()) {
+    if (job.status == JobStatus::succeeded)
+      refuse(404, "no_result_file", "job " + std::to_string(job.id) + " (" +
+                                        std::string(to_string(job.kind)) + ") writes no result file");
+  }
+  if (job.status != JobStatus::succeeded)
+    refuse(409, "not_ready", "job " + std::to_string(job.id) + " is " +
+                                 std::string(to_string(job.status)) +
+                                 "; results are served once it has succeeded");
+  std::lock_guard lock(results_mutex_);
+  for (auto it = results_.begin(); it != results_.end(); ++it)
+    if (it->first == job.result_path) {
+      results_.splice(results_.begin(), results_, it);
+      return results_.front().second;
+    }
+  ResultFile f = ResultFile::open(job.result_path);
+  if (!f.complete())
+    refuse(409, "result_incomplete", "the result of job " + std::to_string(job.id) + " is incomplete");
+  results_.emplace_front(job.result_path, f);
+  constexpr std::size_t kOpenFiles = 32;
+  if (results_.size() > kOpenFiles) results_.pop_back();
+  return f;
+}
+
+Response Api::job_resource(const Request& r, const Target& t, const std::vector<std::string>& seg) {
+  const std::int64_t id = require_id(seg[3], "job");
+  auto job = service_.job(id);
+  auto require_job = [&] {
+    if (!job) refuse(404, "job_not_found", "no job " + std::to_string(id));
+  };
+  if (seg.size() == 4) {
+    allow(r, {"GET", "DELETE"});
+    require_job();
+    if (is_get(r)) return Response::json(200, job_to_json(*job));
+    switch (service_.cancel_job(id)) {
+      case CancelOutcome::not_found: refuse(404, "job_not_found", "no job " + std::to_string(id));
+      case CancelOutcome::already_finished:
+        refuse(409, "already_finished",
+               "job " + std::to_string(id) + " has already " +
+                   std::string(to_string(service_.job(id)->status)));
+      case CancelOutcome::cancelled: break;
+    }
+    return Response::json(200, job_to_json(*service_.job(id)));
+  }
+  const std::string& sub = seg[4];
+  const bool known = (seg.size() == 5 && (sub == "curve" || sub == "breaks" || sub == "snapshots" ||
+                                          sub == "result.h5" || sub == "force_network" ||
+                                          sub == "specimen")) ||
+                     (seg.size() == 6 && sub == "snapshots");
+  if (!known) refuse(404, "not_found", "no route " + t.path);
+  allow(r, {"GET"});
+  require_job();
+  ResultFile result = result_of(*job);
+  if (sub == "curve") {
+    if (wants_csv(r, t)) {
+      Response out = Response::text(200, result.curve_csv(), "text/csv; charset=utf-8");
+      out.headers["Content-Disposition"] =
+          "attachment; filename=\"job-" + std::to_string(id) + "-curve.csv\"";
+      return out;
+    }
+    nlohmann::json c = result.curve();
+    c["job_id"] = id;
+    return Response::json(200, c);
+  }
+  if (sub == "breaks") {
+    // The query is in percent, like every strain the API shows; the file stores fractions.
+    const double lo = query_number(t, "min_strain").value_or(-INFINITY);
+    const double hi = query_number(t, "max_strain").value_or(INFINITY);
+    if (lo > hi) refuse(400, "invalid_query", "min_strain must not exceed max_strain", "min_strain");
+    nlohmann::json b = result.breaks(lo / 100.0, hi / 100.0);
+    b["job_id"] = id;
+    b["min_strain_percent"] = std::isfinite(lo) ? nlohmann::json(lo) : nlohmann::json();
+    b["max_strain_percent"] = std::isfinite(hi) ? nlohmann::json(hi) : nlohmann::json();
+    return Response::json(200, b);
+  }
+  if (sub == "snapshots" && seg.size() == 5)
+    return Response::json(200, {{"job_id", id}, {"snapshots", result.snapshot_list()}});
+  if (sub == "snapshots") {
+    nlohmann::json s = result.snapshot(seg[5]);
+    s["job_id"] = id;
+    return Response::json(200, s);
+  }
+  if (sub == "force_network") {
+    nlohmann::json f = result.force_network();
+    f["job_id"] = id;
+    return Response::json(200, f);
+  }
+  if (sub == "specimen") {
+    nlohmann::json s = result.specimen();
+    s["job_id"] = id;
+    return Response::json(200, s);
+  }
+  Response out;
+  out.content_type = "application/x-hdf5";
+  out.file_path = job->result_path;
+  out.headers["Content-Disposition"] = "attachment; filename=\"job-" + std::to_string(id) + ".h5\"";
+  return out;
+}
+
+Response Api::studies_collection(const Request& r, const Target& t) {
+  allow(r, {"GET", "POST"});
+  if (is_get(r)) {
+    const auto limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
+    const auto offset = query_count(t, "offset", 0, INT64_MAX / 2);
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& s : service_.store().studies(limit, offset))
+      list.push_back(study_to_json(s, service_.store().status_counts(s.id), nullptr));
+    return Response::json(200, {{"studies", list},
+                                {"total", service_.store().count_studies()},
+                                {"limit", limit},
+                                {"offset", offset}});
+  }
+  nlohmann::json body = parse_body(r);
+  const JobKind kind = take_kind(body);
+  const bool recompute = take_recompute(body);
+  for (const auto& [k, v] : body.items())
+    if (k != "base" && k != "sweep")
+      refuse(400, "unknown_field",
+             "unknown field \"" + k + "\" in a study (base, sweep, kind, recompute)", k);
+  if (!body.contains("sweep")) refuse(400, "invalid_value", "a study needs a sweep", "sweep");
+  const nlohmann::json base = body.value("base", nlohmann::json::object());
+  const StudyCreated created = service_.submit_study(kind, base, body["sweep"], recompute);
+  std::vector<JobRecord> jobs = service_.jobs(
+      JobFilter{std::nullopt, created.study.id, INT64_MAX, 0});
+  nlohmann::json out = study_to_json(created.study, service_.store().status_counts(created.study.id), &jobs);
+  out["reused"] = created.reused;
+  Response resp = Response::json(201, out);
+  resp.headers["Location"] = "/api/v1/studies/" + std::to_string(created.study.id);
+  return resp;
+}
+
+Response Api::study_resource(const Request& r, const Target& t, const std::vector<std::string>& seg) {
+  const std::int64_t id = require_id(seg[3], "study");
+  const bool known = seg.size() == 4 || (seg.size() == 5 && seg[4] == "summary");
+  if (!known) refuse(404, "not_found", "no route " + t.path);
+  if (seg.size() == 4) allow(r, {"GET", "DELETE"});
+  else allow(r, {"GET"});
+  auto study = service_.store().study(id);
+  if (!study) refuse(404, "study_not_found", "no study " + std::to_string(id));
+  std::size_t cancelled = 0;
+  if (r.method == "DELETE") cancelled = service_.cancel_study(id).value_or(0);
+  const auto jobs = service_.jobs(JobFilter{std::nullopt, id, INT64_MAX, 0});
+  if (seg.size() == 5) {
+    const auto summary = study_summary(*study, jobs);
+    if (wants_csv(r, t)) {
+      Response out = Response::text(200, study_summary_csv(summary), "text/csv; charset=utf-8");
+      out.headers["Content-Disposition"] =
+          "attachment; filename=\"study-" + std::to_string(id) + "-summary.csv\"";
+      return out;
+    }
+    return Response::json(200, summary);
+  }
+  nlohmann::json out = study_to_json(*study, service_.store().status_counts(id), &jobs);
+  if (r.method == "DELETE") out["cancelled"] = cancelled;
+  return Response::json(200, out);
+}
+
+Response Api::events(const Target& t) {
+  const auto job = query_id(t, "job");
+  const auto study = query_id(t, "study");
+  if (job && !service_.job(*job)) refuse(404, "job_not_found", "no job " + std::to_string(*job));
+  if (study && !service_.store().study(*study))
+    refuse(404, "study_not_found", "no study " + std::to_string(*study));
+  // Subscribe before reading the state, so that nothing falls between the two.
+  auto subscription = service_.events().subscribe(job, study);
+  std::vector<JobEvent> initial;
+  if (job) {
+    initial.push_back(service_.status_event(*service_.job(*job)));
+  } else {
+    JobFilter f{study ? std::nullopt : std::optional(JobStatus::running), study, INT64_MAX, 0};
+    for (const auto& j : service_.jobs(f)) initial.push_back(service_.status_event(j));
+  }
+  Response r;
+  r.content_type = "text/event-stream";
+  r.headers["Cache-Control"] = "no-cache";
+  r.events = std::make_shared<EventStream>(std::move(subscription), std::move(initial));
+  return r;
+}
+
+Response Api::health() {
+  nlohmann::json h = {{"status", "ok"},
+                      {"version", code_version()},
+                      {"schema_version", service_.store().schema_version()},
+                      {"workers", service_.executor().workers()},
+                      {"running", service_.executor().running()},
+                      {"queued", service_.executor().queued()}};
+  return Response::json(200, h);
+}
+
+Response Api::metrics() {
+  const StoreMetrics m = service_.store().metrics();
+  std::string s;
+  auto metric = [&](const char* name, const char* type, const char* help) {
+    s += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n";
+  };
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  metric("porodem_queue_depth", "gauge", "Jobs queued, waiting for a worker.");
+  s += "porodem_queue_depth " + std::to_string(m.counts.queued) + "\n";
+  metric("porodem_jobs_running", "gauge", "Jobs running now.");
+  s += "porodem_jobs_running " + std::to_string(m.counts.running) + "\n";
+  metric("porodem_workers", "gauge", "Worker threads of the local executor.");
+  s += "porodem_workers " + std::to_string(service_.executor().workers()) + "\n";
+  metric("porodem_jobs_finished_total", "counter", "Jobs finished, by final status (all time).");
+  s += "porodem_jobs_finished_total{status=\"succeeded\"} " + std::to_string(m.counts.succeeded) + "\n";
+  s += "porodem_jobs_finished_total{status=\"failed\"} " + std::to_string(m.counts.failed) + "\n";
+  s += "porodem_jobs_finished_total{status=\"cancelled\"} " + std::to_string(m.counts.cancelled) + "\n";
+  metric("porodem_jobs_failed_total", "counter", "Jobs that failed (all time).");
+  s += "porodem_jobs_failed_total " + std::to_string(m.counts.failed) + "\n";
+  metric("porodem_job_duration_seconds", "histogram",
+         "Wall time of computed (not reused) succeeded jobs.");
+  for (std::size_t i = 0; i < m.duration_bucket_le.size(); ++i)
+    s += "porodem_job_duration_seconds_bucket{le=\"" + num(m.duration_bucket_le[i]) + "\"} " +
+         std::to_string(m.duration_bucket_count[i]) + "\n";
+  s += "porodem_job_duration_seconds_bucket{le=\"+Inf\"} " + std::to_string(m.duration_count) + "\n";
+  s += "porodem_job_duration_seconds_sum " + num(m.duration_sum_s) + "\n";
+  s += "porodem_job_duration_seconds_count " + std::to_string(m.duration_count) + "\n";
+  metric("porodem_event_subscribers", "gauge", "Open event streams.");
+  s += "porodem_event_subscribers " + std::to_string(service_.events().subscribers()) + "\n";
+  metric("porodem_http_responses_total", "counter", "API responses by status class (this process).");
+  s += "porodem_http_responses_total{class=\"2xx\"} " + std::to_string(responses_2xx_.load()) + "\n";
+  s += "porodem_http_responses_total{class=\"4xx\"} " + std::to_string(responses_4xx_.load()) + "\n";
+  s += "porodem_http_responses_total{class=\"5xx\"} " + std::to_string(responses_5xx_.load()) + "\n";
+  return Response::text(200, s, "text/plain; version=0.0.4; charset=utf-8");
+}
+
+}  // namespace porodem::api

@@ -1,0 +1,60 @@
+// The REST API of the service: dispatch(request) -> response, no sockets. Routes, JSON
+// shapes, validation and refusals (docs/API.md); every refusal is
+// {"error": {"code", "message", "field"}} with a 4xx status.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <list>
+#include <mutex>
+#include <string>
+#include <utility>
+
+#include "api/http_message.hpp"
+#include "jobs/job_service.hpp"
+#include "jobs/result_file.hpp"
+
+namespace porodem::api {
+
+struct ApiOptions {
+  std::string token;                       // empty: no authentication
+  std::size_t max_body_bytes = 1 << 20;    // 1 MiB
+  std::size_t max_list = 1000;             // largest ?limit= of a list
+};
+
+class Api {
+ public:
+  Api(JobService& service, ApiOptions options);
+
+  Response dispatch(const Request& request);
+
+  const ApiOptions& options() const { return options_; }
+
+ private:
+  struct Route;
+  Response route(const Request& request);
+  Response jobs_collection(const Request& r, const Target& t);
+  Response job_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
+  Response studies_collection(const Request& r, const Target& t);
+  Response study_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
+  Response events(const Target& t);
+  Response metrics();
+  Response health();
+  ResultFile result_of(const JobRecord& job);
+
+  JobService& service_;
+  ApiOptions options_;
+  // Opened result files (immutable once complete): a curve request skips the HDF5 open.
+  std::mutex results_mutex_;
+  std::list<std::pair<std::string, ResultFile>> results_;
+  std::atomic<std::uint64_t> responses_2xx_{0}, responses_4xx_{0}, responses_5xx_{0};
+};
+
+// JSON of a job and of a study, as every route shows them.
+nlohmann::json job_to_json(const JobRecord& job);
+nlohmann::json study_to_json(const StudyRecord& study, const StatusCounts& counts,
+                             const std::vector<JobRecord>* jobs);
+// The OpenAPI 3 document of this API (parameters from parameters_schema()).
+nlohmann::json openapi_document();
+
+}  // namespace porodem::api

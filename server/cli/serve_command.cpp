@@ -1,0 +1,140 @@
+// `porodem serve`: the job service. The SQLite store and result files under --data, a pool
+// of --workers worker threads, the REST API and the web front end over HTTP.
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include <pthread.h>
+
+#include "api/api.hpp"
+#include "cli/commands.hpp"
+#include "cli/parameter_flags.hpp"
+#include "http/http_server.hpp"
+#include "jobs/local_executor.hpp"
+#include "jobs/solver_runner.hpp"
+#include "solver/simulation.hpp"
+
+#ifndef PORODEM_WEB_DIR
+#define PORODEM_WEB_DIR ""
+#endif
+
+namespace porodem::cli {
+namespace {
+
+const char* kServeUsage = R"(usage: porodem serve [--host H] [--port N] [--data DIR] [--workers N] [--token T] [--web DIR]
+
+  --host H      address to listen on (env PORODEM_HOST, default 127.0.0.1). Any address
+                other than loopback needs --token: the service refuses to start without it.
+  --port N      TCP port (env PORODEM_PORT, default 8080; 0 = any free port, printed)
+  --data DIR    SQLite database and result files (env PORODEM_DATA, default ./data)
+  --workers N   jobs run at once (env PORODEM_WORKERS, default: the number of cores)
+  --token T     bearer token required by every POST and DELETE (env PORODEM_TOKEN)
+  --web DIR     the web front end's files (env PORODEM_WEB, default the built bundle)
+
+Stops on SIGINT or SIGTERM: running jobs are interrupted and run again on the next start.
+)";
+
+std::string setting(const std::map<std::string, std::string>& flags, const std::string& name,
+                    const char* env, const std::string& fallback) {
+  if (auto it = flags.find(name); it != flags.end()) return it->second;
+  if (const char* v = std::getenv(env); v && *v) return v;
+  return fallback;
+}
+
+long whole_number(const std::string& text, const char* what, long lo, long hi) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < lo || v > hi)
+    throw UsageError(std::string(what) + " must be a whole number in [" + std::to_string(lo) +
+                     ", " + std::to_string(hi) + "], got \"" + text + "\"");
+  return v;
+}
+
+bool is_loopback(const std::string& host) {
+  return host.rfind("127.", 0) == 0 || host == "::1" || host == "localhost";
+}
+
+}  // namespace
+
+int serve_command(const Args& args) {
+  return guarded("serve", [&]() -> int {
+    std::map<std::string, std::string> flags;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      std::string a = args[i];
+      if (a == "--help" || a == "-h") {
+        std::cout << kServeUsage;
+        return 0;
+      }
+      if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument \"" + a + "\"");
+      std::string name = a.substr(2), value;
+      if (auto eq = name.find('='); eq != std::string::npos) {
+        value = name.substr(eq + 1);
+        name = name.substr(0, eq);
+      } else {
+        if (i + 1 >= args.size()) throw UsageError("flag --" + name + " needs a value");
+        value = args[++i];
+      }
+      if (name != "host" && name != "port" && name != "data" && name != "workers" &&
+          name != "token" && name != "web")
+        throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
+      flags[name] = value;
+    }
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    std::string host = setting(flags, "host", "PORODEM_HOST", "127.0.0.1");
+    if (host == "localhost") host = "127.0.0.1";
+    const auto port = static_cast<unsigned short>(
+        whole_number(setting(flags, "port", "PORODEM_PORT", "8080"), "--port", 0, 65535));
+    const std::string data = setting(flags, "data", "PORODEM_DATA", "./data");
+    const auto workers = static_cast<std::size_t>(whole_number(
+        setting(flags, "workers", "PORODEM_WORKERS", std::to_string(cores)), "--workers", 1, 1024));
+    const std::string token = setting(flags, "token", "PORODEM_TOKEN", "");
+    const std::string web = setting(flags, "web", "PORODEM_WEB", PORODEM_WEB_DIR);
+    if (!is_loopback(host) && token.empty())
+      throw UsageError("refusing to listen on " + host +
+                       " without --token: jobs could be submitted and cancelled by anyone on "
+                       "the network (set --token or PORODEM_TOKEN)");
+
+    // Signals are taken by sigwait() below, never by a worker or I/O thread.
+    sigset_t signals;
+    sigemptyset(&signals);
+    sigaddset(&signals, SIGINT);
+    sigaddset(&signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+    ServiceOptions service_options;
+    service_options.data_dir = data;
+    JobService service(service_options,
+                       std::make_unique<LocalExecutor>(workers, solver_runner(), hdf5_sinks()));
+    api::Api api(service, api::ApiOptions{token});
+
+    server::ServerOptions server_options;
+    server_options.host = host;
+    server_options.port = port;
+    server_options.web_dir = web;
+    server_options.handler_threads = std::max<std::size_t>(4, cores);
+    server::HttpServer http(server_options,
+                            [&api](const api::Request& r) { return api.dispatch(r); });
+    http.start();
+    service.start();
+
+    const bool has_web = !web.empty() && std::filesystem::exists(std::filesystem::path(web) / "index.html");
+    std::cout << "porodem " << code_version() << ": listening on http://"
+              << (host.find(':') != std::string::npos ? "[" + host + "]" : host) << ":"
+              << http.port() << "/ (data " << data << ", " << workers << " workers"
+              << (token.empty() ? "" : ", token required for POST and DELETE")
+              << (has_web ? ", web " + web : ", no web front end at " + web) << ")" << std::endl;
+
+    int signal = 0;
+    sigwait(&signals, &signal);
+    std::cout << "porodem: " << (signal == SIGINT ? "SIGINT" : "SIGTERM")
+              << ", stopping (running jobs will run again on the next start)" << std::endl;
+    http.stop();
+    service.stop();
+    return 0;
+  });
+}
+
+}  // namespace porodem::cli
