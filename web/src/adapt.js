@@ -237,6 +237,7 @@ export function snapshotList(json) {
       strain_percent: Number(field(s, [['strain_percent', 1], ['strain', 100]], strainFromLabel(String(name)))),
       stress_mpa: Number(field(s, [['stress_mpa', 1], ['stress', 1e-6]], NaN)),
       time_s: Number(field(s, [['time_s', 1], ['time', 1]], NaN)),
+      fluid: typeof s.fluid === 'boolean' ? s.fluid : null,
     };
   }).sort((a, b) => (a.strain_percent || 0) - (b.strain_percent || 0));
 }

@@ -362,8 +362,9 @@ export function jobPage(root, id) {
     fluidView = new FluidView();
     st.views.fluid = fluidView;
     const peak = nearestSnapshot(NaN);
+    const withFluid = st.snapshots.filter((s) => s.fluid !== false);
     const sel = h('select', { id: 'fluid-snap', onchange: () => showFluid(sel.value) },
-      st.snapshots.map((s) => h('option', { value: s.name, selected: s === peak }, `${s.label || s.name} (ε_y ${num(s.strain_percent, 4)} %)`)));
+      withFluid.map((s) => h('option', { value: s.name, selected: s === peak }, `${s.label || s.name} (ε_y ${num(s.strain_percent, 4)} %)`)));
     const qty = h('select', { id: 'fluid-qty', onchange: () => { fluidView.setQuantity(qty.value); legend(); } },
       h('option', { value: 'pressure_mpa' }, 'pore pressure [MPa]'), h('option', { value: 'liquid_fraction' }, 'liquid fraction [-]'));
     const vec = h('input', { type: 'checkbox', id: 'fluid-vectors', checked: true, onchange: () => fluidView.setVectors(vec.checked) });
