@@ -5,7 +5,8 @@
 //   seed 2xxx: three lines on stderr, exit status 3
 //   seed 3xxx: runs for a minute (to be cancelled or killed)
 //   seed 4xxx: no progress file, but porodem run's progress line on stderr; success after 2 s
-// The real binary runs through the executor in tests/server/slurm_service_test.cpp.
+// RealRunsMatchTheLocalExecutor runs the real porodem binary (tiny specimens) through both
+// executors and compares the summaries.
 // Where Slurm cannot start, every test here says why and skips.
 #include <gtest/gtest.h>
 
@@ -24,7 +25,10 @@
 #include <unistd.h>
 
 #include "jobs/job_service.hpp"
+#include "jobs/local_executor.hpp"
+#include "jobs/result_file.hpp"
 #include "jobs/slurm_executor.hpp"
+#include "jobs/solver_runner.hpp"
 
 namespace porodem {
 namespace {
@@ -417,6 +421,59 @@ TEST_F(SlurmExecutorTest, ServiceRestartMidStudyLosesAndDuplicatesNothing) {
     arrays.insert(now.substr(0, now.find('_')));
   }
   EXPECT_EQ(arrays.size(), 1u);
+}
+
+// A summary without the figures that measure the machine rather than the run.
+nlohmann::json physics_of(nlohmann::json summary) {
+  for (const char* k : {"wall_s", "wall_dem_s", "wall_fluid_s", "wall_remesh_s"}) summary.erase(k);
+  return summary;
+}
+
+// Runs a study through one service and returns each job's summary, by seed.
+std::map<std::int64_t, nlohmann::json> run_study(const fs::path& data, std::unique_ptr<Executor> ex,
+                                                 std::map<std::int64_t, std::string>* results) {
+  ServiceOptions options;
+  options.data_dir = data.string();
+  JobService service(options, std::move(ex));
+  service.start();
+  const nlohmann::json base = {{"width_mm", 8},           {"height_mm", 8},
+                               {"notch_depth_mm", 1.0},   {"max_strain_percent", 0.03},
+                               {"snapshot_interval_strain_percent", 0.01}};
+  const auto created = service.submit_study(JobKind::tension, base, {{"seed", {1, 2, 3}}}, true);
+  const bool done = wait_for([&] {
+    const auto c = service.store().status_counts();
+    return c.succeeded + c.failed + c.cancelled == 3;
+  }, 120s);
+  std::map<std::int64_t, nlohmann::json> out;
+  EXPECT_TRUE(done);
+  for (auto id : created.job_ids) {
+    const auto job = service.store().job(id).value();
+    EXPECT_EQ(job.status, JobStatus::succeeded) << job.error;
+    out[job.seed] = job.summary;
+    if (results) (*results)[job.seed] = job.result_path;
+  }
+  return out;
+}
+
+TEST_F(SlurmExecutorTest, RealRunsMatchTheLocalExecutor) {
+  const auto help = run_process({PORODEM_BINARY, "run", "--help"}, 30);
+  if (help.exit_status != 0) GTEST_SKIP() << PORODEM_BINARY << " run is not available: " << help.err;
+  settings_.porodem_binary = PORODEM_BINARY;
+  settings_.array_throttle = 2;
+  std::map<std::int64_t, std::string> files;
+  const auto on_slurm = run_study(dir_ / "slurm-data", std::make_unique<SlurmExecutor>(settings_), &files);
+  const auto local = run_study(dir_ / "local-data",
+                               std::make_unique<LocalExecutor>(2, solver_runner(), hdf5_sinks()), nullptr);
+  ASSERT_EQ(on_slurm.size(), 3u);
+  ASSERT_EQ(local.size(), 3u);
+  for (const auto& [seed, summary] : local) {
+    ASSERT_TRUE(summary.contains("tensile_strength_mpa")) << summary.dump();
+    EXPECT_EQ(physics_of(on_slurm.at(seed)), physics_of(summary)) << "seed " << seed;
+    // The result in the shared folder is complete and says the same.
+    const ResultFile f = ResultFile::open(files.at(seed));
+    EXPECT_EQ(physics_of(f.summary()), physics_of(summary));
+    EXPECT_EQ(files.at(seed).rfind(settings_.results_dir.string(), 0), 0u) << files.at(seed);
+  }
 }
 
 }  // namespace
