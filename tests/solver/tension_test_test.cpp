@@ -1,0 +1,221 @@
+// The tension test end to end on small specimens: what it reports, determinism (same seed,
+// any thread count: the same bits), dt convergence, cancellation and CSV-given specimens.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <set>
+
+#include "model_parameters.hpp"
+#include "simulation.hpp"
+#include "solver/test_support.hpp"
+
+namespace porodem {
+namespace {
+
+Parameters small_dynamic() {
+  const auto& ref = test::reference()["tension"];
+  Parameters p;
+  p.width_mm = ref["width_mm"].get<double>();
+  p.height_mm = p.width_mm;
+  p.strain_rate_per_s = ref["strain_rate_per_s"].get<double>();
+  p.seed = 2;
+  return p;
+}
+
+test::MemorySink run(const Parameters& p, const Specimen* given = nullptr) {
+  test::MemorySink sink;
+  run_tension_test(p, given, sink, RunControl{});
+  return sink;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+void expect_identical(const test::MemorySink& a, const test::MemorySink& b) {
+  ASSERT_EQ(a.curve.size(), b.curve.size());
+  for (std::size_t k = 0; k < a.curve.size(); ++k) {
+    ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
+    ASSERT_EQ(a.curve[k].kinetic_energy, b.curve[k].kinetic_energy) << k;
+  }
+  ASSERT_EQ(a.breaks.size(), b.breaks.size());
+  for (std::size_t k = 0; k < a.breaks.size(); ++k) {
+    EXPECT_EQ(a.breaks[k].bond, b.breaks[k].bond);
+    EXPECT_EQ(a.breaks[k].time, b.breaks[k].time);
+  }
+  const Snapshot* fa = a.find("final");
+  const Snapshot* fb = b.find("final");
+  ASSERT_TRUE(fa && fb);
+  EXPECT_TRUE(same_bits(fa->x, fb->x));
+  EXPECT_TRUE(same_bits(fa->y, fb->y));
+  EXPECT_TRUE(same_bits(fa->rotation, fb->rotation));
+  EXPECT_EQ(a.summary.tensile_strength, b.summary.tensile_strength);
+  EXPECT_EQ(a.summary.steps, b.summary.steps);
+}
+
+TEST(TensionTest, ReportsEverything) {
+  const Parameters p = small_dynamic();
+  const test::MemorySink s = run(p);
+  ASSERT_TRUE(s.begun);
+  ASSERT_TRUE(s.finished);
+  const RunHeader& h = s.header;
+  EXPECT_EQ(h.kind, "tension");
+  EXPECT_EQ(h.parameters, to_json(p));
+  EXPECT_EQ(h.code_version, code_version());
+  EXPECT_EQ(h.x.size(), static_cast<std::size_t>(s.summary.particles));
+  EXPECT_EQ(h.bond_a.size(), static_cast<std::size_t>(s.summary.bonds));
+  EXPECT_EQ(h.bond_u0.size(), h.bond_a.size());
+  EXPECT_EQ(h.bond_tensile_limit.size(), h.bond_a.size());
+  EXPECT_EQ(h.bond_shear_limit.size(), h.bond_a.size());
+  for (std::size_t k = 0; k < h.bond_a.size(); ++k) {
+    EXPECT_LT(h.bond_a[k], h.bond_b[k]);
+    EXPECT_GT(h.bond_u0[k], 0.0);
+  }
+  EXPECT_NEAR(h.width, 0.02, 1e-15);
+  EXPECT_NEAR(h.thickness, 1.4e-3, 1e-15);
+  EXPECT_GT(h.dt, 0.0);
+  EXPECT_EQ(h.dt, s.summary.dt);
+
+  // Curve: strictly increasing time, starts at 0, strain = rate t, counts match the breaks.
+  ASSERT_GT(s.curve.size(), 10u);
+  EXPECT_EQ(s.curve.front().time, 0.0);
+  for (std::size_t k = 1; k < s.curve.size(); ++k) EXPECT_GT(s.curve[k].time, s.curve[k - 1].time);
+  for (const auto& c : s.curve) EXPECT_NEAR(c.strain, p.strain_rate_per_s * c.time, 1e-15);
+  const auto& last = s.curve.back();
+  EXPECT_EQ(static_cast<std::size_t>(last.broken_tension + last.broken_shear), s.breaks.size());
+  for (const auto& b : s.breaks) {
+    EXPECT_EQ(h.bond_a[b.bond], b.particle_a);
+    EXPECT_EQ(h.bond_b[b.bond], b.particle_b);
+    EXPECT_TRUE(b.mode == BreakMode::tension || b.mode == BreakMode::shear);
+  }
+  // The curve holds the peak itself.
+  double curve_max = 0;
+  for (const auto& c : s.curve) curve_max = std::max(curve_max, c.stress);
+  EXPECT_EQ(curve_max, s.summary.tensile_strength);
+
+  // Snapshots.
+  std::set<std::string> labels;
+  for (const auto& snap : s.snapshots) labels.insert(snap.label);
+  for (const char* want : {"initial", "strain_0.0050pct", "pre_peak", "peak", "post_peak", "final"})
+    EXPECT_TRUE(labels.count(want)) << want;
+  const Snapshot* peak = s.find("peak");
+  ASSERT_NE(peak, nullptr);
+  const double tol = test::reference()["tension"]["peak_snapshot_rel_tolerance"].get<double>();
+  EXPECT_NEAR(peak->stress, s.summary.tensile_strength, tol * s.summary.tensile_strength);
+  EXPECT_LT(s.find("pre_peak")->time, peak->time);
+  EXPECT_GT(s.find("post_peak")->time, peak->time);
+  EXPECT_EQ(peak->bond_intact.size(), h.bond_a.size());
+  const Snapshot* initial = s.find("initial");
+  for (std::size_t i = 0; i < initial->ux.size(); ++i) EXPECT_EQ(initial->ux[i], 0.0);
+  ASSERT_EQ(s.networks.size(), 1u);
+  EXPECT_EQ(s.networks[0].time, peak->time);
+  EXPECT_GT(s.networks[0].particle_a.size(), h.bond_a.size() / 2);
+
+  // Summary.
+  const Summary& m = s.summary;
+  EXPECT_GT(m.tensile_strength, 0.5e6);
+  EXPECT_GT(m.strain_at_peak, 0.0);
+  EXPECT_GT(m.elastic_modulus, 1e9);
+  EXPECT_GT(m.broken_fraction_at_peak, 0.0);
+  EXPECT_LT(m.broken_fraction_at_peak, 0.1);
+  EXPECT_NEAR(m.achieved_porosity, 0.05, 0.005);
+  EXPECT_NEAR(m.coordination_number, 2.0 * static_cast<double>(m.bonds) / static_cast<double>(m.particles), 1e-12);
+  EXPECT_EQ(m.stop_reason, "softened");
+  EXPECT_GT(m.steps, 1000);
+  EXPECT_GT(m.wall_time, 0.0);
+  const auto j = summary_to_json(m);
+  for (const char* key : {"tensile_strength_mpa", "strain_at_peak_percent", "elastic_modulus_gpa",
+                          "broken_fraction_at_peak", "particles", "bonds", "steps", "dt_s", "wall_s"})
+    EXPECT_TRUE(j.contains(key)) << key;
+}
+
+TEST(TensionTest, SameSeedSameBits) {
+  const Parameters p = small_dynamic();
+  expect_identical(run(p), run(p));
+}
+
+TEST(TensionTest, ThreadCountDoesNotChangeTheBits) {
+  Parameters p = small_dynamic();
+  const test::MemorySink one = run(p);
+  p.threads = 2;
+  const test::MemorySink two = run(p);
+  expect_identical(one, two);
+}
+
+TEST(TensionTest, HalvedTimeStepGivesTheSameStrength) {
+  const double tol = test::reference()["tension"]["dt_halving_rel_tolerance"].get<double>();
+  Parameters p = small_dynamic();
+  for (std::int64_t seed : {1, 3}) {
+    p.seed = seed;
+    p.time_step_safety = 0.2;
+    const Summary a = run(p).summary;
+    p.time_step_safety = 0.1;
+    const Summary b = run(p).summary;
+    EXPECT_NEAR(b.dt, 0.5 * a.dt, 1e-12 * a.dt);
+    EXPECT_NEAR(b.tensile_strength / a.tensile_strength, 1.0, tol) << "seed " << seed;
+  }
+}
+
+TEST(TensionTest, StopsAtMaxStrainWhenNotSoftening) {
+  Parameters p = small_dynamic();
+  p.max_strain_percent = 0.005;
+  const test::MemorySink s = run(p);
+  EXPECT_EQ(s.summary.stop_reason, "max_strain");
+  EXPECT_GE(s.curve.back().strain, 0.005e-2);
+  EXPECT_LT(s.curve.back().strain, 0.005e-2 + 2 * p.strain_rate_per_s * s.summary.dt);
+}
+
+TEST(TensionTest, CancelThrowsAndNeverFinishes) {
+  const Parameters p = small_dynamic();
+  std::atomic<bool> cancel{true};
+  RunControl control;
+  control.cancel = &cancel;
+  test::MemorySink sink;
+  EXPECT_THROW(run_tension_test(p, nullptr, sink, control), RunCancelled);
+  EXPECT_FALSE(sink.finished);
+}
+
+TEST(TensionTest, ReportsProgress) {
+  Parameters p = small_dynamic();
+  int reports = 0;
+  RunControl control;
+  control.report_interval_s = 0.0;
+  control.report = [&](const Progress& pr) {
+    ++reports;
+    EXPECT_GE(pr.fraction, 0.0);
+    EXPECT_LE(pr.fraction, 1.0);
+  };
+  test::MemorySink sink;
+  run_tension_test(p, nullptr, sink, control);
+  EXPECT_GT(reports, 5);
+}
+
+TEST(TensionTest, GivenSpecimenOverridesGeneration) {
+  Parameters p = small_dynamic();
+  Parameters other = p;
+  other.seed = 9;
+  const Specimen given = generate_specimen(to_model(other).specimen);
+  const test::MemorySink s = run(p, &given);
+  EXPECT_EQ(s.header.x, given.x);
+  EXPECT_EQ(s.header.radius, given.radius);
+  EXPECT_DOUBLE_EQ(s.summary.achieved_porosity, void_fraction(given));
+}
+
+TEST(TensionTest, SaturationNeedsTheFluidModel) {
+  Parameters p = small_dynamic();
+  p.saturation = 0.5;
+  test::MemorySink sink;
+  try {
+    run_tension_test(p, nullptr, sink, RunControl{});
+    FAIL() << "expected ParameterError";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.field(), "saturation");
+  }
+  EXPECT_FALSE(sink.begun);
+}
+
+}  // namespace
+}  // namespace porodem
