@@ -114,15 +114,14 @@ class Hdf5ResultLayout : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     run_ = new SyntheticRun(testing::make_synthetic_run());
-    const fs::path dir = fs::path(PORODEM_TEST_OUTPUT) / "jobs" / "Hdf5ResultLayout";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = testing::fresh_suite_folder("Hdf5ResultLayout");
     path_ = new fs::path(dir / "run.h5");
     Hdf5ResultWriter w(path_->string());
     run_->play(w);
     w.finish(run_->summary);
   }
   static void TearDownTestSuite() {
+    fs::remove_all(path_->parent_path());
     delete run_;
     delete path_;
   }

@@ -55,15 +55,14 @@ class ResultFileTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     run_ = new SyntheticRun(testing::make_synthetic_run());
-    const auto dir = std::filesystem::path(PORODEM_TEST_OUTPUT) / "jobs" / "ResultFileTest";
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
+    const auto dir = testing::fresh_suite_folder("ResultFileTest");
     path_ = new std::string((dir / "run.h5").string());
     Hdf5ResultWriter w(*path_);
     run_->play(w);
     w.finish(run_->summary);
   }
   static void TearDownTestSuite() {
+    std::filesystem::remove_all(std::filesystem::path(*path_).parent_path());
     delete run_;
     delete path_;
   }

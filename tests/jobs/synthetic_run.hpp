@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "solver/result_sink.hpp"
@@ -175,6 +177,16 @@ inline SyntheticRun make_synthetic_run(size_t particles = 5000, size_t curve_poi
   s.remeshes = 4;
   s.extra = {{"note", "synthetic"}, {"series", {1, 2, 3}}};
   return r;
+}
+
+// A fresh folder for a test suite's shared file. CTest runs each test of a suite as its own
+// process, possibly at the same time, so the name carries the process id.
+inline std::filesystem::path fresh_suite_folder(const std::string& suite) {
+  const std::filesystem::path dir = std::filesystem::path(PORODEM_TEST_OUTPUT) / "jobs" /
+                                    (suite + "." + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 // A fresh, empty folder under the test output folder, named after the running test.
