@@ -93,8 +93,9 @@ JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, bool re
     id = source ? store_->insert_reused_job(job, *source) : store_->insert_job(job);
   }
   auto record = store_->job(id).value();
+  // Followers hear "queued" before a worker can report "running".
+  events_.publish(status_event(record));
   if (!source) executor_->submit(spec_of(record));
-  publish_status(id);
   return record;
 }
 
@@ -133,12 +134,13 @@ StudyCreated JobService::submit_study(JobKind kind, const nlohmann::json& base,
   }
   out.study = store_->study(study_id).value();
   for (std::size_t i = 0; i < out.job_ids.size(); ++i) {
+    const auto record = store_->job(out.job_ids[i]).value();
+    events_.publish(status_event(record));
     if (sources[i]) {
       ++out.reused;
     } else {
-      executor_->submit(spec_of(store_->job(out.job_ids[i]).value()));
+      executor_->submit(spec_of(record));
     }
-    publish_status(out.job_ids[i]);
   }
   return out;
 }

@@ -1,0 +1,228 @@
+// The job service with the fake solver: jobs run on the worker pool into HDF5 files,
+// cancellation stops a run within a second, identical inputs reuse a result, a stopped
+// service re-runs its interrupted jobs, limits refuse, events follow a job.
+#include "jobs/job_service.hpp"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "jobs/result_file.hpp"
+#include "jobs/service_fixture.hpp"
+#include "jobs/study.hpp"
+
+namespace porodem {
+namespace {
+
+using testing::job_has_status;
+using testing::make_service;
+using testing::wait_until;
+namespace fs = std::filesystem;
+
+const nlohmann::json kTiny = {{"width_mm", 8}, {"height_mm", 8}, {"strain_rate_per_s", 1.0}};
+
+nlohmann::json tiny(nlohmann::json extra = nlohmann::json::object()) {
+  nlohmann::json j = kTiny;
+  j.update(extra);
+  return j;
+}
+
+TEST(JobService, RunsJobsIntoCompleteResultFiles) {
+  auto service = make_service(testing::fresh_dir("svc"));
+  service->start();
+  std::vector<std::int64_t> ids;
+  for (double s : {0.0, 0.5, 1.0}) ids.push_back(service->submit(JobKind::tension, tiny({{"saturation", s}}), false).id);
+  for (auto id : ids) ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
+  for (auto id : ids) {
+    const auto j = service->job(id).value();
+    EXPECT_EQ(j.attempts, 1);
+    EXPECT_DOUBLE_EQ(j.progress.fraction, 1.0);
+    EXPECT_EQ(j.result_path, service->result_path(id));
+    const auto file = ResultFile::open(j.result_path);
+    EXPECT_TRUE(file.complete());
+    EXPECT_NEAR(file.summary()["tensile_strength_mpa"].get<double>(),
+                testing::fake_tensile_strength_mpa(j.params["saturation"].get<double>(), 1), 1e-9);
+    EXPECT_NEAR(j.summary["tensile_strength_mpa"].get<double>(),
+                testing::fake_tensile_strength_mpa(j.params["saturation"].get<double>(), 1), 1e-9);
+    EXPECT_FALSE(fs::exists(j.result_path + ".part"));
+  }
+}
+
+TEST(JobService, CancelStopsARunningJobWithinASecond) {
+  auto service = make_service(testing::fresh_dir("svc"), 1, testing::fake_runner(4000, 5));
+  service->start();
+  const auto id = service->submit(JobKind::tension, tiny(), false).id;
+  ASSERT_TRUE(wait_until([&] { return service->job(id)->progress.fraction > 0; }));
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(service->cancel_job(id), CancelOutcome::cancelled);
+  ASSERT_TRUE(wait_until([&] { return service->executor().running() == 0; }, 5));
+  const double stopped_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(stopped_s, 1.0);
+  EXPECT_EQ(service->job(id)->status, JobStatus::cancelled);
+  EXPECT_FALSE(fs::exists(service->result_path(id)));
+  EXPECT_FALSE(fs::exists(service->result_path(id) + ".part"));
+  EXPECT_EQ(service->cancel_job(id), CancelOutcome::already_finished);
+  EXPECT_EQ(service->cancel_job(9999), CancelOutcome::not_found);
+}
+
+TEST(JobService, CancelledQueuedJobNeverRuns) {
+  auto service = make_service(testing::fresh_dir("svc"), 1, testing::fake_runner(100, 5));
+  service->start();
+  const auto first = service->submit(JobKind::tension, tiny(), false).id;
+  const auto second = service->submit(JobKind::tension, tiny({{"seed", 2}}), false).id;
+  EXPECT_EQ(service->cancel_job(second), CancelOutcome::cancelled);
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, first, JobStatus::succeeded); }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto j = service->job(second).value();
+  EXPECT_EQ(j.status, JobStatus::cancelled);
+  EXPECT_EQ(j.attempts, 0);
+}
+
+TEST(JobService, IdenticalInputsReuseTheResultUnlessRecompute) {
+  auto service = make_service(testing::fresh_dir("svc"));
+  service->start();
+  const auto first = service->submit(JobKind::tension, tiny({{"seed", 4}}), false).id;
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, first, JobStatus::succeeded); }));
+  // Same inputs written differently (an explicit default) are the same inputs.
+  const auto again = service->submit(JobKind::tension, tiny({{"seed", 4}, {"porosity", 0.05}}), false);
+  EXPECT_EQ(again.status, JobStatus::succeeded);
+  EXPECT_EQ(again.reused_from, first);
+  EXPECT_EQ(again.result_path, service->job(first)->result_path);
+  EXPECT_EQ(again.summary, service->job(first)->summary);
+  const auto fresh = service->submit(JobKind::tension, tiny({{"seed", 4}}), true);
+  EXPECT_EQ(fresh.status, JobStatus::queued);
+  EXPECT_FALSE(fresh.reused_from);
+  const auto other_seed = service->submit(JobKind::tension, tiny({{"seed", 5}}), false);
+  EXPECT_EQ(other_seed.status, JobStatus::queued);
+}
+
+TEST(JobService, StoppedServiceRunsItsInterruptedJobsOnTheNextStart) {
+  const auto dir = testing::fresh_dir("svc");
+  std::int64_t running, queued;
+  {
+    auto service = make_service(dir, 1, testing::fake_runner(4000, 5));
+    service->start();
+    running = service->submit(JobKind::tension, tiny(), false).id;
+    queued = service->submit(JobKind::tension, tiny({{"seed", 2}}), false).id;
+    ASSERT_TRUE(wait_until([&] { return job_has_status(*service, running, JobStatus::running); }));
+    service->stop();
+    EXPECT_EQ(service->job(running)->status, JobStatus::queued);
+    EXPECT_EQ(service->job(queued)->status, JobStatus::queued);
+  }
+  auto service = make_service(dir, 2);
+  service->start();
+  for (auto id : {running, queued})
+    ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
+  EXPECT_EQ(service->job(running)->attempts, 2);
+  EXPECT_EQ(service->job(queued)->attempts, 1);
+  EXPECT_EQ(service->store().count_jobs(JobFilter{}), 2);
+}
+
+TEST(JobService, FailedRunKeepsItsError) {
+  auto service = make_service(testing::fresh_dir("svc"));
+  service->start();
+  const auto id = service->submit(JobKind::tension, tiny({{"damping", 0.99}}), false).id;
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::failed); }));
+  EXPECT_EQ(service->job(id)->error, "fake solver: diverged");
+  EXPECT_FALSE(fs::exists(service->result_path(id)));
+}
+
+TEST(JobService, RefusesBeyondTheQueueLimitAndBadInput) {
+  ServiceOptions options;
+  options.max_queue = 2;
+  auto service = make_service(testing::fresh_dir("svc"), 1, testing::fake_runner(), options);
+  // Not started: everything stays queued.
+  service->submit(JobKind::tension, tiny({{"seed", 1}}), false);
+  service->submit(JobKind::tension, tiny({{"seed", 2}}), false);
+  try {
+    service->submit(JobKind::tension, tiny({{"seed", 3}}), false);
+    FAIL() << "accepted beyond the queue limit";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.code(), "queue_full");
+  }
+  auto code_of = [&](const nlohmann::json& fields) {
+    try {
+      service->submit(JobKind::tension, fields, true);
+    } catch (const InputError& e) {
+      return e.code() + ":" + e.field();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(code_of({{"bogus", 1}}), "unknown_field:bogus");
+  EXPECT_EQ(code_of({{"saturation", "wet"}}), "wrong_type:saturation");
+  EXPECT_EQ(code_of({{"saturation", true}}), "wrong_type:saturation");
+  EXPECT_EQ(code_of({{"saturation", 1.5}}), "out_of_range:saturation");
+  EXPECT_EQ(code_of({{"boundary", "open"}}), "out_of_range:boundary");
+  EXPECT_EQ(code_of({{"d_min_mm", 1.7}, {"d_max_mm", 1.2}}), "invalid_value:d_min_mm");
+  EXPECT_EQ(code_of({{"width_mm", 1000}, {"height_mm", 1000}, {"d_min_mm", 0.05}, {"d_max_mm", 0.05}}),
+            "too_many_particles:width_mm");
+  EXPECT_EQ(service->store().count_jobs(JobFilter{}), 2);
+}
+
+TEST(JobService, StudyRunsItsProductAndSummarisesOverSeeds) {
+  auto service = make_service(testing::fresh_dir("svc"));
+  service->start();
+  const auto created = service->submit_study(
+      JobKind::tension, kTiny, {{"saturation", {0.0, 0.5, 1.0}}, {"seed", {1, 2}}}, false);
+  ASSERT_EQ(created.job_ids.size(), 6u);
+  for (auto id : created.job_ids)
+    ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
+  const auto jobs = service->jobs(JobFilter{std::nullopt, created.study.id, 100, 0});
+  const auto summary = study_summary(service->store().study(created.study.id).value(), jobs);
+  EXPECT_EQ(summary["axes"], nlohmann::json({"seed", "saturation"}));
+  ASSERT_EQ(summary["jobs"].size(), 6u);
+  ASSERT_EQ(summary["groups"].size(), 3u);
+  for (const auto& g : summary["groups"]) {
+    const double s = g["saturation"].get<double>();
+    const auto& ft = g["tensile_strength_mpa"];
+    EXPECT_EQ(ft["n"].get<int>(), 2);
+    const double a = testing::fake_tensile_strength_mpa(s, 1), b = testing::fake_tensile_strength_mpa(s, 2);
+    EXPECT_NEAR(ft["mean"].get<double>(), 0.5 * (a + b), 1e-9);
+    EXPECT_NEAR(ft["std"].get<double>(), std::abs(a - b) / std::sqrt(2.0), 1e-9);
+  }
+  ASSERT_EQ(summary["series"].size(), 1u);
+  const auto& points = summary["series"][0]["points"];
+  ASSERT_EQ(points.size(), 3u);
+  EXPECT_LT(points[0]["tensile_strength_mpa"].get<double>(), points[2]["tensile_strength_mpa"].get<double>());
+
+  // The same study again shares every result.
+  const auto again = service->submit_study(
+      JobKind::tension, kTiny, {{"saturation", {0.0, 0.5, 1.0}}, {"seed", {1, 2}}}, false);
+  EXPECT_EQ(again.reused, 6u);
+  EXPECT_EQ(service->store().status_counts(again.study.id).succeeded, 6);
+}
+
+TEST(JobService, CancelStudyCancelsEveryUnfinishedJob) {
+  auto service = make_service(testing::fresh_dir("svc"), 1, testing::fake_runner(2000, 5));
+  service->start();
+  const auto created = service->submit_study(JobKind::tension, kTiny, {{"seed", {1, 2, 3, 4}}}, false);
+  ASSERT_TRUE(wait_until([&] { return service->executor().running() == 1; }));
+  EXPECT_EQ(service->cancel_study(created.study.id), 4u);
+  ASSERT_TRUE(wait_until([&] { return service->executor().running() == 0; }, 2));
+  EXPECT_EQ(service->store().status_counts(created.study.id).cancelled, 4);
+  EXPECT_FALSE(service->cancel_study(424242));
+}
+
+TEST(JobService, EventsFollowAJob) {
+  auto service = make_service(testing::fresh_dir("svc"));
+  auto sub = service->events().subscribe(std::nullopt, std::nullopt);
+  service->start();
+  const auto id = service->submit(JobKind::tension, tiny(), false).id;
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
+  std::vector<std::string> seen;
+  std::uint64_t last_seq = 0;
+  for (const auto& e : sub->drain()) {
+    EXPECT_EQ(e.job_id, id);
+    EXPECT_GT(e.seq, last_seq);
+    last_seq = e.seq;
+    seen.push_back(e.type + ":" + e.data["status"].get<std::string>());
+  }
+  ASSERT_GE(seen.size(), 4u);
+  EXPECT_EQ(seen.front(), "status:queued");
+  EXPECT_EQ(seen[1], "status:running");
+  EXPECT_EQ(seen.back(), "status:succeeded");
+  EXPECT_NE(std::find(seen.begin(), seen.end(), "progress:running"), seen.end());
+}
+
+}  // namespace
+}  // namespace porodem
