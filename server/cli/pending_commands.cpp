@@ -11,8 +11,6 @@ int not_yet(const char* name) {
   return 2;
 }
 }  // namespace
-int run_command(const Args&) { return not_yet("run"); }
-int specimen_command(const Args&) { return not_yet("specimen"); }
 int permeability_command(const Args&) { return not_yet("permeability"); }
 int eos_command(const Args&) { return not_yet("eos"); }
 }  // namespace porodem::cli

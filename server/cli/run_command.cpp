@@ -1,0 +1,154 @@
+// `porodem run`: the tension test from the command line, result as HDF5 (+ XDMF beside it).
+// `porodem specimen`: generate a specimen and export it as CSV (x,y,r,weak,role).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+#include "cli/commands.hpp"
+#include "cli/parameter_flags.hpp"
+#include "jobs/hdf5_result_writer.hpp"
+#include "model_parameters.hpp"
+#include "simulation.hpp"
+#include "specimen/specimen_csv.hpp"
+
+namespace porodem::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+
+const char* kRunUsage = R"(usage: porodem run [--params FILE.json] [--FIELD VALUE ...] --out FILE.h5
+                   [--specimen FILE.csv] [--json]
+
+Uniaxial tension test (dry). Writes FILE.h5 (atomically: FILE.h5.part until complete) and
+FILE.xdmf beside it for ParaView. A progress line goes to stderr.
+  --out FILE.h5        result file (required)
+  --specimen FILE.csv  run this packing (header x,y,r,weak,role, metres) instead of
+                       generating one; width_mm/height_mm give its box
+  --json               print the summary as one JSON object on stdout
+  --params FILE.json   parameter fields as a JSON object; --FIELD flags override it
+
+Parameter fields:)";
+
+const char* kSpecimenUsage = R"(usage: porodem specimen [--params FILE.json] [--FIELD VALUE ...] --out FILE.csv [--json]
+
+Generate the specimen of the given parameters and write it as CSV (header x,y,r,weak,role;
+metres; weak 0/1; role 0 free, 1 bottom row, 2 top row, 3 fixed). Prints the particle and
+bond counts, the achieved void fraction and the coordination number.
+  --out FILE.csv       output file (required)
+  --json               print the report as one JSON object on stdout
+
+Parameter fields (the specimen group is used):)";
+
+std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c, d);
+  return buf;
+}
+
+void print_progress(const Progress& p) {
+  std::cerr << '\r'
+            << format("strain %.5f %%  stress %.3f MPa  %.0f steps/s  ETA %.0f s   ", p.strain * 100,
+                      p.stress * 1e-6, p.steps_per_s, p.eta_s)
+            << std::flush;
+}
+
+}  // namespace
+
+int run_command(const Args& args) {
+  return guarded("run", [&] {
+    const ParsedFlags f = parse_flags(args, {"out", "specimen"}, {"json"});
+    if (f.help) {
+      std::cout << kRunUsage << parameter_help();
+      return 0;
+    }
+    const auto out = f.option("out");
+    if (!out || out->empty()) throw UsageError("--out FILE.h5 is required (see --help)");
+    std::optional<Specimen> given;
+    if (const auto csv = f.option("specimen")) {
+      std::ifstream in(*csv);
+      if (!in) throw UsageError("cannot read --specimen file \"" + *csv + "\"");
+      try {
+        given = read_specimen_csv(in, f.params.width_mm * 1e-3, f.params.height_mm * 1e-3);
+      } catch (const SpecimenFormatError& e) {
+        throw UsageError(std::string(e.what()) + " (in " + *csv + ")");
+      }
+    }
+    // Check every parameter before anything is created on disk.
+    (void)to_model(f.params);
+    Hdf5ResultWriter sink(*out);
+    RunControl control;
+    control.cancel = &g_interrupted;
+    control.report = print_progress;
+    auto previous = std::signal(SIGINT, on_interrupt);
+    Summary s;
+    try {
+      s = run_tension_test(f.params, given ? &*given : nullptr, sink, control);
+    } catch (const RunCancelled&) {
+      std::signal(SIGINT, previous);
+      std::cerr << "\nporodem run: interrupted, no result written\n";
+      return 130;
+    }
+    std::signal(SIGINT, previous);
+    std::cerr << "\r" << std::string(78, ' ') << "\r";
+    if (f.has("json")) {
+      std::cout << summary_to_json(s).dump() << std::endl;
+    } else {
+      std::cout << format("f_t %.3f MPa at strain %.5f %%, E %.2f GPa, broken at peak %.3f %%\n",
+                          s.tensile_strength * 1e-6, s.strain_at_peak * 100,
+                          s.elastic_modulus * 1e-9, s.broken_fraction_at_peak * 100)
+                << s.particles << " particles, " << s.bonds << " bonds, " << s.steps
+                << " steps of " << s.dt << " s in " << format("%.1f", s.wall_time)
+                << " s, stopped: " << s.stop_reason << "\n"
+                << "result: " << sink.path() << " (ParaView: " << sink.xdmf_path() << ")\n";
+    }
+    return 0;
+  });
+}
+
+int specimen_command(const Args& args) {
+  return guarded("specimen", [&] {
+    const ParsedFlags f = parse_flags(args, {"out"}, {"json"});
+    if (f.help) {
+      std::cout << kSpecimenUsage << parameter_help();
+      return 0;
+    }
+    const auto out = f.option("out");
+    if (!out || out->empty()) throw UsageError("--out FILE.csv is required (see --help)");
+    const ModelParameters m = to_model(f.params);
+    SpecimenReport report;
+    const Specimen s = generate_specimen(m.specimen, &report);
+    {
+      const std::string part = *out + ".part";
+      std::ofstream file(part, std::ios::trunc);
+      if (!file) throw std::runtime_error("cannot write \"" + *out + "\"");
+      write_specimen_csv(file, s);
+      file.close();
+      if (!file) throw std::runtime_error("cannot write \"" + *out + "\"");
+      if (std::rename(part.c_str(), out->c_str()) != 0)
+        throw std::runtime_error("cannot rename \"" + part + "\" to \"" + *out + "\"");
+    }
+    const nlohmann::json j = {{"particles", report.particles},
+                              {"bonds", report.bonds},
+                              {"void_fraction", report.void_fraction},
+                              {"coordination_number", report.coordination_number},
+                              {"radius_scale", report.radius_scale},
+                              {"out", *out}};
+    if (f.has("json")) {
+      std::cout << j.dump() << std::endl;
+    } else {
+      std::cout << report.particles << " particles, " << report.bonds << " bonds, void fraction "
+                << format("%.4f", report.void_fraction) << " (target " << format("%.4f", m.specimen.porosity)
+                << "), coordination number " << format("%.3f", report.coordination_number)
+                << ", radius factor " << format("%.4f", report.radius_scale) << "\n"
+                << "written: " << *out << "\n";
+    }
+    return 0;
+  });
+}
+
+}  // namespace porodem::cli
