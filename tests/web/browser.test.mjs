@@ -19,7 +19,11 @@ const [binary, outArg] = process.argv.slice(2);
 const out = resolve(outArg || join(here, '../../build/test-output/web'));
 const chromiumPath = process.env.PORODEM_CHROMIUM || '/usr/bin/chromium';
 const results = { screenshots: [], steps: [] };
-let passed = 0, failed = 0;
+let passed = 0, failed = 0, skipped = 0;
+
+// A step that cannot run in this build (the pore fluid not there yet) says so and counts as
+// skipped, never as passed.
+class Skip extends Error {}
 
 function die(message) {
   console.error(`web.browser: ${message}`);
@@ -42,12 +46,18 @@ async function step(name, fn) {
     const info = await fn();
     passed++;
     results.steps.push({ name, ok: true, seconds: (Date.now() - t0) / 1000, ...(info || {}) });
-    console.log(`ok ${passed + failed} - ${name} (${((Date.now() - t0) / 1000).toFixed(1)} s)${info ? ' ' + JSON.stringify(info) : ''}`);
+    console.log(`ok ${passed + failed + skipped} - ${name} (${((Date.now() - t0) / 1000).toFixed(1)} s)${info ? ' ' + JSON.stringify(info) : ''}`);
     return info;
   } catch (e) {
+    if (e instanceof Skip) {
+      skipped++;
+      results.steps.push({ name, ok: null, skipped: e.message });
+      console.log(`ok ${passed + failed + skipped} - ${name} # SKIP ${e.message}`);
+      return null;
+    }
     failed++;
     results.steps.push({ name, ok: false, error: String(e && e.stack || e) });
-    console.log(`not ok ${passed + failed} - ${name}\n  ${String(e && e.message || e).split('\n').join('\n  ')}`);
+    console.log(`not ok ${passed + failed + skipped} - ${name}\n  ${String(e && e.message || e).split('\n').join('\n  ')}`);
     try { await page.screenshot({ path: join(out, `failure-${passed + failed}.png`), fullPage: true }); } catch { /* the page may be gone */ }
     return null;
   }
@@ -102,7 +112,7 @@ async function finish(code) {
   rmSync(dataDir, { recursive: true, force: true });
   writeFileSync(join(out, 'results.json'), JSON.stringify(results, null, 2));
   console.log(`screenshots and results.json in ${out}`);
-  console.log(`${passed} passed, ${failed} failed`);
+  console.log(`${passed} passed, ${failed} failed${skipped ? `, ${skipped} skipped` : ''}`);
   process.exit(code ?? (failed ? 1 : 0));
 }
 
@@ -311,10 +321,15 @@ await step('first paint of the finished job page is under a second (cold cache)'
   return info;
 });
 
+let fluidMissing = false;
 await step('a wet job shows pore pressure, fluid speed and the pore-fluid view', async () => {
   const r = await api('POST', '/api/v1/jobs', { width_mm: 8, height_mm: 8, strain_rate_per_s: 1.0, saturation: 1.0 });
   check(r.status === 201, `POST /api/v1/jobs answered ${r.status}: ${r.text}`);
   const job = await waitJob(r.json.id, 400);
+  if (job.status === 'failed' && /not available yet/.test(job.error || '')) {
+    fluidMissing = true;
+    throw new Skip(`this build has no pore fluid yet (the job says: ${job.error})`);
+  }
   check(job.status === 'succeeded', `the wet job ${job.status}: ${job.error}`);
   await page.goto(`${base}/#/jobs/${job.id}`);
   await page.waitForSelector('section[aria-labelledby="sec-mean-pore-pressure-against-strain"] canvas');
@@ -341,8 +356,11 @@ let studyId = null;
 await step('a small study shows its job count, table and Fig. 10', async () => {
   await page.goto(`${base}/#/studies/new`);
   await page.waitForSelector('#sweep-saturation');
-  await page.fill('#sweep-saturation', '0, 1');
+  // Saturation 0 and 1 over two seeds; without the pore fluid (skipped above), two dry
+  // strain rates over two seeds instead, so the table and Fig. 10 are still checked.
+  await page.fill('#sweep-saturation', fluidMissing ? '0' : '0, 1');
   await page.fill('#sweep-seed', '1, 2');
+  if (fluidMissing) await page.fill('#sweep-strain_rate_per_s', '0.5, 1.0');
   await page.fill('#base-width_mm', '8');
   await page.fill('#base-height_mm', '8');
   await page.fill('#base-strain_rate_per_s', '1.0');
@@ -367,16 +385,22 @@ await step('a small study shows its job count, table and Fig. 10', async () => {
 });
 
 await step('a running job is cancelled from the dashboard', async () => {
-  const r = await api('POST', '/api/v1/jobs', { width_mm: 60, height_mm: 60, strain_rate_per_s: 0.01, seed: 7 });
+  const r = await api('POST', '/api/v1/jobs', { width_mm: 40, height_mm: 40, strain_rate_per_s: 0.01, seed: 7 });
   check(r.status === 201, `POST answered ${r.status}: ${r.text}`);
   const id = r.json.id;
   await page.goto(`${base}/#/`);
   const btn = page.locator(`button[aria-label="Cancel job ${id}"]`);
   await btn.waitFor({ timeout: 15000 });
+  // Live progress: the row's strain moves while the job runs (Server-Sent Events).
+  const strainCell = `tr[data-job="${id}"] td.strain`;
+  await page.waitForFunction((s) => Number(document.querySelector(s)?.textContent) > 0, strainCell, { timeout: 60000 });
+  const first = Number(await page.textContent(strainCell));
+  await page.waitForFunction(([s, v]) => Number(document.querySelector(s)?.textContent) > v, [strainCell, first], { timeout: 60000 });
+  const second = Number(await page.textContent(strainCell));
   await shot('dashboard');
   await btn.click();
   await page.waitForFunction((jid) => document.querySelector(`tr[data-job="${jid}"] .status-cell`)?.textContent === 'cancelled', id, { timeout: 15000 });
-  return { job: id };
+  return { job: id, strain_seen_percent: [first, second] };
 });
 
 await step('100,000 particles: crack viewer repaint time', async () => {

@@ -36,9 +36,12 @@ const SUMMARY_FIELDS = [
   ['liquid_mass_drift_rel', 'Liquid mass drift (relative)', '', 3],
   ['gas_mass_drift_rel', 'Gas mass drift (relative)', '', 3],
   ['remeshes', 'Remeshes', '', 0],
+  ['wall_dem_s', 'Wall time, DEM', 'duration'],
+  ['wall_fluid_s', 'Wall time, fluid', 'duration'],
+  ['wall_remesh_s', 'Wall time, remeshing', 'duration'],
 ];
 const FLUID_SUMMARY = new Set(['dt_fluid_s', 'mean_pressure_max_mpa', 'mean_pressure_min_mpa', 'mean_fluid_speed_max_m_s',
-  'max_fluid_speed_at_peak_m_s', 'liquid_mass_drift_rel', 'gas_mass_drift_rel', 'remeshes']);
+  'max_fluid_speed_at_peak_m_s', 'liquid_mass_drift_rel', 'gas_mass_drift_rel', 'remeshes', 'wall_fluid_s', 'wall_remesh_s']);
 
 export function jobPage(root, id) {
   const st = {
@@ -97,9 +100,12 @@ export function jobPage(root, id) {
     const p = j.progress;
     setProgress(bar, j.status === 'succeeded' ? 1 : p.fraction);
     clear(head.querySelector('#job-status'), statusBadge(j.status));
+    // A finished job's figures are in its summary; its last progress report may be stale.
+    const showProgress = ACTIVE.has(j.status) || !j.summary;
     facts.textContent = [
-      `strain ${num(p.strain_percent, 4)} %`, `stress ${num(p.stress_mpa, 4)} MPa`,
-      p.steps != null ? `${int(p.steps)} steps` : null,
+      showProgress ? `strain ${num(p.strain_percent, 4)} %` : null,
+      showProgress ? `stress ${num(p.stress_mpa, 4)} MPa` : null,
+      showProgress && p.steps != null ? `${int(p.steps)} steps` : null,
       ACTIVE.has(j.status) && p.steps_per_s ? `${int(p.steps_per_s)} steps/s` : null,
       j.status === 'running' && p.eta_s ? `about ${duration(p.eta_s)} left` : null,
       j.finished_at ? `finished ${time(j.finished_at)}` : j.started_at ? `started ${time(j.started_at)}` : `submitted ${time(j.created_at)}`,

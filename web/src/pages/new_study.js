@@ -76,6 +76,11 @@ function render(root, table) {
     const n = Object.values(s).reduce((a, v) => a * v.length, 1);
     count.value = `This study will create ${n} job${n === 1 ? '' : 's'}${parts.length ? ` (${parts.join(' × ')})` : ' (no axis yet: one job at the base values)'}.`;
     count.dataset.jobs = String(n);
+    // A swept field's base value is not used: show that at the base field.
+    for (const name of axes.keys()) {
+      const input = fields.fieldInput(name);
+      if (input) { input.disabled = name in s; input.title = name in s ? 'swept: the values come from the sweep axis above' : ''; }
+    }
     submit.textContent = `Create study (${n} job${n === 1 ? '' : 's'})`;
   }
 
@@ -97,7 +102,11 @@ function render(root, table) {
     clear(formError);
     submit.disabled = true;
     try {
-      const study = await api.createStudy({ base: fields.values(), sweep: sweep() });
+      // A swept field takes its values from the sweep only (the API refuses it in both).
+      const sw = sweep();
+      const base = fields.values();
+      for (const k of Object.keys(sw)) delete base[k];
+      const study = await api.createStudy({ base, sweep: sw });
       location.hash = `#/studies/${study.id}`;
     } catch (err) {
       showError(err.field || '', err.message);
