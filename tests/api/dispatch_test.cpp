@@ -1,0 +1,372 @@
+// api::Api::dispatch without sockets: every route, and every refusal with its status,
+// code and field. Jobs run on the fake solver into real HDF5 result files.
+#include "api/api.hpp"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "api/event_stream.hpp"
+#include "jobs/service_fixture.hpp"
+
+namespace porodem::api {
+namespace {
+
+using nlohmann::json;
+using porodem::testing::wait_until;
+
+const json kTiny = {{"width_mm", 8}, {"height_mm", 8}, {"strain_rate_per_s", 1.0}};
+
+class Dispatch : public ::testing::Test {
+ protected:
+  void SetUp() override { open(ApiOptions{}); }
+
+  void open(ApiOptions options, ServiceOptions service_options = {},
+            JobRunner runner = porodem::testing::fake_runner()) {
+    api_.reset();
+    service_.reset();
+    service_ = porodem::testing::make_service(porodem::testing::fresh_dir("api"), 2, std::move(runner),
+                                              service_options);
+    service_->start();
+    api_ = std::make_unique<Api>(*service_, options);
+  }
+
+  Response call(const std::string& method, const std::string& target, const std::string& body = "",
+                Headers headers = {}) {
+    Request r;
+    r.method = method;
+    r.target = target;
+    r.body = body;
+    r.headers = std::move(headers);
+    return api_->dispatch(r);
+  }
+  Response post(const std::string& target, const json& body) { return call("POST", target, body.dump()); }
+
+  // Status, code and field of a refusal, as "400 wrong_type saturation".
+  std::string refusal(const Response& r) {
+    const json j = r.json_body();
+    if (!j.is_object() || !j.contains("error")) return std::to_string(r.status) + " (no error body)";
+    const auto& e = j["error"];
+    EXPECT_TRUE(e.contains("message") && e["message"].is_string() && !e["message"].get<std::string>().empty());
+    return std::to_string(r.status) + " " + e["code"].get<std::string>() +
+           (e["field"].is_string() ? " " + e["field"].get<std::string>() : "");
+  }
+
+  std::int64_t submit(json fields = kTiny) {
+    const auto r = post("/api/v1/jobs", fields);
+    EXPECT_EQ(r.status, 201) << r.body;
+    return r.json_body()["id"].get<std::int64_t>();
+  }
+
+  json wait_finished(std::int64_t id) {
+    json j;
+    EXPECT_TRUE(wait_until([&] {
+      j = call("GET", "/api/v1/jobs/" + std::to_string(id)).json_body();
+      const auto s = j.value("status", "");
+      return s == "succeeded" || s == "failed" || s == "cancelled";
+    }));
+    return j;
+  }
+
+  std::unique_ptr<JobService> service_;
+  std::unique_ptr<Api> api_;
+};
+
+TEST_F(Dispatch, HealthMetricsOpenApiParameters) {
+  auto h = call("GET", "/healthz");
+  EXPECT_EQ(h.status, 200);
+  EXPECT_EQ(h.json_body()["status"], "ok");
+  EXPECT_EQ(h.json_body()["workers"], 2);
+
+  const auto id = submit();
+  wait_finished(id);
+  auto m = call("GET", "/metrics");
+  EXPECT_EQ(m.status, 200);
+  EXPECT_EQ(m.content_type.rfind("text/plain", 0), 0u);
+  for (const char* name : {"porodem_queue_depth 0", "porodem_jobs_running 0",
+                           "porodem_jobs_finished_total{status=\"succeeded\"} 1",
+                           "porodem_jobs_failed_total 0", "porodem_job_duration_seconds_count 1",
+                           "porodem_job_duration_seconds_bucket{le=\"+Inf\"} 1", "# TYPE porodem_job_duration_seconds histogram"})
+    EXPECT_NE(m.body.find(name), std::string::npos) << name << "\n" << m.body;
+
+  auto o = call("GET", "/api/v1/openapi.json");
+  ASSERT_EQ(o.status, 200);
+  const json doc = o.json_body();
+  EXPECT_EQ(doc["openapi"], "3.0.3");
+  for (const char* path : {"/api/v1/jobs", "/api/v1/jobs/{id}", "/api/v1/jobs/{id}/curve",
+                           "/api/v1/jobs/{id}/breaks", "/api/v1/jobs/{id}/snapshots",
+                           "/api/v1/jobs/{id}/snapshots/{name}", "/api/v1/jobs/{id}/result.h5",
+                           "/api/v1/jobs/{id}/force_network", "/api/v1/studies", "/api/v1/studies/{id}",
+                           "/api/v1/studies/{id}/summary", "/api/v1/events", "/api/v1/openapi.json",
+                           "/api/v1/parameters", "/healthz", "/metrics"})
+    EXPECT_TRUE(doc["paths"].contains(path)) << path;
+  EXPECT_EQ(doc["components"]["schemas"]["Parameters"]["properties"].size(), parameter_fields().size());
+  EXPECT_EQ(doc["components"]["schemas"]["Parameters"]["properties"]["saturation"]["maximum"], 1.0);
+
+  auto p = call("GET", "/api/v1/parameters");
+  ASSERT_EQ(p.status, 200);
+  const json fields = p.json_body()["fields"];
+  ASSERT_EQ(fields.size(), parameter_fields().size());
+  EXPECT_EQ(fields[1]["name"], "width_mm");
+  EXPECT_EQ(fields[1]["unit"], "mm");
+  EXPECT_EQ(fields[1]["default"], 50.0);
+  EXPECT_EQ(p.json_body()["limits"]["max_particles_per_job"], kMaxParticlesPerJob);
+}
+
+TEST_F(Dispatch, SubmitGetListAndResults) {
+  auto r = post("/api/v1/jobs", kTiny);
+  ASSERT_EQ(r.status, 201);
+  const json job = r.json_body();
+  const auto id = job["id"].get<std::int64_t>();
+  EXPECT_EQ(r.headers["Location"], "/api/v1/jobs/" + std::to_string(id));
+  for (const char* k : {"id", "kind", "status", "progress", "params", "summary", "error", "created_at",
+                        "started_at", "finished_at", "study_id", "code_version", "seed", "reused_from"})
+    EXPECT_TRUE(job.contains(k)) << k;
+  for (const char* k : {"fraction", "strain_percent", "stress_mpa", "steps", "steps_per_s", "eta_s"})
+    EXPECT_TRUE(job["progress"].contains(k)) << k;
+  EXPECT_EQ(job["params"]["width_mm"], 8.0);
+  EXPECT_EQ(job["params"].size(), parameter_fields().size());
+
+  const json done = wait_finished(id);
+  ASSERT_EQ(done["status"], "succeeded");
+  EXPECT_NEAR(done["summary"]["tensile_strength_mpa"].get<double>(), porodem::testing::fake_tensile_strength_mpa(0, 1), 1e-9);
+  EXPECT_TRUE(done["started_at"].is_string());
+  EXPECT_TRUE(done["finished_at"].is_string());
+
+  auto list = call("GET", "/api/v1/jobs?status=succeeded&limit=10");
+  ASSERT_EQ(list.status, 200);
+  EXPECT_EQ(list.json_body()["total"], 1);
+  EXPECT_EQ(list.json_body()["jobs"][0]["id"], id);
+  EXPECT_EQ(call("GET", "/api/v1/jobs?status=queued").json_body()["jobs"].size(), 0u);
+
+  const std::string base = "/api/v1/jobs/" + std::to_string(id);
+  auto curve = call("GET", base + "/curve");
+  ASSERT_EQ(curve.status, 200) << curve.body;
+  EXPECT_EQ(curve.json_body()["count"], 20);
+  EXPECT_EQ(curve.json_body()["data"]["stress"].size(), 20u);
+  auto csv = call("GET", base + "/curve?format=csv");
+  ASSERT_EQ(csv.status, 200);
+  EXPECT_EQ(csv.content_type.rfind("text/csv", 0), 0u);
+  EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'), 21);
+  auto csv2 = call("GET", base + "/curve", "", {{"Accept", "text/csv"}});
+  EXPECT_EQ(csv2.body, csv.body);
+
+  auto breaks = call("GET", base + "/breaks");
+  ASSERT_EQ(breaks.status, 200);
+  EXPECT_EQ(breaks.json_body()["count"], 2);
+  // The fake run breaks bonds at 50 % and 100 % of max strain (0.05 %): filter in percent.
+  auto first = call("GET", base + "/breaks?min_strain=0&max_strain=0.03");
+  EXPECT_EQ(first.json_body()["count"], 1);
+  EXPECT_EQ(first.json_body()["max_strain_percent"], 0.03);
+
+  auto snaps = call("GET", base + "/snapshots");
+  ASSERT_EQ(snaps.status, 200);
+  ASSERT_EQ(snaps.json_body()["snapshots"].size(), 3u);
+  const std::string name = snaps.json_body()["snapshots"][1]["name"];
+  auto snap = call("GET", base + "/snapshots/" + name);
+  ASSERT_EQ(snap.status, 200);
+  EXPECT_EQ(snap.json_body()["label"], "peak");
+  EXPECT_EQ(snap.json_body()["particles"]["count"], 12);
+  EXPECT_EQ(call("GET", base + "/snapshots/peak").json_body()["name"], name);
+  EXPECT_EQ(refusal(call("GET", base + "/snapshots/nonesuch")), "404 not_found");
+
+  auto network = call("GET", base + "/force_network");
+  ASSERT_EQ(network.status, 200);
+  EXPECT_EQ(network.json_body()["count"], 11);
+  EXPECT_EQ(call("GET", base + "/specimen").json_body()["particles"]["count"], 12);
+
+  auto h5 = call("GET", base + "/result.h5");
+  ASSERT_EQ(h5.status, 200);
+  EXPECT_EQ(h5.content_type, "application/x-hdf5");
+  EXPECT_TRUE(std::filesystem::exists(h5.file_path));
+  EXPECT_NE(h5.headers["Content-Disposition"].find("job-" + std::to_string(id) + ".h5"), std::string::npos);
+
+  // HEAD answers like GET.
+  EXPECT_EQ(call("HEAD", base).status, 200);
+}
+
+TEST_F(Dispatch, ResultsOfUnfinishedOrFailedJobsAreRefused) {
+  open(ApiOptions{}, {}, porodem::testing::fake_runner(3000, 5));
+  const auto id = submit();
+  ASSERT_TRUE(wait_until([&] { return call("GET", "/api/v1/jobs/" + std::to_string(id)).json_body()["status"] == "running"; }));
+  const std::string base = "/api/v1/jobs/" + std::to_string(id);
+  for (const char* sub : {"/curve", "/breaks", "/snapshots", "/snapshots/peak", "/result.h5", "/force_network"})
+    EXPECT_EQ(refusal(call("GET", base + sub)), "409 not_ready") << sub;
+  auto cancel = call("DELETE", base);
+  ASSERT_EQ(cancel.status, 200);
+  EXPECT_EQ(cancel.json_body()["status"], "cancelled");
+  EXPECT_EQ(refusal(call("DELETE", base)), "409 already_finished");
+  EXPECT_EQ(refusal(call("GET", base + "/curve")), "409 not_ready");
+
+  const auto failed = submit({{"width_mm", 8}, {"height_mm", 8}, {"damping", 0.99}});
+  EXPECT_EQ(wait_finished(failed)["error"], "fake solver: diverged");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/jobs/" + std::to_string(failed) + "/curve")), "409 not_ready");
+}
+
+TEST_F(Dispatch, BadInputIsRefusedWithCodeAndField) {
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", "{\"width_mm\": 8,")), "400 invalid_json");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", "")), "400 invalid_json");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", "[1, 2]")), "400 invalid_json");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", std::string(100, '[') + std::string(100, ']'))), "400 invalid_json");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"saturation", "full"}})), "400 wrong_type saturation");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"seed", 1.5}})), "400 out_of_range seed");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"saturation", -0.1}})), "400 out_of_range saturation");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"satuation", 0.5}})), "400 unknown_field satuation");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"kind", "compression"}})), "400 out_of_range kind");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"kind", 3}})), "400 wrong_type kind");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"recompute", "yes"}})), "400 wrong_type recompute");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"notch_depth_mm", 30}})), "400 invalid_value notch_depth_mm");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"width_mm", 1000}, {"height_mm", 1000}, {"d_min_mm", 0.5}, {"d_max_mm", 0.6}})),
+            "422 too_many_particles width_mm");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", "{\"x\": \"" + std::string(1 << 20, 'a') + "\"}")),
+            "413 body_too_large");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/jobs/777")), "404 job_not_found");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/jobs/abc")), "404 job_not_found");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/jobs/777/curve")), "404 job_not_found");
+  EXPECT_EQ(refusal(call("DELETE", "/api/v1/jobs/777")), "404 job_not_found");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/jobs/1/nonsense")), "404 not_found");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/nothing")), "404 not_found");
+  EXPECT_EQ(refusal(call("GET", "/elsewhere")), "404 not_found");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/jobs?status=done")), "400 invalid_query status");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/jobs?limit=-1")), "400 invalid_query limit");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/jobs?limit=many")), "400 invalid_query limit");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/studies/9")), "404 study_not_found");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/studies/9/summary")), "404 study_not_found");
+  EXPECT_EQ(refusal(call("DELETE", "/api/v1/studies/9")), "404 study_not_found");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/events?job=9")), "404 job_not_found");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/events?study=x")), "400 invalid_query study");
+
+  auto wrong = call("PUT", "/api/v1/jobs");
+  EXPECT_EQ(refusal(wrong), "405 method_not_allowed");
+  EXPECT_EQ(wrong.headers["Allow"], "GET, POST");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs/1")), "405 method_not_allowed");
+  EXPECT_EQ(refusal(call("DELETE", "/api/v1/openapi.json")), "405 method_not_allowed");
+  EXPECT_EQ(refusal(call("POST", "/healthz")), "405 method_not_allowed");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/studies/1/summary")), "405 method_not_allowed");
+
+  EXPECT_EQ(call("GET", "/api/v1/jobs").json_body()["total"], 0);  // nothing stored
+}
+
+TEST_F(Dispatch, QueueAndStudyLimits) {
+  ServiceOptions limits;
+  limits.max_queue = 3;
+  limits.max_jobs_per_study = 4;
+  open(ApiOptions{}, limits, porodem::testing::fake_runner(3000, 5));
+  EXPECT_EQ(refusal(post("/api/v1/studies", {{"base", kTiny}, {"sweep", {{"seed", {1, 2, 3, 4, 5}}}}})),
+            "422 too_many_jobs sweep");
+  EXPECT_EQ(refusal(post("/api/v1/studies", {{"base", kTiny}, {"sweep", {{"seed", {1, 2, 3, 4}}}}})),
+            "429 queue_full");
+  ASSERT_EQ(post("/api/v1/studies", {{"base", kTiny}, {"sweep", {{"seed", {1, 2, 3}}}}}).status, 201);
+  // Two run, one waits: room for two more.
+  ASSERT_TRUE(wait_until([&] { return service_->store().status_counts().running == 2; }));
+  EXPECT_EQ(post("/api/v1/jobs", {{"seed", 5}}).status, 201);
+  EXPECT_EQ(post("/api/v1/jobs", {{"seed", 6}}).status, 201);
+  auto full = post("/api/v1/jobs", {{"seed", 9}});
+  EXPECT_EQ(refusal(full), "429 queue_full");
+  EXPECT_EQ(full.headers["Retry-After"], "10");
+  EXPECT_EQ(refusal(post("/api/v1/studies", {{"base", kTiny}, {"sweep", {{"seed", {7}}}}})), "429 queue_full");
+}
+
+TEST_F(Dispatch, TokenGuardsEveryMutatingRequest) {
+  open(ApiOptions{"s3cret"});
+  EXPECT_EQ(refusal(post("/api/v1/jobs", kTiny)), "401 unauthorized");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", kTiny.dump(), {{"Authorization", "Bearer wrong"}})), "401 unauthorized");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/studies", "{}", {{"Authorization", "s3cret"}})), "401 unauthorized");
+  EXPECT_EQ(refusal(call("DELETE", "/api/v1/jobs/1")), "401 unauthorized");
+  EXPECT_EQ(refusal(call("DELETE", "/api/v1/studies/1")), "401 unauthorized");
+  EXPECT_EQ(call("POST", "/api/v1/jobs", kTiny.dump(), {{"authorization", "Bearer s3cret"}}).status, 201);
+  EXPECT_EQ(call("GET", "/api/v1/jobs").status, 200);  // reading needs no token
+  EXPECT_EQ(call("GET", "/api/v1/jobs").json_body()["total"], 1);
+}
+
+TEST_F(Dispatch, StudiesSummaryAndCancel) {
+  EXPECT_EQ(refusal(post("/api/v1/studies", {{"base", kTiny}})), "400 invalid_value sweep");
+  EXPECT_EQ(refusal(post("/api/v1/studies", {{"base", kTiny}, {"sweep", {{"seed", {1}}}}, {"name", "x"}})),
+            "400 unknown_field name");
+  EXPECT_EQ(refusal(post("/api/v1/studies", {{"base", kTiny}, {"sweep", {{"saturation", {0.5, 7}}}}})),
+            "400 out_of_range sweep.saturation");
+  EXPECT_EQ(refusal(post("/api/v1/studies", {{"base", {{"width_mm", "wide"}}}, {"sweep", {{"seed", {1}}}}})),
+            "400 wrong_type base.width_mm");
+
+  const json square = {{"width_mm", 8}, {"height_mm", 8}};
+  auto r = post("/api/v1/studies", {{"base", square}, {"sweep", {{"saturation", {0.0, 1.0}}, {"strain_rate_per_s", {0.5, 1.0}}, {"seed", {1, 2}}}}});
+  ASSERT_EQ(r.status, 201) << r.body;
+  const json study = r.json_body();
+  EXPECT_EQ(study["job_count"], 8);
+  EXPECT_EQ(study["job_ids"].size(), 8u);
+  const auto sid = study["id"].get<std::int64_t>();
+  const std::string base = "/api/v1/studies/" + std::to_string(sid);
+  ASSERT_TRUE(wait_until([&] { return call("GET", base).json_body()["status"] == "succeeded"; }));
+  const json got = call("GET", base).json_body();
+  EXPECT_EQ(got["counts"]["succeeded"], 8);
+  EXPECT_DOUBLE_EQ(got["progress"]["fraction"].get<double>(), 1.0);
+  EXPECT_EQ(call("GET", "/api/v1/studies").json_body()["studies"].size(), 1u);
+  EXPECT_EQ(call("GET", "/api/v1/jobs?study=" + std::to_string(sid)).json_body()["total"], 8);
+
+  const json summary = call("GET", base + "/summary").json_body();
+  EXPECT_EQ(summary["jobs"].size(), 8u);
+  EXPECT_EQ(summary["groups"].size(), 4u);
+  ASSERT_EQ(summary["series"].size(), 2u);  // one per strain rate
+  EXPECT_EQ(summary["series"][0]["strain_rate_per_s"], 0.5);
+  ASSERT_EQ(summary["series"][0]["points"].size(), 2u);
+  EXPECT_NEAR(summary["series"][0]["points"][1]["tensile_strength_mpa"].get<double>(),
+              porodem::testing::fake_tensile_strength_mpa(1.0, 1) + 0.005, 1e-9);
+  auto csv = call("GET", base + "/summary?format=csv");
+  EXPECT_EQ(csv.content_type.rfind("text/csv", 0), 0u);
+  EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'), 9);
+
+  // Cancelling a finished study cancels nothing; a running one, everything left.
+  EXPECT_EQ(call("DELETE", base).json_body()["cancelled"], 0);
+  open(ApiOptions{}, {}, porodem::testing::fake_runner(3000, 5));
+  auto slow = post("/api/v1/studies", {{"base", kTiny}, {"sweep", {{"seed", {1, 2, 3}}}}});
+  const std::string slow_base = "/api/v1/studies/" + std::to_string(slow.json_body()["id"].get<std::int64_t>());
+  auto cancelled = call("DELETE", slow_base);
+  ASSERT_EQ(cancelled.status, 200);
+  EXPECT_EQ(cancelled.json_body()["cancelled"], 3);
+  EXPECT_EQ(cancelled.json_body()["status"], "cancelled");
+}
+
+TEST_F(Dispatch, EventsStreamStartsWithTheCurrentState) {
+  const auto id = submit();
+  wait_finished(id);
+  auto r = call("GET", "/api/v1/events?job=" + std::to_string(id));
+  ASSERT_EQ(r.status, 200);
+  EXPECT_EQ(r.content_type, "text/event-stream");
+  ASSERT_TRUE(r.events);
+  const std::string first = r.events->take();
+  EXPECT_EQ(first.rfind("retry: ", 0), 0u);
+  EXPECT_NE(first.find("event: status\ndata: {"), std::string::npos);
+  EXPECT_NE(first.find("\"status\":\"succeeded\""), std::string::npos);
+  EXPECT_TRUE(r.events->take().empty());
+
+  auto all = call("GET", "/api/v1/events");
+  all.events->take();
+  const auto other = submit({{"width_mm", 8}, {"height_mm", 8}, {"seed", 3}});
+  wait_finished(other);
+  ASSERT_TRUE(wait_until([&] { return all.events->subscription().wait(std::chrono::milliseconds(10)); }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const std::string text = all.events->take();
+  EXPECT_NE(text.find("event: progress"), std::string::npos);
+  EXPECT_NE(text.find("\"status\":\"succeeded\""), std::string::npos);
+  EXPECT_NE(text.find("\"id\":" + std::to_string(other)), std::string::npos);
+  // The job filter hears nothing of the other job.
+  EXPECT_EQ(r.events->take().find("\"id\":" + std::to_string(other)), std::string::npos);
+}
+
+TEST_F(Dispatch, ResubmissionReusesUnlessRecompute) {
+  const auto id = submit();
+  wait_finished(id);
+  auto again = post("/api/v1/jobs", kTiny);
+  ASSERT_EQ(again.status, 201);
+  EXPECT_EQ(again.json_body()["status"], "succeeded");
+  EXPECT_EQ(again.json_body()["reused_from"], id);
+  EXPECT_EQ(call("GET", "/api/v1/jobs/" + std::to_string(again.json_body()["id"].get<int>()) + "/curve").status, 200);
+  json recompute = kTiny;
+  recompute["recompute"] = true;
+  auto fresh = post("/api/v1/jobs", recompute);
+  EXPECT_EQ(fresh.json_body()["status"], "queued");
+  EXPECT_TRUE(fresh.json_body()["reused_from"].is_null());
+}
+
+}  // namespace
+}  // namespace porodem::api
