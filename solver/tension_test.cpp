@@ -26,6 +26,7 @@
 #include "model_parameters.hpp"
 #include "simulation.hpp"
 #include "specimen/specimen.hpp"
+#include "tension_boundary.hpp"
 
 namespace porodem {
 namespace {
@@ -177,28 +178,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
 
   DemModel dem(spec, bonds, m.contact, m.loading.threads);
   ParticleState& p = dem.particles();
-  std::vector<std::int32_t> top;
-  for (std::size_t i = 0; i < spec.size(); ++i) {
-    switch (static_cast<ParticleRole>(spec.role[i])) {
-      case ParticleRole::bottom:
-        p.fix_y[i] = 1;
-        p.vy[i] = 0.0;
-        break;
-      case ParticleRole::fixed:
-        p.fix_x[i] = 1;
-        p.fix_y[i] = 1;
-        p.vx[i] = 0.0;
-        p.vy[i] = 0.0;
-        break;
-      case ParticleRole::top:
-        p.fix_y[i] = 1;
-        p.vy[i] = v_top;
-        top.push_back(static_cast<std::int32_t>(i));
-        break;
-      case ParticleRole::free:
-        break;
-    }
-  }
+  const std::vector<std::int32_t> top = apply_tension_boundary(p, spec, v_top);
   if (top.empty()) throw ParameterError("specimen", "the specimen has no top-row particle (role 2)");
   const double dt = dem_time_step(p, m.contact.modulus, m.loading.time_step_safety, m.loading.dt_cap);
   const Interactions& it = dem.interactions();

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Dry acceptance table (issue 2): the default 50 x 50 mm dry tension test for seeds 1, 2, 3
+# at both strain rates (0.01 and 1.0 1/s), with only the paper's constants and the
+# model-notes defaults (no fitting), beside the paper's figures.
+# Usage: bench/dry_acceptance.sh [BUILD_DIR] [OUT_DIR]  (defaults: build, BUILD_DIR/acceptance)
+# Extra porodem flags can be passed in PORODEM_FLAGS (e.g. "--threads 2").
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$root/build}"
+out="${2:-$build/acceptance}"
+porodem="$build/porodem"
+[[ -x "$porodem" ]] || { echo "missing $porodem: cmake --build $build --target porodem" >&2; exit 2; }
+command -v python3 >/dev/null || { echo "dry_acceptance.sh needs python3 for the table" >&2; exit 2; }
+mkdir -p "$out"
+for rate in 0.01 1.0; do
+  for seed in 1 2 3; do
+    name="dry_seed${seed}_rate${rate}"
+    echo "running $name ..." >&2
+    # shellcheck disable=SC2086
+    "$porodem" run --seed "$seed" --strain_rate_per_s "$rate" ${PORODEM_FLAGS:-} \
+      --out "$out/$name.h5" --json > "$out/$name.json"
+  done
+done
+python3 - "$out" <<'PY'
+import json, pathlib, statistics, sys
+out = pathlib.Path(sys.argv[1])
+rows = []
+for rate in ("0.01", "1.0"):
+    for seed in (1, 2, 3):
+        j = json.loads((out / f"dry_seed{seed}_rate{rate}.json").read_text())
+        rows.append((rate, seed, j))
+head = ("rate 1/s", "seed", "f_t MPa", "E GPa", "eps_peak %", "broken@peak %", "strong@peak %",
+        "breaks mid %", "shear", "particles", "bonds", "Z", "void %", "steps", "wall s", "stop")
+print("| " + " | ".join(head) + " |")
+print("|" + "---|" * len(head))
+for rate, seed, j in rows:
+    x = j
+    print("| " + " | ".join([
+        rate, str(seed), f"{x['tensile_strength_mpa']:.3f}", f"{x['elastic_modulus_gpa']:.2f}",
+        f"{x['strain_at_peak_percent']:.4f}", f"{100 * x['broken_fraction_at_peak']:.2f}",
+        f"{100 * x['broken_fraction_at_peak_strong']:.2f}",
+        f"{100 * x['breaks_near_mid_height_fraction']:.0f}", str(x['breaks_shear']),
+        str(x['particles']), str(x['bonds']), f"{x['coordination_number']:.2f}",
+        f"{100 * x['achieved_porosity']:.2f}", str(x['steps']), f"{x['wall_s']:.1f}",
+        x['stop_reason']]) + " |")
+for rate in ("0.01", "1.0"):
+    sel = [j for r, _, j in rows if r == rate]
+    m = lambda k: statistics.mean(j[k] for j in sel)
+    s = lambda k: statistics.stdev(j[k] for j in sel)
+    print(f"| {rate} | mean ± sd | {m('tensile_strength_mpa'):.2f} ± {s('tensile_strength_mpa'):.2f} | "
+          f"{m('elastic_modulus_gpa'):.1f} ± {s('elastic_modulus_gpa'):.1f} | "
+          f"{m('strain_at_peak_percent'):.4f} | {100 * m('broken_fraction_at_peak'):.2f} | "
+          f"{100 * m('broken_fraction_at_peak_strong'):.2f} | "
+          f"{100 * m('breaks_near_mid_height_fraction'):.0f} | | | | | | | | |")
+print("| paper | | 2.70 | 16 | 0.018-0.022 | 0.6 | | one macro-crack | 0 | ~1600 | | | 5 | | | |")
+PY

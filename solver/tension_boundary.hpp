@@ -1,0 +1,18 @@
+// Boundary conditions of the tension test (model-notes 1): bottom row vy = 0 and free in x,
+// the bottom-middle particle also held in x, top row vy = v_top and free in x, sides free.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/particle_state.hpp"
+#include "specimen/specimen.hpp"
+
+namespace porodem {
+
+// Sets the prescribed velocity components from the specimen's roles; returns the top row
+// (ascending indices), whose received vertical force defines sigma_y.
+std::vector<std::int32_t> apply_tension_boundary(ParticleState& p, const Specimen& specimen,
+                                                 double v_top);
+
+}  // namespace porodem
