@@ -7,7 +7,7 @@
 //   seed 4xxx: no progress file, but porodem run's progress line on stderr; success after 2 s
 // RealRunsMatchTheLocalExecutor runs the real porodem binary (tiny specimens) through both
 // executors and compares the summaries.
-// Where Slurm cannot start, every test here says why and skips.
+// Where Slurm cannot start, every test here says why and skips (jobs/slurm_test_cluster.hpp).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -29,6 +29,7 @@
 #include "jobs/result_file.hpp"
 #include "jobs/slurm_executor.hpp"
 #include "jobs/solver_runner.hpp"
+#include "jobs/slurm_test_cluster.hpp"
 
 namespace porodem {
 namespace {
@@ -64,36 +65,8 @@ case $seed in
 esac
 )";
 
-std::string g_skip;        // why Slurm is not available here, empty when it is
-fs::path g_cluster_dir;
-
-std::string script_path() { return (fs::path(__FILE__).parent_path() / "slurm_cluster.sh").string(); }
-
-// Starts the cluster for the whole test program; the environment then points every Slurm
-// command of the process (and the tasks, which inherit it) at it.
-class SlurmEnvironment : public ::testing::Environment {
- public:
-  void SetUp() override {
-    if (std::getenv("PORODEM_NO_SLURM")) {
-      g_skip = "PORODEM_NO_SLURM is set";
-      return;
-    }
-    g_cluster_dir = fs::path(PORODEM_TEST_OUTPUT) / ("slurm-cluster-" + std::to_string(getpid()));
-    fs::remove_all(g_cluster_dir);
-    const auto r = run_process({"bash", script_path(), "start", g_cluster_dir.string(), "4"}, 120);
-    if (r.exit_status != 0) {
-      g_skip = "Slurm did not start: " + r.err;
-      return;
-    }
-    setenv("SLURM_CONF", (g_cluster_dir / "slurm.conf").c_str(), 1);
-  }
-  void TearDown() override {
-    if (g_cluster_dir.empty()) return;
-    run_process({"bash", script_path(), "stop", g_cluster_dir.string()}, 60);
-    if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(g_cluster_dir);
-  }
-};
-const auto* g_env = ::testing::AddGlobalTestEnvironment(new SlurmEnvironment);
+const auto* g_cluster = ::testing::AddGlobalTestEnvironment(new testing::SlurmTestCluster);
+using testing::wait_for;
 
 // Everything the executor tells the service, in order.
 struct Recorder final : ExecutionListener {
@@ -144,20 +117,11 @@ struct Recorder final : ExecutionListener {
   }
 };
 
-template <typename Pred>
-bool wait_for(Pred pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return pred();
-}
-
 class SlurmExecutorTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!g_skip.empty()) GTEST_SKIP() << g_skip;
+    if (!testing::SlurmTestCluster::skip_reason().empty())
+      GTEST_SKIP() << testing::SlurmTestCluster::skip_reason();
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::path(PORODEM_TEST_OUTPUT) / "slurm-executor" / info->name();
     fs::remove_all(dir_);
@@ -195,7 +159,7 @@ TEST_F(SlurmExecutorTest, StudyRunsAsOneThrottledArrayWithProgressAndResults) {
   for (std::int64_t id = 1; id <= 4; ++id) ex.submit(spec(id, 1010 + id));
   ex.start(rec);
   ASSERT_TRUE(wait_for([&] { return rec.ended(1) && rec.ended(2) && rec.ended(3) && rec.ended(4); }, 60s))
-      << "events: " << testing::PrintToString(rec.events);
+      << "events: " << ::testing::PrintToString(rec.events);
 
   std::set<std::string> arrays;
   for (std::int64_t id = 1; id <= 4; ++id) {
@@ -292,7 +256,7 @@ TEST_F(SlurmExecutorTest, TaskKilledOnTheClusterFailsWithStateAndLogTail) {
   ASSERT_FALSE(pid.empty());
   ASSERT_EQ(kill(-getpgid(std::stoi(pid)), SIGKILL), 0) << std::strerror(errno);
   ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
-  ASSERT_EQ(rec.count("failure 1"), 1) << testing::PrintToString(rec.events);
+  ASSERT_EQ(rec.count("failure 1"), 1) << ::testing::PrintToString(rec.events);
   const std::string& error = rec.errors[1];
   EXPECT_NE(error.find("FAILED"), std::string::npos) << error;
   EXPECT_NE(error.find("signal 9 (SIGKILL)"), std::string::npos) << error;
@@ -359,7 +323,7 @@ TEST_F(SlurmExecutorTest, RestartReattachesInsteadOfResubmitting) {
     for (std::int64_t id = 1; id <= 5; ++id)
       if (!rec.ended(id)) return false;
     return true;
-  }, 60s)) << testing::PrintToString(rec.events);
+  }, 60s)) << ::testing::PrintToString(rec.events);
   for (std::int64_t id = 1; id <= 5; ++id) {
     EXPECT_EQ(rec.count("success " + std::to_string(id)), 1) << rec.errors[id];
     EXPECT_EQ(ex.cluster().result_path(id), rec.result_paths[id]);
