@@ -363,7 +363,8 @@ await step('a small study shows its job count, table and Fig. 10', async () => {
   if (fluidMissing) await page.fill('#sweep-strain_rate_per_s', '0.5, 1.0');
   await page.fill('#base-width_mm', '8');
   await page.fill('#base-height_mm', '8');
-  await page.fill('#base-strain_rate_per_s', '1.0');
+  if (!fluidMissing) await page.fill('#base-strain_rate_per_s', '1.0');
+  else check(await page.isDisabled('#base-strain_rate_per_s'), 'the swept strain rate is still editable in the base');
   const count = await page.textContent('#study-count');
   check(/create 4 jobs/.test(count), `the form announces "${count}"`);
   await shot('new-study');
