@@ -8,7 +8,7 @@
 //   node tests/web/browser.test.mjs <path to porodem> <output folder>
 // Screenshots, the server log and results.json go to the output folder.
 import { spawn } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, rmSync, createWriteStream, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readdirSync, rmSync, createWriteStream, writeFileSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
@@ -37,6 +37,7 @@ const pwEntry = join(here, '../../web/node_modules/playwright-core/index.mjs');
 if (!existsSync(pwEntry)) die(`playwright-core is not installed in web/node_modules: build the project first (cmake --build runs npm ci in web/).`);
 const { chromium } = await import(pathToFileURL(pwEntry).href);
 mkdirSync(out, { recursive: true });
+for (const f of readdirSync(out)) if (/^failure-\d+\.png$/.test(f)) rmSync(join(out, f));
 
 const guard = setTimeout(() => { console.error('web.browser: overall time limit (18 min) reached'); finish(1); }, 18 * 60 * 1000);
 
@@ -101,7 +102,7 @@ async function waitJob(id, seconds) {
   }
 }
 
-let browser, context, page;
+let context, page, userDataDir = null;
 
 async function finish(code) {
   clearTimeout(guard);
@@ -110,6 +111,7 @@ async function finish(code) {
   await new Promise((res) => { if (server.exitCode !== null) res(); else { server.once('exit', res); setTimeout(res, 5000); } });
   if (server.exitCode === null) server.kill('SIGKILL');
   rmSync(dataDir, { recursive: true, force: true });
+  if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
   writeFileSync(join(out, 'results.json'), JSON.stringify(results, null, 2));
   console.log(`screenshots and results.json in ${out}`);
   console.log(`${passed} passed, ${failed} failed${skipped ? `, ${skipped} skipped` : ''}`);
@@ -131,7 +133,7 @@ await step('server starts and answers /healthz', async () => {
 if (failed) await finish(1);
 
 // --- the browser -------------------------------------------------------------------------
-const userDataDir = mkdtempSync(join(tmpdir(), 'porodem-chromium-'));
+userDataDir = mkdtempSync(join(tmpdir(), 'porodem-chromium-'));
 context = await chromium.launchPersistentContext(userDataDir, {
   executablePath: chromiumPath,
   headless: true,

@@ -16,7 +16,8 @@ export function saturationColor(s) {
 }
 
 // container: an element; opts: {label, xLabel, yLabel, y2Label, series: [{label, color,
-// dash, width, scale ('y' or 'y2'), points, band}], bands, height}. data: [x, y1, ...].
+// dash, width, scale ('y' or 'y2'), points, noLine}], bands, height, xRange, caption}.
+// data: [x, y1, ...].
 export function linePlot(container, opts, data) {
   const width = () => Math.max(280, Math.floor(container.clientWidth || 600));
   const height = opts.height || 300;
@@ -43,7 +44,7 @@ export function linePlot(container, opts, data) {
       paths: s.noLine ? () => null : undefined,
       value: (u, v) => (v == null ? '–' : tick(v)),
     })));
-  const scales = { x: { time: false }, y: { auto: true } };
+  const scales = { x: opts.xRange ? { time: false, auto: false, range: opts.xRange } : { time: false }, y: { auto: true } };
   if (hasY2) scales.y2 = { auto: true };
   const uopts = {
     width: width(), height, series, axes, scales, bands: opts.bands,

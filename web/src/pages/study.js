@@ -184,7 +184,7 @@ export function studyPage(root, id) {
       });
       const plot = linePlot(box, {
         label: `Tensile strength f_t [MPa] against saturation alpha_q, ${s.label}: mean, min-max band over seeds, each seed`,
-        xLabel: 'saturation α_q [-]', yLabel: 'fₜ [MPa]', series: ser, height: 280,
+        xLabel: 'saturation α_q [-]', yLabel: 'fₜ [MPa]', series: ser, height: 280, xRange: [-0.05, 1.05],
         bands: [{ series: [3, 2], fill: 'rgba(31,78,156,0.12)' }],
         caption: s.points.map((p) => `α_q ${num(p.saturation)}: ${p.ft.n ? `${num(p.ft.mean, 4)} ± ${num(p.ft.std, 2)} MPa (n = ${p.ft.n})` : '–'}`).join('; '),
       }, data);
