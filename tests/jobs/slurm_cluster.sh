@@ -52,9 +52,18 @@ log_tails() {
 
 pid_alive() { [[ -f "$1" ]] && kill -0 "$(cat "$1")" 2>/dev/null; }
 
-# Both at once (each takes a second or two to shut down), SIGKILL after 5 s.
+# Jobs first (slurmstepd and the tasks would outlive the daemons), then both daemons at once
+# (each takes a second or two to shut down), SIGKILL after 5 s.
 stop_cluster() {
   local dir="$1" f pids=()
+  if pid_alive "$dir/run/slurmctld.pid"; then
+    export SLURM_CONF="$dir/slurm.conf"
+    scancel --user="$(id -un)" 2>/dev/null || true
+    for _ in $(seq 50); do
+      [[ -z "$(squeue -h -t running,completing -o %i 2>/dev/null)" ]] && break
+      sleep 0.1
+    done
+  fi
   for f in "$dir"/run/slurmd.pid "$dir"/run/slurmctld.pid; do
     [[ -f "$f" ]] || continue
     pids+=("$(cat "$f")")
