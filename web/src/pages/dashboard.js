@@ -73,8 +73,8 @@ export function dashboard(root) {
       h('td', null, j.kind),
       h('td', { class: 'status-cell' }, statusBadge(j.status)),
       h('td', null, bar),
-      h('td', { class: 'num strain' }, num(j.progress.strain_percent, 3)),
-      h('td', { class: 'num stress' }, num(j.progress.stress_mpa, 3)),
+      h('td', { class: 'num strain' }, live_(j, 'strain_percent')),
+      h('td', { class: 'num stress' }, live_(j, 'stress_mpa')),
       h('td', { class: 'num' }, num(j.summary?.tensile_strength_mpa, 4)),
       h('td', { class: 'num' }, num(j.params.saturation ?? 0, 3)),
       h('td', { class: 'num' }, num(j.params.strain_rate_per_s, 3)),
@@ -175,8 +175,8 @@ export function dashboard(root) {
     const tr = rowsById.get(String(j.id));
     if (!tr) return;
     setProgress(tr._bar, j.progress.fraction);
-    tr.querySelector('.strain').textContent = num(j.progress.strain_percent, 3);
-    tr.querySelector('.stress').textContent = num(j.progress.stress_mpa, 3);
+    tr.querySelector('.strain').textContent = live_(j, 'strain_percent');
+    tr.querySelector('.stress').textContent = live_(j, 'stress_mpa');
   }
   const timer = setInterval(() => {
     const active = [...state.jobs.values()].some((j) => ACTIVE.has(j.status));
@@ -185,6 +185,11 @@ export function dashboard(root) {
 
   load();
   return () => { off(); clearInterval(timer); clearTimeout(reloadTimer); };
+}
+
+// Strain and stress of the latest progress report, for jobs that are still going.
+function live_(j, key) {
+  return ACTIVE.has(j.status) ? num(j.progress[key], 3) : '–';
 }
 
 function rawOf(j) {
