@@ -13,8 +13,15 @@ if [[ "${1:-}" == "--tests" ]]; then
   packages+=(chromium python3 python3-h5py python3-numpy wrk slurmctld slurmd slurm-client)
 fi
 
+# A package counts as present when dpkg has it, or (for tools that may come from elsewhere,
+# e.g. Node.js from NodeSource, whose package conflicts with Debian's npm) its command runs.
+declare -A provides=([nodejs]=node [npm]=npm [cmake]=cmake [git]=git [curl]=curl
+                     [chromium]=chromium [wrk]=wrk [python3]=python3 [sqlite3]=sqlite3)
 missing=()
 for p in "${packages[@]}"; do
+  if [[ -n "${provides[$p]:-}" ]] && command -v "${provides[$p]}" >/dev/null 2>&1; then
+    continue
+  fi
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if ((${#missing[@]})); then
