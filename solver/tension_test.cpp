@@ -8,6 +8,12 @@
 // The run stops at max_strain, or once past the peak (strain above 1.1 eps_peak, a bond of
 // nonzero strength broken) when sigma_y < stop_stress_fraction x f_t, or on cancel.
 //
+// Wet runs (saturation > 0): the pore fluid (flow/pore_fluid.hpp) is advanced every m DEM
+// steps by m dt, with m = floor(fluid stable step / dt) >= 1 re-chosen after every advance
+// (sub-steps inside the fluid when its stable step is below dt), and its pressure and shear
+// forces are added to the contact forces every step, before damping and before sigma_y is
+// measured (the top row receives them like any other force).
+//
 // Peak-related snapshots are kept as rolling copies while the run goes (the state within
 // 0.5 % of the running maximum stress, a ladder of earlier states for "pre_peak", the first
 // state below 70 % of the maximum after it for "post_peak") and emitted once the run has
@@ -23,6 +29,7 @@
 
 #include "dem/dem_model.hpp"
 #include "dem/time_step.hpp"
+#include "flow/pore_fluid.hpp"
 #include "model_parameters.hpp"
 #include "simulation.hpp"
 #include "specimen/specimen.hpp"
@@ -58,12 +65,35 @@ struct StateCopy {
   std::vector<std::int32_t> a, b;
   std::vector<double> fn, fs;
   std::vector<std::uint8_t> bonded;
+  FluidSnapshot fluid;
+  FluidTotals fluid_totals;
 };
+
+static_assert(kContact == static_cast<std::uint8_t>(InteractionState::contact) &&
+              kBonded == static_cast<std::uint8_t>(InteractionState::bonded) &&
+              kBroken == static_cast<std::uint8_t>(InteractionState::broken));
+
+ParticleView particle_view(const ParticleState& p) {
+  return {p.size(), p.x.data(), p.y.data(), p.radius.data(), p.vx.data(), p.vy.data()};
+}
+
+// Rebuilt before each use: the contact list may have been reallocated.
+InteractionView interaction_view(const Interactions& c) {
+  return {c.size(), c.a.data(), c.b.data(), c.fn.data(), c.state.data(), c.version};
+}
+
+// The fluid's state goes with every state copy.
+void capture_fluid(StateCopy& c, const PoreFluid* fluid) {
+  if (!fluid) return;
+  c.fluid = fluid->snapshot();
+  c.fluid_totals = fluid->totals();
+}
 
 void capture(StateCopy& c, const DemModel& dem, double time, double strain, double stress,
              bool with_network) {
   const ParticleState& p = dem.particles();
   const Interactions& it = dem.interactions();
+
   c.valid = true;
   c.time = time;
   c.strain = strain;
@@ -110,6 +140,7 @@ Snapshot to_snapshot(const StateCopy& c, const std::string& label, const Specime
   out.vx = c.vx;
   out.vy = c.vy;
   out.bond_intact = c.bond_intact;
+  out.fluid = c.fluid;
   return out;
 }
 
@@ -152,11 +183,6 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
                          const RunControl& control) {
   const auto wall0 = Clock::now();
   const ModelParameters m = to_model(params);
-  if (m.fluid.enabled)
-    throw ParameterError("saturation",
-                         "saturation must be 0 in this build: the pore fluid (Appendix B) is not "
-                         "available yet, only the dry tension test");
-
   Specimen spec;
   SpecimenReport report;
   if (given) {
@@ -182,6 +208,20 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   if (top.empty()) throw ParameterError("specimen", "the specimen has no top-row particle (role 2)");
   const double dt = dem_time_step(p, m.contact.modulus, m.loading.time_step_safety, m.loading.dt_cap);
   const Interactions& it = dem.interactions();
+
+  std::optional<PoreFluid> fluid;
+  std::int64_t fluid_every = 1;  // m: DEM steps per fluid advance
+  double dt_fluid = 0;
+  auto choose_fluid_interval = [&] {
+    const double stable = fluid->statistics().stable_time_step;
+    fluid_every = stable > dt ? static_cast<std::int64_t>(std::floor(stable / dt)) : 1;
+    dt_fluid = stable > dt ? static_cast<double>(fluid_every) * dt : stable;
+  };
+  if (m.fluid.enabled) {
+    fluid.emplace(m.fluid, width, height, thickness, particle_view(p), interaction_view(it));
+    choose_fluid_interval();
+  }
+  const PoreFluid* fluid_ptr = fluid ? &*fluid : nullptr;
 
   // Bonds with nonzero strength (not in a notch): their breakage means real damage.
   std::vector<std::uint8_t> strong(bonds.size());
@@ -209,10 +249,13 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   header.height = height;
   header.thickness = thickness;
   header.dt = dt;
+  header.dt_fluid = dt_fluid;
   sink.begin(header);
+  const double dt_fluid_initial = dt_fluid;
 
   StateCopy now;
   capture(now, dem, 0.0, 0.0, 0.0, false);
+  capture_fluid(now, fluid_ptr);
   sink.snapshot(to_snapshot(now, "initial", spec));
 
   std::vector<CurvePoint> curve;
@@ -225,6 +268,12 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   std::optional<CurvePoint> pending_peak_point;
   double last_point_time = -1;
   std::string stop_reason = "max_strain";
+  double mean_pressure_max = 0, mean_pressure_min = 0, mean_speed_max = 0;
+  bool have_fluid_totals = false;
+  double time_fluid_calls = 0;
+  std::int64_t next_fluid_advance = 0;
+  FluidTotals initial_totals;
+  if (fluid) initial_totals = fluid->totals();
 
   const double curve_step = m.loading.curve_interval_strain;
   const double snap_step = m.loading.snapshot_interval_strain;
@@ -241,10 +290,25 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     c.broken_tension = broken_tension;
     c.broken_shear = broken_shear;
     c.kinetic_energy = dem.kinetic_energy();
+    if (fluid) {
+      const FluidTotals ft = fluid->totals();
+      c.mean_pressure = ft.mean_pressure;
+      c.mean_fluid_speed = ft.mean_fluid_speed;
+      c.max_fluid_speed = ft.max_fluid_speed;
+      c.liquid_mass = ft.liquid_mass;
+      c.gas_mass = ft.gas_mass;
+      c.mean_liquid_fraction = ft.mean_liquid_fraction;
+    }
     return c;
   };
   auto emit_point = [&](const CurvePoint& c) {
     if (c.time <= last_point_time) return;
+    if (fluid) {
+      mean_pressure_max = have_fluid_totals ? std::max(mean_pressure_max, c.mean_pressure) : c.mean_pressure;
+      mean_pressure_min = have_fluid_totals ? std::min(mean_pressure_min, c.mean_pressure) : c.mean_pressure;
+      mean_speed_max = std::max(mean_speed_max, c.mean_fluid_speed);
+      have_fluid_totals = true;
+    }
     sink.curve_point(c);
     curve.push_back(c);
     last_point_time = c.time;
@@ -257,6 +321,17 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     time = static_cast<double>(step) * dt;
     strain = rate * time;
     dem.compute_forces(dt);
+    if (fluid) {
+      const auto t_fluid = Clock::now();
+      const ParticleView pv = particle_view(p);
+      if (step == next_fluid_advance) {
+        fluid->advance(static_cast<double>(fluid_every) * dt, pv, interaction_view(it));
+        next_fluid_advance = step + fluid_every;
+        choose_fluid_interval();
+      }
+      fluid->add_forces(pv, p.fx, p.fy, p.torque);
+      time_fluid_calls += seconds_since(t_fluid);
+    }
     double fy_top = 0;
     for (std::int32_t i : top) fy_top += p.fy[i];
     stress = -fy_top / (width * thickness);
@@ -292,16 +367,20 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
       peak_strong_broken = strong_broken;
       pending_peak_point = make_point(time, strain, stress);
       post_copy.valid = false;
-      if (stress > 0 && (!peak_copy.valid || stress > peak_copy.stress * kPeakCopyStep))
+      if (stress > 0 && (!peak_copy.valid || stress > peak_copy.stress * kPeakCopyStep)) {
         capture(peak_copy, dem, time, strain, stress, true);
+        capture_fluid(peak_copy, fluid_ptr);
+      }
       if (stress > 0 && stress > ladder_level * kLadderStep) {
         ladder.emplace_back();
         capture(ladder.back(), dem, time, strain, stress, false);
+        capture_fluid(ladder.back(), fluid_ptr);
         ladder_level = stress;
         if (ladder.size() > kLadderSize) ladder.pop_front();
       }
     } else if (!post_copy.valid && peak > 0 && stress < kPostPeakFraction * peak) {
       capture(post_copy, dem, time, strain, stress, false);
+      capture_fluid(post_copy, fluid_ptr);
     }
 
     if (strain >= next_curve * curve_step) {
@@ -313,6 +392,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     }
     if (strain >= next_snap * snap_step) {
       capture(now, dem, time, strain, stress, false);
+      capture_fluid(now, fluid_ptr);
       sink.snapshot(to_snapshot(now, strain_label(next_snap * snap_step), spec));
       while (next_snap * snap_step <= strain) next_snap += 1;
     }
@@ -346,6 +426,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   if (pending_peak_point && pending_peak_point->time < time) emit_point(*pending_peak_point);
   emit_point(make_point(time, strain, stress));
   capture(now, dem, time, strain, stress, false);
+  capture_fluid(now, fluid_ptr);
   if (peak_copy.valid) {
     const StateCopy* pre = nullptr;
     for (const auto& c : ladder)
@@ -392,7 +473,28 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   s.extra["radius_scale"] = given ? 1.0 : report.radius_scale;
   s.extra["contact_list_builds"] = dem.contact_list_builds();
   s.wall_time = seconds_since(wall0);
-  s.time_dem = s.wall_time;
+  s.time_dem = s.wall_time - time_fluid_calls;
+  if (fluid) {
+    const FluidStatistics st = fluid->statistics();
+    const FluidTotals end = fluid->totals();
+    s.dt_fluid = dt_fluid_initial;
+    s.mean_pressure_max = mean_pressure_max;
+    s.mean_pressure_min = mean_pressure_min;
+    s.mean_fluid_speed_max = mean_speed_max;
+    s.max_fluid_speed_at_peak = peak_copy.fluid_totals.max_fluid_speed;
+    s.liquid_mass_drift_rel = initial_totals.liquid_mass > 0
+                                  ? (end.liquid_mass - initial_totals.liquid_mass) / initial_totals.liquid_mass
+                                  : 0.0;
+    s.gas_mass_drift_rel =
+        initial_totals.gas_mass > 0 ? (end.gas_mass - initial_totals.gas_mass) / initial_totals.gas_mass : 0.0;
+    s.remeshes = st.remeshes;
+    s.time_fluid = st.time_fluid;
+    s.time_remesh = st.time_remesh;
+    s.extra["fluid_steps"] = st.fluid_steps;
+    s.extra["fluid_advance_every_dem_steps"] = fluid_every;
+    s.extra["pores"] = st.pores;
+    s.extra["channels"] = st.channels;
+  }
   sink.finish(s);
   return s;
 }

@@ -204,17 +204,36 @@ TEST(TensionTest, GivenSpecimenOverridesGeneration) {
   EXPECT_DOUBLE_EQ(s.summary.achieved_porosity, void_fraction(given));
 }
 
-TEST(TensionTest, SaturationNeedsTheFluidModel) {
+TEST(TensionTest, WetRunCouplesThePoreFluid) {
+  // Fully saturated small specimen, a short dynamic run: the fluid plugs in (totals in the
+  // curve, pores in the snapshots), the sealed specimen keeps its liquid mass.
   Parameters p = small_dynamic();
-  p.saturation = 0.5;
-  test::MemorySink sink;
-  try {
-    run_tension_test(p, nullptr, sink, RunControl{});
-    FAIL() << "expected ParameterError";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.field(), "saturation");
+  p.width_mm = 10;
+  p.height_mm = 10;
+  p.notch_depth_mm = 2;
+  p.saturation = 1.0;
+  p.max_strain_percent = 0.004;
+  const test::MemorySink s = run(p);
+  ASSERT_TRUE(s.finished);
+  EXPECT_GT(s.header.dt_fluid, 0.0);
+  ASSERT_FALSE(s.curve.empty());
+  const double p0 = p.initial_pressure_mpa * 1e6;
+  // Starts at P0 everywhere; afterwards the pressure follows the pores (the fluid's own tests
+  // check its physics), here only that the coupled values are carried through.
+  EXPECT_NEAR(s.curve.front().mean_pressure, p0, 1e-9 * p0);
+  for (const auto& c : s.curve) {
+    EXPECT_TRUE(std::isfinite(c.mean_pressure));
+    EXPECT_NEAR(c.liquid_mass, s.curve.front().liquid_mass, 1e-9 * s.curve.front().liquid_mass);
+    EXPECT_NEAR(c.mean_liquid_fraction, 1.0, 1e-6);
   }
-  EXPECT_FALSE(sink.begun);
+  EXPECT_NE(s.curve.back().mean_pressure, p0);
+  const Snapshot* initial = s.find("initial");
+  ASSERT_NE(initial, nullptr);
+  EXPECT_FALSE(initial->fluid.pressure.empty());
+  EXPECT_EQ(initial->fluid.pressure.size(), initial->fluid.pore_x.size());
+  EXPECT_LT(std::fabs(s.summary.liquid_mass_drift_rel), 1e-9);
+  EXPECT_GT(s.summary.mean_pressure_max, 0.0);
+  EXPECT_GT(s.summary.time_fluid, 0.0);
 }
 
 }  // namespace
