@@ -120,8 +120,7 @@ struct Recorder final : ExecutionListener {
 class SlurmExecutorTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!testing::SlurmTestCluster::skip_reason().empty())
-      GTEST_SKIP() << testing::SlurmTestCluster::skip_reason();
+    if (const auto& why = testing::SlurmTestCluster::start(); !why.empty()) GTEST_SKIP() << why;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::path(PORODEM_TEST_OUTPUT) / "slurm-executor" / info->name();
     fs::remove_all(dir_);
@@ -385,6 +384,102 @@ TEST_F(SlurmExecutorTest, ServiceRestartMidStudyLosesAndDuplicatesNothing) {
     arrays.insert(now.substr(0, now.find('_')));
   }
   EXPECT_EQ(arrays.size(), 1u);
+}
+
+TEST_F(SlurmExecutorTest, StoppedBetweenSbatchAndRecordingTheIdFindsTheArrayByName) {
+  SlurmCluster cluster(settings_);
+  const nlohmann::json params = to_json(spec(4, 1001).params);
+  const auto ids = cluster.submit({SlurmJob{3, JobKind::tension, to_json(spec(3, 1001).params)},
+                                   SlurmJob{4, JobKind::tension, params}}, "t");
+  ASSERT_EQ(ids.size(), 2u);
+  fs::remove(cluster.job_dir(4) / "slurm_id");
+  fs::remove(cluster.job_dir(4) / "started");  // may already be there: the task is quick
+  EXPECT_EQ(cluster.recover_slurm_id(4, params), ids[1]);
+  // Other parameters in the folder: not this job's task.
+  nlohmann::json other = params;
+  other["seed"] = 1002;
+  EXPECT_FALSE(cluster.recover_slurm_id(4, other));
+}
+
+// Without a cluster: stand-in Slurm commands first in PATH, for what a real controller only
+// shows after MinJobAge (the job forgotten by squeue) and only with slurmdbd.
+class SlurmHistoryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(PORODEM_TEST_OUTPUT) / "slurm-history" / info->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "bin");
+    saved_path_ = std::getenv("PATH") ? std::getenv("PATH") : "";
+    setenv("PATH", ((dir_ / "bin").string() + ":" + saved_path_).c_str(), 1);
+    // squeue no longer knows any of these jobs.
+    command("squeue", "echo 'slurm_load_jobs error: Invalid job id specified' >&2; exit 1");
+    settings_.results_dir = dir_ / "results";
+    settings_.porodem_binary = "/bin/true";
+  }
+  void TearDown() override { setenv("PATH", saved_path_.c_str(), 1); }
+
+  void command(const std::string& name, const std::string& body) {
+    std::ofstream(dir_ / "bin" / name) << "#!/bin/bash\n" << body << "\n";
+    fs::permissions(dir_ / "bin" / name, fs::perms::owner_all);
+  }
+  // A job folder as a task leaves it when it is killed outright: started, a log, no exit.
+  void killed_task(SlurmCluster& cluster, std::int64_t id, const std::string& raw) {
+    fs::create_directories(cluster.job_dir(id));
+    std::ofstream(cluster.job_dir(id) / "started") << "12_" << id << " " << raw << " node7 4242\n";
+    std::ofstream(cluster.job_dir(id) / "task.log") << "step 99: still going\n";
+  }
+
+  fs::path dir_;
+  std::string saved_path_;
+  SlurmSettings settings_;
+};
+
+TEST_F(SlurmHistoryTest, ForgottenJobsComeFromAccountingWithSlurmdbd) {
+  command("sacct", R"(echo "$@" > "$(dirname "$0")/sacct.args"
+echo '12_0|OUT_OF_MEMORY|0:125|None'
+echo '12_1|CANCELLED by 0|0:15|None')");
+  SlurmCluster cluster(settings_);
+  killed_task(cluster, 1, "20");
+  killed_task(cluster, 2, "21");
+  const auto states = cluster.observe({{1, "12_0"}, {2, "12_1"}});
+  EXPECT_EQ(states.at(1).phase, SlurmTaskState::Phase::failed);
+  EXPECT_NE(states.at(1).error.find("OUT_OF_MEMORY"), std::string::npos) << states.at(1).error;
+  EXPECT_NE(states.at(1).error.find("ran out of memory"), std::string::npos) << states.at(1).error;
+  EXPECT_NE(states.at(1).error.find("step 99"), std::string::npos) << states.at(1).error;
+  EXPECT_EQ(states.at(2).phase, SlurmTaskState::Phase::cancelled);
+  std::ifstream args(dir_ / "bin" / "sacct.args");
+  std::string line;
+  std::getline(args, line);
+  EXPECT_NE(line.find("--jobs=12_0,12_1"), std::string::npos) << line;
+}
+
+TEST_F(SlurmHistoryTest, ForgottenJobsComeFromTheCompletionLogWithoutSlurmdbd) {
+  command("sacct", R"(if [[ " $* " != *" --completion "* ]]; then
+  echo 'sacct: error: Slurm accounting storage is disabled' >&2; exit 1
+fi
+echo "$@" > "$(dirname "$0")/sacct.args"
+echo 'sacct: error: Unknown type ArrayJobId: 12' >&2
+echo '20|TIMEOUT|0:15')");
+  SlurmCluster cluster(settings_);
+  killed_task(cluster, 1, "20");
+  const auto states = cluster.observe({{1, "12_0"}});
+  ASSERT_EQ(states.at(1).phase, SlurmTaskState::Phase::failed);
+  const std::string& error = states.at(1).error;
+  EXPECT_NE(error.find("Slurm task 12_0 ended TIMEOUT"), std::string::npos) << error;
+  EXPECT_NE(error.find("time limit"), std::string::npos) << error;
+  EXPECT_NE(error.find("SIGTERM"), std::string::npos) << error;
+  std::ifstream args(dir_ / "bin" / "sacct.args");
+  std::string line;
+  std::getline(args, line);
+  EXPECT_NE(line.find("--jobs=20"), std::string::npos) << "the raw id from the started file: " << line;
+}
+
+TEST_F(SlurmHistoryTest, NoRecordAnywhereIsUnknownSoTheExecutorDecides) {
+  command("sacct", "echo 'sacct: error: Slurm accounting storage is disabled' >&2; exit 1");
+  SlurmCluster cluster(settings_);
+  fs::create_directories(cluster.job_dir(1));  // submitted, never started
+  EXPECT_EQ(cluster.observe({{1, "12_0"}}).at(1).phase, SlurmTaskState::Phase::unknown);
 }
 
 // A summary without the figures that measure the machine rather than the run.

@@ -1,8 +1,9 @@
-// The one-node Slurm cluster of a test program (tests/jobs/slurm_cluster.sh), started once
-// before the first test and stopped after the last. SLURM_CONF then points every Slurm
-// command of the process, and the tasks (which inherit the environment), at it. Where the
-// cluster cannot start (not root, packages missing and no apt, daemons refusing), or with
-// PORODEM_NO_SLURM set, skip_reason() says why and the tests GTEST_SKIP with it.
+// The one-node Slurm cluster of a test program (tests/jobs/slurm_cluster.sh), started by the
+// first test that needs it (start(); the other tests of the program pay nothing) and stopped
+// after the last test. SLURM_CONF then points every Slurm command of the process, and the
+// tasks (which inherit the environment), at it. Where the cluster cannot start (not root,
+// packages missing and no apt, daemons refusing), or with PORODEM_NO_SLURM set, start()
+// returns why, and the tests GTEST_SKIP with it.
 #pragma once
 
 #include <chrono>
@@ -21,36 +22,37 @@ namespace porodem::testing {
 
 class SlurmTestCluster : public ::testing::Environment {
  public:
-  static std::string& skip_reason() {
-    static std::string reason;
+  // Empty when the cluster runs; else why it does not. Starts it on the first call.
+  static const std::string& start() {
+    static const std::string reason = [] {
+      if (std::getenv("PORODEM_NO_SLURM")) return std::string("PORODEM_NO_SLURM is set");
+      dir() = std::filesystem::path(PORODEM_TEST_OUTPUT) / ("slurm-cluster-" + std::to_string(getpid()));
+      std::filesystem::remove_all(dir());
+      const auto r = run_process({"bash", script(), "start", dir().string(), "4"}, 180);
+      if (r.exit_status != 0) {
+        dir().clear();
+        return "Slurm did not start: " + r.err;
+      }
+      setenv("SLURM_CONF", (dir() / "slurm.conf").c_str(), 1);
+      return std::string();
+    }();
     return reason;
   }
-  static std::string script() {
-    return (std::filesystem::path(__FILE__).parent_path() / "slurm_cluster.sh").string();
-  }
 
-  void SetUp() override {
-    if (std::getenv("PORODEM_NO_SLURM")) {
-      skip_reason() = "PORODEM_NO_SLURM is set";
-      return;
-    }
-    dir_ = std::filesystem::path(PORODEM_TEST_OUTPUT) / ("slurm-cluster-" + std::to_string(getpid()));
-    std::filesystem::remove_all(dir_);
-    const auto r = run_process({"bash", script(), "start", dir_.string(), "4"}, 180);
-    if (r.exit_status != 0) {
-      skip_reason() = "Slurm did not start: " + r.err;
-      return;
-    }
-    setenv("SLURM_CONF", (dir_ / "slurm.conf").c_str(), 1);
-  }
   void TearDown() override {
-    if (dir_.empty()) return;
-    run_process({"bash", script(), "stop", dir_.string()}, 60);
-    if (!::testing::UnitTest::GetInstance()->Failed()) std::filesystem::remove_all(dir_);
+    if (dir().empty()) return;
+    run_process({"bash", script(), "stop", dir().string()}, 60);
+    if (!::testing::UnitTest::GetInstance()->Failed()) std::filesystem::remove_all(dir());
   }
 
  private:
-  std::filesystem::path dir_;
+  static std::string script() {
+    return (std::filesystem::path(__FILE__).parent_path() / "slurm_cluster.sh").string();
+  }
+  static std::filesystem::path& dir() {
+    static std::filesystem::path d;
+    return d;
+  }
 };
 
 // Polls `pred` every 50 ms until it holds or `timeout` passes; returns its last value.

@@ -105,8 +105,7 @@ Reply http(const std::string& method, const std::string& url, const std::string&
 class SlurmServeTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!testing::SlurmTestCluster::skip_reason().empty())
-      GTEST_SKIP() << testing::SlurmTestCluster::skip_reason();
+    if (const auto& why = testing::SlurmTestCluster::start(); !why.empty()) GTEST_SKIP() << why;
     const auto help = run_process({PORODEM_BINARY, "serve", "--help"}, 30);
     if (help.out.find("--executor") == std::string::npos)
       GTEST_SKIP() << PORODEM_BINARY << " serve has no --executor flag in this build";
