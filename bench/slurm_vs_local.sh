@@ -7,13 +7,16 @@
 #   bench/slurm_vs_local.sh [PORODEM_BINARY]     default build/porodem; run as root
 #
 # Environment: WORKERS (default 2): local workers = Slurm array throttle = cluster CPUs, so
-# both executors get the same cores; WIDTH_MM (default 10): specimen size; KEEP=1 keeps the
-# work folder. Exit status 1 when the summaries differ or a job fails.
+# both executors get the same cores; WIDTH_MM (default 10): specimen size; ROUNDS (default
+# 1): local-then-slurm rounds, each on fresh data folders (a machine shared with builds
+# gives noisy times); KEEP=1 keeps the work folder. Exit status 1 when the summaries differ
+# or a job fails.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$(realpath "${1:-$root/build/porodem}")"
 workers="${WORKERS:-2}"
 width="${WIDTH_MM:-10}"
+rounds="${ROUNDS:-1}"
 work="$(mktemp -d /tmp/porodem-slurm-bench.XXXXXX)"
 pids=()
 
@@ -31,16 +34,18 @@ cat >"$work/study.json" <<EOF
  "sweep": {"seed": [1, 2, 3, 4, 5, 6, 7, 8]}}
 EOF
 
-# Starts `porodem serve` on a free port; prints its URL.
+# Starts `porodem serve` on a free port; sets url and pid (no subshell, so that cleanup
+# knows every server).
 start_service() {
   local name="$1"; shift
-  "$bin" serve --port 0 --data "$work/$name" --workers "$workers" "$@" >"$work/$name.log" 2>&1 &
-  pids+=($!)
-  local url=""
+  "$bin" serve --port 0 --data "$work/$name-data" --workers "$workers" "$@" >"$work/$name.log" 2>&1 &
+  pid=$!
+  pids+=("$pid")
+  url=""
   for _ in $(seq 100); do
     url="$(grep -o 'http://[0-9.]*:[0-9]*' "$work/$name.log" | head -1 || true)"
-    [[ -n "$url" ]] && { echo "$url"; return; }
-    kill -0 "${pids[-1]}" 2>/dev/null || break
+    [[ -n "$url" ]] && return
+    kill -0 "$pid" 2>/dev/null || break
     sleep 0.1
   done
   echo "bench: porodem serve ($name) did not start:" >&2
@@ -50,9 +55,10 @@ start_service() {
 
 field() { python3 -c "import json, sys; print(json.load(sys.stdin)['$1'])"; }
 
-# Submits the study, waits for it, writes its jobs to $work/NAME.json; prints the seconds.
+# Submits the study to $url, waits for it, writes its jobs to $work/NAME.json, stops the
+# server; prints the seconds.
 run_study() {
-  local name="$1" url="$2" t0 t1 id status
+  local name="$1" t0 t1 id status
   t0=$(date +%s.%N)
   id=$(curl -sf -X POST "$url/api/v1/studies" --data-binary @"$work/study.json" | field id)
   while :; do
@@ -63,22 +69,24 @@ run_study() {
   t1=$(date +%s.%N)
   curl -sf "$url/api/v1/jobs?study=$id&limit=100" >"$work/$name.json"
   curl -sf "$url/api/v1/studies/$id/summary" >"$work/$name-summary.json"
+  kill -TERM "$pid" 2>/dev/null || true
   echo "$t1 - $t0" | bc
 }
 
 echo "binary: $bin ($("$bin" --version)); $(nproc) cores; $workers at a time; ${width} mm specimens"
 
-url=$(start_service local --executor local)
-local_s=$(run_study local "$url")
-echo "local: ${local_s} s"
-
 eval "export $("$root/tests/jobs/slurm_cluster.sh" start "$work/cluster" "$workers")"
-url=$(start_service slurm --executor slurm --slurm-throttle "$workers" --slurm-poll 0.5)
-slurm_s=$(run_study slurm "$url")
-echo "slurm: ${slurm_s} s"
+local_times=() slurm_times=()
+for round in $(seq "$rounds"); do
+  start_service "local$round" --executor local
+  local_times+=("$(run_study "local$round")")
+  start_service "slurm$round" --executor slurm --slurm-throttle "$workers" --slurm-poll 0.5
+  slurm_times+=("$(run_study "slurm$round")")
+  echo "round $round: local ${local_times[-1]} s, slurm ${slurm_times[-1]} s (load $(cut -d' ' -f1-3 /proc/loadavg))"
+done
 
 # Per seed: status and summary without the wall-clock fields; both must match exactly.
-python3 - "$work/local.json" "$work/slurm.json" <<'EOF'
+python3 - "$work/local1.json" "$work/slurm1.json" <<'EOF'
 import json, sys
 def jobs(path):
     out = {}
@@ -102,4 +110,4 @@ for seed in sorted(local):
 print("summaries identical" if ok else "SUMMARIES DIFFER")
 sys.exit(0 if ok else 1)
 EOF
-echo "wall time, study submitted to last job done: local ${local_s} s, slurm ${slurm_s} s"
+echo "wall time, study submitted to last job done: local ${local_times[*]} s; slurm ${slurm_times[*]} s"
