@@ -105,12 +105,12 @@ Reply http(const std::string& method, const std::string& url, const std::string&
 class SlurmServeTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (const auto& why = testing::SlurmTestCluster::start(); !why.empty()) GTEST_SKIP() << why;
     const auto help = run_process({PORODEM_BINARY, "serve", "--help"}, 30);
     if (help.out.find("--executor") == std::string::npos)
       GTEST_SKIP() << PORODEM_BINARY << " serve has no --executor flag in this build";
     if (run_process({PORODEM_BINARY, "run", "--help"}, 30).exit_status != 0)
       GTEST_SKIP() << PORODEM_BINARY << " run is not available in this build";
+    if (const auto& why = testing::SlurmTestCluster::start(); !why.empty()) GTEST_SKIP() << why;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::path(PORODEM_TEST_OUTPUT) / "slurm-serve" / info->name();
     fs::remove_all(dir_);
