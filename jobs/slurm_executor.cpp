@@ -751,6 +751,9 @@ constexpr auto kBatchQuiet = std::chrono::milliseconds(300);
 // Polls without any record of a task before it counts as lost.
 constexpr int kUnknownPolls = 10;
 constexpr int kSubmitTries = 3;
+// Slurm refuses arrays above MaxArraySize (1001 by default): a restart that hands back
+// thousands of queued jobs submits them as several arrays.
+constexpr std::size_t kMaxArrayTasks = 1000;
 
 void log_line(const std::string& text) { std::fprintf(stderr, "slurm executor: %s\n", text.c_str()); }
 
@@ -913,12 +916,15 @@ void SlurmExecutor::submit_waiting() {
     }
   }
   std::string error;
-  if (!fresh.empty()) {
+  for (std::size_t from = 0; from < fresh.size(); from += kMaxArrayTasks) {
+    const std::vector<SlurmJob> chunk(
+        fresh.begin() + static_cast<long>(from),
+        fresh.begin() + static_cast<long>(std::min(fresh.size(), from + kMaxArrayTasks)));
     try {
-      const auto label = fresh.size() == 1 ? "job" + std::to_string(fresh[0].job_id)
-                                           : "batch" + std::to_string(fresh[0].job_id);
-      const auto new_ids = cluster_.submit(fresh, label);
-      for (std::size_t i = 0; i < fresh.size(); ++i) ids[fresh[i].job_id] = new_ids[i];
+      const auto label = chunk.size() == 1 ? "job" + std::to_string(chunk[0].job_id)
+                                           : "batch" + std::to_string(chunk[0].job_id);
+      const auto new_ids = cluster_.submit(chunk, label);
+      for (std::size_t i = 0; i < chunk.size(); ++i) ids[chunk[i].job_id] = new_ids[i];
     } catch (const std::exception& e) {
       error = e.what();
       log_line(error);
