@@ -16,9 +16,9 @@ struct Interval {
 };
 
 // A small fixed-capacity list of angular intervals, relative to a reference angle, in
-// [0, 2 pi]. Capacity covers 3 triangle edges and 13 other disks, two pieces each.
+// [0, 2 pi]. Capacity covers 3 triangle edges and 21 other disks, two pieces each.
 struct IntervalList {
-  std::array<Interval, 40> v;
+  std::array<Interval, 48> v;
   int n = 0;
   bool full = false;
   void push(double lo, double hi) {
@@ -27,6 +27,7 @@ struct IntervalList {
 };
 
 double wrap(double a) {
+  if (a >= 0 && a < kTwoPi) return a;
   a = std::fmod(a, kTwoPi);
   if (a < 0) a += kTwoPi;
   return a;
@@ -49,11 +50,13 @@ void exclude_arc(IntervalList& ex, double ref, double mid, double half) {
   }
 }
 
-// Part of circle i covered by disk k.
+// Part of circle i covered by disk k. k_first breaks the tie between identical disks.
 void exclude_disk(IntervalList& ex, double ref, const Disk& i, const Disk& k, bool k_first) {
   const double dx = k.x - i.x, dy = k.y - i.y;
-  const double d = std::hypot(dx, dy);
-  if (d >= i.r + k.r) return;
+  const double d2 = dx * dx + dy * dy;
+  const double rs = i.r + k.r;
+  if (d2 >= rs * rs) return;
+  const double d = std::sqrt(d2);
   if (d + k.r <= i.r) {
     // k lies inside i (or coincides with it: then only the first copy keeps its circle).
     if (d == 0 && k.r == i.r && k_first) ex.full = true;
@@ -63,24 +66,24 @@ void exclude_disk(IntervalList& ex, double ref, const Disk& i, const Disk& k, bo
     ex.full = true;
     return;
   }
-  const double c = std::clamp((d * d + i.r * i.r - k.r * k.r) / (2.0 * d * i.r), -1.0, 1.0);
+  const double c = std::clamp((d2 + i.r * i.r - k.r * k.r) / (2.0 * d * i.r), -1.0, 1.0);
   exclude_arc(ex, ref, std::atan2(dy, dx), std::acos(c));
 }
 
-// Part of circle i outside the half-plane left of p -> q.
-void exclude_outside_edge(IntervalList& ex, double ref, const Disk& i, double px, double py,
-                          double qx, double qy) {
-  const double ex_ = qx - px, ey = qy - py;
-  const double len = std::hypot(ex_, ey);
-  if (len == 0) return;
-  const double nx = -ey / len, ny = ex_ / len;  // inward normal of a CCW triangle
-  const double delta = nx * (i.x - px) + ny * (i.y - py);
+// A triangle edge as a half-plane: inward unit normal, its angle, and a point.
+struct Edge {
+  double px, py, nx, ny, normal_angle;
+};
+
+// Part of circle i outside the half-plane of edge e.
+void exclude_outside_edge(IntervalList& ex, double ref, const Disk& i, const Edge& e) {
+  const double delta = e.nx * (i.x - e.px) + e.ny * (i.y - e.py);
   if (delta >= i.r) return;
   if (delta <= -i.r) {
     ex.full = true;
     return;
   }
-  exclude_arc(ex, ref, std::atan2(ny, nx) + kPi, kPi - std::acos(-delta / i.r));
+  exclude_arc(ex, ref, e.normal_angle + kPi, kPi - std::acos(-delta / i.r));
 }
 
 // Calls f(lo, hi) for each maximal sub-interval of [0, span] not excluded.
@@ -96,6 +99,16 @@ void for_each_included(IntervalList& ex, double span, F&& f) {
     cursor = std::max(cursor, iv.hi);
   }
   if (cursor < span) f(cursor, span);
+}
+
+// Squared distance from (x, y) to the segment a-b.
+double segment_distance2(double x, double y, double ax, double ay, double bx, double by) {
+  const double dx = bx - ax, dy = by - ay;
+  const double l2 = dx * dx + dy * dy;
+  double t = l2 > 0 ? ((x - ax) * dx + (y - ay) * dy) / l2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  const double ex = ax + t * dx - x, ey = ay + t * dy - y;
+  return ex * ex + ey * ey;
 }
 
 }  // namespace
@@ -117,23 +130,41 @@ double triangle_void_area(const double px_in[3], const double py_in[3], const Di
   }
   const double area = 0.5 * area2;
   if (area == 0) return 0;
+  Edge edges[3];
+  for (int e = 0; e < 3; ++e) {
+    const int f = (e + 1) % 3;
+    const double ex = px[f] - px[e], ey = py[f] - py[e];
+    const double len = std::sqrt(ex * ex + ey * ey);
+    edges[e] = {px[e], py[e], -ey / len, ex / len, std::atan2(ex, -ey)};
+  }
 
+  // Only the disks that reach into the triangle matter.
   constexpr int kMaxDisks = 16;
   std::array<Disk, kMaxDisks> d;
-  const int m = std::min(n, kMaxDisks);
-  for (int k = 0; k < m; ++k) d[k] = {disks[k].x - ox, disks[k].y - oy, disks[k].r};
+  int m = 0;
+  for (int k = 0; k < n && m < kMaxDisks; ++k) {
+    const Disk c{disks[k].x - ox, disks[k].y - oy, disks[k].r};
+    if (!(c.r > 0)) continue;
+    bool inside = true;
+    for (int e = 0; e < 3 && inside; ++e)
+      inside = edges[e].nx * (c.x - edges[e].px) + edges[e].ny * (c.y - edges[e].py) >= 0;
+    if (!inside) {
+      double best = segment_distance2(c.x, c.y, px[0], py[0], px[1], py[1]);
+      best = std::min(best, segment_distance2(c.x, c.y, px[1], py[1], px[2], py[2]));
+      best = std::min(best, segment_distance2(c.x, c.y, px[2], py[2], px[0], py[0]));
+      if (best >= c.r * c.r) continue;
+    }
+    d[m++] = c;
+  }
 
   double covered = 0;
   // Arcs: circle k inside the triangle and outside every other disk (CCW).
   for (int k = 0; k < m; ++k) {
     const Disk& c = d[k];
-    if (c.r <= 0) continue;
     IntervalList ex;
-    const double ref = 0;
-    for (int e = 0; e < 3 && !ex.full; ++e)
-      exclude_outside_edge(ex, ref, c, px[e], py[e], px[(e + 1) % 3], py[(e + 1) % 3]);
+    for (int e = 0; e < 3 && !ex.full; ++e) exclude_outside_edge(ex, 0.0, c, edges[e]);
     for (int j = 0; j < m && !ex.full; ++j)
-      if (j != k) exclude_disk(ex, ref, c, d[j], j < k);
+      if (j != k) exclude_disk(ex, 0.0, c, d[j], j < k);
     for_each_included(ex, kTwoPi, [&](double a, double b) {
       covered += 0.5 * (c.r * c.r * (b - a) + c.r * c.x * (std::sin(b) - std::sin(a)) -
                         c.r * c.y * (std::cos(b) - std::cos(a)));
@@ -191,6 +222,30 @@ ArcIntegral exposed_arc(const Disk& c, double start, double span, const Disk* ot
     out.sin_integral += -(std::cos(start + b) - std::cos(start + a));
     out.cos_integral += std::sin(start + b) - std::sin(start + a);
   });
+  return out;
+}
+
+CircleExposure::CircleExposure(const Disk& c, const Disk* others, int n) {
+  IntervalList ex;
+  for (int j = 0; j < n && !ex.full; ++j) exclude_disk(ex, 0.0, c, others[j], false);
+  for_each_included(ex, kTwoPi, [&](double a, double b) {
+    if (count_ < 48) pieces_[count_++] = {a, b};
+  });
+}
+
+ArcIntegral CircleExposure::sector(double start, double span) const {
+  ArcIntegral out;
+  const double s0 = wrap(start), s1 = s0 + std::min(span, kTwoPi);
+  for (int k = 0; k < count_; ++k) {
+    // The piece and its copy one turn on (the sector may run past 2 pi).
+    for (double shift : {0.0, kTwoPi}) {
+      const double a = std::max(s0, pieces_[k].lo + shift), b = std::min(s1, pieces_[k].hi + shift);
+      if (b <= a) continue;
+      out.angle += b - a;
+      out.sin_integral += -(std::cos(b) - std::cos(a));
+      out.cos_integral += std::sin(b) - std::sin(a);
+    }
+  }
   return out;
 }
 

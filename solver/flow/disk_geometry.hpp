@@ -26,4 +26,18 @@ struct ArcIntegral {
 };
 ArcIntegral exposed_arc(const Disk& c, double start, double span, const Disk* others, int n);
 
+// The same for many sectors of one circle: the exposed part is found once.
+class CircleExposure {
+ public:
+  CircleExposure(const Disk& c, const Disk* others, int n);
+  ArcIntegral sector(double start, double span) const;
+
+ private:
+  struct Piece {
+    double lo, hi;  // absolute angles, lo in [0, 2 pi), hi <= lo + 2 pi
+  };
+  Piece pieces_[48];
+  int count_ = 0;
+};
+
 }  // namespace porodem

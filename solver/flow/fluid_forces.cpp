@@ -27,6 +27,7 @@ void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
     }
     const Disk c{p.x[j], p.y[j], p.radius[j]};
     double fx = 0, fy = 0, tz = 0;
+    const CircleExposure exposure(c, others.data(), m);
     // Arcs, pore by pore (sector of each incident face at j).
     for (auto s = net.incident_offset[j]; s < net.incident_offset[j + 1]; ++s) {
       const auto f = net.incident_face[s];
@@ -40,7 +41,7 @@ void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
       const double a1 = std::atan2(p.y[prev] - c.y, p.x[prev] - c.x);
       double span = a1 - a0;
       if (span < 0) span += 2 * std::numbers::pi;
-      const auto arc = exposed_arc(c, a0, span, others.data(), m);
+      const auto arc = exposure.sector(a0, span);
       fx -= g * thickness * c.r * arc.cos_integral;
       fy -= g * thickness * c.r * arc.sin_integral;
     }
@@ -49,8 +50,9 @@ void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
       const double g = edge_gauge[net.neighbour_edge[nb0 + k]];
       if (g == 0) continue;
       const double wx = others[k].x - c.x, wy = others[k].y - c.y;
-      const double d = std::hypot(wx, wy);
-      if (d == 0 || d >= c.r + others[k].r) continue;
+      const double d2 = wx * wx + wy * wy;
+      if (d2 == 0 || d2 >= (c.r + others[k].r) * (c.r + others[k].r)) continue;
+      const double d = std::sqrt(d2);
       const double nx = wx / d, ny = wy / d, tx = -ny, ty = nx;
       const double dj = (d * d + c.r * c.r - others[k].r * others[k].r) / (2 * d);
       const double l2 = c.r * c.r - dj * dj;

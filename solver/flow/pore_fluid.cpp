@@ -306,16 +306,18 @@ struct PoreFluid::State {
       if (m.empty()) continue;
       double vsum = 0;
       for (auto p : m) vsum += geom.volume[p];
+      const double ml = cells.liquid_mass[c] + cells.liquid_mass_carry[c];
+      const double mg = cells.gas_mass[c] + cells.gas_mass_carry[c];
       double gl = 0, gg = 0;
       for (std::size_t k = 0; k + 1 < m.size(); ++k) {
         const double w = vsum > 0 ? geom.volume[m[k]] / vsum : 1.0 / static_cast<double>(m.size());
-        liquid[m[k]] = cells.liquid_mass[c] * w;
-        gas[m[k]] = cells.gas_mass[c] * w;
+        liquid[m[k]] = ml * w;
+        gas[m[k]] = mg * w;
         gl += liquid[m[k]];
         gg += gas[m[k]];
       }
-      liquid[m.back()] = cells.liquid_mass[c] - gl;
-      gas[m.back()] = cells.gas_mass[c] - gg;
+      liquid[m.back()] = ml - gl;
+      gas[m.back()] = mg - gg;
     }
   }
 
@@ -469,16 +471,20 @@ void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, 
 FluidTotals PoreFluid::totals() const {
   const auto& s = *state_;
   FluidTotals t;
-  double vsum = 0;
+  double vsum = 0, liquid_carry = 0, gas_carry = 0;
   for (std::size_t c = 0; c < s.cells.size(); ++c) {
     const double v = s.cells.volume[c];
     t.liquid_mass += s.cells.liquid_mass[c];
     t.gas_mass += s.cells.gas_mass[c];
+    liquid_carry += s.cells.liquid_mass_carry[c];
+    gas_carry += s.cells.gas_mass_carry[c];
     if (!(v > 0)) continue;
     vsum += v;
     t.mean_pressure += v * s.cells.pressure[c];
     t.mean_liquid_fraction += v * s.cells.liquid_fraction[c];
   }
+  t.liquid_mass += liquid_carry;
+  t.gas_mass += gas_carry;
   if (vsum > 0) {
     t.mean_pressure /= vsum;
     t.mean_liquid_fraction /= vsum;

@@ -44,7 +44,7 @@ void compute_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p,
     const double lx = g.centroid_x[j] - g.centroid_x[i], ly = g.centroid_y[j] - g.centroid_y[i];
     const std::int32_t a = net.edge_a[e], b = net.edge_b[e];
     const double ex = p.x[b] - p.x[a], ey = p.y[b] - p.y[a];
-    const double len = std::hypot(lx, ly), d = std::hypot(ex, ey);
+    const double len = std::sqrt(lx * lx + ly * ly), d = std::sqrt(ex * ex + ey * ey);
     g.length[k] = len;
     g.centre_distance[k] = d;
     g.sin_omega[k] = (len > 0 && d > 0) ? std::fabs(ex * ly - ey * lx) / (len * d) : 0.0;

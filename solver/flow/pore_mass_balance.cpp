@@ -13,6 +13,8 @@ void FluidCells::resize(std::size_t n) {
   volume.resize(n);
   liquid_mass.resize(n);
   gas_mass.resize(n);
+  liquid_mass_carry.resize(n, 0.0);
+  gas_mass_carry.resize(n, 0.0);
   liquid_fraction.resize(n);
   pressure.resize(n);
   liquid_density.resize(n);
@@ -53,15 +55,6 @@ void branch_pressure(const PengRobinson& eos, double rho, double& p, double& dp)
   eos.pressure_and_slope(rho, p, dp);
 }
 
-double safe_density(const PengRobinson& eos, double p, double fallback) {
-  if (!(p > eos.min_pressure())) return fallback;
-  try {
-    return eos.density(p);
-  } catch (const std::domain_error&) {
-    return fallback;
-  }
-}
-
 }  // namespace
 
 CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, double v,
@@ -84,7 +77,7 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
     s.liquid_density = mq / v;
     branch_pressure(eos.liquid, std::min(s.liquid_density, eos.liquid.max_density() * (1 - 1e-15)), p, dp);
     s.pressure = p;
-    s.gas_density = safe_density(eos.gas, p, 0.0);
+    s.gas_density = 0;  // absent: the caller keeps its last value (never sent, see limiter)
     return s;
   }
   if (mq <= 0) {
@@ -92,7 +85,7 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
     s.gas_density = mp / v;
     branch_pressure(eos.gas, std::min(s.gas_density, eos.gas.max_density() * (1 - 1e-15)), p, dp);
     s.pressure = p;
-    s.liquid_density = safe_density(eos.liquid, p, 0.0);
+    s.liquid_density = 0;
     return s;
   }
   // Bracket: liquid density below its maximum, gas density below its maximum, liquid
@@ -170,24 +163,41 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
     if (out <= held) return 1.0;
     return held > 0 ? (held / out) * (1.0 - 8 * std::numeric_limits<double>::epsilon()) : 0.0;
   };
+  // Held cells are reservoirs (reset right after): not limited.
   for (std::size_t i = 0; i < nc; ++i) {
-    s.out_liquid[i] = factor(cells.liquid_mass[i], s.out_liquid[i]);
-    s.out_gas[i] = factor(cells.gas_mass[i], s.out_gas[i]);
+    s.out_liquid[i] = cells.held[i] ? 1.0 : factor(cells.liquid_mass[i], s.out_liquid[i]);
+    s.out_gas[i] = cells.held[i] ? 1.0 : factor(cells.gas_mass[i], s.out_gas[i]);
   }
+  // Two-sum: hi + x = s + err exactly; err goes to the carry.
+  auto add = [](double& hi, double& carry, double x) {
+    const double sum = hi + x;
+    const double bp = sum - hi;
+    carry += (hi - (sum - bp)) + (x - bp);
+    hi = sum;
+  };
   for (std::size_t k = 0; k < n; ++k) {
     const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
     double mq = ch.liquid_mass_flow[k] * dt, mp = ch.gas_mass_flow[k] * dt;
     mq *= s.out_liquid[mq >= 0 ? a : b];
     mp *= s.out_gas[mp >= 0 ? a : b];
-    cells.liquid_mass[a] -= mq;
-    cells.liquid_mass[b] += mq;
-    cells.gas_mass[a] -= mp;
-    cells.gas_mass[b] += mp;
+    add(cells.liquid_mass[a], cells.liquid_mass_carry[a], -mq);
+    add(cells.liquid_mass[b], cells.liquid_mass_carry[b], mq);
+    add(cells.gas_mass[a], cells.gas_mass_carry[a], -mp);
+    add(cells.gas_mass[b], cells.gas_mass_carry[b], mp);
   }
-  // Guard against a last-ulp negative (never seen with the shaved factors).
   for (std::size_t i = 0; i < nc; ++i) {
-    cells.liquid_mass[i] = std::max(0.0, cells.liquid_mass[i]);
-    cells.gas_mass[i] = std::max(0.0, cells.gas_mass[i]);
+    // Fold the carry back in (fast two-sum keeps what does not fit).
+    for (auto [m, c] : {std::pair{&cells.liquid_mass[i], &cells.liquid_mass_carry[i]},
+                        std::pair{&cells.gas_mass[i], &cells.gas_mass_carry[i]}}) {
+      const double sum = *m + *c;
+      *c -= sum - *m;
+      *m = sum;
+      // A last-ulp negative cannot arise with the shaved factors; held cells are reset.
+      if (!cells.held[i] && *m + *c < 0) {
+        *m = 0;
+        *c = 0;
+      }
+    }
   }
 }
 
@@ -210,10 +220,12 @@ void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added
     const double rq = eos.liquid.density(p), rp = eos.gas.density(p);
     const double a = cells.liquid_fraction[i];
     const double mq = a * rq * cells.volume[i], mp = (1.0 - a) * rp * cells.volume[i];
-    liquid_added += mq - cells.liquid_mass[i];
-    gas_added += mp - cells.gas_mass[i];
+    liquid_added += (mq - cells.liquid_mass[i]) - cells.liquid_mass_carry[i];
+    gas_added += (mp - cells.gas_mass[i]) - cells.gas_mass_carry[i];
     cells.liquid_mass[i] = mq;
     cells.gas_mass[i] = mp;
+    cells.liquid_mass_carry[i] = 0;
+    cells.gas_mass_carry[i] = 0;
     cells.pressure[i] = p;
     cells.liquid_density[i] = rq;
     cells.gas_density[i] = rp;

@@ -8,7 +8,10 @@
 //  2. Outflow limit: a cell never sends more of a phase than it holds. If the outflows of
 //     a phase over dt exceed the cell's mass m, all of them are scaled by m / outflow (the
 //     receivers get exactly what the sender loses, so the total is conserved to round-off).
-//  3. New masses m^{n+1} = m^n - dt sum_f M_f (B18, B20 written in masses).
+//     Held cells (reservoirs, reset in step 6) are exempt.
+//  3. New masses m^{n+1} = m^n - dt sum_f M_f (B18, B20 written in masses), summed with
+//     compensation (two-sum): the rounding error of every transfer is kept, so the sender's
+//     loss and the receiver's gain are equal exactly and nothing is lost to round-off.
 //  4. Volumes V^{n+1} from the geometry (B19: the caller interpolates the pore volumes
 //     between the particle positions of successive advance() calls).
 //  5. Liquid fraction from "both phases at the same pressure" (B23):
@@ -46,6 +49,10 @@ struct Viscosities {
 struct FluidCells {
   std::vector<double> volume;            // V [m3]
   std::vector<double> liquid_mass, gas_mass;  // [kg]
+  // Round-off carried by the mass updates (compensated summation): the exact mass is
+  // liquid_mass + liquid_mass_carry. A steady flux that changes a cell's mass by less than
+  // its last digit per step still accumulates, and each phase's total stays exact.
+  std::vector<double> liquid_mass_carry, gas_mass_carry;
   std::vector<double> liquid_fraction;   // alpha_q [-]
   std::vector<double> pressure;          // [Pa]
   std::vector<double> liquid_density, gas_density;  // [kg/m3] (EOS value at P if absent)
