@@ -206,6 +206,39 @@ Compaction compact(const SpecimenParameters& p, std::size_t n) {
   return c;
 }
 
+// Interleaves the bits of two 16-bit cell coordinates (Morton / Z order).
+std::uint32_t morton(std::uint32_t cx, std::uint32_t cy) {
+  auto spread = [](std::uint32_t v) {
+    v &= 0xffff;
+    v = (v | (v << 8)) & 0x00ff00ff;
+    v = (v | (v << 4)) & 0x0f0f0f0f;
+    v = (v | (v << 2)) & 0x33333333;
+    v = (v | (v << 1)) & 0x55555555;
+    return v;
+  };
+  return spread(cx) | (spread(cy) << 1);
+}
+
+// Numbers the particles along a Z-order curve of d_max cells, so that neighbours are close
+// in memory (the DEM's per-interaction loads then hit the cache on large specimens).
+void order_spatially(Specimen& s, double cell) {
+  const std::size_t n = s.size();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto cx = static_cast<std::uint32_t>(std::max(0.0, std::floor(s.x[i] / cell)));
+    const auto cy = static_cast<std::uint32_t>(std::max(0.0, std::floor(s.y[i] / cell)));
+    key[i] = {morton(cx, cy), static_cast<std::uint32_t>(i)};
+  }
+  std::sort(key.begin(), key.end());
+  Specimen t = s;
+  for (std::size_t k = 0; k < n; ++k) {
+    t.x[k] = s.x[key[k].second];
+    t.y[k] = s.y[key[k].second];
+    t.radius[k] = s.radius[key[k].second];
+  }
+  s = std::move(t);
+}
+
 void assign_roles_and_notches(Specimen& s, const SpecimenParameters& p) {
   const std::size_t n = s.size();
   s.weak.assign(n, 0);
@@ -265,6 +298,7 @@ Specimen generate_specimen(const SpecimenParameters& p, SpecimenReport* report) 
     out.y[i] = pk.y[i] * unit;
     out.radius[i] = pk.s * pk.r0[i] * unit;
   }
+  order_spatially(out, p.d_max);
   assign_roles_and_notches(out, p);
   if (report) {
     const BondTable bonds = find_bonds(out);
