@@ -322,13 +322,13 @@ ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s
 
 const std::vector<SlurmSettingField>& slurm_setting_fields() {
   static const std::vector<SlurmSettingField> fields = {
-      {"slurm-partition", "PORODEM_SLURM_PARTITION", "partition (sbatch --partition); default: the cluster's"},
-      {"slurm-account", "PORODEM_SLURM_ACCOUNT", "account (sbatch --account); default: the user's"},
-      {"slurm-time", "PORODEM_SLURM_TIME", "time limit per task (sbatch --time: 30, 2:00:00, 1-0)"},
+      {"slurm-partition", "PORODEM_SLURM_PARTITION", "sbatch --partition (default: the cluster's)"},
+      {"slurm-account", "PORODEM_SLURM_ACCOUNT", "sbatch --account (default: the user's)"},
+      {"slurm-time", "PORODEM_SLURM_TIME", "time limit per task, as sbatch --time (30, 2:00:00, 1-0)"},
       {"slurm-cpus-per-task", "PORODEM_SLURM_CPUS_PER_TASK", "CPUs per task (default 1)"},
-      {"slurm-throttle", "PORODEM_SLURM_THROTTLE", "tasks of one study running at once (array %N; 0: no limit)"},
-      {"slurm-results", "PORODEM_SLURM_RESULTS", "results folder shared with the compute nodes"},
-      {"slurm-binary", "PORODEM_SLURM_BINARY", "porodem binary the tasks run (default: this one)"},
+      {"slurm-throttle", "PORODEM_SLURM_THROTTLE", "tasks of one array at once, %N (default 0: no limit)"},
+      {"slurm-results", "PORODEM_SLURM_RESULTS", "folder shared with the nodes (default <data>/results/slurm)"},
+      {"slurm-binary", "PORODEM_SLURM_BINARY", "the binary tasks run (default: this one)"},
       {"slurm-sbatch-args", "PORODEM_SLURM_SBATCH_ARGS", "more sbatch arguments, space-separated"},
       {"slurm-poll", "PORODEM_SLURM_POLL_S", "seconds between looks at the cluster (default 1)"},
   };
@@ -393,9 +393,12 @@ SlurmSettings slurm_settings_for_serve(const std::map<std::string, std::string>&
 std::string slurm_settings_help() {
   std::string out;
   for (const auto& f : slurm_setting_fields()) {
-    std::string flag = "  --" + std::string(f.flag) + " V";
-    flag.resize(std::max<std::size_t>(flag.size() + 1, 26), ' ');
-    out += flag + std::string(f.help) + " (env " + std::string(f.env) + ")\n";
+    std::string line = "  --" + std::string(f.flag) + " V";
+    line.resize(26, ' ');
+    line += std::string(f.help);
+    const std::string env = " (env " + std::string(f.env) + ")";
+    out += line.size() + env.size() <= 90 ? line + env + "\n"
+                                           : line + "\n" + std::string(26, ' ') + env.substr(1) + "\n";
   }
   return out;
 }
