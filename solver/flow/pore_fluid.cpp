@@ -328,7 +328,9 @@ struct PoreFluid::State {
     PoreNetwork old_net = std::move(net);
     triangulate(pc);
     std::vector<double> new_liquid, new_gas;
-    transfer_pore_masses(old_net, old_liquid, old_gas, net, pc, geom.volume, new_liquid, new_gas);
+    const auto report = transfer_pore_masses(old_net, old_liquid, old_gas, net, pc, geom.volume,
+                                             new_liquid, new_gas);
+    stats.remeshed_pores += static_cast<std::int64_t>(report.vanished);
     channels = FluidChannels{};
     channel_net.clear();
     update_apertures(pc, iv);
@@ -410,6 +412,12 @@ struct PoreFluid::State {
       ++stats.fluid_steps;
       last_h = h;
     }
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      if (!std::isfinite(cells.pressure[c]))
+        throw std::runtime_error(
+            "PoreFluid: a pore's fluid was compressed past the equation of state's limit "
+            "(its volume shrank faster than the fluid could flow out); advance the fluid more "
+            "often or reduce remesh_distance");
     channel_flows(mu, cells, channels);
     stats.stable_time_step = params.time_step_safety * stability_limit(eos, cells, channels);
     stats.last_sub_step = last_h;
@@ -555,7 +563,20 @@ FluidSnapshot PoreFluid::snapshot() const {
   return out;
 }
 
-FluidStatistics PoreFluid::statistics() const { return state_->stats; }
+FluidStatistics PoreFluid::statistics() const {
+  const auto& s = *state_;
+  FluidStatistics st = s.stats;
+  st.min_phase_mass = std::numeric_limits<double>::infinity();
+  st.min_liquid_fraction = std::numeric_limits<double>::infinity();
+  st.max_liquid_fraction = -std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < s.cells.size(); ++c) {
+    st.min_phase_mass = std::min({st.min_phase_mass, s.cells.liquid_mass[c] + s.cells.liquid_mass_carry[c],
+                                  s.cells.gas_mass[c] + s.cells.gas_mass_carry[c]});
+    st.min_liquid_fraction = std::min(st.min_liquid_fraction, s.cells.liquid_fraction[c]);
+    st.max_liquid_fraction = std::max(st.max_liquid_fraction, s.cells.liquid_fraction[c]);
+  }
+  return st;
+}
 
 void PoreFluid::hold_side(BoundarySide side, double pressure) {
   auto& s = *state_;

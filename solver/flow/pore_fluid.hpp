@@ -50,6 +50,7 @@ struct FluidTotals {
 
 struct FluidStatistics {
   std::int64_t remeshes = 0;
+  std::int64_t remeshed_pores = 0;  // pores that vanished in remeshes (state carried over)
   std::int64_t fluid_steps = 0;
   double time_fluid = 0;   // wall seconds in the flow update
   double time_remesh = 0;  // wall seconds in re-triangulation and state transfer
@@ -59,6 +60,8 @@ struct FluidStatistics {
   double last_sub_step = 0;     // sub-step used in the last advance [s]
   // Mass put in (negative: taken out) by held boundary pores, per phase [kg].
   double held_liquid_added = 0, held_gas_added = 0;
+  // Smallest mass of either phase in any cell, and the liquid fraction's range [kg], [-].
+  double min_phase_mass = 0, min_liquid_fraction = 0, max_liquid_fraction = 0;
 };
 
 // Sides of the specimen box; a pore belongs to a side through its outer edges (by the

@@ -121,7 +121,8 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
     s.gas_density = eos.gas.max_density();
     return s;
   }
-  const auto r = solve_monotone(f, lo, hi, alpha_guess, 4e-16);
+  // Relative resolution in alpha: P_q moves by K_q / alpha per unit alpha.
+  const auto r = solve_monotone(f, lo, hi, alpha_guess, 2e-16 * lo);
   s.liquid_fraction = std::clamp(r.x, 0.0, 1.0);
   s.iterations = r.iterations;
   s.liquid_density = mq / (s.liquid_fraction * v);

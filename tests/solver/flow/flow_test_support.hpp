@@ -88,4 +88,21 @@ inline Packing lattice_packing(double width, double height, double spacing, doub
   return p;
 }
 
+// Equal disks on a square lattice: every lattice square has four cocircular corners, so the
+// (regular = Delaunay, equal weights) triangulation flips a diagonal at the smallest
+// perturbation. Used to make remeshing change faces all the time. r / s = 0.55 makes the
+// side neighbours overlap and leaves a void in every square.
+inline Packing square_packing(int columns, int rows, double spacing, double radius) {
+  Packing p;
+  p.width = columns * spacing;
+  p.height = rows * spacing;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < columns; ++i) {
+      p.x.push_back((i + 0.5) * spacing);
+      p.y.push_back((j + 0.5) * spacing);
+      p.radius.push_back(radius);
+    }
+  return p;
+}
+
 }  // namespace porodem::test
