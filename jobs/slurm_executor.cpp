@@ -514,8 +514,13 @@ std::vector<std::string> SlurmCluster::submit(const std::vector<SlurmJob>& jobs,
   const std::string array_id = trim(split(trim(r.out), ';').empty() ? "" : split(trim(r.out), ';')[0]);
   if (r.exit_status != 0 || array_id.empty() ||
       array_id.find_first_not_of("0123456789") != std::string::npos) {
-    throw SlurmError("sbatch failed" + std::string(r.timed_out ? " (timed out)" : "") + ": " +
-                     trim(r.err.empty() ? r.out : r.err));
+    const std::string message = trim(r.err.empty() ? r.out : r.err);
+    const bool unreachable = r.timed_out || message.find("Unable to contact") != std::string::npos ||
+                             message.find("Socket timed out") != std::string::npos ||
+                             message.find("temporarily unavailable") != std::string::npos ||
+                             message.find("connect failure") != std::string::npos;
+    throw SlurmError("sbatch failed" + std::string(r.timed_out ? " (timed out)" : "") + ": " + message,
+                     unreachable);
   }
   std::vector<std::string> ids;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
@@ -753,7 +758,9 @@ namespace {
 constexpr auto kBatchQuiet = std::chrono::milliseconds(300);
 // Polls without any record of a task before it counts as lost.
 constexpr int kUnknownPolls = 10;
-constexpr int kSubmitTries = 3;
+// sbatch tries while the controller cannot be reached, 1, 2, 4 ... 60 s apart (about 5
+// minutes in all, a controller's restart or fail-over); a refusal fails the jobs at once.
+constexpr int kSubmitTries = 9;
 // Slurm refuses arrays above MaxArraySize (1001 by default): a restart that hands back
 // thousands of queued jobs submits them as several arrays.
 constexpr std::size_t kMaxArrayTasks = 1000;
@@ -871,10 +878,11 @@ void SlurmExecutor::loop() {
         const bool waiting = std::any_of(tasks_.begin(), tasks_.end(), [](const auto& t) {
           return t.second.stage == Stage::waiting;
         });
-        if (waiting && now - last_submit_ >= kBatchQuiet) break;
+        const auto submit_at = std::max(last_submit_ + kBatchQuiet, retry_submit_at_);
+        if (waiting && now >= submit_at) break;
         if (now >= next_poll) break;
         auto until = next_poll;
-        if (waiting) until = std::min(until, last_submit_ + kBatchQuiet);
+        if (waiting) until = std::min(until, submit_at);
         wake_.wait_until(lock, until);
       }
     }
@@ -891,7 +899,8 @@ void SlurmExecutor::submit_waiting() {
   std::vector<nlohmann::json> params;
   {
     std::lock_guard lock(mutex_);
-    if (std::chrono::steady_clock::now() - last_submit_ < kBatchQuiet) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_submit_ < kBatchQuiet || now < retry_submit_at_) return;
     for (auto& [id, t] : tasks_) {
       if (t.stage != Stage::waiting) continue;
       t.stage = Stage::submitting;
@@ -919,6 +928,7 @@ void SlurmExecutor::submit_waiting() {
     }
   }
   std::string error;
+  bool transient = false;
   for (std::size_t from = 0; from < fresh.size(); from += kMaxArrayTasks) {
     const std::vector<SlurmJob> chunk(
         fresh.begin() + static_cast<long>(from),
@@ -928,6 +938,10 @@ void SlurmExecutor::submit_waiting() {
                                            : "batch" + std::to_string(chunk[0].job_id);
       const auto new_ids = cluster_.submit(chunk, label);
       for (std::size_t i = 0; i < chunk.size(); ++i) ids[chunk[i].job_id] = new_ids[i];
+    } catch (const SlurmError& e) {
+      error = e.what();
+      transient = e.transient();
+      log_line(error);
     } catch (const std::exception& e) {
       error = e.what();
       log_line(error);
@@ -949,8 +963,10 @@ void SlurmExecutor::submit_waiting() {
         if (t.cancel_requested) to_cancel.push_back(t.slurm_id);
       } else if (t.cancel_requested) {
         tasks_.erase(it);
-      } else if (++t.submit_failures < kSubmitTries) {
-        t.stage = Stage::waiting;  // a busy or restarting controller: try with the next batch
+      } else if (transient && ++t.submit_failures < kSubmitTries) {
+        t.stage = Stage::waiting;
+        retry_submit_at_ = std::chrono::steady_clock::now() +
+                           std::chrono::seconds(std::min(60, 1 << (t.submit_failures - 1)));
       } else {
         failed.emplace_back(spec.id, "could not submit to Slurm: " + error);
         tasks_.erase(it);

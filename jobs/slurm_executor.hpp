@@ -94,7 +94,13 @@ std::string_view to_string(SlurmTaskState::Phase phase);
 // A command failed to run, timed out or exited non-zero where that means failure.
 class SlurmError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SlurmError(const std::string& what, bool transient = false)
+      : std::runtime_error(what), transient_(transient) {}
+  // The controller could not be reached or did not answer in time: worth trying again.
+  bool transient() const { return transient_; }
+
+ private:
+  bool transient_;
 };
 
 // One job handed to the cluster.
@@ -200,6 +206,7 @@ class SlurmExecutor final : public Executor {
   std::condition_variable wake_;
   std::map<std::int64_t, Task> tasks_;
   std::chrono::steady_clock::time_point last_submit_;
+  std::chrono::steady_clock::time_point retry_submit_at_;  // after an unreachable controller
   bool stopping_ = false;
   std::thread thread_;
 };

@@ -482,6 +482,42 @@ TEST_F(SlurmHistoryTest, NoRecordAnywhereIsUnknownSoTheExecutorDecides) {
   EXPECT_EQ(cluster.observe({{1, "12_0"}}).at(1).phase, SlurmTaskState::Phase::unknown);
 }
 
+TEST_F(SlurmHistoryTest, UnreachableControllerIsRetriedARefusalIsNot) {
+  // The first sbatch finds no controller (a restart, a fail-over); the second gets through.
+  command("sbatch", R"(n=$(cat "$(dirname "$0")/calls" 2>/dev/null || echo 0); echo $((n + 1)) > "$(dirname "$0")/calls"
+if [ "$n" = 0 ]; then
+  echo 'sbatch: error: Batch job submission failed: Unable to contact slurm controller (connect failure)' >&2; exit 1
+fi
+echo 77)");
+  command("squeue", "echo '77_0|PENDING|Priority|78|0|'");
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  JobSpec job;
+  job.id = 1;
+  ex.submit(job);
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return ex.slurm_id(1) == "77_0"; }, 10s)) << ::testing::PrintToString(rec.events);
+  {
+    std::lock_guard l(rec.m);
+    EXPECT_TRUE(rec.events.empty()) << "no failure, and pending is not started";
+  }
+  std::ifstream calls(dir_ / "bin" / "calls");
+  int n = 0;
+  calls >> n;
+  EXPECT_EQ(n, 2);
+  ex.stop();
+
+  // sbatch's refusal (a wrong account, say) fails the job at once.
+  command("sbatch", "echo 'sbatch: error: Batch job submission failed: Invalid account or account/partition combination specified' >&2; exit 1");
+  SlurmExecutor refused(settings_);
+  Recorder rec2;
+  job.id = 2;
+  refused.submit(job);
+  refused.start(rec2);
+  ASSERT_TRUE(wait_for([&] { return rec2.ended(2); }, 5s));
+  EXPECT_NE(rec2.errors[2].find("Invalid account"), std::string::npos) << rec2.errors[2];
+}
+
 // A summary without the figures that measure the machine rather than the run.
 nlohmann::json physics_of(nlohmann::json summary) {
   for (const char* k : {"wall_s", "wall_dem_s", "wall_fluid_s", "wall_remesh_s"}) summary.erase(k);
