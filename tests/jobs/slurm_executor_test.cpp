@@ -569,6 +569,18 @@ TEST_F(SlurmExecutorTest, RealRunsMatchTheLocalExecutor) {
     EXPECT_EQ(physics_of(f.summary()), physics_of(summary));
     EXPECT_EQ(files.at(seed).rfind(settings_.results_dir.string(), 0), 0u) << files.at(seed);
   }
+  // The progress the executor reads from a real run's stderr line (guards its format).
+  const fs::path folder = fs::path(files.at(1)).parent_path();
+  const std::int64_t id = std::stoll(folder.filename().string().substr(4));  // "job-<id>"
+  std::ifstream in(folder / "slurm_id");
+  std::string slurm_id;
+  in >> slurm_id;
+  SlurmCluster cluster(settings_);
+  const auto state = cluster.observe({{id, slurm_id}}).at(id);
+  ASSERT_TRUE(state.progress.has_value()) << "no progress line in " << folder / "task.log";
+  EXPECT_GT(state.progress->strain_percent, 0.0);
+  EXPECT_GT(state.progress->steps_per_s, 0.0);
+  EXPECT_GT(state.progress->fraction, 0.0);
 }
 
 }  // namespace
