@@ -6,10 +6,12 @@
 #include <cmath>
 #include <cstring>
 #include <set>
+#include <sstream>
 
 #include "model_parameters.hpp"
 #include "simulation.hpp"
 #include "solver/test_support.hpp"
+#include "specimen/specimen_csv.hpp"
 
 namespace porodem {
 namespace {
@@ -202,6 +204,16 @@ TEST(TensionTest, GivenSpecimenOverridesGeneration) {
   EXPECT_EQ(s.header.x, given.x);
   EXPECT_EQ(s.header.radius, given.radius);
   EXPECT_DOUBLE_EQ(s.summary.achieved_porosity, void_fraction(given));
+}
+
+TEST(TensionTest, CsvExportedSpecimenRunsBitIdentically) {
+  // `porodem specimen` then `porodem run --specimen` must reproduce `porodem run` exactly.
+  const Parameters p = small_dynamic();
+  const ModelParameters m = to_model(p);
+  std::stringstream csv;
+  write_specimen_csv(csv, generate_specimen(m.specimen));
+  const Specimen back = read_specimen_csv(csv, m.specimen.width, m.specimen.height);
+  expect_identical(run(p), run(p, &back));
 }
 
 TEST(TensionTest, WetRunCouplesThePoreFluid) {
