@@ -60,7 +60,7 @@ struct FluidParameters {
   double pressure_difference = 0.01e6;  // [Pa], permeability test
   // Pores whose void is below this fraction of the mean pore void are merged with their
   // best-connected neighbour into one fluid cell (flow/pore_fluid.cpp) [-].
-  double min_cell_volume_fraction = 0.05;
+  double min_cell_volume_fraction = 0.1;
 };
 
 struct ModelParameters {

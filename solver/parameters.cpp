@@ -95,6 +95,9 @@ std::vector<FieldSpec> build_fields() {
        "re-triangulate when a particle has moved this far since the last triangulation");
   real("fluid_time_step_safety", &P::fluid_time_step_safety, 0.01, 1, "-", "fluid",
        "fluid time step as a fraction of its explicit stability limit");
+  real("min_cell_volume_fraction", &P::min_cell_volume_fraction, 0, 1, "-", "fluid",
+       "pores whose void is below this fraction of the mean pore void are merged with their "
+       "best-connected neighbour into one fluid cell (bounds the explicit fluid time step)");
   real("pressure_difference_mpa", &P::pressure_difference_mpa, 1e-6, 10, "MPa", "permeability",
        "pressure difference across the permeability specimen");
   return f;
@@ -306,6 +309,7 @@ ModelParameters to_model(const Parameters& p) {
   fl.remesh_distance = p.remesh_distance_mm * 1e-3;
   fl.time_step_safety = p.fluid_time_step_safety;
   fl.pressure_difference = p.pressure_difference_mpa * 1e6;
+  fl.min_cell_volume_fraction = p.min_cell_volume_fraction;
   return m;
 }
 
