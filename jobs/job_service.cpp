@@ -257,6 +257,12 @@ void JobService::finished(std::int64_t id) {
 }
 
 void JobService::on_success(std::int64_t id, const nlohmann::json& summary) {
+  std::optional<JobProgress> last;
+  {
+    std::lock_guard lock(live_mutex_);
+    if (auto it = live_.find(id); it != live_.end()) last = it->second.progress;
+  }
+  if (last) store_->update_progress(id, *last);  // the final strain and stress, not the throttled ones
   store_->mark_succeeded(id, summary);
   finished(id);
 }

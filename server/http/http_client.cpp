@@ -1,10 +1,9 @@
 #include "http/http_client.hpp"
 
+#include <chrono>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
-
-#include <sys/socket.h>
-#include <sys/time.h>
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -60,20 +59,29 @@ namespace {
 struct Connection {
   net::io_context ioc;
   beast::tcp_stream stream{ioc};
+  int timeout_s = 30;
+
+  // Runs one asynchronous operation to its end; the stream's timer bounds it, so that a
+  // server that stops answering yields beast::error::timeout instead of a hang.
+  template <class Start>
+  beast::error_code run(Start&& start) {
+    beast::error_code result = net::error::would_block;
+    stream.expires_after(std::chrono::seconds(timeout_s));
+    start([&result](beast::error_code ec, auto&&...) { result = ec; });
+    ioc.restart();
+    ioc.run();
+    return result;
+  }
 };
 
 void connect(Connection& c, const ServerUrl& url, int timeout_s) {
+  c.timeout_s = timeout_s;
   tcp::resolver resolver(c.ioc);
   beast::error_code ec;
   const auto results = resolver.resolve(url.host, url.port, ec);
   if (ec) throw std::runtime_error("cannot resolve " + url.host + ": " + ec.message());
-  c.stream.connect(results, ec);
+  ec = c.run([&](auto handler) { c.stream.async_connect(results, handler); });
   if (ec) throw std::runtime_error("cannot reach the server at " + url.text() + ": " + ec.message());
-  // Blocking reads and writes give up after the timeout instead of hanging.
-  timeval tv{timeout_s, 0};
-  const int fd = c.stream.socket().native_handle();
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
 }
 
 http::request<http::string_body> make_request(const ServerUrl& url, const std::string& token,
@@ -101,13 +109,15 @@ ClientResponse HttpClient::request(const std::string& method, const std::string&
   Connection c;
   connect(c, url_, timeout_s_);
   beast::error_code ec;
-  http::write(c.stream, make_request(url_, token_, method, target, body, headers), ec);
+  auto req = make_request(url_, token_, method, target, body, headers);
+  ec = c.run([&](auto handler) { http::async_write(c.stream, req, handler); });
   if (ec) throw std::runtime_error("sending to " + url_.text() + " failed: " + ec.message());
   beast::flat_buffer buffer;
   http::response_parser<http::string_body> parser;
   parser.body_limit(1ull << 31);
-  http::read(c.stream, buffer, parser, ec);
-  if (ec) throw std::runtime_error("reading from " + url_.text() + " failed: " + ec.message());
+  if (method == "HEAD") parser.skip(true);  // the answer's Content-Length describes no body
+  ec = c.run([&](auto handler) { http::async_read(c.stream, buffer, parser, handler); });
+  if (ec) throw std::runtime_error("reading the answer to " + target + " from " + url_.text() + " failed: " + ec.message());
   const auto& res = parser.get();
   ClientResponse out;
   out.status = static_cast<int>(res.result_int());
@@ -122,19 +132,20 @@ int HttpClient::download(const std::string& target, const std::string& file) con
   Connection c;
   connect(c, url_, timeout_s_);
   beast::error_code ec;
-  http::write(c.stream, make_request(url_, token_, "GET", target, {}, {}), ec);
+  auto req = make_request(url_, token_, "GET", target, {}, {});
+  ec = c.run([&](auto handler) { http::async_write(c.stream, req, handler); });
   if (ec) throw std::runtime_error("sending to " + url_.text() + " failed: " + ec.message());
   beast::flat_buffer buffer;
   http::response_parser<http::file_body> parser;
-  parser.body_limit(boost::none);
-  http::read_header(c.stream, buffer, parser, ec);
-  if (ec) throw std::runtime_error("reading from " + url_.text() + " failed: " + ec.message());
+  parser.body_limit(std::numeric_limits<std::uint64_t>::max());  // boost::none misbehaves in 1.74
+  ec = c.run([&](auto handler) { http::async_read_header(c.stream, buffer, parser, handler); });
+  if (ec) throw std::runtime_error("reading the answer to " + target + " from " + url_.text() + " failed: " + ec.message());
   const int status = static_cast<int>(parser.get().result_int());
   if (status != 200) return status;
   const std::string part = file + ".part";
   parser.get().body().open(part.c_str(), beast::file_mode::write, ec);
   if (ec) throw std::runtime_error("cannot write " + part + ": " + ec.message());
-  http::read(c.stream, buffer, parser, ec);
+  ec = c.run([&](auto handler) { http::async_read(c.stream, buffer, parser, handler); });
   parser.get().body().close();
   if (ec) {
     std::filesystem::remove(part);
@@ -150,13 +161,14 @@ void HttpClient::follow_events(
   Connection c;
   connect(c, url_, timeout_s_);
   beast::error_code ec;
-  http::write(c.stream, make_request(url_, token_, "GET", target, {}, {{"Accept", "text/event-stream"}}), ec);
+  auto req = make_request(url_, token_, "GET", target, {}, {{"Accept", "text/event-stream"}});
+  ec = c.run([&](auto handler) { http::async_write(c.stream, req, handler); });
   if (ec) throw std::runtime_error("sending to " + url_.text() + " failed: " + ec.message());
   beast::flat_buffer buffer;
   http::response_parser<http::empty_body> parser;
-  parser.body_limit(boost::none);
-  http::read_header(c.stream, buffer, parser, ec);
-  if (ec) throw std::runtime_error("reading from " + url_.text() + " failed: " + ec.message());
+  parser.body_limit(std::numeric_limits<std::uint64_t>::max());  // boost::none misbehaves in 1.74
+  ec = c.run([&](auto handler) { http::async_read_header(c.stream, buffer, parser, handler); });
+  if (ec) throw std::runtime_error("reading the answer to " + target + " from " + url_.text() + " failed: " + ec.message());
   if (parser.get().result_int() != 200)
     throw std::runtime_error("event stream " + target + " answered " +
                              std::to_string(parser.get().result_int()));
@@ -188,7 +200,8 @@ void HttpClient::follow_events(
   };
   parser.on_chunk_body(on_chunk);
   while (!stop && !parser.is_done()) {
-    http::read_some(c.stream, buffer, parser, ec);
+    // The server sends a comment at least every 15 s: a longer silence is a dead stream.
+    ec = c.run([&](auto handler) { http::async_read_some(c.stream, buffer, parser, handler); });
     if (ec) break;
   }
   c.stream.socket().shutdown(tcp::socket::shutdown_both, ec);
