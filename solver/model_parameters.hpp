@@ -61,6 +61,9 @@ struct FluidParameters {
   // Pores whose void is below this fraction of the mean pore void are merged with their
   // best-connected neighbour into one fluid cell (flow/pore_fluid.cpp) [-].
   double min_cell_volume_fraction = 0.1;
+  // Exact pore geometry once two neighbours' relative position has changed by this much
+  // since the last exact evaluation; first-order volumes in between (flow/pore_fluid.cpp) [m].
+  double geometry_update_distance = 1e-9;
 };
 
 struct ModelParameters {

@@ -98,6 +98,9 @@ std::vector<FieldSpec> build_fields() {
   real("min_cell_volume_fraction", &P::min_cell_volume_fraction, 0, 1, "-", "fluid",
        "pores whose void is below this fraction of the mean pore void are merged with their "
        "best-connected neighbour into one fluid cell (bounds the explicit fluid time step)");
+  real("geometry_update_distance_mm", &P::geometry_update_distance_mm, 1e-9, 1, "mm", "fluid",
+       "re-evaluate the exact pore volumes once two neighbours have moved this much relative "
+       "to each other (first-order volumes in between)");
   real("pressure_difference_mpa", &P::pressure_difference_mpa, 1e-6, 10, "MPa", "permeability",
        "pressure difference across the permeability specimen");
   return f;
@@ -310,6 +313,7 @@ ModelParameters to_model(const Parameters& p) {
   fl.time_step_safety = p.fluid_time_step_safety;
   fl.pressure_difference = p.pressure_difference_mpa * 1e6;
   fl.min_cell_volume_fraction = p.min_cell_volume_fraction;
+  fl.geometry_update_distance = p.geometry_update_distance_mm * 1e-3;
   return m;
 }
 

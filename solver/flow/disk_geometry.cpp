@@ -113,7 +113,8 @@ double segment_distance2(double x, double y, double ax, double ay, double bx, do
 
 }  // namespace
 
-double triangle_void_area(const double px_in[3], const double py_in[3], const Disk* disks, int n) {
+double triangle_void_area(const double px_in[3], const double py_in[3], const Disk* disks, int n,
+                          double* gradient) {
   // Work relative to the centroid (round-off) and in CCW order.
   const double ox = (px_in[0] + px_in[1] + px_in[2]) / 3.0;
   const double oy = (py_in[0] + py_in[1] + py_in[2]) / 3.0;
@@ -122,12 +123,16 @@ double triangle_void_area(const double px_in[3], const double py_in[3], const Di
     px[k] = px_in[k] - ox;
     py[k] = py_in[k] - oy;
   }
+  int vertex_index[3] = {0, 1, 2};  // input index of each (CCW) vertex
   double area2 = (px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]);
   if (area2 < 0) {
     std::swap(px[1], px[2]);
     std::swap(py[1], py[2]);
+    std::swap(vertex_index[1], vertex_index[2]);
     area2 = -area2;
   }
+  if (gradient)
+    for (int k = 0; k < 2 * n + 6; ++k) gradient[k] = 0;
   const double area = 0.5 * area2;
   if (area == 0) return 0;
   Edge edges[3];
@@ -141,6 +146,7 @@ double triangle_void_area(const double px_in[3], const double py_in[3], const Di
   // Only the disks that reach into the triangle matter.
   constexpr int kMaxDisks = 16;
   std::array<Disk, kMaxDisks> d;
+  std::array<int, kMaxDisks> disk_index{};  // input index of each kept disk
   int m = 0;
   for (int k = 0; k < n && m < kMaxDisks; ++k) {
     const Disk c{disks[k].x - ox, disks[k].y - oy, disks[k].r};
@@ -154,6 +160,7 @@ double triangle_void_area(const double px_in[3], const double py_in[3], const Di
       best = std::min(best, segment_distance2(c.x, c.y, px[2], py[2], px[0], py[0]));
       if (best >= c.r * c.r) continue;
     }
+    disk_index[m] = k;
     d[m++] = c;
   }
 
@@ -166,8 +173,13 @@ double triangle_void_area(const double px_in[3], const double py_in[3], const Di
     for (int j = 0; j < m && !ex.full; ++j)
       if (j != k) exclude_disk(ex, 0.0, c, d[j], j < k);
     for_each_included(ex, kTwoPi, [&](double a, double b) {
-      covered += 0.5 * (c.r * c.r * (b - a) + c.r * c.x * (std::sin(b) - std::sin(a)) -
-                        c.r * c.y * (std::cos(b) - std::cos(a)));
+      const double sa = std::sin(a), sb = std::sin(b), ca = std::cos(a), cb = std::cos(b);
+      covered += 0.5 * (c.r * c.r * (b - a) + c.r * c.x * (sb - sa) - c.r * c.y * (cb - ca));
+      if (gradient) {
+        // The void's outward normal on this arc points into the disk: -(cos, sin).
+        gradient[2 * disk_index[k]] -= c.r * (sb - sa);
+        gradient[2 * disk_index[k] + 1] -= -c.r * (cb - ca);
+      }
     });
   }
   // Edges: the pieces of each edge inside the union of the disks (CCW).
@@ -198,19 +210,44 @@ double triangle_void_area(const double px_in[3], const double py_in[3], const Di
       const double x1 = ax + t1 * dx, y1 = ay + t1 * dy, x2 = ax + t2 * dx, y2 = ay + t2 * dy;
       covered += 0.5 * (x1 * y2 - x2 * y1);
     };
-    double lo = 0, hi = -1;
+    // Void pieces of the edge (the complement of the covered ones) move with the edge's
+    // ends: weight 1 - t for vertex e, t for vertex e + 1; outward normal -n_in.
+    const double len = std::sqrt(A);
+    auto void_piece = [&](double t1, double t2) {
+      if (!gradient || t2 <= t1) return;
+      const double w_end = 0.5 * (t2 * t2 - t1 * t1) * len, w_start = (t2 - t1) * len - w_end;
+      const int vs = vertex_index[e], ve = vertex_index[(e + 1) % 3];
+      gradient[2 * n + 2 * vs] -= w_start * edges[e].nx;
+      gradient[2 * n + 2 * vs + 1] -= w_start * edges[e].ny;
+      gradient[2 * n + 2 * ve] -= w_end * edges[e].nx;
+      gradient[2 * n + 2 * ve + 1] -= w_end * edges[e].ny;
+    };
+    double lo = 0, hi = -1, free_from = 0;
     for (int k = 0; k < ni; ++k) {
       if (in[k].lo > hi) {
-        if (hi > lo) piece(lo, hi);
+        if (hi > lo) {
+          piece(lo, hi);
+          void_piece(free_from, lo);
+          free_from = hi;
+        }
         lo = in[k].lo;
         hi = in[k].hi;
       } else {
         hi = std::max(hi, in[k].hi);
       }
     }
-    if (hi > lo) piece(lo, hi);
+    if (hi > lo) {
+      piece(lo, hi);
+      void_piece(free_from, lo);
+      free_from = hi;
+    }
+    void_piece(free_from, 1.0);
   }
-  return std::clamp(area - covered, 0.0, area);
+  // Below ~1e-13 of the triangle the difference is round-off (a covered triangle).
+  const double v = area - covered > 1e-13 * area ? area - covered : 0.0;
+  if (gradient && !(v > 0 && v < area))
+    for (int k = 0; k < 2 * n + 6; ++k) gradient[k] = 0;  // clamped: no sensitivity
+  return std::clamp(v, 0.0, area);
 }
 
 ArcIntegral exposed_arc(const Disk& c, double start, double span, const Disk* others, int n) {

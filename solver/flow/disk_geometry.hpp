@@ -15,7 +15,13 @@ struct Disk {
 };
 
 // Area of the triangle (CCW or CW) not covered by the union of `disks` [m2].
-double triangle_void_area(const double px[3], const double py[3], const Disk* disks, int n);
+// With `gradient` (2 n + 6 entries, may be null): dA/dx, dA/dy of each disk's centre
+// (entries 2k, 2k + 1) and of each triangle vertex (entries 2n + 2k, 2n + 2k + 1) [m], from
+// Reynolds' transport theorem dA/dt = \oint_{void} v . n_out ds: a moving disk carries the
+// arcs it contributes to the void's outline, a moving vertex the void parts of its two
+// edges with the linear weight of its end.
+double triangle_void_area(const double px[3], const double py[3], const Disk* disks, int n,
+                          double* gradient = nullptr);
 
 // Integrals over the part of the circle of `c` that lies in the angular sector
 // [start, start + span] (span in [0, 2 pi]) and outside every disk of `others`:

@@ -9,13 +9,12 @@
 
 namespace porodem {
 
-void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
-                         std::span<const double> face_gauge, std::span<const double> edge_gauge,
-                         double thickness, ForceAccumulator out) {
-  const std::int64_t n = static_cast<std::int64_t>(p.x.size());
-  if (net.neighbour_offset.size() != p.x.size() + 1) return;
-  for (std::int64_t jj = 0; jj < n; ++jj) {
-    const auto j = static_cast<std::size_t>(jj);
+void pressure_force_coefficients(const PoreNetwork& net, const ParticleCoordinates& p,
+                                 double thickness, PressureForceCoefficients& out) {
+  out = PressureForceCoefficients{};
+  const std::size_t n = p.x.size();
+  if (net.neighbour_offset.size() != n + 1) return;
+  for (std::size_t j = 0; j < n; ++j) {
     const std::int32_t nb0 = net.neighbour_offset[j], nb1 = net.neighbour_offset[j + 1];
     if (nb1 == nb0) continue;
     constexpr int kMax = 40;
@@ -26,29 +25,28 @@ void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
       others[k] = {p.x[q], p.y[q], p.radius[q]};
     }
     const Disk c{p.x[j], p.y[j], p.radius[j]};
-    double fx = 0, fy = 0, tz = 0;
+    const auto jj = static_cast<std::int32_t>(j);
     const CircleExposure exposure(c, others.data(), m);
     // Arcs, pore by pore (sector of each incident face at j).
     for (auto s = net.incident_offset[j]; s < net.incident_offset[j + 1]; ++s) {
       const auto f = net.incident_face[s];
-      const double g = face_gauge[f];
-      if (g == 0) continue;
       std::int32_t next = 0, prev = 0;
-      if (net.face_a[f] == static_cast<std::int32_t>(j)) { next = net.face_b[f]; prev = net.face_c[f]; }
-      else if (net.face_b[f] == static_cast<std::int32_t>(j)) { next = net.face_c[f]; prev = net.face_a[f]; }
+      if (net.face_a[f] == jj) { next = net.face_b[f]; prev = net.face_c[f]; }
+      else if (net.face_b[f] == jj) { next = net.face_c[f]; prev = net.face_a[f]; }
       else { next = net.face_a[f]; prev = net.face_b[f]; }
       const double a0 = std::atan2(p.y[next] - c.y, p.x[next] - c.x);
       const double a1 = std::atan2(p.y[prev] - c.y, p.x[prev] - c.x);
       double span = a1 - a0;
       if (span < 0) span += 2 * std::numbers::pi;
       const auto arc = exposure.sector(a0, span);
-      fx -= g * thickness * c.r * arc.cos_integral;
-      fy -= g * thickness * c.r * arc.sin_integral;
+      if (arc.angle == 0) continue;
+      out.arc_particle.push_back(jj);
+      out.arc_face.push_back(f);
+      out.arc_fx.push_back(-thickness * c.r * arc.cos_integral);
+      out.arc_fy.push_back(-thickness * c.r * arc.sin_integral);
     }
     // Contact faces: radical-line pieces inside D_j and inside the power cell.
     for (int k = 0; k < m; ++k) {
-      const double g = edge_gauge[net.neighbour_edge[nb0 + k]];
-      if (g == 0) continue;
       const double wx = others[k].x - c.x, wy = others[k].y - c.y;
       const double d2 = wx * wx + wy * wy;
       if (d2 == 0 || d2 >= (c.r + others[k].r) * (c.r + others[k].r)) continue;
@@ -70,14 +68,37 @@ void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
       }
       if (s2 <= s1) continue;
       const double len = s2 - s1;
-      fx -= g * thickness * len * nx;
-      fy -= g * thickness * len * ny;
-      tz += g * thickness * len * 0.5 * (s1 + s2);
+      out.contact_particle.push_back(jj);
+      out.contact_edge.push_back(net.neighbour_edge[nb0 + k]);
+      out.contact_fx.push_back(-thickness * len * nx);
+      out.contact_fy.push_back(-thickness * len * ny);
+      out.contact_torque.push_back(thickness * len * 0.5 * (s1 + s2));
     }
-    out.fx[j] += fx;
-    out.fy[j] += fy;
-    out.torque[j] += tz;
   }
+}
+
+void add_pressure_forces(const PressureForceCoefficients& c, std::span<const double> face_gauge,
+                         std::span<const double> edge_gauge, ForceAccumulator out) {
+  for (std::size_t k = 0; k < c.arc_particle.size(); ++k) {
+    const double g = face_gauge[c.arc_face[k]];
+    out.fx[c.arc_particle[k]] += g * c.arc_fx[k];
+    out.fy[c.arc_particle[k]] += g * c.arc_fy[k];
+  }
+  for (std::size_t k = 0; k < c.contact_particle.size(); ++k) {
+    const double g = edge_gauge[c.contact_edge[k]];
+    const auto j = c.contact_particle[k];
+    out.fx[j] += g * c.contact_fx[k];
+    out.fy[j] += g * c.contact_fy[k];
+    out.torque[j] += g * c.contact_torque[k];
+  }
+}
+
+void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
+                         std::span<const double> face_gauge, std::span<const double> edge_gauge,
+                         double thickness, ForceAccumulator out) {
+  PressureForceCoefficients c;
+  pressure_force_coefficients(net, p, thickness, c);
+  add_pressure_forces(c, face_gauge, edge_gauge, out);
 }
 
 void add_shear_forces(const PoreNetwork& net, const ParticleCoordinates& p, const PoreGeometry& g,

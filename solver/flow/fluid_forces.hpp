@@ -26,7 +26,9 @@
 // Forces [N], torques [N m] about the particle centre (z component).
 #pragma once
 
+#include <cstdint>
 #include <span>
+#include <vector>
 
 #include "flow/pore_geometry.hpp"
 #include "flow/virtual_pore_network.hpp"
@@ -37,8 +39,22 @@ struct ForceAccumulator {
   std::span<double> fx, fy, torque;
 };
 
+// The pressure forces are linear in the gauge pressures: F_j = sum_f g_f c_jf over the
+// wetted arcs (per face f) plus sum_e g_e c_je over the contact faces (per edge e), with
+// geometric coefficients c [N/Pa] (torque [N m/Pa]) that change only as the particles move.
+struct PressureForceCoefficients {
+  std::vector<std::int32_t> arc_particle, arc_face;
+  std::vector<double> arc_fx, arc_fy;
+  std::vector<std::int32_t> contact_particle, contact_edge;
+  std::vector<double> contact_fx, contact_fy, contact_torque;
+};
+void pressure_force_coefficients(const PoreNetwork& net, const ParticleCoordinates& p,
+                                 double thickness, PressureForceCoefficients& out);
+
 // face_gauge: P - P0 of each face's pore (0 for trimmed faces); edge_gauge: the S2S
 // channel pressure of each network edge (see above). Adds to `out`.
+void add_pressure_forces(const PressureForceCoefficients& c, std::span<const double> face_gauge,
+                         std::span<const double> edge_gauge, ForceAccumulator out);
 void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
                          std::span<const double> face_gauge, std::span<const double> edge_gauge,
                          double thickness, ForceAccumulator out);

@@ -12,6 +12,15 @@
 // it carry no resistance. Volumes stay exact (the cell's volume is the sum of its pores'),
 // so merging changes no pressure; it removes resistance only across the channels inside
 // cells.
+//
+// Geometry between exact evaluations. The exact void areas and the pressure-force arcs cost
+// far more than a fluid sub-step, and in a quasi-static run neighbours move relative to each
+// other by ~1e-12 m per DEM step. The volumes are therefore evaluated exactly (with their
+// gradients) only when two neighbours' relative position has changed by more than
+// geometry_update_distance since the last exact evaluation (and at every remesh); rigid
+// motion changes nothing. In between the volumes follow the particles to first order,
+// V = V_exact + grad V . dx (B19 with the geometric dV/dt), and the force coefficients keep
+// their exact values. The T2T gaps and S2S normal forces are updated at every advance.
 #include "flow/pore_fluid.hpp"
 
 #include <algorithm>
@@ -95,8 +104,11 @@ struct PoreFluid::State {
   std::vector<std::uint8_t> pore_sides;
   std::array<double, 4> side_pressure{kNaN, kNaN, kNaN, kNaN};
 
-  // Fluid forces at the last advance.
+  // Fluid forces at the last advance, and the pressure-force geometry of the last exact
+  // geometry evaluation.
   std::vector<double> force_x, force_y, force_t;
+  PressureForceCoefficients force_coefficients;
+  double thickness_used = 0;
 
   FluidStatistics stats;
 
@@ -107,9 +119,16 @@ struct PoreFluid::State {
       side_pressure = {p.initial_pressure, p.initial_pressure, p.initial_pressure, p.initial_pressure};
   }
 
+  // Exact geometry: volumes with their gradients, channel geometry, force coefficients.
+  void exact_geometry(const ParticleCoordinates& pc) {
+    compute_pore_geometry(net, pc, geom);
+    pressure_force_coefficients(net, pc, thickness, force_coefficients);
+    ++stats.geometry_evaluations;
+  }
+
   void triangulate(const ParticleCoordinates& pc) {
     net = build_pore_network(pc.x, pc.y, pc.radius);
-    compute_pore_geometry(net, pc, geom);
+    exact_geometry(pc);
     x_ref.assign(pc.x.begin(), pc.x.end());
     y_ref.assign(pc.y.begin(), pc.y.end());
     interaction_version = std::numeric_limits<std::uint64_t>::max();
@@ -356,7 +375,7 @@ struct PoreFluid::State {
       else if (pr) edge_gauge[e] = face_gauge[r];
     }
     ForceAccumulator out{force_x, force_y, force_t};
-    add_pressure_forces(net, pc, face_gauge, edge_gauge, thickness, out);
+    add_pressure_forces(force_coefficients, face_gauge, edge_gauge, out);
     std::vector<double> shear(net.channel_edge.size(), 0.0);
     for (std::size_t k = 0; k < shear.size(); ++k) {
       if (fluid_channel[k] < 0) continue;
@@ -376,7 +395,8 @@ struct PoreFluid::State {
   double current_stability_limit() const {
     FluidChannels ch = channels;
     channel_flows(mu, cells, ch);
-    return params.time_step_safety * stability_limit(eos, cells, ch);
+    MassBalanceScratch scratch_copy;
+    return params.time_step_safety * stability_limit(cells, ch, scratch_copy);
   }
 
   void advance(double dt, const ParticleView& particles_view, const InteractionView& iv) {
@@ -384,7 +404,8 @@ struct PoreFluid::State {
     if (needs_remesh(pc, x_ref, y_ref, params.remesh_distance)) {
       remesh(pc, iv);
     } else {
-      compute_pore_geometry(net, pc, geom);
+      if (deformation_since_exact(net, geom, pc) > params.geometry_update_distance) exact_geometry(pc);
+      else extrapolate_pore_geometry(net, pc, geom);
       update_apertures(pc, iv);
     }
     const auto t0 = Clock::now();
@@ -394,7 +415,7 @@ struct PoreFluid::State {
     double last_h = 0;
     while (t < dt) {
       channel_flows(mu, cells, channels);
-      const double limit = params.time_step_safety * stability_limit(eos, cells, channels);
+      const double limit = params.time_step_safety * stability_limit(cells, channels, scratch);
       stats.stable_time_step = limit;
       double h = std::min(dt - t, limit);
       if (dt - t - h < 1e-6 * h) h = dt - t;
@@ -418,8 +439,6 @@ struct PoreFluid::State {
             "PoreFluid: a pore's fluid was compressed past the equation of state's limit "
             "(its volume shrank faster than the fluid could flow out); advance the fluid more "
             "often or reduce remesh_distance");
-    channel_flows(mu, cells, channels);
-    stats.stable_time_step = params.time_step_safety * stability_limit(eos, cells, channels);
     stats.last_sub_step = last_h;
     compute_forces(pc);
     stats.time_fluid += seconds_since(t0);
@@ -449,7 +468,7 @@ PoreFluid::PoreFluid(const FluidParameters& params, double box_width, double box
   s.build_cells(liquid, gas);
   s.update_apertures(pc, interactions);
   channel_flows(s.mu, s.cells, s.channels);
-  s.stats.stable_time_step = params.time_step_safety * stability_limit(s.eos, s.cells, s.channels);
+  s.stats.stable_time_step = params.time_step_safety * stability_limit(s.cells, s.channels, s.scratch);
   s.compute_forces(pc);
   s.stats.time_remesh += seconds_since(t0);
 }

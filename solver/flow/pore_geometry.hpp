@@ -11,6 +11,7 @@
 //   channel angle   sin(omega) between the edge (a, b) and the centre line (B2) [-].
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -28,12 +29,34 @@ struct PoreGeometry {
   std::vector<double> length;               // per network channel [m]
   std::vector<double> centre_distance;      // |x_a - x_b| of the channel's edge [m]
   std::vector<double> sin_omega;            // per channel [-]
+
+  // First-order expansion of the volumes about the last exact evaluation: the up to six
+  // particles whose disks bound each pore and dV/dx, dV/dy of each (disk_geometry's
+  // transport-theorem gradient, the B19 dV/dt per unit velocity) [m3/m].
+  std::vector<double> volume_exact;
+  std::vector<std::int32_t> volume_particle;  // 6 per pore, -1 unused
+  std::vector<double> volume_gradient;        // 12 per pore
+  std::vector<double> x_exact, y_exact;       // particle positions of that evaluation
 };
 
-// Fills `g` for every pore and channel of `net`.
+// Exact evaluation: fills `g` for every pore and channel of `net`.
 void compute_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g);
 
-// Void area of face f of the network [m2] (the pore volume per metre of depth).
-double face_void_area(const PoreNetwork& net, const ParticleCoordinates& p, std::size_t f);
+// Between exact evaluations: V = V_exact + sum_k grad_k . (x_k - x_k,exact) for every pore,
+// and the channels' centre distances (the T2T gap). Centroids, lengths and angles keep their
+// exact values. The neglected second-order term is ~|dx|^2 in area (dx the relative
+// displacement of neighbours), so the caller re-evaluates exactly once that has grown.
+void extrapolate_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g);
+
+// Largest change of the relative position x_b - x_a of two neighbours (a network edge)
+// since the last exact evaluation [m]. A rigid motion changes no volume (the gradients of a
+// pore sum to zero), so the first-order volumes only err by ~ this squared.
+double deformation_since_exact(const PoreNetwork& net, const PoreGeometry& g,
+                               const ParticleCoordinates& p);
+
+// Void area of face f of the network [m2] (the pore volume per metre of depth); with
+// `particles` (6) and `gradient` (12) also its first-order sensitivity per particle.
+double face_void_area(const PoreNetwork& net, const ParticleCoordinates& p, std::size_t f,
+                      std::int32_t* particles = nullptr, double* gradient = nullptr);
 
 }  // namespace porodem

@@ -19,6 +19,7 @@ void FluidCells::resize(std::size_t n) {
   pressure.resize(n);
   liquid_density.resize(n);
   gas_density.resize(n);
+  compliance.resize(n, 0.0);
   held.resize(n, 0);
   held_pressure.resize(n, 0.0);
 }
@@ -77,6 +78,7 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
     s.liquid_density = mq / v;
     branch_pressure(eos.liquid, std::min(s.liquid_density, eos.liquid.max_density() * (1 - 1e-15)), p, dp);
     s.pressure = p;
+    s.compliance = dp > 0 ? 1.0 / (s.liquid_density * dp) : 0.0;
     s.gas_density = 0;  // absent: the caller keeps its last value (never sent, see limiter)
     return s;
   }
@@ -85,6 +87,7 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
     s.gas_density = mp / v;
     branch_pressure(eos.gas, std::min(s.gas_density, eos.gas.max_density() * (1 - 1e-15)), p, dp);
     s.pressure = p;
+    s.compliance = dp > 0 ? 1.0 / (s.gas_density * dp) : 0.0;
     s.liquid_density = 0;
     return s;
   }
@@ -122,13 +125,39 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
     return s;
   }
   // Relative resolution in alpha: P_q moves by K_q / alpha per unit alpha.
-  const auto r = solve_monotone(f, lo, hi, alpha_guess, 2e-16 * lo);
-  s.liquid_fraction = std::clamp(r.x, 0.0, 1.0);
-  s.iterations = r.iterations;
+  const double tol = 2e-16 * lo;
+  // Warm start: from the previous alpha a few plain Newton steps usually converge; any step
+  // that leaves the bracket or fails to converge hands over to the safeguarded solver.
+  double x = alpha_guess;
+  bool done = false;
+  int iterations = 0;
+  if (x > lo && x < hi) {
+    for (; iterations < 4 && !done; ++iterations) {
+      double fv = 0, dv = 0;
+      f(x, fv, dv);
+      if (!std::isfinite(fv) || !(dv < 0)) break;
+      const double next = x - fv / dv;
+      if (!(next > lo && next < hi)) break;
+      done = std::fabs(next - x) <= tol;
+      x = next;
+    }
+  }
+  if (!done) {
+    const auto r = solve_monotone(f, lo, hi, alpha_guess, tol);
+    x = r.x;
+    iterations += r.iterations;
+  }
+  s.liquid_fraction = std::clamp(x, 0.0, 1.0);
+  s.iterations = iterations;
   s.liquid_density = mq / (s.liquid_fraction * v);
   s.gas_density = mp / ((1.0 - s.liquid_fraction) * v);
   branch_pressure(eos.liquid, s.liquid_density, p, dp);
   s.pressure = p;
+  double pg = 0, dg = 0;
+  branch_pressure(eos.gas, s.gas_density, pg, dg);
+  // Wood's mixture: the phases' compliances add by volume.
+  s.compliance = (dp > 0 ? s.liquid_fraction / (s.liquid_density * dp) : 0.0) +
+                 (dg > 0 ? (1.0 - s.liquid_fraction) / (s.gas_density * dg) : 0.0);
   return s;
 }
 
@@ -209,6 +238,7 @@ void update_states(const PhaseEos& eos, FluidCells& cells) {
                                         cells.volume[i], cells.liquid_fraction[i]);
     cells.liquid_fraction[i] = s.liquid_fraction;
     cells.pressure[i] = s.pressure;
+    cells.compliance[i] = s.compliance;
     if (s.liquid_density > 0) cells.liquid_density[i] = s.liquid_density;
     if (s.gas_density > 0) cells.gas_density[i] = s.gas_density;
   }
@@ -230,11 +260,13 @@ void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added
     cells.pressure[i] = p;
     cells.liquid_density[i] = rq;
     cells.gas_density[i] = rp;
+    cells.compliance[i] = a / eos.liquid.bulk_modulus(rq) + (1.0 - a) / eos.gas.bulk_modulus(rp);
   }
 }
 
-double stability_limit(const PhaseEos& eos, const FluidCells& cells, const FluidChannels& ch) {
-  std::vector<double> sum(cells.size(), 0.0);
+double stability_limit(const FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s) {
+  auto& sum = s.conductance_sum;
+  sum.assign(cells.size(), 0.0);
   for (std::size_t k = 0; k < ch.size(); ++k) {
     sum[ch.cell_a[k]] += ch.conductance[k];
     sum[ch.cell_b[k]] += ch.conductance[k];
@@ -242,11 +274,7 @@ double stability_limit(const PhaseEos& eos, const FluidCells& cells, const Fluid
   double dt = kInf;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (cells.held[i] || sum[i] <= 0 || !(cells.volume[i] > 0)) continue;
-    const double a = cells.liquid_fraction[i];
-    double compliance = 0;  // 1 / K_mix
-    if (a > 0) compliance += a / eos.liquid.bulk_modulus(cells.liquid_density[i]);
-    if (a < 1) compliance += (1.0 - a) / eos.gas.bulk_modulus(cells.gas_density[i]);
-    dt = std::min(dt, cells.volume[i] * compliance / sum[i]);
+    dt = std::min(dt, cells.volume[i] * cells.compliance[i] / sum[i]);
   }
   return dt;
 }

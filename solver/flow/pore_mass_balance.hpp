@@ -56,6 +56,7 @@ struct FluidCells {
   std::vector<double> liquid_fraction;   // alpha_q [-]
   std::vector<double> pressure;          // [Pa]
   std::vector<double> liquid_density, gas_density;  // [kg/m3] (EOS value at P if absent)
+  std::vector<double> compliance;        // 1 / K_mix = alpha / K_q + (1 - alpha) / K_p [1/Pa]
   std::vector<std::uint8_t> held;        // 1: pressure held at held_pressure
   std::vector<double> held_pressure;     // [Pa]
 
@@ -78,6 +79,7 @@ struct FluidChannels {
 
 struct CellEquilibrium {
   double liquid_fraction = 0, pressure = 0, liquid_density = 0, gas_density = 0;
+  double compliance = 0;  // 1 / K_mix [1/Pa]
   int iterations = 0;
 };
 
@@ -89,7 +91,7 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double liquid_mass, do
 void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch);
 
 struct MassBalanceScratch {
-  std::vector<double> out_liquid, out_gas;
+  std::vector<double> out_liquid, out_gas, conductance_sum;
 };
 // Steps 2 and 3.
 void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s);
@@ -99,9 +101,10 @@ void update_states(const PhaseEos& eos, FluidCells& cells);
 void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added, double& gas_added);
 
 // Explicit stability limit [s]: min over free cells of V / (K_mix sum_f C_f), with the Wood
-// mixture stiffness K_mix = 1 / (alpha / K_q + (1 - alpha) / K_p) and the channels'
-// conductances from the last channel_flows(). Below this step the update of each cell's
-// pressure is a convex combination of its own and its neighbours' (no overshoot).
-double stability_limit(const PhaseEos& eos, const FluidCells& cells, const FluidChannels& ch);
+// mixture stiffness K_mix = 1 / (alpha / K_q + (1 - alpha) / K_p) (cells.compliance, set by
+// update_states) and the channels' conductances C_f = (c_q + c_p) / L from the last
+// channel_flows(). Below this step the update of each cell's pressure is a convex
+// combination of its own and its neighbours' (no overshoot).
+double stability_limit(const FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s);
 
 }  // namespace porodem

@@ -75,6 +75,35 @@ TEST(DiskGeometry, OverlapsAgainstSampling) {
   }
 }
 
+TEST(DiskGeometry, VoidGradientMatchesFiniteDifferences) {
+  test::Random rng(13);
+  for (int c = 0; c < 20; ++c) {
+    double px[3] = {0, 1, rng.uniform(0.2, 0.8)};
+    double py[3] = {0, rng.uniform(-0.1, 0.1), rng.uniform(0.6, 1.0)};
+    Disk d[4];
+    for (int k = 0; k < 3; ++k) d[k] = {px[k], py[k], rng.uniform(0.35, 0.6)};
+    d[3] = {0.5, -0.45, 0.5};  // a neighbour across the bottom edge
+    const int n = 4;
+    double g[2 * n + 6];
+    triangle_void_area(px, py, d, n, g);
+    // Particle k moves its disk (and, for k < 3, its triangle corner) together.
+    const double h = 1e-6;
+    for (int k = 0; k < n; ++k)
+      for (int axis = 0; axis < 2; ++axis) {
+        auto shifted = [&](double s) {
+          double qx[3] = {px[0], px[1], px[2]}, qy[3] = {py[0], py[1], py[2]};
+          Disk e[4] = {d[0], d[1], d[2], d[3]};
+          (axis ? e[k].y : e[k].x) += s;
+          if (k < 3) (axis ? qy[k] : qx[k]) += s;
+          return triangle_void_area(qx, qy, e, n);
+        };
+        const double fd = (shifted(h) - shifted(-h)) / (2 * h);
+        const double an = g[2 * k + axis] + (k < 3 ? g[2 * n + 2 * k + axis] : 0.0);
+        EXPECT_NEAR(an, fd, 1e-6) << "case " << c << " particle " << k << " axis " << axis;
+      }
+  }
+}
+
 TEST(DiskGeometry, ExposedArc) {
   const Disk c{0, 0, 1};
   auto full = exposed_arc(c, 0.0, 2 * kPi, nullptr, 0);

@@ -93,7 +93,9 @@ TEST(PoreMassBalance, TwoPoresRelaxExponentially) {
   const double dp_start = s.cells.pressure[0] - s.cells.pressure[1];
   MassBalanceScratch scratch;
   channel_flows(mu, s.cells, s.ch);
-  EXPECT_NEAR(stability_limit(eos(), s.cells, s.ch), std::min(v1, v2) / (k * c), 1e-3 * std::min(v1, v2) / (k * c));
+  MassBalanceScratch limit_scratch;
+  EXPECT_NEAR(stability_limit(s.cells, s.ch, limit_scratch), std::min(v1, v2) / (k * c),
+              1e-3 * std::min(v1, v2) / (k * c));
   double t = 0;
   for (double target : {0.5, 1.0, 2.0, 3.0}) {
     while (t < target * tau - 0.5 * dt) {

@@ -91,5 +91,44 @@ TEST(VirtualPoreNetwork, VoidOfAllFacesIsHullMinusUnion) {
   EXPECT_NEAR(faces_void, sampled, 0.01 * sampled);
 }
 
+TEST(PoreGeometry, FirstOrderVolumesBetweenExactEvaluations) {
+  auto p = small_packing(4);
+  const auto net = build_pore_network(p.x, p.y, p.radius);
+  PoreGeometry g;
+  compute_pore_geometry(net, coords(p), g);
+  test::Random rng(21);
+  for (double step : {1e-9, 1e-8, 1e-6}) {
+    auto q = p;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      q.x[i] += step * rng.uniform(-1, 1);
+      q.y[i] += step * rng.uniform(-1, 1);
+    }
+    PoreGeometry lin = g, exact;
+    extrapolate_pore_geometry(net, coords(q), lin);
+    compute_pore_geometry(net, coords(q), exact);
+    int first_order_checked = 0;
+    for (std::size_t i = 0; i < net.pores(); ++i) {
+      const double err = std::fabs(lin.volume[i] - exact.volume[i]);
+      const double change = std::fabs(exact.volume[i] - g.volume[i]);
+      // Second order in the displacement [m2]...
+      EXPECT_LT(err, 5 * step * step) << "pore " << i << " step " << step;
+      // ...so it removes nearly all of a first-order change.
+      if (change > 100 * step * step) {
+        EXPECT_LT(err, 0.05 * change) << "pore " << i << " step " << step;
+        ++first_order_checked;
+      }
+    }
+    EXPECT_GT(first_order_checked, step <= 1e-8 ? 5 : 2) << "step " << step;
+    EXPECT_LE(deformation_since_exact(net, g, coords(q)), 2 * std::sqrt(2.0) * step);
+  }
+  // A rigid translation changes nothing and does not count as deformation.
+  auto t = p;
+  for (auto& x : t.x) x += 3e-6;
+  PoreGeometry lin = g;
+  extrapolate_pore_geometry(net, coords(t), lin);
+  for (std::size_t i = 0; i < net.pores(); ++i) EXPECT_NEAR(lin.volume[i], g.volume[i], 1e-20);
+  EXPECT_LT(deformation_since_exact(net, g, coords(t)), 1e-15);
+}
+
 }  // namespace
 }  // namespace porodem
