@@ -1,0 +1,281 @@
+// End to end against the real `porodem serve` and the real solver over loopback HTTP:
+// a small study of tiny specimens followed by SSE, curves, summary, HDF5 download read
+// back with ResultFile; kill -9 mid-study and restart (every job finishes once); many
+// concurrent clients; bad input; graceful SIGTERM; the CLI client.
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "http/http_client.hpp"
+#include "jobs/result_file.hpp"
+#include "jobs/sqlite_database.hpp"
+#include "jobs/service_fixture.hpp"
+#include "server/serve_process.hpp"
+
+namespace porodem::server {
+namespace {
+
+using nlohmann::json;
+using porodem::testing::ServeProcess;
+namespace fs = std::filesystem;
+
+HttpClient client_of(const ServeProcess& p) { return HttpClient(ServerUrl::parse(p.url())); }
+
+json study_body(double size_mm, const json& seeds, const json& rates) {
+  return {{"base", {{"width_mm", size_mm}, {"height_mm", size_mm}, {"notch_depth_mm", 1.0}}},
+          {"sweep", {{"strain_rate_per_s", rates}, {"seed", seeds}}}};
+}
+
+// Waits until every job of the study has finished; returns the study JSON.
+json wait_study(const HttpClient& c, std::int64_t id, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  json s;
+  while (std::chrono::steady_clock::now() < end) {
+    s = c.request("GET", "/api/v1/studies/" + std::to_string(id)).json();
+    const auto& n = s["counts"];
+    if (n["queued"] == 0 && n["running"] == 0) return s;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return s;
+}
+
+TEST(ServeEndToEnd, StudyFollowedBySseWithCurvesSummaryAndHdf5) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  ServeProcess serve(dir + "/data", 2);
+  const auto c = client_of(serve);
+  // About half a second per job: long enough for progress reports (every 0.25 s).
+  auto r = c.request("POST", "/api/v1/studies", study_body(16, {1, 2}, {0.2, 0.3}).dump());
+  ASSERT_EQ(r.status, 201) << r.body;
+  const auto sid = r.json()["id"].get<std::int64_t>();
+  ASSERT_EQ(r.json()["job_count"], 4);
+
+  std::map<std::int64_t, std::string> status;
+  int progress_events = 0;
+  double last_fraction = -1;
+  c.follow_events("/api/v1/events?study=" + std::to_string(sid), [&](const std::string& type, const std::string& data) {
+    const auto e = json::parse(data);
+    status[e["id"].get<std::int64_t>()] = e["status"].get<std::string>();
+    if (type == "progress") {
+      ++progress_events;
+      last_fraction = e["progress"]["fraction"].get<double>();
+      EXPECT_GE(last_fraction, 0.0);
+      EXPECT_LE(last_fraction, 1.0);
+    }
+    int done = 0;
+    for (const auto& [id, s] : status) done += s == "succeeded" || s == "failed" ? 1 : 0;
+    return done < 4;
+  });
+  ASSERT_EQ(status.size(), 4u);
+  for (const auto& [id, s] : status) EXPECT_EQ(s, "succeeded") << "job " << id;
+  EXPECT_GT(progress_events, 0);
+
+  const json summary = c.request("GET", "/api/v1/studies/" + std::to_string(sid) + "/summary").json();
+  ASSERT_EQ(summary["jobs"].size(), 4u);
+  ASSERT_EQ(summary["groups"].size(), 2u);
+  for (const auto& g : summary["groups"]) {
+    EXPECT_EQ(g["tensile_strength_mpa"]["n"], 2);
+    EXPECT_GT(g["tensile_strength_mpa"]["mean"].get<double>(), 0.1);
+  }
+  ASSERT_EQ(summary["series"].size(), 2u);
+
+  for (const auto& row : summary["jobs"]) {
+    const std::string base = "/api/v1/jobs/" + std::to_string(row["job_id"].get<std::int64_t>());
+    const auto job = c.request("GET", base).json();
+    const auto curve = c.request("GET", base + "/curve");
+    ASSERT_EQ(curve.status, 200);
+    EXPECT_GT(curve.json()["count"].get<int>(), 5);
+    const auto csv = c.request("GET", base + "/curve?format=csv");
+    EXPECT_EQ(static_cast<long>(std::count(csv.body.begin(), csv.body.end(), '\n')), curve.json()["count"].get<long>() + 1);
+    EXPECT_EQ(c.request("GET", base + "/breaks").status, 200);
+    EXPECT_EQ(c.request("GET", base + "/snapshots").status, 200);
+    EXPECT_DOUBLE_EQ(row["tensile_strength_mpa"].get<double>(), job["summary"]["tensile_strength_mpa"].get<double>());
+
+    const std::string file = dir + "/job-" + std::to_string(job["id"].get<int>()) + ".h5";
+    ASSERT_EQ(c.download(base + "/result.h5", file), 200);
+    const auto result = ResultFile::open(file);
+    EXPECT_TRUE(result.complete());
+    EXPECT_DOUBLE_EQ(result.summary()["tensile_strength_mpa"].get<double>(), job["summary"]["tensile_strength_mpa"].get<double>());
+    EXPECT_EQ(result.curve()["count"], curve.json()["count"]);
+    EXPECT_EQ(result.parameters()["seed"], job["params"]["seed"]);
+  }
+}
+
+TEST(ServeEndToEnd, KilledMidStudyEveryJobFinishesOnceAfterRestart) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  const std::string data = dir + "/data";
+  std::int64_t sid = 0;
+  std::set<std::int64_t> ids;
+  {
+    ServeProcess serve(data, 2);
+    const auto c = client_of(serve);
+    auto r = c.request("POST", "/api/v1/studies", study_body(20, {1, 2, 3, 4}, {1.0, 1.5}).dump());
+    ASSERT_EQ(r.status, 201) << r.body;
+    const json created = r.json();
+    sid = created["id"].get<std::int64_t>();
+    for (const auto& id : created["job_ids"]) ids.insert(id.get<std::int64_t>());
+    ASSERT_EQ(ids.size(), 8u);
+    // Kill while jobs run: after the first has finished, before the last.
+    ASSERT_TRUE(porodem::testing::wait_until([&] {
+      const auto n = c.request("GET", "/api/v1/studies/" + std::to_string(sid)).json()["counts"];
+      return n["succeeded"].get<int>() >= 1 && n["running"].get<int>() >= 1;
+    }, 60));
+    serve.kill9();
+  }
+  {
+    // Between the lives: the store says some jobs are still running.
+    Database db(data + "/porodem.db");
+    auto q = db.prepare("SELECT COUNT(*) FROM jobs WHERE status = 'running'");
+    ASSERT_TRUE(q.step());
+    EXPECT_GE(q.integer(0), 1);
+  }
+  ServeProcess serve(data, 2);
+  const auto c = client_of(serve);
+  const json study = wait_study(c, sid, 120);
+  EXPECT_EQ(study["counts"]["succeeded"], 8) << study.dump();
+  const json list = c.request("GET", "/api/v1/jobs?limit=100").json();
+  EXPECT_EQ(list["total"], 8);  // none duplicated, none lost
+  std::set<std::int64_t> seen;
+  int reruns = 0;
+  for (const auto& j : list["jobs"]) {
+    seen.insert(j["id"].get<std::int64_t>());
+    EXPECT_EQ(j["status"], "succeeded");
+    reruns += j["attempts"].get<int>() > 1 ? 1 : 0;
+    const auto result = ResultFile::open(data + "/results/" + std::to_string(j["id"].get<int>()) + ".h5");
+    EXPECT_TRUE(result.complete());
+    EXPECT_EQ(result.parameters()["seed"], j["params"]["seed"]);
+  }
+  EXPECT_EQ(seen, ids);
+  EXPECT_GE(reruns, 1);
+  for (const auto& f : fs::directory_iterator(data + "/results"))
+    EXPECT_NE(f.path().extension(), ".part") << f.path();
+}
+
+TEST(ServeEndToEnd, ConcurrentClientsAndBadInputKeepTheStoreConsistent) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  ServeProcess serve(dir + "/data", 2);
+  const auto c = client_of(serve);
+  const json tiny = {{"width_mm", 8}, {"height_mm", 8}, {"strain_rate_per_s", 1.0}};
+  const auto first = c.request("POST", "/api/v1/jobs", tiny.dump()).json()["id"].get<std::int64_t>();
+  ASSERT_TRUE(porodem::testing::wait_until([&] {
+    return c.request("GET", "/api/v1/jobs/" + std::to_string(first)).json()["status"] == "succeeded";
+  }));
+
+  constexpr int kClients = 16, kRequests = 15;
+  std::atomic<int> created{0}, bad{0}, refused{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kClients; ++t) {
+    threads.emplace_back([&, t] {
+      const auto mine = client_of(serve);
+      for (int i = 0; i < kRequests; ++i) {
+        try {
+          ClientResponse r;
+          switch ((t + i) % 6) {
+            case 0: {
+              json j = tiny;
+              j["seed"] = 100 + t * kRequests + i;
+              r = mine.request("POST", "/api/v1/jobs", j.dump());
+              created += r.status == 201;
+              bad += r.status != 201;
+              break;
+            }
+            case 1:  // bad input: must be refused with a JSON error, never stored
+              r = mine.request("POST", "/api/v1/jobs", i % 2 ? "{\"saturation\": " : "{\"width_mm\": \"8\"}");
+              refused += r.status == 400 && r.json()["error"].is_object();
+              break;
+            case 2: r = mine.request("GET", "/api/v1/jobs/" + std::to_string(first) + "/curve"); break;
+            case 3: r = mine.request("GET", "/api/v1/jobs/" + std::to_string(first)); break;
+            case 4: r = mine.request("GET", "/api/v1/jobs?limit=50"); break;
+            default: r = mine.request("GET", "/api/v1/jobs/99999"); refused += r.status == 404; break;
+          }
+          if (r.status >= 500 || r.json().is_null()) ++bad;
+        } catch (const std::exception&) {
+          ++bad;
+        }
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(bad, 0);
+  EXPECT_GT(refused, 0);
+  EXPECT_TRUE(porodem::testing::wait_until([&] {
+    return c.request("GET", "/api/v1/jobs?status=succeeded&limit=1").json()["total"] == created + 1;
+  }, 120));
+
+  // Hostile requests: the service answers 4xx and keeps running with every job.
+  EXPECT_EQ(c.request("POST", "/api/v1/jobs", std::string(2 << 20, '{')).status, 413);
+  EXPECT_EQ(c.request("POST", "/api/v1/jobs", std::string(2000, '[')).status, 400);
+  EXPECT_EQ(c.request("POST", "/api/v1/jobs", json({{"width_mm", 1e9}}).dump()).status, 400);
+  EXPECT_EQ(c.request("POST", "/api/v1/jobs", json({{"bogus_field", 1}}).dump()).json()["error"]["field"], "bogus_field");
+  EXPECT_EQ(c.request("GET", "/../../etc/passwd").status / 100, 4);
+  EXPECT_EQ(c.request("GET", "/%2e%2e/%2e%2e/etc/passwd").status / 100, 4);
+  EXPECT_EQ(c.request("DELETE", "/api/v1/jobs/424242").status, 404);
+  EXPECT_EQ(c.request("GET", "/healthz").status, 200);
+  const json all = c.request("GET", "/api/v1/jobs?limit=1000").json();
+  EXPECT_EQ(all["total"], created + 1);
+
+  Database db(dir + "/data/porodem.db");
+  auto check = db.prepare("PRAGMA integrity_check");
+  ASSERT_TRUE(check.step());
+  EXPECT_EQ(check.text(0), "ok");
+  auto per_seed = db.prepare("SELECT COUNT(*), COUNT(DISTINCT seed) FROM jobs");
+  ASSERT_TRUE(per_seed.step());
+  EXPECT_EQ(per_seed.integer(0), per_seed.integer(1));
+}
+
+TEST(ServeEndToEnd, SigtermStopsGracefullyAndTheJobRunsAgain) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  std::int64_t id = 0;
+  {
+    ServeProcess serve(dir + "/data", 1);
+    const auto c = client_of(serve);
+    // Slow enough to be running when the signal comes.
+    id = c.request("POST", "/api/v1/jobs", json({{"width_mm", 30}, {"height_mm", 30}, {"strain_rate_per_s", 0.5}}).dump())
+             .json()["id"].get<std::int64_t>();
+    ASSERT_TRUE(porodem::testing::wait_until([&] {
+      return c.request("GET", "/api/v1/jobs/" + std::to_string(id)).json()["status"] == "running";
+    }));
+    EXPECT_EQ(serve.terminate(10), 0);
+  }
+  ServeProcess serve(dir + "/data", 1);
+  const auto c = client_of(serve);
+  ASSERT_TRUE(porodem::testing::wait_until([&] {
+    return c.request("GET", "/api/v1/jobs/" + std::to_string(id)).json()["status"] == "succeeded";
+  }, 120));
+  EXPECT_EQ(c.request("GET", "/api/v1/jobs/" + std::to_string(id)).json()["attempts"], 2);
+}
+
+TEST(ServeEndToEnd, CliClientSubmitsWaitsFetchesAndCancels) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  ServeProcess serve(dir + "/data", 2);
+  std::string out;
+  ASSERT_EQ(porodem::testing::run_porodem({"submit", "--server", serve.url(), "--width_mm", "8", "--height_mm", "8",
+                                           "--strain_rate_per_s", "1.0", "--wait", "--json"}, out), 0) << out;
+  const json job = json::parse(out.substr(out.find('{')));
+  EXPECT_EQ(job["status"], "succeeded");
+  const std::string id = std::to_string(job["id"].get<int>());
+  ASSERT_EQ(porodem::testing::run_porodem({"status", id, "--server", serve.url()}, out), 0);
+  EXPECT_NE(out.find("succeeded"), std::string::npos);
+  EXPECT_NE(out.find("f_t"), std::string::npos);
+  ASSERT_EQ(porodem::testing::run_porodem({"fetch", id, "--server", serve.url(), "--curve", dir + "/c.csv", "--h5", dir + "/r.h5"}, out), 0) << out;
+  EXPECT_TRUE(ResultFile::open(dir + "/r.h5").complete());
+  EXPECT_EQ(std::ifstream(dir + "/c.csv").get(), 't');  // "time,strain,..."
+  EXPECT_EQ(porodem::testing::run_porodem({"cancel", id, "--server", serve.url()}, out), 1);
+  EXPECT_NE(out.find("already_finished"), std::string::npos);
+
+  std::ofstream(dir + "/study.json") << study_body(8, {1, 2}, {1.0}).dump();
+  ASSERT_EQ(porodem::testing::run_porodem({"study", dir + "/study.json", "--server", serve.url(), "--wait"}, out), 0) << out;
+  EXPECT_NE(out.find("Per job:"), std::string::npos);
+  EXPECT_NE(out.find("Per group"), std::string::npos);
+  EXPECT_NE(out.find("f_t against saturation"), std::string::npos);
+  EXPECT_EQ(porodem::testing::run_porodem({"status", "999", "--server", serve.url()}, out), 1);
+  EXPECT_EQ(porodem::testing::run_porodem({"serve", "--host", "0.0.0.0", "--port", "0"}, out), 2);
+  EXPECT_NE(out.find("without --token"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace porodem::server
