@@ -250,18 +250,6 @@ double triangle_void_area(const double px_in[3], const double py_in[3], const Di
   return std::clamp(v, 0.0, area);
 }
 
-ArcIntegral exposed_arc(const Disk& c, double start, double span, const Disk* others, int n) {
-  ArcIntegral out;
-  IntervalList ex;
-  for (int j = 0; j < n && !ex.full; ++j) exclude_disk(ex, start, c, others[j], false);
-  for_each_included(ex, std::min(span, kTwoPi), [&](double a, double b) {
-    out.angle += b - a;
-    out.sin_integral += -(std::cos(start + b) - std::cos(start + a));
-    out.cos_integral += std::sin(start + b) - std::sin(start + a);
-  });
-  return out;
-}
-
 CircleExposure::CircleExposure(const Disk& c, const Disk* others, int n) {
   IntervalList ex;
   for (int j = 0; j < n && !ex.full; ++j) exclude_disk(ex, 0.0, c, others[j], false);
@@ -284,6 +272,10 @@ ArcIntegral CircleExposure::sector(double start, double span) const {
     }
   }
   return out;
+}
+
+ArcIntegral exposed_arc(const Disk& c, double start, double span, const Disk* others, int n) {
+  return CircleExposure(c, others, n).sector(start, span);
 }
 
 }  // namespace porodem
