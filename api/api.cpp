@@ -382,6 +382,29 @@ ResultFile Api::result_of(const JobRecord& job) {
   return f;
 }
 
+std::shared_ptr<const std::string> Api::cached(const std::string& key,
+                                               const std::function<std::string()>& render) {
+  {
+    std::lock_guard lock(results_mutex_);
+    for (auto it = bodies_.begin(); it != bodies_.end(); ++it)
+      if (it->first == key) {
+        bodies_.splice(bodies_.begin(), bodies_, it);
+        return bodies_.front().second;
+      }
+  }
+  auto body = std::make_shared<const std::string>(render());
+  std::lock_guard lock(results_mutex_);
+  if (body->size() <= options_.body_cache_bytes / 4) {
+    bodies_.emplace_front(key, body);
+    bodies_bytes_ += body->size();
+    while (bodies_bytes_ > options_.body_cache_bytes && !bodies_.empty()) {
+      bodies_bytes_ -= bodies_.back().second->size();
+      bodies_.pop_back();
+    }
+  }
+  return body;
+}
+
 Response Api::job_resource(const Request& r, const Target& t, const std::vector<std::string>& seg) {
   const std::int64_t id = require_id(seg[3], "job");
   auto job = service_.job(id);
@@ -412,15 +435,20 @@ Response Api::job_resource(const Request& r, const Target& t, const std::vector<
   require_job();
   ResultFile result = result_of(*job);
   if (sub == "curve") {
+    const std::string key = std::to_string(id) + "|" + job->result_path;
     if (wants_csv(r, t)) {
-      Response out = Response::text(200, result.curve_csv(), "text/csv; charset=utf-8");
+      Response out = Response::text(200, *cached(key + "|csv", [&] { return result.curve_csv(); }),
+                                    "text/csv; charset=utf-8");
       out.headers["Content-Disposition"] =
           "attachment; filename=\"job-" + std::to_string(id) + "-curve.csv\"";
       return out;
     }
-    nlohmann::json c = result.curve();
-    c["job_id"] = id;
-    return Response::json(200, c);
+    return Response::text(200, *cached(key + "|json", [&] {
+                            nlohmann::json c = result.curve();
+                            c["job_id"] = id;
+                            return c.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+                          }),
+                          "application/json");
   }
   if (sub == "breaks") {
     // The query is in percent, like every strain the API shows; the file stores fractions.

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
+#include <memory>
 #include <cstddef>
 #include <list>
 #include <mutex>
@@ -20,6 +22,7 @@ struct ApiOptions {
   std::string token;                       // empty: no authentication
   std::size_t max_body_bytes = 1 << 20;    // 1 MiB
   std::size_t max_list = 1000;             // largest ?limit= of a list
+  std::size_t body_cache_bytes = 64 << 20; // rendered curves kept in memory
 };
 
 class Api {
@@ -41,12 +44,17 @@ class Api {
   Response metrics();
   Response health();
   ResultFile result_of(const JobRecord& job);
+  // A rendered answer from a complete result file (immutable): built once, then served.
+  std::shared_ptr<const std::string> cached(const std::string& key,
+                                            const std::function<std::string()>& render);
 
   JobService& service_;
   ApiOptions options_;
   // Opened result files (immutable once complete): a curve request skips the HDF5 open.
   std::mutex results_mutex_;
   std::list<std::pair<std::string, ResultFile>> results_;
+  std::list<std::pair<std::string, std::shared_ptr<const std::string>>> bodies_;
+  std::size_t bodies_bytes_ = 0;
   std::atomic<std::uint64_t> responses_2xx_{0}, responses_4xx_{0}, responses_5xx_{0};
 };
 

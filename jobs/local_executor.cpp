@@ -2,10 +2,16 @@
 
 #include <algorithm>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 namespace porodem {
 
-LocalExecutor::LocalExecutor(std::size_t workers, JobRunner runner, SinkFactory sinks)
+LocalExecutor::LocalExecutor(std::size_t workers, JobRunner runner, SinkFactory sinks,
+                             int worker_nice)
     : worker_count_(std::max<std::size_t>(1, workers)),
+      worker_nice_(worker_nice),
       runner_(std::move(runner)),
       sinks_(std::move(sinks)) {}
 
@@ -65,6 +71,9 @@ std::size_t LocalExecutor::running() const {
 }
 
 void LocalExecutor::work() {
+  // Linux keeps a nice value per thread; threads this one starts (OpenMP) inherit it.
+  if (worker_nice_ != 0)
+    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), worker_nice_);
   for (;;) {
     JobSpec job;
     std::shared_ptr<Run> run;

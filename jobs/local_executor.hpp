@@ -1,6 +1,7 @@
 // The executor of `porodem serve`: a FIFO queue and a fixed pool of worker threads, each
 // running one job at a time through the JobRunner. Cancellation sets the run's flag, which
-// the solver checks at least every 1000 steps.
+// the solver checks at least every 1000 steps. Workers run at a lower CPU priority (nice),
+// so that API requests are answered promptly while every core computes.
 #pragma once
 
 #include <atomic>
@@ -17,7 +18,8 @@ namespace porodem {
 
 class LocalExecutor final : public Executor {
  public:
-  LocalExecutor(std::size_t workers, JobRunner runner, SinkFactory sinks);
+  // `worker_nice`: the nice value of the worker threads (and the threads they start).
+  LocalExecutor(std::size_t workers, JobRunner runner, SinkFactory sinks, int worker_nice = 10);
   ~LocalExecutor() override;
   LocalExecutor(const LocalExecutor&) = delete;
   LocalExecutor& operator=(const LocalExecutor&) = delete;
@@ -39,6 +41,7 @@ class LocalExecutor final : public Executor {
   void run_one(const JobSpec& job, Run& run);
 
   const std::size_t worker_count_;
+  const int worker_nice_;
   JobRunner runner_;
   SinkFactory sinks_;
   ExecutionListener* listener_ = nullptr;
