@@ -1,0 +1,110 @@
+#!/usr/bin/env python3
+"""Tabulates bench/wet_study.sh results beside the paper's figures (model-notes section 4).
+
+Usage: tabulate_wet_study.py OUT_DIR   -> prints Markdown tables on stdout.
+Wet-vs-dry changes are computed per seed on the same specimen, then averaged over seeds.
+"""
+import glob
+import json
+import os
+import re
+import statistics
+import sys
+
+PAPER = {  # model-notes section 4 (the paper's Figs. 9-18, section 5)
+    ("0.01", "ft_change_pct"): "about -8 %",
+    ("1.0", "ft_change_pct"): "about +5 %",
+    ("0.01", "strain_change_pct"): "about -20 %",
+    ("1.0", "strain_change_pct"): "about +5 %",
+    ("0.01", "visc_change_pct"): "+4 %",
+    ("1.0", "visc_change_pct"): "-1 %",
+    ("0.01", "p_mean"): "rises to about 0.104 MPa",
+    ("1.0", "p_mean"): "0.098-0.103 MPa",
+    ("0.01", "v_mean_max"): "0.0018 m/s",
+    ("1.0", "v_mean_max"): "0.0003 m/s",
+    ("0.01", "v_peak"): "0.16 m/s",
+    ("1.0", "v_peak"): "0.003 m/s",
+}
+PAPER_PMAX = {"0.7": "about 0.1002 MPa", "0.3": "about 0.10003 MPa"}
+
+
+def load(out):
+    runs = {}
+    for path in glob.glob(os.path.join(out, "*.json")):
+        m = re.match(r"seed(\d+)_rate([\d.]+)_sat([\d.]+)_mu([\d.e-]+)\.json", os.path.basename(path))
+        if not m:
+            continue
+        with open(path) as f:
+            runs[m.groups()] = json.load(f)
+    return runs
+
+
+def fmt(values, digits=3):
+    values = [v for v in values if v is not None]
+    if not values:
+        return "n/a"
+    mean = statistics.mean(values)
+    if len(values) == 1:
+        return f"{mean:.{digits}g}"
+    return f"{mean:.{digits}g} ± {statistics.stdev(values):.2g}"
+
+
+def main():
+    out = sys.argv[1]
+    runs = load(out)
+    seeds = sorted({k[0] for k in runs}, key=int)
+    rates = sorted({k[1] for k in runs}, key=float)
+    sats = ["0", "0.3", "0.5", "0.7", "1.0"]
+    mu = "10.02e-4"
+    print(f"Seeds: {', '.join(seeds)} (mean ± standard deviation over seeds)\n")
+    for rate in rates:
+        print(f"### Strain rate {rate} 1/s\n")
+        print("| alpha_q | f_t MPa | strain at peak % | mean pore pressure max / min MPa "
+              "| mean fluid speed max m/s | max fluid speed at peak m/s | f_t change vs dry |")
+        print("| --- | --- | --- | --- | --- | --- | --- |")
+        for sat in sats:
+            rs = [runs.get((s, rate, sat, mu)) for s in seeds]
+            dry = [runs.get((s, rate, "0", mu)) for s in seeds]
+            ft = [r["tensile_strength_mpa"] if r else None for r in rs]
+            eps = [r["strain_at_peak_percent"] if r else None for r in rs]
+            change = [100 * (r["tensile_strength_mpa"] / d["tensile_strength_mpa"] - 1)
+                      for r, d in zip(rs, dry) if r and d]
+            if sat == "0":
+                pmax = pmin = vmean = vpeak = "dry"
+            else:
+                pmax = fmt([r["mean_pressure_max_mpa"] if r else None for r in rs], 6)
+                pmin = fmt([r["mean_pressure_min_mpa"] if r else None for r in rs], 6)
+                vmean = fmt([r["mean_fluid_speed_max_m_s"] if r else None for r in rs])
+                vpeak = fmt([r["max_fluid_speed_at_peak_m_s"] if r else None for r in rs])
+            ch = "-" if sat == "0" else (fmt(change) + " %")
+            print(f"| {sat} | {fmt(ft)} | {fmt(eps)} | {pmax} / {pmin} | {vmean} | {vpeak} | {ch} |")
+        rs_v = [runs.get((s, rate, "1.0", "5.01e-4")) for s in seeds]
+        rs_1 = [runs.get((s, rate, "1.0", mu)) for s in seeds]
+        vchange = [100 * (v["tensile_strength_mpa"] / w["tensile_strength_mpa"] - 1)
+                   for v, w in zip(rs_v, rs_1) if v and w]
+        print(f"| 1.0, mu_q halved | {fmt([r['tensile_strength_mpa'] if r else None for r in rs_v])} "
+              f"| {fmt([r['strain_at_peak_percent'] if r else None for r in rs_v])} | | | "
+              f"| {fmt(vchange)} % vs mu_q = 10.02e-4 |\n")
+        sat1 = [runs.get((s, rate, "1.0", mu)) for s in seeds]
+        dry = [runs.get((s, rate, "0", mu)) for s in seeds]
+        ftc = [100 * (w["tensile_strength_mpa"] / d["tensile_strength_mpa"] - 1) for w, d in zip(sat1, dry) if w and d]
+        epc = [100 * (w["strain_at_peak_percent"] / d["strain_at_peak_percent"] - 1) for w, d in zip(sat1, dry) if w and d]
+        print("| alpha_q = 1 vs dry, same specimen | ours | paper |")
+        print("| --- | --- | --- |")
+        print(f"| tensile strength | {fmt(ftc)} % | {PAPER[(rate, 'ft_change_pct')]} |")
+        print(f"| strain at peak | {fmt(epc)} % | {PAPER[(rate, 'strain_change_pct')]} |")
+        print(f"| viscosity halved: strength | {fmt(vchange)} % | {PAPER[(rate, 'visc_change_pct')]} |")
+        print(f"| mean pore pressure max / min | {fmt([w['mean_pressure_max_mpa'] for w in sat1 if w], 6)} / "
+              f"{fmt([w['mean_pressure_min_mpa'] for w in sat1 if w], 6)} MPa | {PAPER[(rate, 'p_mean')]} |")
+        print(f"| mean pore fluid speed (max) | {fmt([w['mean_fluid_speed_max_m_s'] for w in sat1 if w])} m/s "
+              f"| {PAPER[(rate, 'v_mean_max')]} |")
+        print(f"| max fluid speed at peak | {fmt([w['max_fluid_speed_at_peak_m_s'] for w in sat1 if w])} m/s "
+              f"| {PAPER[(rate, 'v_peak')]} |")
+        for sat, text in PAPER_PMAX.items():
+            r = [runs.get((s, rate, sat, mu)) for s in seeds]
+            print(f"| alpha_q = {sat}: mean pressure max | {fmt([x['mean_pressure_max_mpa'] for x in r if x], 6)} MPa | {text} |")
+        print()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The paper's saturation study (issue 3 acceptance): alpha_q in 0, 0.3, 0.5, 0.7, 1.0 at
+# both strain rates, plus the halved liquid viscosity at alpha_q = 1, for each seed; then
+# the table of docs/VALIDATION.md (ours beside the paper's), made by tabulate_wet_study.py.
+#   bench/wet_study.sh [BUILD_DIR] [OUT_DIR]      env: SEEDS="1 2 3", RATES="1.0 0.01", JOBS=2
+# Each run is `porodem run --json` on the default 50 x 50 mm specimen; runs already in
+# OUT_DIR are kept, so the script can be resumed.
+set -euo pipefail
+build="${1:-build}"
+out="${2:-bench/results/wet_study}"
+seeds="${SEEDS:-1 2 3}"
+rates="${RATES:-1.0 0.01}"
+jobs="${JOBS:-2}"
+mkdir -p "$out"
+porodem="$(cd "$build" && pwd)/porodem"
+
+cases=()
+for seed in $seeds; do
+  for rate in $rates; do
+    for sat in 0 0.3 0.5 0.7 1.0; do
+      cases+=("$seed $rate $sat 10.02e-4")
+    done
+    cases+=("$seed $rate 1.0 5.01e-4")
+  done
+done
+
+run_case() {
+  local seed=$1 rate=$2 sat=$3 mu=$4
+  local name="seed${seed}_rate${rate}_sat${sat}_mu${mu}"
+  [[ -s "$out/$name.json" ]] && return 0
+  if "$porodem" run --seed "$seed" --strain_rate_per_s "$rate" --saturation "$sat" \
+       --liquid_viscosity_pa_s "$mu" --out "$out/$name.h5" --json \
+       >"$out/$name.json.part" 2>"$out/$name.log"; then
+    mv "$out/$name.json.part" "$out/$name.json"
+    echo "done $name" >&2
+  else
+    echo "FAILED $name: $(tail -c 300 "$out/$name.log")" >&2
+    rm -f "$out/$name.json.part"
+  fi
+}
+export -f run_case
+export porodem out
+printf '%s\n' "${cases[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_case $0 $1 $2 $3'
+python3 "$(dirname "$0")/tabulate_wet_study.py" "$out"
