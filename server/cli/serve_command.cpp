@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include <pthread.h>
@@ -14,6 +16,7 @@
 #include "cli/parameter_flags.hpp"
 #include "http/http_server.hpp"
 #include "jobs/local_executor.hpp"
+#include "jobs/slurm_executor.hpp"
 #include "jobs/solver_runner.hpp"
 #include "solver/simulation.hpp"
 
@@ -33,6 +36,10 @@ const char* kServeUsage = R"(usage: porodem serve [--host H] [--port N] [--data 
   --workers N   jobs run at once (env PORODEM_WORKERS, default: the number of cores)
   --token T     bearer token required by every POST and DELETE (env PORODEM_TOKEN)
   --web DIR     the web front end's files (env PORODEM_WEB, default the built bundle)
+  --executor E  local (worker threads, default) or slurm (env PORODEM_EXECUTOR); with slurm:
+                --slurm-partition, --slurm-account, --slurm-time, --slurm-cpus-per-task,
+                --slurm-throttle, --slurm-results, --slurm-binary, --slurm-sbatch-args,
+                --slurm-poll (each also PORODEM_SLURM_*; see docs/CLUSTER.md)
 
 Stops on SIGINT or SIGTERM: running jobs are interrupted and run again on the next start.
 )";
@@ -77,9 +84,11 @@ int serve_command(const Args& args) {
         if (i + 1 >= args.size()) throw UsageError("flag --" + name + " needs a value");
         value = args[++i];
       }
-      if (name != "host" && name != "port" && name != "data" && name != "workers" &&
-          name != "token" && name != "web")
-        throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
+      static const std::set<std::string> known = {
+          "host", "port", "data", "workers", "token", "web", "executor", "slurm-partition",
+          "slurm-account", "slurm-time", "slurm-cpus-per-task", "slurm-throttle", "slurm-results",
+          "slurm-binary", "slurm-sbatch-args", "slurm-poll"};
+      if (!known.count(name)) throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
       flags[name] = value;
     }
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -92,6 +101,9 @@ int serve_command(const Args& args) {
         setting(flags, "workers", "PORODEM_WORKERS", std::to_string(cores)), "--workers", 1, 1024));
     const std::string token = setting(flags, "token", "PORODEM_TOKEN", "");
     const std::string web = setting(flags, "web", "PORODEM_WEB", PORODEM_WEB_DIR);
+    const std::string executor_kind = setting(flags, "executor", "PORODEM_EXECUTOR", "local");
+    if (executor_kind != "local" && executor_kind != "slurm")
+      throw UsageError("--executor must be local or slurm, got \"" + executor_kind + "\"");
     if (!is_loopback(host) && token.empty())
       throw UsageError("refusing to listen on " + host +
                        " without --token: jobs could be submitted and cancelled by anyone on "
@@ -104,10 +116,44 @@ int serve_command(const Args& args) {
     sigaddset(&signals, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
+    std::unique_ptr<Executor> executor;
+    if (executor_kind == "slurm") {
+      SlurmSettings defaults;
+      defaults.results_dir = std::filesystem::path(data) / "results" / "slurm";
+      SlurmSettings slurm = SlurmSettings::from_environment(defaults);
+      auto flag = [&](const char* name) -> const std::string* {
+        auto it = flags.find(name);
+        return it == flags.end() ? nullptr : &it->second;
+      };
+      if (auto v = flag("slurm-partition")) slurm.partition = *v;
+      if (auto v = flag("slurm-account")) slurm.account = *v;
+      if (auto v = flag("slurm-time")) slurm.time_limit = *v;
+      if (auto v = flag("slurm-cpus-per-task"))
+        slurm.cpus_per_task = static_cast<int>(whole_number(*v, "--slurm-cpus-per-task", 1, 1024));
+      if (auto v = flag("slurm-throttle"))
+        slurm.array_throttle = static_cast<int>(whole_number(*v, "--slurm-throttle", 0, 100000));
+      if (auto v = flag("slurm-results")) slurm.results_dir = *v;
+      if (auto v = flag("slurm-binary")) slurm.porodem_binary = *v;
+      if (auto v = flag("slurm-sbatch-args")) {
+        slurm.extra_sbatch_args.clear();
+        std::istringstream words(*v);
+        for (std::string w; words >> w;) slurm.extra_sbatch_args.push_back(w);
+      }
+      if (auto v = flag("slurm-poll")) {
+        char* end = nullptr;
+        slurm.poll_interval_s = std::strtod(v->c_str(), &end);
+        if (v->empty() || *end != '\0' || !(slurm.poll_interval_s > 0))
+          throw UsageError("--slurm-poll must be a positive number of seconds, got \"" + *v + "\"");
+      }
+      executor = std::make_unique<SlurmExecutor>(slurm);
+    } else {
+      executor = std::make_unique<LocalExecutor>(workers, solver_runner(), hdf5_sinks());
+    }
+    const std::size_t shown_workers = executor->workers();
+
     ServiceOptions service_options;
     service_options.data_dir = data;
-    JobService service(service_options,
-                       std::make_unique<LocalExecutor>(workers, solver_runner(), hdf5_sinks()));
+    JobService service(service_options, std::move(executor));
     api::Api api(service, api::ApiOptions{token});
 
     server::ServerOptions server_options;
@@ -123,7 +169,9 @@ int serve_command(const Args& args) {
     const bool has_web = !web.empty() && std::filesystem::exists(std::filesystem::path(web) / "index.html");
     std::cout << "porodem " << code_version() << ": listening on http://"
               << (host.find(':') != std::string::npos ? "[" + host + "]" : host) << ":"
-              << http.port() << "/ (data " << data << ", " << workers << " workers"
+              << http.port() << "/ (data " << data << ", "
+              << (executor_kind == "slurm" ? "Slurm executor, throttle " + std::to_string(shown_workers)
+                                           : std::to_string(workers) + " workers")
               << (token.empty() ? "" : ", token required for POST and DELETE")
               << (has_web ? ", web " + web : ", no web front end at " + web) << ")" << std::endl;
 
