@@ -101,6 +101,20 @@ void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
   add_pressure_forces(c, face_gauge, edge_gauge, out);
 }
 
+void add_virtual_work_pressure_forces(const PoreGeometry& g, std::span<const double> pore_gauge,
+                                      double thickness, ForceAccumulator out) {
+  for (std::size_t i = 0; i < pore_gauge.size(); ++i) {
+    const double w = pore_gauge[i] * thickness;
+    if (w == 0) continue;
+    for (int k = 0; k < 6; ++k) {
+      const std::int32_t q = g.volume_particle[6 * i + k];
+      if (q < 0) continue;
+      out.fx[q] += w * g.volume_gradient[12 * i + 2 * k];
+      out.fy[q] += w * g.volume_gradient[12 * i + 2 * k + 1];
+    }
+  }
+}
+
 void add_shear_forces(const PoreNetwork& net, const ParticleCoordinates& p, const PoreGeometry& g,
                       std::span<const double> shear_stress, double thickness, ForceAccumulator out) {
   for (std::size_t k = 0; k < net.channel_edge.size(); ++k) {

@@ -59,6 +59,18 @@ void add_pressure_forces(const PoreNetwork& net, const ParticleCoordinates& p,
                          std::span<const double> face_gauge, std::span<const double> edge_gauge,
                          double thickness, ForceAccumulator out);
 
+// Pressure forces by virtual work, the ones the pore fluid applies: F_k = sum_p (P_p - P0) t
+// dV_p/dx_k over the pores p whose void depends on particle k (pore_geometry's exact
+// gradients, the B19 dV/dt per unit velocity), t the thickness over the unit depth of V.
+// Unlike the wetted-outline forces above, these are the gradient of the fluid's energy
+// in the particle positions: a pore's pressure pushes exactly where its volume grows, so the
+// coupling can neither create energy nor give a negative stiffness. (The outline forces
+// also load the contact faces, while the void counts the overlap lens as solid: pushing
+// overlapping disks apart shrinks the void and raises its pressure further, a mode that
+// grows without bound in a saturated specimen.) pore_gauge: P - P0 per pore. Adds to `out`.
+void add_virtual_work_pressure_forces(const PoreGeometry& g, std::span<const double> pore_gauge,
+                                      double thickness, ForceAccumulator out);
+
 // shear_stress: tau_f0 of each network channel (net.channel_edge order), positive when the
 // flow runs from the edge's left pore to its right pore. Adds to `out`.
 void add_shear_forces(const PoreNetwork& net, const ParticleCoordinates& p, const PoreGeometry& g,

@@ -19,8 +19,8 @@
 // gradients) only when two neighbours' relative position has changed by more than
 // geometry_update_distance since the last exact evaluation (and at every remesh); rigid
 // motion changes nothing. In between the volumes follow the particles to first order,
-// V = V_exact + grad V . dx (B19 with the geometric dV/dt), and the force coefficients keep
-// their exact values. The T2T gaps and S2S normal forces are updated at every advance.
+// V = V_exact + grad V . dx (B19 with the geometric dV/dt); the pressure forces are the
+// virtual work of these volumes, (P - P0) t grad V (fluid_forces.hpp). The T2T gaps and S2S normal forces are updated at every advance.
 #include "flow/pore_fluid.hpp"
 
 #include <algorithm>
@@ -104,11 +104,9 @@ struct PoreFluid::State {
   std::vector<std::uint8_t> pore_sides;
   std::array<double, 4> side_pressure{kNaN, kNaN, kNaN, kNaN};
 
-  // Fluid forces at the last advance, and the pressure-force geometry of the last exact
-  // geometry evaluation.
+  // Fluid forces at the last advance.
   std::vector<double> force_x, force_y, force_t;
-  PressureForceCoefficients force_coefficients;
-  double thickness_used = 0;
+  std::vector<double> pore_gauge, shear;
 
   FluidStatistics stats;
 
@@ -119,10 +117,10 @@ struct PoreFluid::State {
       side_pressure = {p.initial_pressure, p.initial_pressure, p.initial_pressure, p.initial_pressure};
   }
 
-  // Exact geometry: volumes with their gradients, channel geometry, force coefficients.
+  // Exact geometry: volumes with their gradients (which also give the pressure forces),
+  // channel geometry.
   void exact_geometry(const ParticleCoordinates& pc) {
     compute_pore_geometry(net, pc, geom);
-    pressure_force_coefficients(net, pc, thickness, force_coefficients);
     ++stats.geometry_evaluations;
   }
 
@@ -364,19 +362,11 @@ struct PoreFluid::State {
     force_y.assign(particles, 0.0);
     force_t.assign(particles, 0.0);
     const double p0 = params.initial_pressure;
-    std::vector<double> face_gauge(net.faces(), 0.0), edge_gauge(net.edges(), 0.0);
-    for (std::size_t p = 0; p < net.pores(); ++p)
-      face_gauge[net.pore_face[p]] = cells.pressure[pore_cell[p]] - p0;
-    for (std::size_t e = 0; e < net.edges(); ++e) {
-      const auto l = net.edge_left[e], r = net.edge_right[e];
-      const bool pl = net.face_pore[l] >= 0, pr = r >= 0 && net.face_pore[r] >= 0;
-      if (pl && pr) edge_gauge[e] = 0.5 * (face_gauge[l] + face_gauge[r]);
-      else if (pl) edge_gauge[e] = face_gauge[l];
-      else if (pr) edge_gauge[e] = face_gauge[r];
-    }
+    pore_gauge.resize(net.pores());
+    for (std::size_t p = 0; p < net.pores(); ++p) pore_gauge[p] = cells.pressure[pore_cell[p]] - p0;
     ForceAccumulator out{force_x, force_y, force_t};
-    add_pressure_forces(force_coefficients, face_gauge, edge_gauge, out);
-    std::vector<double> shear(net.channel_edge.size(), 0.0);
+    add_virtual_work_pressure_forces(geom, pore_gauge, thickness, out);
+    shear.assign(net.channel_edge.size(), 0.0);
     for (std::size_t k = 0; k < shear.size(); ++k) {
       if (fluid_channel[k] < 0) continue;
       const auto e = net.channel_edge[k];

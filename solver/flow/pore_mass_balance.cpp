@@ -56,6 +56,15 @@ void branch_pressure(const PengRobinson& eos, double rho, double& p, double& dp)
   eos.pressure_and_slope(rho, p, dp);
 }
 
+// 1 / K = 1 / (rho dP/drho). At the dense end (dP/drho = inf) the phase is rigid (0); at
+// or below the light end the pressure is held at the branch minimum (dP/drho = 0): the phase
+// is infinitely compliant there, so it sets no explicit step limit (not a zero one).
+double branch_compliance(double rho, double dp) {
+  if (!(rho > 0)) return 0.0;
+  if (dp == kInf) return 0.0;
+  return dp > 0 ? 1.0 / (rho * dp) : kInf;
+}
+
 }  // namespace
 
 CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, double v,
@@ -78,7 +87,7 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
     s.liquid_density = mq / v;
     branch_pressure(eos.liquid, std::min(s.liquid_density, eos.liquid.max_density() * (1 - 1e-15)), p, dp);
     s.pressure = p;
-    s.compliance = dp > 0 ? 1.0 / (s.liquid_density * dp) : 0.0;
+    s.compliance = branch_compliance(s.liquid_density, dp);
     s.gas_density = 0;  // absent: the caller keeps its last value (never sent, see limiter)
     return s;
   }
@@ -87,7 +96,7 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
     s.gas_density = mp / v;
     branch_pressure(eos.gas, std::min(s.gas_density, eos.gas.max_density() * (1 - 1e-15)), p, dp);
     s.pressure = p;
-    s.compliance = dp > 0 ? 1.0 / (s.gas_density * dp) : 0.0;
+    s.compliance = branch_compliance(s.gas_density, dp);
     s.liquid_density = 0;
     return s;
   }
@@ -156,8 +165,9 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
   double pg = 0, dg = 0;
   branch_pressure(eos.gas, s.gas_density, pg, dg);
   // Wood's mixture: the phases' compliances add by volume.
-  s.compliance = (dp > 0 ? s.liquid_fraction / (s.liquid_density * dp) : 0.0) +
-                 (dg > 0 ? (1.0 - s.liquid_fraction) / (s.gas_density * dg) : 0.0);
+  const double aq = s.liquid_fraction, ap = 1.0 - s.liquid_fraction;
+  s.compliance = (aq > 0 ? aq * branch_compliance(s.liquid_density, dp) : 0.0) +
+                 (ap > 0 ? ap * branch_compliance(s.gas_density, dg) : 0.0);
   return s;
 }
 

@@ -68,6 +68,40 @@ TEST(FluidForces, UniformPressureGivesNoNetForceOnInteriorParticles) {
   EXPECT_GT(boundary_max, 0.1);
 }
 
+TEST(FluidForces, PressureForcesDoTheVirtualWorkOfThePores) {
+  // Regression (saturated 50 mm run aborting at 0.0025 % strain): the pressure forces must be
+  // the gradient of the fluid's energy, sum_k F_k . dx_k = t sum_p (P_p - P0) dV_p, or the
+  // coupled DEM/fluid system has a growing mode. Checked against exact volumes at a small
+  // random displacement (the difference is second order).
+  auto p = packing(8e-3, 4);
+  const auto net = build_pore_network(p.x, p.y, p.radius);
+  PoreGeometry g0;
+  compute_pore_geometry(net, {p.x, p.y, p.radius}, g0);
+  test::Random rng(7);
+  std::vector<double> gauge(net.pores());
+  for (auto& v : gauge) v = rng.uniform(-1e6, 1e6);
+  const double t = 1.4e-3;
+  std::vector<double> fx(p.size(), 0.0), fy(p.size(), 0.0), tz(p.size(), 0.0);
+  add_virtual_work_pressure_forces(g0, gauge, t, {fx, fy, tz});
+  const double step = 1e-9;
+  double work = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = step * rng.uniform(-1, 1), dy = step * rng.uniform(-1, 1);
+    p.x[i] += dx;
+    p.y[i] += dy;
+    work += fx[i] * dx + fy[i] * dy;
+  }
+  PoreGeometry g1;
+  compute_pore_geometry(net, {p.x, p.y, p.radius}, g1);
+  double energy = 0, scale = 0;
+  for (std::size_t q = 0; q < net.pores(); ++q) {
+    energy += t * gauge[q] * (g1.volume[q] - g0.volume[q]);
+    scale += t * std::fabs(gauge[q] * (g1.volume[q] - g0.volume[q]));
+  }
+  ASSERT_GT(scale, 0.0);
+  EXPECT_NEAR(work, energy, 1e-5 * scale);
+}
+
 TEST(FluidForces, SpecimenAtP0FeelsNothing) {
   const auto p = packing(6e-3, 5);
   Views v(p);

@@ -80,6 +80,31 @@ struct TwoPores {
   }
 };
 
+TEST(PoreMassBalance, StretchedPastTheSpinodalSetsNoZeroStep) {
+  // Regression: a saturated cell stretched below the liquid spinodal keeps the spinodal
+  // pressure (dP/drho = 0, infinitely compliant); it once got compliance 0, a stable step
+  // of 0 and "fluid time step is not positive".
+  const PhaseEos eos(293.15);
+  const double v = 1e-8, rho = 0.99 * eos.liquid.min_density();
+  const auto s = equal_pressure_state(eos, rho * v, 0.0, v, 1.0);
+  EXPECT_EQ(s.pressure, eos.liquid.min_pressure());
+  EXPECT_GT(s.compliance, 0.0);
+  FluidCells cells;
+  cells.resize(2);
+  FluidChannels ch;
+  ch.resize(1);
+  ch.cell_a[0] = 0;
+  ch.cell_b[0] = 1;
+  ch.conductance[0] = 1e-12;
+  for (int i = 0; i < 2; ++i) cells.volume[i] = v;
+  cells.compliance[0] = s.compliance;
+  cells.compliance[1] = 1.0 / 7e9;
+  MassBalanceScratch scratch;
+  const double dt = stability_limit(cells, ch, scratch);
+  EXPECT_GT(dt, 0.0);
+  EXPECT_NEAR(dt, v / 7e9 / 1e-12, 1e-12 * dt);
+}
+
 TEST(PoreMassBalance, TwoPoresRelaxExponentially) {
   const auto ref = test::read_values("pore_fluid_reference.txt");
   const double v1 = 3e-8, v2 = 5e-8, h = 3.25e-6, l = 8e-4, dp0 = 100.0;
