@@ -2,7 +2,8 @@
 # The paper's saturation study (issue 3 acceptance): alpha_q in 0, 0.3, 0.5, 0.7, 1.0 at
 # both strain rates, plus the halved liquid viscosity at alpha_q = 1, for each seed; then
 # the table of docs/VALIDATION.md (ours beside the paper's), made by tabulate_wet_study.py.
-#   bench/wet_study.sh [BUILD_DIR] [OUT_DIR]      env: SEEDS="1 2 3", RATES="1.0 0.01", JOBS=2
+#   bench/wet_study.sh [BUILD_DIR] [OUT_DIR]
+#   env: SEEDS="1 2 3", RATES="1.0 0.01", SATS="0 0.3 0.5 0.7 1.0", HALVED_VISCOSITY=1, JOBS=2
 # Each run is `porodem run --json` on the default 50 x 50 mm specimen; runs already in
 # OUT_DIR are kept, so the script can be resumed.
 set -euo pipefail
@@ -11,16 +12,18 @@ out="${2:-bench/results/wet_study}"
 seeds="${SEEDS:-1 2 3}"
 rates="${RATES:-1.0 0.01}"
 jobs="${JOBS:-2}"
+sats="${SATS:-0 0.3 0.5 0.7 1.0}"
+halved="${HALVED_VISCOSITY:-1}"
 mkdir -p "$out"
 porodem="$(cd "$build" && pwd)/porodem"
 
 cases=()
 for seed in $seeds; do
   for rate in $rates; do
-    for sat in 0 0.3 0.5 0.7 1.0; do
+    for sat in $sats; do
       cases+=("$seed $rate $sat 10.02e-4")
     done
-    cases+=("$seed $rate 1.0 5.01e-4")
+    [[ "$halved" == 1 ]] && cases+=("$seed $rate 1.0 5.01e-4")
   done
 done
 
