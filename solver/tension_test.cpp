@@ -219,6 +219,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   };
   if (m.fluid.enabled) {
     fluid.emplace(m.fluid, width, height, thickness, particle_view(p), interaction_view(it));
+    fluid->set_threads(m.loading.threads);
     choose_fluid_interval();
   }
   const PoreFluid* fluid_ptr = fluid ? &*fluid : nullptr;

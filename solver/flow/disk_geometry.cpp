@@ -250,32 +250,4 @@ double triangle_void_area(const double px_in[3], const double py_in[3], const Di
   return std::clamp(v, 0.0, area);
 }
 
-CircleExposure::CircleExposure(const Disk& c, const Disk* others, int n) {
-  IntervalList ex;
-  for (int j = 0; j < n && !ex.full; ++j) exclude_disk(ex, 0.0, c, others[j], false);
-  for_each_included(ex, kTwoPi, [&](double a, double b) {
-    if (count_ < 48) pieces_[count_++] = {a, b};
-  });
-}
-
-ArcIntegral CircleExposure::sector(double start, double span) const {
-  ArcIntegral out;
-  const double s0 = wrap(start), s1 = s0 + std::min(span, kTwoPi);
-  for (int k = 0; k < count_; ++k) {
-    // The piece and its copy one turn on (the sector may run past 2 pi).
-    for (double shift : {0.0, kTwoPi}) {
-      const double a = std::max(s0, pieces_[k].lo + shift), b = std::min(s1, pieces_[k].hi + shift);
-      if (b <= a) continue;
-      out.angle += b - a;
-      out.sin_integral += -(std::cos(b) - std::cos(a));
-      out.cos_integral += std::sin(b) - std::sin(a);
-    }
-  }
-  return out;
-}
-
-ArcIntegral exposed_arc(const Disk& c, double start, double span, const Disk* others, int n) {
-  return CircleExposure(c, others, n).sector(start, span);
-}
-
 }  // namespace porodem

@@ -97,8 +97,9 @@ struct PoreFluid::State {
   FluidCells cells;
   FluidChannels channels;
   std::vector<std::int32_t> channel_net;  // fluid channel -> network channel
-  std::vector<double> volume_end;
+  std::vector<double> volume_start, volume_end;  // cell volumes at the ends of an advance
   MassBalanceScratch scratch;
+  int threads = 1;
 
   // Boundary: per pore a bit mask of the sides its outer edges face; held pressure per side.
   std::vector<std::uint8_t> pore_sides;
@@ -120,7 +121,7 @@ struct PoreFluid::State {
   // Exact geometry: volumes with their gradients (which also give the pressure forces),
   // channel geometry.
   void exact_geometry(const ParticleCoordinates& pc) {
-    compute_pore_geometry(net, pc, geom);
+    compute_pore_geometry(net, pc, geom, threads);
     ++stats.geometry_evaluations;
   }
 
@@ -395,11 +396,11 @@ struct PoreFluid::State {
       remesh(pc, iv);
     } else {
       if (deformation_since_exact(net, geom, pc) > params.geometry_update_distance) exact_geometry(pc);
-      else extrapolate_pore_geometry(net, pc, geom);
+      else extrapolate_pore_geometry(net, pc, geom, threads);
       update_apertures(pc, iv);
     }
     const auto t0 = Clock::now();
-    const std::vector<double> volume_start = cells.volume;
+    volume_start.assign(cells.volume.begin(), cells.volume.end());
     cell_volumes(volume_end);
     double t = 0;
     double last_h = 0;
@@ -466,6 +467,8 @@ PoreFluid::PoreFluid(const FluidParameters& params, double box_width, double box
 PoreFluid::~PoreFluid() = default;
 PoreFluid::PoreFluid(PoreFluid&&) noexcept = default;
 PoreFluid& PoreFluid::operator=(PoreFluid&&) noexcept = default;
+
+void PoreFluid::set_threads(int threads) { state_->threads = std::max(1, threads); }
 
 double PoreFluid::stable_time_step() const { return state_->current_stability_limit(); }
 

@@ -87,6 +87,10 @@ class PoreFluid {
   PoreFluid(PoreFluid&&) noexcept;
   PoreFluid& operator=(PoreFluid&&) noexcept;
 
+  // Worker threads for the per-pore geometry loops (each pore writes only its own entries,
+  // so the results do not depend on the count).
+  void set_threads(int threads);
+
   // Largest stable explicit fluid step for the current state [s].
   double stable_time_step() const;
   // Advance the fluid by dt (sub-steps internally if dt exceeds the stable step).

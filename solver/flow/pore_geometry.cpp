@@ -44,7 +44,8 @@ double face_void_area(const PoreNetwork& net, const ParticleCoordinates& p, std:
   return area;
 }
 
-void compute_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g) {
+void compute_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g,
+                           int threads) {
   const std::size_t np = net.pores(), nc = net.channel_edge.size();
   g.volume.resize(np);
   g.centroid_x.resize(np);
@@ -54,6 +55,7 @@ void compute_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p,
   g.sin_omega.resize(nc);
   g.volume_particle.resize(6 * np);
   g.volume_gradient.resize(12 * np);
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < np; ++i) {
     const std::size_t f = net.pore_face[i];
     const std::int32_t a = net.face_a[f], b = net.face_b[f], c = net.face_c[f];
@@ -82,8 +84,10 @@ void compute_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p,
 
 namespace porodem {
 
-void extrapolate_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g) {
+void extrapolate_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g,
+                               int threads) {
   const std::size_t np = net.pores();
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < np; ++i) {
     double v = g.volume_exact[i];
     for (int k = 0; k < 6; ++k) {

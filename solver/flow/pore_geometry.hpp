@@ -40,13 +40,17 @@ struct PoreGeometry {
 };
 
 // Exact evaluation: fills `g` for every pore and channel of `net`.
-void compute_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g);
+// `threads` > 1 splits the pores among threads; every pore writes only its own entries, so
+// the result does not depend on the thread count.
+void compute_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g,
+                           int threads = 1);
 
 // Between exact evaluations: V = V_exact + sum_k grad_k . (x_k - x_k,exact) for every pore,
 // and the channels' centre distances (the T2T gap). Centroids, lengths and angles keep their
 // exact values. The neglected second-order term is ~|dx|^2 in area (dx the relative
 // displacement of neighbours), so the caller re-evaluates exactly once that has grown.
-void extrapolate_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g);
+void extrapolate_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g,
+                               int threads = 1);
 
 // Largest change of the relative position x_b - x_a of two neighbours (a network edge)
 // since the last exact evaluation [m]. A rigid motion changes no volume (the gradients of a

@@ -34,6 +34,10 @@ void FluidChannels::resize(std::size_t n) {
   liquid_mass_flow.resize(n);
   gas_mass_flow.resize(n);
   conductance.resize(n);
+  liquid_conductance.resize(n);
+  gas_conductance.resize(n);
+  conductance_aperture.resize(n, std::numeric_limits<double>::quiet_NaN());
+  conductance_alpha.resize(n, std::numeric_limits<double>::quiet_NaN());
 }
 
 namespace {
@@ -176,17 +180,37 @@ void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels
   for (std::size_t k = 0; k < n; ++k) {
     const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
     const double alpha_f = 0.5 * (cells.liquid_fraction[a] + cells.liquid_fraction[b]);
-    const auto c = two_layer_conductance(ch.aperture[k], alpha_f, mu.liquid, mu.gas);
+    if (!(ch.conductance_aperture[k] == ch.aperture[k] && ch.conductance_alpha[k] == alpha_f)) {
+      const auto c = two_layer_conductance(ch.aperture[k], alpha_f, mu.liquid, mu.gas);
+      ch.liquid_conductance[k] = c.liquid;
+      ch.gas_conductance[k] = c.gas;
+      ch.conductance_aperture[k] = ch.aperture[k];
+      ch.conductance_alpha[k] = alpha_f;
+    }
+    const double cq = ch.liquid_conductance[k], cp = ch.gas_conductance[k];
     const double grad = (cells.pressure[a] - cells.pressure[b]) / ch.length[k];
-    const double qq = c.liquid * grad, qp = c.gas * grad;  // unit depth
+    const double qq = cq * grad, qp = cp * grad;  // unit depth
     const std::int32_t up = grad >= 0 ? a : b;
     ch.liquid_flow[k] = qq;
     ch.gas_flow[k] = qp;
     ch.liquid_mass_flow[k] = cells.liquid_density[up] * qq;
     ch.gas_mass_flow[k] = cells.gas_density[up] * qp;
-    ch.conductance[k] = (c.liquid + c.gas) / ch.length[k];
+    ch.conductance[k] = (cq + cp) / ch.length[k];
   }
 }
+
+namespace {
+inline void fold_carry(double& m, double& c, std::uint8_t held) {
+  const double sum = m + c;
+  c -= sum - m;
+  m = sum;
+  // A last-ulp negative cannot arise with the shaved factors; held cells are reset.
+  if (!held && m + c < 0) {
+    m = 0;
+    c = 0;
+  }
+}
+}  // namespace
 
 void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s) {
   const std::size_t nc = cells.size(), n = ch.size();
@@ -227,17 +251,8 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
   }
   for (std::size_t i = 0; i < nc; ++i) {
     // Fold the carry back in (fast two-sum keeps what does not fit).
-    for (auto [m, c] : {std::pair{&cells.liquid_mass[i], &cells.liquid_mass_carry[i]},
-                        std::pair{&cells.gas_mass[i], &cells.gas_mass_carry[i]}}) {
-      const double sum = *m + *c;
-      *c -= sum - *m;
-      *m = sum;
-      // A last-ulp negative cannot arise with the shaved factors; held cells are reset.
-      if (!cells.held[i] && *m + *c < 0) {
-        *m = 0;
-        *c = 0;
-      }
-    }
+    fold_carry(cells.liquid_mass[i], cells.liquid_mass_carry[i], cells.held[i]);
+    fold_carry(cells.gas_mass[i], cells.gas_mass_carry[i], cells.held[i]);
   }
 }
 

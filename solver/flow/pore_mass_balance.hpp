@@ -72,6 +72,10 @@ struct FluidChannels {
   std::vector<double> liquid_flow, gas_flow;            // [m3/s]
   std::vector<double> liquid_mass_flow, gas_mass_flow;  // [kg/s]
   std::vector<double> conductance;  // (c_q + c_p) / L [m3/(Pa s)]: for the stability limit
+  // Two-layer conductances c_q, c_p [m3/(Pa s) x m] and the (aperture, alpha_f) they were
+  // computed for: within an advance apertures are fixed and a saturated cell's alpha stays
+  // 1, so most sub-steps reuse them (bit-identical to recomputing).
+  std::vector<double> liquid_conductance, gas_conductance, conductance_aperture, conductance_alpha;
 
   std::size_t size() const { return cell_a.size(); }
   void resize(std::size_t n);

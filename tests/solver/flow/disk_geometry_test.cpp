@@ -104,27 +104,5 @@ TEST(DiskGeometry, VoidGradientMatchesFiniteDifferences) {
   }
 }
 
-TEST(DiskGeometry, ExposedArc) {
-  const Disk c{0, 0, 1};
-  auto full = exposed_arc(c, 0.0, 2 * kPi, nullptr, 0);
-  EXPECT_NEAR(full.angle, 2 * kPi, 1e-14);
-  EXPECT_NEAR(full.cos_integral, 0, 1e-14);
-  EXPECT_NEAR(full.sin_integral, 0, 1e-14);
-  // A neighbour to the right covering +-60 degrees of the circle.
-  const Disk other{1, 0, 1};
-  auto a = exposed_arc(c, 0.0, 2 * kPi, &other, 1);
-  EXPECT_NEAR(a.angle, 2 * kPi - 2 * kPi / 3, 1e-12);
-  EXPECT_NEAR(a.cos_integral, -2 * std::sin(kPi / 3), 1e-12);  // minus the chord direction
-  EXPECT_NEAR(a.sin_integral, 0, 1e-12);
-  // A sector [90, 180] degrees is untouched by that neighbour.
-  auto s = exposed_arc(c, kPi / 2, kPi / 2, &other, 1);
-  EXPECT_NEAR(s.angle, kPi / 2, 1e-12);
-  EXPECT_NEAR(s.cos_integral, std::sin(kPi) - std::sin(kPi / 2), 1e-12);
-  EXPECT_NEAR(s.sin_integral, -(std::cos(kPi) - std::cos(kPi / 2)), 1e-12);
-  // A sector that wraps through 0 is cut by the neighbour.
-  auto w = exposed_arc(c, -kPi / 2, kPi, &other, 1);
-  EXPECT_NEAR(w.angle, kPi - 2 * kPi / 3, 1e-12);
-}
-
 }  // namespace
 }  // namespace porodem

@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "flow/darcy_permeability.hpp"
 #include "flow/fluid_forces.hpp"
 #include "flow/remesh.hpp"
+#include "flow/two_layer_channel.hpp"
 #include "flow_test_support.hpp"
 
 namespace porodem {
@@ -30,42 +32,55 @@ struct Views {
   }
 };
 
-TEST(FluidForces, UniformPressureGivesNoNetForceOnInteriorParticles) {
+TEST(FluidForces, PressureAtP0EverywhereGivesExactlyZeroForce) {
+  // Gauge pressure: P = P0 in every pore loads nothing, not even by round-off (the ambient P0
+  // also acts on the outside), and equal pressures drive no channel shear.
   const auto p = packing(8e-3, 4);
   const auto net = build_pore_network(p.x, p.y, p.radius);
   const ParticleCoordinates pc{p.x, p.y, p.radius};
-  const double gauge = 1e4, t = 1.4e-3;
-  std::vector<double> face(net.faces(), 0.0), edge(net.edges(), 0.0);
-  for (std::size_t f = 0; f < net.faces(); ++f) face[f] = net.face_pore[f] >= 0 ? gauge : 0.0;
-  for (std::size_t e = 0; e < net.edges(); ++e) {
-    const bool l = face[net.edge_left[e]] != 0, r = net.edge_right[e] >= 0 && face[net.edge_right[e]] != 0;
-    edge[e] = (l || r) ? gauge : 0.0;
-  }
+  PoreGeometry g;
+  compute_pore_geometry(net, pc, g);
+  const double p0 = FluidParameters{}.initial_pressure, t = 1.4e-3, h = 1e-6;
+  std::vector<double> gauge(net.pores()), shear(net.channel_edge.size());
+  for (auto& v : gauge) v = p0 - p0;
+  for (std::size_t k = 0; k < shear.size(); ++k) shear[k] = wall_shear_stress(h, p0 - p0, g.length[k]);
   std::vector<double> fx(p.size(), 0.0), fy(p.size(), 0.0), tz(p.size(), 0.0);
-  add_pressure_forces(net, pc, face, edge, t, {fx, fy, tz});
-  // Interior: every incident face is a pore and the particle is not on the hull.
-  std::vector<std::uint8_t> interior(p.size(), 1);
-  for (std::size_t e = 0; e < net.edges(); ++e)
-    if (net.edge_right[e] < 0) interior[net.edge_a[e]] = interior[net.edge_b[e]] = 0;
-  for (std::size_t f = 0; f < net.faces(); ++f)
-    if (net.face_pore[f] < 0)
-      for (auto v : {net.face_a[f], net.face_b[f], net.face_c[f]}) interior[v] = 0;
-  int checked = 0;
-  double boundary_max = 0;
+  add_virtual_work_pressure_forces(g, gauge, t, {fx, fy, tz});
+  add_shear_forces(net, pc, g, shear, t, {fx, fy, tz});
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double scale = gauge * t * p.radius[i];
-    if (!interior[i]) {
-      boundary_max = std::max(boundary_max, std::hypot(fx[i], fy[i]) / scale);
-      continue;
-    }
-    ++checked;
-    EXPECT_NEAR(fx[i] / scale, 0.0, ref().at("uniform_force_tolerance")) << i;
-    EXPECT_NEAR(fy[i] / scale, 0.0, ref().at("uniform_force_tolerance")) << i;
-    EXPECT_NEAR(tz[i] / (scale * p.radius[i]), 0.0, ref().at("uniform_force_tolerance")) << i;
+    EXPECT_EQ(fx[i], 0.0) << i;
+    EXPECT_EQ(fy[i], 0.0) << i;
+    EXPECT_EQ(tz[i], 0.0) << i;
   }
-  EXPECT_GT(checked, 10);
-  // The boundary particles feel the pressure against the ambient P0: the check has teeth.
-  EXPECT_GT(boundary_max, 0.1);
+}
+
+TEST(FluidForces, UniformGaugeGivesNoNetForceOrMomentOnTheSpecimen) {
+  // A rigid translation or rotation of the whole specimen changes no pore's void, so the
+  // virtual-work forces of a uniform gauge pressure sum to zero force and zero moment (about
+  // any point), while each boundary particle alone feels the pressure against the ambient.
+  const auto p = packing(8e-3, 4);
+  const auto net = build_pore_network(p.x, p.y, p.radius);
+  PoreGeometry g;
+  compute_pore_geometry(net, {p.x, p.y, p.radius}, g);
+  const double gauge = 1e4, t = 1.4e-3;
+  const std::vector<double> pore_gauge(net.pores(), gauge);
+  std::vector<double> fx(p.size(), 0.0), fy(p.size(), 0.0), tz(p.size(), 0.0);
+  add_virtual_work_pressure_forces(g, pore_gauge, t, {fx, fy, tz});
+  double sx = 0, sy = 0, moment = 0, force_scale = 0, moment_scale = 0, largest = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double f = std::hypot(fx[i], fy[i]);
+    sx += fx[i];
+    sy += fy[i];
+    moment += p.x[i] * fy[i] - p.y[i] * fx[i] + tz[i];
+    force_scale += f;
+    moment_scale += std::hypot(p.x[i], p.y[i]) * f;
+    largest = std::max(largest, f / (gauge * t * p.radius[i]));
+  }
+  // The check has teeth: individual particles carry forces of order P t r.
+  EXPECT_GT(largest, 0.1);
+  EXPECT_NEAR(sx / force_scale, 0.0, ref().at("uniform_force_tolerance"));
+  EXPECT_NEAR(sy / force_scale, 0.0, ref().at("uniform_force_tolerance"));
+  EXPECT_NEAR(moment / moment_scale, 0.0, ref().at("uniform_force_tolerance"));
 }
 
 TEST(FluidForces, PressureForcesDoTheVirtualWorkOfThePores) {
