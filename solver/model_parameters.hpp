@@ -63,7 +63,7 @@ struct FluidParameters {
   double min_cell_volume_fraction = 0.1;
   // Exact pore geometry once two neighbours' relative position has changed by this much
   // since the last exact evaluation; first-order volumes in between (flow/pore_fluid.cpp) [m].
-  double geometry_update_distance = 1e-9;
+  double geometry_update_distance = 1e-7;
 };
 
 struct ModelParameters {
