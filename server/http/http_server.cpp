@@ -136,7 +136,7 @@ class Session : public std::enable_shared_from_this<Session> {
             static_cast<http::status>(r.status), version_);
         set_common_headers(*res, r);
         res->content_length(file.size());
-        return write(res);
+        return do_write(res);
       } else {
         auto res = std::make_shared<http::response<http::file_body>>(
             std::piecewise_construct, std::make_tuple(std::move(file)),
@@ -144,7 +144,7 @@ class Session : public std::enable_shared_from_this<Session> {
         set_common_headers(*res, r);
         res->prepare_payload();
         res->keep_alive(keep_alive_);
-        return write(res);
+        return do_write(res);
       }
     }
     if (head_) {
@@ -153,7 +153,7 @@ class Session : public std::enable_shared_from_this<Session> {
       set_common_headers(*res, r);
       res->content_length(r.body.size());
       res->keep_alive(keep_alive_);
-      return write(res);
+      return do_write(res);
     }
     auto res = std::make_shared<http::response<http::string_body>>(
         static_cast<http::status>(r.status), version_);
@@ -161,11 +161,11 @@ class Session : public std::enable_shared_from_this<Session> {
     res->body() = std::move(r.body);
     res->prepare_payload();
     res->keep_alive(keep_alive_);
-    write(res);
+    do_write(res);
   }
 
   template <class Body>
-  void write(std::shared_ptr<http::response<Body>> res) {
+  void do_write(std::shared_ptr<http::response<Body>> res) {
     const bool close = !keep_alive_ || res->need_eof();
     if (close) res->keep_alive(false);
     message_ = res;

@@ -47,9 +47,13 @@ StaticLookup find_static_file(const std::string& web_dir, std::string_view url_p
       out.status = 403;
       return out;
     }
-    relative += (relative.empty() ? "" : "/") + seg;
+    if (!relative.empty()) relative.push_back('/');
+    relative.append(seg);
   }
-  if (relative.empty() || path.back() == '/') relative += (relative.empty() ? "" : "/") + std::string("index.html");
+  if (relative.empty() || path.back() == '/') {
+    if (!relative.empty()) relative.push_back('/');
+    relative.append("index.html");
+  }
   std::error_code ec;
   const fs::path root = fs::canonical(web_dir, ec);
   if (ec) return out;

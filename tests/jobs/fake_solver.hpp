@@ -102,7 +102,7 @@ inline JobRunner fake_runner(int steps = 20, int step_ms = 5) {
         pr.steps = i * 1000;
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        pr.steps_per_s = elapsed > 0 ? pr.steps / elapsed : 0;
+        pr.steps_per_s = elapsed > 0 ? static_cast<double>(pr.steps) / elapsed : 0;
         pr.eta_s = elapsed * (steps - i) / i;
         control.report(pr);
       }

@@ -273,6 +273,16 @@ TEST(ServeEndToEnd, CliClientSubmitsWaitsFetchesAndCancels) {
   EXPECT_NE(out.find("Per group"), std::string::npos);
   EXPECT_NE(out.find("f_t against saturation"), std::string::npos);
   EXPECT_EQ(porodem::testing::run_porodem({"status", "999", "--server", serve.url()}, out), 1);
+
+  // A permeability job: figures in the summary, no result file.
+  ASSERT_EQ(porodem::testing::run_porodem({"submit", "--server", serve.url(), "--kind", "permeability", "--width_mm", "8",
+                                           "--height_mm", "8", "--notch_depth_mm", "0", "--wait", "--json"}, out), 0) << out;
+  const json perm = json::parse(out.substr(out.find('{')));
+  EXPECT_EQ(perm["kind"], "permeability");
+  EXPECT_GT(perm["summary"]["permeability_m2"].get<double>(), 0.0);
+  const auto c = client_of(serve);
+  EXPECT_EQ(c.request("GET", "/api/v1/jobs/" + std::to_string(perm["id"].get<int>()) + "/curve").json()["error"]["code"],
+            "no_result_file");
   EXPECT_EQ(porodem::testing::run_porodem({"serve", "--host", "0.0.0.0", "--port", "0"}, out), 2);
   EXPECT_NE(out.find("without --token"), std::string::npos);
 }
