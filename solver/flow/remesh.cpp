@@ -138,7 +138,10 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
       const auto root = uf.find(target);
       cavity_liquid[root] += old_liquid[o];
       cavity_gas[root] += old_gas[o];
-      received[root] = 1;
+      // A vanished pore without void carries no mass (a merged cell shares its masses by
+      // pore volume); it must not mark the cavity as filled, or the cavity stays empty (both
+      // masses zero: P = 0 and zero compliance, a zero explicit step).
+      if (old_liquid[o] > 0 || old_gas[o] > 0) received[root] = 1;
     } else {
       // No cavity: the nearest new pore.
       double best = std::numeric_limits<double>::infinity();

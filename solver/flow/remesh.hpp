@@ -9,8 +9,9 @@
 //    centroid (at the current positions), or to the nearest new pore of a cavity, and each
 //    cavity shares what it received among its pores in proportion to their volumes (equal
 //    density and liquid fraction across the cavity);
-//  - a cavity that received nothing (a face that opens where the trimmed boundary layer
-//    changed) is filled from its neighbouring pores: their masses and its own volume are
+//  - a cavity that received no mass (a face that opens where the trimmed boundary layer
+//    changed, or whose vanished old pores had no void and hence no mass) is filled from its
+//    neighbouring pores: their masses and its own volume are
 //    pooled and shared in proportion to volume;
 //  - if the new network has no cavity at all, vanished mass goes to the nearest new pore.
 // The last pore of every share takes the remainder, so each phase's total is conserved to

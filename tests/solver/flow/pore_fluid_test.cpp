@@ -234,6 +234,63 @@ TEST(Remesh, UnchangedFacesKeepTheirMasses) {
   EXPECT_EQ(same, rep.kept);
 }
 
+TEST(Remesh, CavityWhoseVanishedPoresHeldNoMassIsRefilled) {
+  // Regression (saturation 0.7 quasi-static runs, "fluid time step is not positive"): a
+  // vanished old pore without void holds no mass; when it was the only one mapped to a new
+  // cavity, the cavity counted as filled and kept zero masses of both phases (P = 0, zero
+  // compliance, zero stable step). It must be refilled from its neighbours instead.
+  auto p = test::square_packing(6, 6, 1.2e-3, 0.66e-3);
+  const auto x0 = p.x, y0 = p.y;
+  test::Random rng(9);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
+    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
+  }
+  const auto a = build_pore_network(p.x, p.y, p.radius);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
+    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
+  }
+  const auto b = build_pore_network(p.x, p.y, p.radius);
+  std::map<std::uint64_t, int> new_faces;
+  for (std::size_t i = 0; i < b.pores(); ++i) {
+    const auto f = b.pore_face[i];
+    new_faces[face_key(b.face_a[f], b.face_b[f], b.face_c[f])] = 1;
+  }
+  // Kept pores hold water and air; every vanished one is void-less (no mass).
+  std::vector<double> ml(a.pores(), 0.0), mg(a.pores(), 0.0);
+  std::size_t empty_vanished = 0;
+  for (std::size_t i = 0; i < a.pores(); ++i) {
+    const auto f = a.pore_face[i];
+    if (new_faces.count(face_key(a.face_a[f], a.face_b[f], a.face_c[f]))) {
+      ml[i] = 1e-4 * (1.0 + 0.01 * static_cast<double>(i));
+      mg[i] = 1e-7 * (1.0 + 0.02 * static_cast<double>(i));
+    } else {
+      ++empty_vanished;
+    }
+  }
+  ASSERT_GT(empty_vanished, 0u);
+  const ParticleCoordinates pc{p.x, p.y, p.radius};
+  PoreGeometry g;
+  compute_pore_geometry(b, pc, g);
+  std::vector<double> nl, ng;
+  const auto rep = transfer_pore_masses(a, ml, mg, b, pc, g.volume, nl, ng);
+  ASSERT_GT(rep.created, 0u);
+  EXPECT_GT(rep.refilled, 0u);
+  double sl = 0, sg = 0, tl = 0, tg = 0;
+  for (double m : ml) sl += m;
+  for (double m : mg) sg += m;
+  for (double m : nl) tl += m;
+  for (double m : ng) tg += m;
+  EXPECT_NEAR(tl, sl, 1e-14 * sl);
+  EXPECT_NEAR(tg, sg, 1e-14 * sg);
+  for (std::size_t i = 0; i < b.pores(); ++i) {
+    if (!(g.volume[i] > 0)) continue;
+    EXPECT_GT(nl[i], 0.0) << "new pore " << i << " left without liquid";
+    EXPECT_GT(ng[i], 0.0) << "new pore " << i << " left without gas";
+  }
+}
+
 double permeability(const test::Packing& p, double dp, double remesh_distance) {
   FluidParameters fp;
   fp.pressure_difference = dp;
