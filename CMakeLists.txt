@@ -13,6 +13,8 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(ProjectOptions)
+# Before find_package(CGAL): CGAL's config declares BUILD_TESTING with default OFF.
+include(CTest)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -39,7 +41,6 @@ add_subdirectory(api)
 add_subdirectory(web)
 add_subdirectory(server)
 
-include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -34,5 +34,5 @@ if ((${#missing[@]})); then
 fi
 
 build_type="${PORODEM_BUILD_TYPE:-Release}"
-cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
+cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE="$build_type" -DBUILD_TESTING=ON >/dev/null
 cmake --build "$root/build" -j"$(nproc)"
