@@ -162,7 +162,11 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
   for (auto i : fresh) members[uf.find(i)].push_back(i);
   std::vector<std::int32_t> starving;
   for (auto& [root, list] : members) {
-    if (received[root]) {
+    double cavity_volume = 0;
+    for (auto i : list) cavity_volume += new_volume[i];
+    // A cavity without void (its disks cover its faces) cannot hold what it received: its
+    // mass is pooled with the neighbours below, like an empty cavity's.
+    if (received[root] && cavity_volume > 0) {
       share(cavity_liquid[root], list, new_volume, new_liquid);
       share(cavity_gas[root], list, new_volume, new_gas);
     } else {
@@ -181,7 +185,7 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
     }
     std::sort(pool.begin(), pool.end());
     pool.erase(std::unique(pool.begin(), pool.end()), pool.end());
-    double ml = 0, mg = 0;
+    double ml = cavity_liquid[root], mg = cavity_gas[root];
     for (auto i : pool) {
       ml += new_liquid[i];
       mg += new_gas[i];
