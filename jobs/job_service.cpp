@@ -71,21 +71,27 @@ void JobService::check_queue_room(std::size_t adding) {
                          std::to_string(options_.max_queue) + "); retry later");
 }
 
-JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, bool recompute) {
-  const Parameters params = parse_parameters(fields);
+NewJob JobService::new_job(JobKind kind, const Parameters& params, bool recompute,
+                           std::optional<JobRecord>& source) const {
   NewJob job;
   job.kind = kind;
   job.params = to_json(params);
   job.seed = params.seed;
   job.code_version = options_.code_version;
   job.reuse_key = reuse_key(kind, job.params, job.code_version);
-
-  std::optional<JobRecord> source;
+  source.reset();
   if (!recompute) {
     source = store_->find_reusable(job.reuse_key, job.params, kind, job.code_version);
+    // A result file removed by hand cannot be shared: run the job again.
     if (source && !source->result_path.empty() && !fs::exists(source->result_path))
       source.reset();
   }
+  return job;
+}
+
+JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, bool recompute) {
+  std::optional<JobRecord> source;
+  NewJob job = new_job(kind, parse_parameters(fields), recompute, source);
   std::int64_t id;
   {
     std::lock_guard lock(submit_mutex_);
@@ -106,18 +112,8 @@ StudyCreated JobService::submit_study(JobKind kind, const nlohmann::json& base,
   std::vector<std::optional<JobRecord>> sources;
   std::size_t fresh = 0;
   for (const auto& p : expanded.jobs) {
-    NewJob job;
-    job.kind = kind;
-    job.params = to_json(p);
-    job.seed = p.seed;
-    job.code_version = options_.code_version;
-    job.reuse_key = reuse_key(kind, job.params, job.code_version);
     std::optional<JobRecord> source;
-    if (!recompute) {
-      source = store_->find_reusable(job.reuse_key, job.params, kind, job.code_version);
-      if (source && !source->result_path.empty() && !fs::exists(source->result_path))
-        source.reset();
-    }
+    NewJob job = new_job(kind, p, recompute, source);
     fresh += source ? 0 : 1;
     jobs.push_back(std::move(job));
     sources.push_back(std::move(source));

@@ -84,6 +84,10 @@ class JobService final : public ExecutionListener {
     std::optional<std::int64_t> study_id;
   };
   void check_queue_room(std::size_t adding);
+  // The record to insert for these parameters, and in `source` the succeeded job whose
+  // result it can share (none when `recompute` or when that result file is gone).
+  NewJob new_job(JobKind kind, const Parameters& params, bool recompute,
+                 std::optional<JobRecord>& source) const;
   JobSpec spec_of(const JobRecord& r) const;
   void publish_status(std::int64_t id);
   void finished(std::int64_t id);
