@@ -161,6 +161,26 @@ TEST(TensionTest, HalvedTimeStepGivesTheSameStrength) {
   }
 }
 
+TEST(TensionTest, HalvedTimeStepGivesTheSameWetStrength) {
+  // The coupled run converges in dt too: the fluid sub-cycles on its own stable step, so
+  // halving the DEM step changes how often the fluid is advanced and its forces applied.
+  const double tol = test::reference()["tension"]["dt_halving_rel_tolerance"].get<double>();
+  Parameters p = small_dynamic();
+  p.width_mm = 10;
+  p.height_mm = 10;
+  p.notch_depth_mm = 2;
+  for (double saturation : {0.5, 1.0}) {
+    p.saturation = saturation;
+    p.time_step_safety = 0.2;
+    const Summary a = run(p).summary;
+    p.time_step_safety = 0.1;
+    const Summary b = run(p).summary;
+    EXPECT_NEAR(b.dt, 0.5 * a.dt, 1e-12 * a.dt);
+    EXPECT_GT(a.dt_fluid, 0.0);
+    EXPECT_NEAR(b.tensile_strength / a.tensile_strength, 1.0, tol) << "saturation " << saturation;
+  }
+}
+
 TEST(TensionTest, StopsAtMaxStrainWhenNotSoftening) {
   Parameters p = small_dynamic();
   p.max_strain_percent = 0.005;
