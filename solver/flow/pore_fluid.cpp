@@ -343,11 +343,12 @@ struct PoreFluid::State {
     const auto t0 = Clock::now();
     std::vector<double> old_liquid, old_gas;
     pore_masses(old_liquid, old_gas);
+    const std::vector<double> old_volume(geom.volume);
     PoreNetwork old_net = std::move(net);
     triangulate(pc);
     std::vector<double> new_liquid, new_gas;
-    const auto report = transfer_pore_masses(old_net, old_liquid, old_gas, net, pc, geom.volume,
-                                             new_liquid, new_gas);
+    const auto report = transfer_pore_masses(old_net, old_liquid, old_gas, old_volume, net, pc,
+                                             geom.volume, new_liquid, new_gas);
     stats.remeshed_pores += static_cast<std::int64_t>(report.vanished);
     channels = FluidChannels{};
     channel_net.clear();

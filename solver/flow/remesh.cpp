@@ -58,8 +58,9 @@ void share(double total, const std::vector<std::int32_t>& members, std::span<con
 }  // namespace
 
 RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const double> old_liquid,
-                                  std::span<const double> old_gas, const PoreNetwork& new_net,
-                                  const ParticleCoordinates& p, std::span<const double> new_volume,
+                                  std::span<const double> old_gas, std::span<const double> old_volume,
+                                  const PoreNetwork& new_net, const ParticleCoordinates& p,
+                                  std::span<const double> new_volume,
                                   std::vector<double>& new_liquid, std::vector<double>& new_gas) {
   RemeshReport rep;
   const std::size_t nn = new_net.pores();
@@ -75,6 +76,9 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
   index.reserve(2 * nn);
   for (std::size_t i = 0; i < nn; ++i) index.emplace(pore_key(new_net, i), static_cast<std::int32_t>(i));
 
+  // need[i]: the volume that pore i's masses fill at the densities they had (a kept pore's
+  // masses are at their density in its current volume; a vanished pore's filled its old one).
+  std::vector<double> need(nn, 0.0);
   std::vector<std::uint8_t> kept(nn, 0);
   std::vector<std::int32_t> vanished;
   for (std::size_t i = 0; i < old_net.pores(); ++i) {
@@ -83,6 +87,7 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
       kept[it->second] = 1;
       new_liquid[it->second] += old_liquid[i];
       new_gas[it->second] += old_gas[i];
+      need[it->second] = new_volume[it->second];
       ++rep.kept;
     } else {
       vanished.push_back(static_cast<std::int32_t>(i));
@@ -119,7 +124,7 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
   for (std::size_t k = 0; k < fresh.size(); ++k) centroid(new_net, fresh[k], fresh_x[k], fresh_y[k]);
 
   // Mass received per cavity root, and direct deposits when there is no cavity.
-  std::vector<double> cavity_liquid(nn, 0.0), cavity_gas(nn, 0.0);
+  std::vector<double> cavity_liquid(nn, 0.0), cavity_gas(nn, 0.0), cavity_need(nn, 0.0);
   std::vector<std::uint8_t> received(nn, 0);
   for (auto o : vanished) {
     double cx = 0, cy = 0;
@@ -138,6 +143,7 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
       const auto root = uf.find(target);
       cavity_liquid[root] += old_liquid[o];
       cavity_gas[root] += old_gas[o];
+      cavity_need[root] += old_volume[o];
       // A vanished pore without void carries no mass (a merged cell shares its masses by
       // pore volume); it must not mark the cavity as filled, or the cavity stays empty (both
       // masses zero: P = 0 and zero compliance, a zero explicit step).
@@ -154,48 +160,91 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
       }
       new_liquid[near] += old_liquid[o];
       new_gas[near] += old_gas[o];
+      need[near] += old_volume[o];
     }
   }
 
-  // Share within cavities.
-  std::unordered_map<std::int32_t, std::vector<std::int32_t>> members;
-  for (auto i : fresh) members[uf.find(i)].push_back(i);
-  std::vector<std::int32_t> starving;
-  for (auto& [root, list] : members) {
-    double cavity_volume = 0;
-    for (auto i : list) cavity_volume += new_volume[i];
-    // A cavity without void (its disks cover its faces) cannot hold what it received: its
-    // mass is pooled with the neighbours below, like an empty cavity's.
-    if (received[root] && cavity_volume > 0) {
-      share(cavity_liquid[root], list, new_volume, new_liquid);
-      share(cavity_gas[root], list, new_volume, new_gas);
-    } else {
-      starving.push_back(root);
-    }
+  // Pore adjacency of the new network (channels).
+  std::vector<std::vector<std::int32_t>> adjacent(nn);
+  for (auto e : new_net.channel_edge) {
+    const auto a = new_net.face_pore[new_net.edge_left[e]], b = new_net.face_pore[new_net.edge_right[e]];
+    adjacent[a].push_back(b);
+    adjacent[b].push_back(a);
   }
-  // Cavities that received nothing: pool with their neighbouring pores.
-  for (auto root : starving) {
-    const auto& list = members[root];
-    std::vector<std::int32_t> pool = list;
-    for (auto e : new_net.channel_edge) {
-      const auto a = new_net.face_pore[new_net.edge_left[e]], b = new_net.face_pore[new_net.edge_right[e]];
-      const bool ia = uf.find(a) == root && !kept[a], ib = uf.find(b) == root && !kept[b];
-      if (ia && !ib) pool.push_back(b);
-      if (ib && !ia) pool.push_back(a);
-    }
-    std::sort(pool.begin(), pool.end());
-    pool.erase(std::unique(pool.begin(), pool.end()), pool.end());
-    double ml = cavity_liquid[root], mg = cavity_gas[root];
+  // Pools `seed` and its neighbours, then grows the pool ring by ring over the channels
+  // until its volume holds the pooled masses at (within kDensityRise of) the densities they
+  // had: a cavity without enough void (it lost void to the trimmed boundary layer, or its
+  // disks cover it) must not squeeze what it received into a few small pores, past the
+  // equation of state's dense limit. Masses and needs are shared in proportion to volume.
+  constexpr double kDensityRise = 1e-2;
+  std::vector<std::uint8_t> in_pool(nn, 0);
+  auto pool_and_share = [&](std::vector<std::int32_t> pool, double ml, double mg, double vneed) {
+    for (auto i : pool) in_pool[i] = 1;
+    double vol = 0;
     for (auto i : pool) {
+      vneed += need[i];
+      vol += new_volume[i];
+    }
+    std::vector<std::int32_t> ring = pool;
+    bool first = true;
+    while (!ring.empty() && (first || vol * (1.0 + kDensityRise) < vneed)) {
+      first = false;
+      std::vector<std::int32_t> next;
+      for (auto i : ring)
+        for (auto j : adjacent[i])
+          if (!in_pool[j]) {
+            in_pool[j] = 1;
+            next.push_back(j);
+            vneed += need[j];
+            vol += new_volume[j];
+          }
+      pool.insert(pool.end(), next.begin(), next.end());
+      ring = std::move(next);
+    }
+    for (auto i : pool) {
+      in_pool[i] = 0;
       ml += new_liquid[i];
       mg += new_gas[i];
       new_liquid[i] = 0;
       new_gas[i] = 0;
+      need[i] = 0;
     }
+    std::sort(pool.begin(), pool.end());
     share(ml, pool, new_volume, new_liquid);
     share(mg, pool, new_volume, new_gas);
+    share(vneed, pool, new_volume, need);
+  };
+
+  // Share within cavities that can hold what they received.
+  std::unordered_map<std::int32_t, std::vector<std::int32_t>> members;
+  for (auto i : fresh) members[uf.find(i)].push_back(i);
+  std::vector<std::int32_t> roots;
+  for (auto& [root, list] : members) roots.push_back(root);
+  std::sort(roots.begin(), roots.end());
+  std::vector<std::int32_t> starving;
+  for (auto root : roots) {
+    const auto& list = members[root];
+    double cavity_volume = 0;
+    for (auto i : list) cavity_volume += new_volume[i];
+    if (received[root] && cavity_volume > 0 && cavity_volume * (1.0 + kDensityRise) >= cavity_need[root]) {
+      share(cavity_liquid[root], list, new_volume, new_liquid);
+      share(cavity_gas[root], list, new_volume, new_gas);
+      share(cavity_need[root], list, new_volume, need);
+    } else {
+      starving.push_back(root);
+    }
+  }
+  // Cavities that received nothing, or too much for their void: pool with the pores around.
+  for (auto root : starving) {
+    pool_and_share(members[root], cavity_liquid[root], cavity_gas[root], cavity_need[root]);
     ++rep.refilled;
   }
+  // Kept pores that took vanished mass directly (no cavity) and cannot hold it.
+  for (std::size_t i = 0; i < nn; ++i)
+    if (new_volume[i] * (1.0 + kDensityRise) < need[i] && need[i] > 0) {
+      pool_and_share({static_cast<std::int32_t>(i)}, 0.0, 0.0, 0.0);
+      ++rep.refilled;
+    }
   return rep;
 }
 

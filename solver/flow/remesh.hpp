@@ -13,6 +13,10 @@
 //    changed, or whose vanished old pores had no void and hence no mass) is filled from its
 //    neighbouring pores: their masses and its own volume are
 //    pooled and shared in proportion to volume;
+//  - a cavity (or a pore that took vanished mass directly) whose void cannot hold what it
+//    received at the old densities (the old pores' void went to the trimmed boundary layer)
+//    is pooled the same way, the pool growing ring by ring over the channels until its
+//    volume holds the pooled masses within 1 % of the density they had;
 //  - if the new network has no cavity at all, vanished mass goes to the nearest new pore.
 // The last pore of every share takes the remainder, so each phase's total is conserved to
 // round-off whatever happens.
@@ -36,11 +40,13 @@ struct RemeshReport {
   std::size_t kept = 0, vanished = 0, created = 0, refilled = 0;
 };
 
-// old_*: masses per old pore; new_volume: the new pores' volumes at the current positions.
+// old_liquid, old_gas: masses per old pore [kg]; old_volume: the old pores' volumes [m3] just
+// before the remesh; new_volume: the new pores' volumes at the current positions.
 // Fills new_liquid / new_gas (resized to the new pore count).
 RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const double> old_liquid,
-                                  std::span<const double> old_gas, const PoreNetwork& new_net,
-                                  const ParticleCoordinates& p, std::span<const double> new_volume,
+                                  std::span<const double> old_gas, std::span<const double> old_volume,
+                                  const PoreNetwork& new_net, const ParticleCoordinates& p,
+                                  std::span<const double> new_volume,
                                   std::vector<double>& new_liquid, std::vector<double>& new_gas);
 
 // Key of a face by its three particles, independent of their order.

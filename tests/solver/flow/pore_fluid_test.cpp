@@ -207,8 +207,11 @@ TEST(Remesh, UnchangedFacesKeepTheirMasses) {
   const ParticleCoordinates pc{p.x, p.y, p.radius};
   PoreGeometry g;
   compute_pore_geometry(b, pc, g);
+  PoreGeometry ga;
+  compute_pore_geometry(a, pc, ga);
+  const auto& old_volume = ga.volume;
   std::vector<double> nl, ng;
-  const auto rep = transfer_pore_masses(a, ml, mg, b, pc, g.volume, nl, ng);
+  const auto rep = transfer_pore_masses(a, ml, mg, old_volume, b, pc, g.volume, nl, ng);
   EXPECT_GT(rep.vanished, 0u);
   EXPECT_GT(rep.kept, a.pores() / 4);
   double sl = 0, sg = 0, tl = 0, tg = 0;
@@ -273,8 +276,11 @@ TEST(Remesh, CavityWhoseVanishedPoresHeldNoMassIsRefilled) {
   const ParticleCoordinates pc{p.x, p.y, p.radius};
   PoreGeometry g;
   compute_pore_geometry(b, pc, g);
+  PoreGeometry ga;
+  compute_pore_geometry(a, pc, ga);
+  const auto& old_volume = ga.volume;
   std::vector<double> nl, ng;
-  const auto rep = transfer_pore_masses(a, ml, mg, b, pc, g.volume, nl, ng);
+  const auto rep = transfer_pore_masses(a, ml, mg, old_volume, b, pc, g.volume, nl, ng);
   ASSERT_GT(rep.created, 0u);
   EXPECT_GT(rep.refilled, 0u);
   double sl = 0, sg = 0, tl = 0, tg = 0;
@@ -288,6 +294,70 @@ TEST(Remesh, CavityWhoseVanishedPoresHeldNoMassIsRefilled) {
     if (!(g.volume[i] > 0)) continue;
     EXPECT_GT(nl[i], 0.0) << "new pore " << i << " left without liquid";
     EXPECT_GT(ng[i], 0.0) << "new pore " << i << " left without gas";
+  }
+}
+
+TEST(Remesh, CavityThatLostVoidPoolsUntilItHoldsWhatItReceivedAtTheOldDensity) {
+  // Regression (saturation 0.7 quasi-static runs, seeds 1 and 2, "fluid time step is not
+  // positive"): void that the trimmed boundary layer gave and took back vanished with its
+  // mass into a cavity of one void-less pore; pooled with two small neighbours only, the
+  // water reached ~2000 kg/m3, past the EOS dense limit (P = inf, zero stable step). The
+  // receiving pool must grow until the mass fits at (about) the density it had.
+  auto p = test::square_packing(14, 14, 1.2e-3, 0.66e-3);
+  const auto x0 = p.x, y0 = p.y;
+  test::Random rng(9);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
+    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
+  }
+  const auto a = build_pore_network(p.x, p.y, p.radius);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
+    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
+  }
+  const auto b = build_pore_network(p.x, p.y, p.radius);
+  const ParticleCoordinates pc{p.x, p.y, p.radius};
+  PoreGeometry g, ga;
+  compute_pore_geometry(b, pc, g);
+  compute_pore_geometry(a, pc, ga);
+  std::map<std::uint64_t, int> new_faces;
+  for (std::size_t i = 0; i < b.pores(); ++i) {
+    const auto f = b.pore_face[i];
+    new_faces[face_key(b.face_a[f], b.face_b[f], b.face_c[f])] = 1;
+  }
+  double mean = 0;
+  for (double v : ga.volume) mean += v;
+  mean /= static_cast<double>(ga.volume.size());
+  // Every pore at rho_l = 1000, rho_g = 1.2 kg/m3 (saturation 0.7); one vanished pore had
+  // three mean pores more void than the new network has room for.
+  std::vector<double> old_volume(ga.volume), ml(a.pores()), mg(a.pores());
+  bool enlarged = false;
+  for (std::size_t i = 0; i < a.pores(); ++i) {
+    const auto f = a.pore_face[i];
+    if (!enlarged && !new_faces.count(face_key(a.face_a[f], a.face_b[f], a.face_c[f])) &&
+        old_volume[i] > 0) {
+      old_volume[i] += 3 * mean;
+      enlarged = true;
+    }
+    ml[i] = 0.7 * 1000.0 * old_volume[i];
+    mg[i] = 0.3 * 1.2 * old_volume[i];
+  }
+  ASSERT_TRUE(enlarged);
+  std::vector<double> nl, ng;
+  const auto rep = transfer_pore_masses(a, ml, mg, old_volume, b, pc, g.volume, nl, ng);
+  EXPECT_GT(rep.refilled, 0u);
+  double sl = 0, sg = 0, tl = 0, tg = 0;
+  for (double m : ml) sl += m;
+  for (double m : mg) sg += m;
+  for (double m : nl) tl += m;
+  for (double m : ng) tg += m;
+  EXPECT_NEAR(tl, sl, 1e-12 * sl);
+  EXPECT_NEAR(tg, sg, 1e-12 * sg);
+  for (std::size_t i = 0; i < b.pores(); ++i) {
+    EXPECT_GE(nl[i], 0.0);
+    EXPECT_GE(ng[i], 0.0);
+    if (!(g.volume[i] > 0)) continue;
+    EXPECT_LE(nl[i] / g.volume[i], 1.02 * 700.0) << "new pore " << i << " overfilled";
   }
 }
 
