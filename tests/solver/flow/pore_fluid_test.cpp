@@ -15,6 +15,16 @@
 namespace porodem {
 namespace {
 
+// Moves every particle of `p` to its lattice position (x0, y0) plus up to 1e-7 m in x and y:
+// on a square lattice each call triangulates many squares across the other diagonal.
+void jiggle(test::Packing& p, const std::vector<double>& x0, const std::vector<double>& y0,
+            test::Random& rng) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
+    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
+  }
+}
+
 const std::map<std::string, double>& ref() {
   static const auto r = test::read_values("pore_fluid_reference.txt");
   return r;
@@ -189,20 +199,14 @@ TEST(Remesh, UnchangedFacesKeepTheirMasses) {
   auto p = test::square_packing(6, 6, 1.2e-3, 0.66e-3);
   const auto x0 = p.x, y0 = p.y;
   test::Random rng(9);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
-    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
-  }
+  jiggle(p, x0, y0, rng);
   const auto a = build_pore_network(p.x, p.y, p.radius);
   std::vector<double> ml(a.pores()), mg(a.pores());
   for (std::size_t i = 0; i < a.pores(); ++i) {
     ml[i] = 1.0 + static_cast<double>(i);
     mg[i] = 0.5 * static_cast<double>(i);
   }
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
-    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
-  }
+  jiggle(p, x0, y0, rng);
   const auto b = build_pore_network(p.x, p.y, p.radius);
   const ParticleCoordinates pc{p.x, p.y, p.radius};
   PoreGeometry g;
@@ -245,15 +249,9 @@ TEST(Remesh, CavityWhoseVanishedPoresHeldNoMassIsRefilled) {
   auto p = test::square_packing(6, 6, 1.2e-3, 0.66e-3);
   const auto x0 = p.x, y0 = p.y;
   test::Random rng(9);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
-    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
-  }
+  jiggle(p, x0, y0, rng);
   const auto a = build_pore_network(p.x, p.y, p.radius);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
-    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
-  }
+  jiggle(p, x0, y0, rng);
   const auto b = build_pore_network(p.x, p.y, p.radius);
   std::map<std::uint64_t, int> new_faces;
   for (std::size_t i = 0; i < b.pores(); ++i) {
@@ -306,15 +304,9 @@ TEST(Remesh, CavityThatLostVoidPoolsUntilItHoldsWhatItReceivedAtTheOldDensity) {
   auto p = test::square_packing(14, 14, 1.2e-3, 0.66e-3);
   const auto x0 = p.x, y0 = p.y;
   test::Random rng(9);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
-    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
-  }
+  jiggle(p, x0, y0, rng);
   const auto a = build_pore_network(p.x, p.y, p.radius);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.x[i] = x0[i] + 1e-7 * rng.uniform(-1, 1);
-    p.y[i] = y0[i] + 1e-7 * rng.uniform(-1, 1);
-  }
+  jiggle(p, x0, y0, rng);
   const auto b = build_pore_network(p.x, p.y, p.radius);
   const ParticleCoordinates pc{p.x, p.y, p.radius};
   PoreGeometry g, ga;
