@@ -64,6 +64,9 @@ struct FluidParameters {
   // Exact pore geometry once two neighbours' relative position has changed by this much
   // since the last exact evaluation; first-order volumes in between (flow/pore_fluid.cpp) [m].
   double geometry_update_distance = 1e-7;
+  // Bound on the fluid sub-steps of one advance (one or more DEM steps): a run whose
+  // explicit fluid step collapses fails with the reason instead of hanging [-].
+  std::int64_t max_sub_steps = 10000;
 };
 
 struct ModelParameters {

@@ -101,6 +101,9 @@ std::vector<FieldSpec> build_fields() {
   real("geometry_update_distance_mm", &P::geometry_update_distance_mm, 1e-9, 1, "mm", "fluid",
        "re-evaluate the exact pore volumes once two neighbours have moved this much relative "
        "to each other (first-order volumes in between)");
+  integer("max_fluid_sub_steps", &P::max_fluid_sub_steps, 10, 1e7, "", "fluid",
+          "most explicit fluid sub-steps in one fluid advance (one or more DEM steps); a run "
+          "that needs more fails with the reason instead of hanging");
   real("pressure_difference_mpa", &P::pressure_difference_mpa, 1e-6, 10, "MPa", "permeability",
        "pressure difference across the permeability specimen");
   return f;
@@ -314,6 +317,7 @@ ModelParameters to_model(const Parameters& p) {
   fl.pressure_difference = p.pressure_difference_mpa * 1e6;
   fl.min_cell_volume_fraction = p.min_cell_volume_fraction;
   fl.geometry_update_distance = p.geometry_update_distance_mm * 1e-3;
+  fl.max_sub_steps = p.max_fluid_sub_steps;
   return m;
 }
 

@@ -62,6 +62,7 @@ struct Parameters {
   double fluid_time_step_safety = 0.5;         // fraction of the explicit fluid stability limit
   double min_cell_volume_fraction = 0.1;       // pores below this x mean pore void merge into a cell
   double geometry_update_distance_mm = 1e-4;   // exact pore geometry after this much deformation
+  std::int64_t max_fluid_sub_steps = 10000;    // per fluid advance; beyond it the run fails
 
   // Permeability test (section 3)
   double pressure_difference_mpa = 0.01;

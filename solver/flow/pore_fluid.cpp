@@ -29,6 +29,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -69,6 +70,7 @@ struct UnionFind {
 };
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
@@ -391,6 +393,25 @@ struct PoreFluid::State {
     return params.time_step_safety * stability_limit(cells, ch, scratch_copy);
   }
 
+  // The explicit step has collapsed: name the cell that sets it, so the reason is visible.
+  [[noreturn]] void throw_stalled(double dt, double limit, std::int64_t sub_steps) const {
+    const std::size_t c = stiffest_cell(cells, channels);
+    std::ostringstream m;
+    m << "PoreFluid: the fluid cannot advance: ";
+    if (sub_steps > params.max_sub_steps)
+      m << "more than " << params.max_sub_steps << " sub-steps (max_fluid_sub_steps) for one advance of " << dt
+        << " s";
+    else
+      m << "the stable fluid step is not positive";
+    m << " (stable step " << limit << " s";
+    if (c < cells.size())
+      m << "; set by a cell of volume " << cells.volume[c] << " m3 at " << cells.pressure[c]
+        << " Pa, liquid fraction " << cells.liquid_fraction[c] << ", bulk modulus "
+        << (cells.compliance[c] > 0 ? 1.0 / cells.compliance[c] : kInfinity) << " Pa";
+    m << ")";
+    throw std::runtime_error(m.str());
+  }
+
   void advance(double dt, const ParticleView& particles_view, const InteractionView& iv) {
     const auto pc = coordinates(particles_view);
     if (needs_remesh(pc, x_ref, y_ref, params.remesh_distance)) {
@@ -405,13 +426,14 @@ struct PoreFluid::State {
     cell_volumes(volume_end);
     double t = 0;
     double last_h = 0;
+    std::int64_t sub_steps = 0;
     while (t < dt) {
       channel_flows(mu, cells, channels);
       const double limit = params.time_step_safety * stability_limit(cells, channels, scratch);
       stats.stable_time_step = limit;
       double h = std::min(dt - t, limit);
       if (dt - t - h < 1e-6 * h) h = dt - t;
-      if (!(h > 0)) throw std::runtime_error("PoreFluid: fluid time step is not positive");
+      if (!(h > 0) || ++sub_steps > params.max_sub_steps) throw_stalled(dt, limit, sub_steps);
       update_masses(h, cells, channels, scratch);
       t += h;
       const double w = std::min(t / dt, 1.0);

@@ -304,4 +304,20 @@ double stability_limit(const FluidCells& cells, const FluidChannels& ch, MassBal
   return dt;
 }
 
+std::size_t stiffest_cell(const FluidCells& cells, const FluidChannels& ch) {
+  MassBalanceScratch s;
+  stability_limit(cells, ch, s);
+  std::size_t best = cells.size();
+  double dt = kInf;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (cells.held[i] || s.conductance_sum[i] <= 0 || !(cells.volume[i] > 0)) continue;
+    const double d = cells.volume[i] * cells.compliance[i] / s.conductance_sum[i];
+    if (d < dt) {
+      dt = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
 }  // namespace porodem

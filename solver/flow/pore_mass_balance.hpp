@@ -110,5 +110,7 @@ void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added
 // channel_flows(). Below this step the update of each cell's pressure is a convex
 // combination of its own and its neighbours' (no overshoot).
 double stability_limit(const FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s);
+// The free cell that sets stability_limit() (cells.size() if none): for error messages.
+std::size_t stiffest_cell(const FluidCells& cells, const FluidChannels& ch);
 
 }  // namespace porodem

@@ -88,8 +88,26 @@ PoreNetwork build_pore_network(std::span<const double> x, std::span<const double
     const double s = radius[a] + radius[b];
     return dx * dx + dy * dy > s * s;
   };
+  // A face belongs to the outer layer when it has a particle on the hull, or when it is a
+  // sliver: its orthogonal circle (the circle orthogonal to its three disks, weights R^2) is
+  // larger than its largest disk. Nearly collinear boundary particles give stacked slivers
+  // along the edge that do not all touch the hull; a pore enclosed by a dense packing fits
+  // no circle larger than its particles.
+  auto sliver = [&](std::int32_t f) {
+    const std::int32_t v[3] = {net.face_a[f], net.face_b[f], net.face_c[f]};
+    const double x0 = x[v[0]], y0 = y[v[0]], w0 = radius[v[0]] * radius[v[0]];
+    const double ax = x[v[1]] - x0, ay = y[v[1]] - y0, bx = x[v[2]] - x0, by = y[v[2]] - y0;
+    const double wa = radius[v[1]] * radius[v[1]] - w0, wb = radius[v[2]] * radius[v[2]] - w0;
+    const double ra = ax * ax + ay * ay - wa, rb = bx * bx + by * by - wb;
+    const double det = 2.0 * (ax * by - ay * bx);
+    const double rmax = std::max({radius[v[0]], radius[v[1]], radius[v[2]]});
+    if (det == 0) return true;
+    // Orthocentre relative to v0: |c|^2 - w0 = |c - a|^2 - w_a = |c - b|^2 - w_b.
+    const double cx = (ra * by - rb * ay) / det, cy = (ax * rb - bx * ra) / det;
+    return cx * cx + cy * cy - w0 > rmax * rmax;
+  };
   auto touches_hull = [&](std::int32_t f) {
-    return on_hull[net.face_a[f]] || on_hull[net.face_b[f]] || on_hull[net.face_c[f]];
+    return on_hull[net.face_a[f]] || on_hull[net.face_b[f]] || on_hull[net.face_c[f]] || sliver(f);
   };
   // Face adjacency from the edge list.
   std::vector<std::int32_t> adjacency(3 * static_cast<std::size_t>(nf), -1);

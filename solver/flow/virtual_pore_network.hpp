@@ -6,10 +6,13 @@
 // Trimming rule: a face is dropped when its void is part of the open space outside the
 // specimen, i.e. when it can be reached from the outside (the infinite face) by crossing
 // only open edges (edges whose two circles do not overlap, so that their gap leads outside),
-// every face on the way having a particle on the convex hull. An edge whose circles overlap
-// is closed: the segment between two overlapping circles' centres is covered by the two
-// disks, so a face behind it holds an enclosed pore. The hull condition keeps the flood in
-// the outermost layer, so a chain of gaps cannot drain the interior.
+// every face on the way being in the outer layer: it has a particle on the convex hull, or it
+// is a sliver (its orthogonal circle is larger than its largest disk: nearly collinear
+// boundary particles give stacked slivers, the inner ones touching no hull particle). An
+// edge whose circles overlap is closed: the segment between two overlapping circles'
+// centres is covered by the two disks, so a face behind it holds an enclosed pore. The
+// outer-layer condition keeps the flood at the boundary, so a chain of gaps cannot drain
+// the interior.
 //
 // Topology only: coordinates change every step and the geometry (void areas, lengths,
 // apertures, forces) is evaluated from the current positions by pore_geometry.

@@ -7,6 +7,8 @@
 
 #include "flow/pore_geometry.hpp"
 #include "flow_test_support.hpp"
+#include "model_parameters.hpp"
+#include "specimen/specimen.hpp"
 
 namespace porodem {
 namespace {
@@ -128,6 +130,32 @@ TEST(PoreGeometry, FirstOrderVolumesBetweenExactEvaluations) {
   extrapolate_pore_geometry(net, coords(t), lin);
   for (std::size_t i = 0; i < net.pores(); ++i) EXPECT_NEAR(lin.volume[i], g.volume[i], 1e-20);
   EXPECT_LT(deformation_since_exact(net, g, coords(t)), 1e-15);
+}
+
+// Nearly collinear particles along a side give stacked slivers between the hull and the
+// real boundary; the inner ones touch no hull particle. Seed 23 of the default specimen
+// had a 16 mm sliver along its left side kept as a pore: its tiny width against its length
+// made it a fluid spring far stiffer than any contact, and the coupled run diverged.
+TEST(VirtualPoreNetwork, NoKeptPoreIsASliverAlongTheBoundary) {
+  for (std::uint64_t seed : {23u, 21u}) {
+    SpecimenParameters sp;
+    sp.seed = seed;
+    const Specimen spec = generate_specimen(sp);
+    const auto net = build_pore_network(spec.x, spec.y, spec.radius);
+    std::size_t kept = 0;
+    for (std::size_t f = 0; f < net.faces(); ++f) {
+      if (net.face_pore[f] < 0) continue;
+      ++kept;
+      const std::int32_t v[3] = {net.face_a[f], net.face_b[f], net.face_c[f]};
+      for (int k = 0; k < 3; ++k) {
+        const auto a = v[k], b = v[(k + 1) % 3];
+        const double len = std::hypot(spec.x[a] - spec.x[b], spec.y[a] - spec.y[b]);
+        EXPECT_LT(len, 3 * sp.d_max) << "seed " << seed << ", face " << f;
+      }
+    }
+    // Only the outer layer goes: nearly every face of the packing stays a pore.
+    EXPECT_GT(kept, 0.95 * static_cast<double>(net.faces())) << "seed " << seed;
+  }
 }
 
 }  // namespace
