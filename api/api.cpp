@@ -178,7 +178,11 @@ nlohmann::json parameter_table() {
                           {"unit", std::string(f.unit)},
                           {"description", std::string(f.description)},
                           {"group", std::string(f.group)}};
-    std::visit([&](auto m) { row["default"] = defaults.*m; }, f.member);
+    row["default"] = field_value(defaults, f);
+    if (f.nullable) {
+      row["nullable"] = true;
+      row["unset"] = std::string(f.unset);
+    }
     if (!f.choices.empty()) {
       row["type"] = "string";
       for (auto c : f.choices) row["choices"].push_back(std::string(c));

@@ -4,6 +4,9 @@
 
 #include <cstdint>
 
+#include <limits>
+
+#include "flow/liquid_eos.hpp"
 #include "parameters.hpp"
 
 namespace porodem {
@@ -64,6 +67,12 @@ struct FluidParameters {
   // Exact pore geometry once two neighbours' relative position has changed by this much
   // since the last exact evaluation; first-order volumes in between (flow/pore_fluid.cpp) [m].
   double geometry_update_distance = 1e-7;
+  // Liquid EOS (Peng-Robinson, the paper; or Tait, water's measured compressibility).
+  LiquidEosKind liquid_eos = LiquidEosKind::peng_robinson;
+  // Cavitation (model-notes section 3): on by default; p_cav [Pa], NaN = the saturation
+  // pressure of water at the temperature.
+  bool cavitation = true;
+  double cavitation_pressure = std::numeric_limits<double>::quiet_NaN();
   // Bound on the fluid sub-steps of one advance (one or more DEM steps): a run whose
   // explicit fluid step collapses fails with the reason instead of hanging [-].
   std::int64_t max_sub_steps = 10000;

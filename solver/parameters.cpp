@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "flow/water_vapour.hpp"
 #include "model_parameters.hpp"
 
 namespace porodem {
@@ -101,6 +102,17 @@ std::vector<FieldSpec> build_fields() {
   real("geometry_update_distance_mm", &P::geometry_update_distance_mm, 1e-9, 1, "mm", "fluid",
        "re-evaluate the exact pore volumes once two neighbours have moved this much relative "
        "to each other (first-order volumes in between)");
+  choice("liquid_eos", &P::liquid_eos, {"peng_robinson", "tait"}, "fluid",
+         "equation of state of the liquid: peng_robinson (the paper, B10) or tait (water's "
+         "measured compressibility)");
+  choice("cavitation", &P::cavitation, {"on", "off"}, "fluid",
+         "pore water that would fall below the cavitation pressure forms vapour (on), or is "
+         "stretched without limit (off, the paper's model)");
+  f.push_back(FieldSpec{"cavitation_pressure_mpa", "MPa",
+                        "pressure at which pore water cavitates; below the vapour pressure "
+                        "(even negative) it is a tensile limit; null: the vapour pressure",
+                        "fluid", &P::cavitation_pressure_mpa, -100, 0.05, {}, true,
+                        "the saturation vapour pressure of water at temperature_k"});
   integer("max_fluid_sub_steps", &P::max_fluid_sub_steps, 10, 1e7, "", "fluid",
           "most explicit fluid sub-steps in one fluid advance (one or more DEM steps); a run "
           "that needs more fails with the reason instead of hanging");
@@ -123,7 +135,8 @@ std::string range_text(const FieldSpec& f) {
   }
   std::string unit = (f.unit.empty() || f.unit == "-") ? "" : " " + std::string(f.unit);
   return "a " + std::string(std::holds_alternative<std::int64_t P::*>(f.member) ? "whole " : "") +
-         "number in [" + format_number(f.min) + ", " + format_number(f.max) + "]" + unit;
+         "number in [" + format_number(f.min) + ", " + format_number(f.max) + "]" + unit +
+         (f.nullable ? " or null" : "");
 }
 
 [[noreturn]] void fail(const FieldSpec& f, const std::string& got) {
@@ -163,8 +176,19 @@ const FieldSpec* find_field(std::string_view name) {
   return nullptr;
 }
 
+nlohmann::json field_value(const Parameters& p, const FieldSpec& f) {
+  nlohmann::json j;
+  std::visit([&](auto m) { j = p.*m; }, f.member);
+  if (f.nullable && j.is_number() && std::isnan(j.get<double>())) return nullptr;
+  return j;
+}
+
 void set_field(Parameters& p, std::string_view name, const nlohmann::json& value) {
   const FieldSpec& f = require_field(name);
+  if (f.nullable && value.is_null()) {
+    p.*std::get<double P::*>(f.member) = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   if (auto m = std::get_if<std::string P::*>(&f.member)) {
     if (!value.is_string()) fail(f, value.dump());
     const auto s = value.get<std::string>();
@@ -183,6 +207,10 @@ void set_field_from_string(Parameters& p, std::string_view name, std::string_vie
   const FieldSpec& f = require_field(name);
   if (std::holds_alternative<std::string P::*>(f.member)) {
     set_field(p, name, nlohmann::json(std::string(text)));
+    return;
+  }
+  if (f.nullable && text == "null") {
+    set_field(p, name, nullptr);
     return;
   }
   double v = 0;
@@ -207,7 +235,7 @@ Parameters parameters_from_json(const nlohmann::json& j, const std::vector<std::
 nlohmann::json to_json(const Parameters& p) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& f : parameter_fields()) {
-    std::visit([&](auto m) { j[std::string(f.name)] = p.*m; }, f.member);
+    j[std::string(f.name)] = field_value(p, f);
   }
   return j;
 }
@@ -238,6 +266,16 @@ void validate(const Parameters& p) {
                                          " particles, the limit is " +
                                          format_number(kMaxParticlesPerJob) +
                                          " (reduce width_mm/height_mm or raise d_min_mm)");
+  if (p.cavitation == "on" && p.saturation > 0) {
+    const double p_cav = std::isnan(p.cavitation_pressure_mpa)
+                             ? saturation_pressure(p.temperature_k) * 1e-6
+                             : p.cavitation_pressure_mpa;
+    if (!(p.initial_pressure_mpa > p_cav))
+      throw ParameterError("initial_pressure_mpa",
+                           "initial_pressure_mpa must be above the cavitation pressure (" +
+                               format_number(p_cav) + " MPa) when cavitation is on, got " +
+                               format_number(p.initial_pressure_mpa));
+  }
   if (p.aperture_h_inf_m > p.aperture_h0_m)
     throw ParameterError("aperture_h_inf_m", "aperture_h_inf_m must not exceed aperture_h0_m (" +
                                                  format_number(p.aperture_h0_m) + "), got " +
@@ -251,7 +289,11 @@ nlohmann::json parameters_schema() {
     nlohmann::json s;
     s["description"] = std::string(f.description) +
                        (f.unit.empty() || f.unit == "-" ? "" : " [" + std::string(f.unit) + "]");
-    std::visit([&](auto m) { s["default"] = defaults.*m; }, f.member);
+    s["default"] = field_value(defaults, f);
+    if (f.nullable) {
+      s["nullable"] = true;
+      s["description"] = s["description"].get<std::string>() + "; null: " + std::string(f.unset);
+    }
     if (!f.choices.empty()) {
       s["type"] = "string";
       for (auto c : f.choices) s["enum"].push_back(std::string(c));
@@ -318,6 +360,9 @@ ModelParameters to_model(const Parameters& p) {
   fl.min_cell_volume_fraction = p.min_cell_volume_fraction;
   fl.geometry_update_distance = p.geometry_update_distance_mm * 1e-3;
   fl.max_sub_steps = p.max_fluid_sub_steps;
+  fl.liquid_eos = p.liquid_eos == "tait" ? LiquidEosKind::tait : LiquidEosKind::peng_robinson;
+  fl.cavitation = p.cavitation == "on";
+  fl.cavitation_pressure = p.cavitation_pressure_mpa * 1e6;  // NaN stays NaN
   return m;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -62,6 +63,11 @@ struct Parameters {
   double fluid_time_step_safety = 0.5;         // fraction of the explicit fluid stability limit
   double min_cell_volume_fraction = 0.1;       // pores below this x mean pore void merge into a cell
   double geometry_update_distance_mm = 1e-4;   // exact pore geometry after this much deformation
+  std::string liquid_eos = "peng_robinson";    // peng_robinson (the paper) | tait
+  std::string cavitation = "on";               // on | off (no phase change, the paper's model)
+  // Pressure at which pore water cavitates; NaN (JSON null): the saturation vapour pressure
+  // of water at temperature_k. Below it (even negative): a tensile limit.
+  double cavitation_pressure_mpa = std::numeric_limits<double>::quiet_NaN();
   std::int64_t max_fluid_sub_steps = 10000;    // per fluid advance; beyond it the run fails
 
   // Permeability test (section 3)
@@ -90,7 +96,14 @@ struct FieldSpec {
   double min = 0.0;        // inclusive range for numbers
   double max = 0.0;
   std::vector<std::string_view> choices;  // allowed values for strings
+  // A number that may be left unset (JSON null, NaN in Parameters): `unset` says what
+  // applies then.
+  bool nullable = false;
+  std::string_view unset;
 };
+
+// The field's value as JSON (null for an unset nullable number).
+nlohmann::json field_value(const Parameters& p, const FieldSpec& f);
 
 // All fields, in display order.
 const std::vector<FieldSpec>& parameter_fields();

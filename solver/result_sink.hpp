@@ -42,9 +42,11 @@ struct CurvePoint {
   double mean_pressure = 0;        // volume-weighted mean pore pressure [Pa]
   double mean_fluid_speed = 0;     // mean channel speed [m/s]
   double max_fluid_speed = 0;      // [m/s]
-  double liquid_mass = 0;          // [kg] per unit depth... per specimen (unit third dimension)
-  double gas_mass = 0;             // [kg]
+  double liquid_mass = 0;          // liquid water [kg] (specimen, unit third dimension)
+  double gas_mass = 0;             // air [kg]
   double mean_liquid_fraction = 0; // volume-weighted [-]
+  double vapour_mass = 0;          // water vapour from cavitation [kg]
+  double vapour_fraction = 0;      // share of the pore volume holding vapour [-]
 };
 
 struct BondBreak {
@@ -61,6 +63,7 @@ struct FluidSnapshot {
   std::vector<double> pore_x, pore_y;                // centroid [m]
   std::vector<double> pressure;                      // [Pa]
   std::vector<double> liquid_fraction;               // [-]
+  std::vector<double> vapour_fraction;               // share of the pore's volume [-]
   std::vector<double> velocity_x, velocity_y;        // pore fluid velocity [m/s]
   std::vector<double> volume;                        // void area x unit depth [m3]
   std::vector<std::int32_t> channel_pore_a, channel_pore_b;
@@ -100,7 +103,12 @@ struct Summary {
   // Fluid figures (zero when dry).
   double mean_pressure_max = 0, mean_pressure_min = 0;  // [Pa]
   double mean_fluid_speed_max = 0, max_fluid_speed_at_peak = 0;  // [m/s]
-  double liquid_mass_drift_rel = 0, gas_mass_drift_rel = 0;
+  // Relative drift of the water (liquid plus vapour; liquid_mass_drift_rel is the same
+  // figure under its first name) and of the air.
+  double liquid_mass_drift_rel = 0, gas_mass_drift_rel = 0, water_mass_drift_rel = 0;
+  // Cavitation: the largest share of the pore volume holding vapour, and the largest vapour
+  // mass over the initial water mass, over the run [-].
+  double cavitated_fraction_max = 0, vapour_mass_max_rel = 0;
   std::int64_t remeshes = 0;
   double time_dem = 0, time_fluid = 0, time_remesh = 0;  // [s] wall split
   nlohmann::json extra = nlohmann::json::object();  // anything else worth keeping

@@ -299,6 +299,8 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
       c.liquid_mass = ft.liquid_mass;
       c.gas_mass = ft.gas_mass;
       c.mean_liquid_fraction = ft.mean_liquid_fraction;
+      c.vapour_mass = ft.vapour_mass;
+      c.vapour_fraction = ft.vapour_fraction;
     }
     return c;
   };
@@ -483,15 +485,18 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     s.mean_pressure_min = mean_pressure_min;
     s.mean_fluid_speed_max = mean_speed_max;
     s.max_fluid_speed_at_peak = peak_copy.fluid_totals.max_fluid_speed;
-    s.liquid_mass_drift_rel = initial_totals.liquid_mass > 0
-                                  ? (end.liquid_mass - initial_totals.liquid_mass) / initial_totals.liquid_mass
-                                  : 0.0;
+    const double water0 = initial_totals.water_mass;
+    s.water_mass_drift_rel = water0 > 0 ? (end.water_mass - water0) / water0 : 0.0;
+    s.liquid_mass_drift_rel = s.water_mass_drift_rel;
+    s.cavitated_fraction_max = st.max_vapour_fraction;
+    s.vapour_mass_max_rel = water0 > 0 ? st.max_vapour_mass / water0 : 0.0;
     s.gas_mass_drift_rel =
         initial_totals.gas_mass > 0 ? (end.gas_mass - initial_totals.gas_mass) / initial_totals.gas_mass : 0.0;
     s.remeshes = st.remeshes;
     s.time_fluid = st.time_fluid;
     s.time_remesh = st.time_remesh;
     s.extra["fluid_steps"] = st.fluid_steps;
+    s.extra["min_pore_pressure_mpa"] = st.min_pressure * 1e-6;
     s.extra["fluid_advance_every_dem_steps"] = fluid_every;
     s.extra["pores"] = st.pores;
     s.extra["channels"] = st.channels;

@@ -90,12 +90,13 @@ std::string parameter_help() {
       s << "\n  " << group << ":\n";
     }
     std::ostringstream def;
-    std::visit([&](auto m) { def << defaults.*m; }, f.member);
+    if (f.nullable && field_value(defaults, f).is_null()) def << "null (" << f.unset << ")";
+    else std::visit([&](auto m) { def << defaults.*m; }, f.member);
     std::ostringstream range;
     if (!f.choices.empty()) {
       for (std::size_t i = 0; i < f.choices.size(); ++i) range << (i ? "|" : "") << f.choices[i];
     } else {
-      range << "[" << f.min << ", " << f.max << "]";
+      range << "[" << f.min << ", " << f.max << "]" << (f.nullable ? " or null" : "");
     }
     std::string unit = (f.unit.empty() || f.unit == "-") ? "" : " " + std::string(f.unit);
     s << "    --" << f.name << " VALUE" << std::string(f.name.size() < 30 ? 30 - f.name.size() : 1, ' ')

@@ -114,7 +114,7 @@ struct PoreFluid::State {
   FluidStatistics stats;
 
   State(const FluidParameters& p, double w, double h, double t)
-      : params(p), eos(p.temperature), mu{p.liquid_viscosity, p.gas_viscosity},
+      : params(p), eos(PhaseModel{p.temperature, p.liquid_eos, p.cavitation, p.cavitation_pressure}), mu{p.liquid_viscosity, p.gas_viscosity},
         law(ApertureLaw::from(p)), width(w), height(h), thickness(t) {
     if (p.boundary == FluidBoundary::drained)
       side_pressure = {p.initial_pressure, p.initial_pressure, p.initial_pressure, p.initial_pressure};
@@ -260,8 +260,8 @@ struct PoreFluid::State {
     for (std::size_t p = 0; p < np; ++p) {
       const auto c = pore_cell[p];
       fresh.volume[c] += geom.volume[p];
-      fresh.liquid_mass[c] += pore_liquid[p];
-      fresh.gas_mass[c] += pore_gas[p];
+      fresh.water_mass[c] += pore_liquid[p];
+      fresh.air_mass[c] += pore_gas[p];
     }
     for (std::int32_t c = 0; c < ncells; ++c) {
       fresh.liquid_fraction[c] = params.saturation;
@@ -326,8 +326,8 @@ struct PoreFluid::State {
       if (m.empty()) continue;
       double vsum = 0;
       for (auto p : m) vsum += geom.volume[p];
-      const double ml = cells.liquid_mass[c] + cells.liquid_mass_carry[c];
-      const double mg = cells.gas_mass[c] + cells.gas_mass_carry[c];
+      const double ml = cells.water_mass[c] + cells.water_mass_carry[c];
+      const double mg = cells.air_mass[c] + cells.air_mass_carry[c];
       double gl = 0, gg = 0;
       for (std::size_t k = 0; k + 1 < m.size(); ++k) {
         const double w = vsum > 0 ? geom.volume[m[k]] / vsum : 1.0 / static_cast<double>(m.size());
@@ -379,6 +379,35 @@ struct PoreFluid::State {
       shear[k] = wall_shear_stress(aperture[k], pi - pj, geom.length[k]);
     }
     add_shear_forces(net, pc, geom, shear, thickness, out);
+  }
+
+  void track_extremes() {
+    double p_min = std::numeric_limits<double>::infinity(), vapour = 0, vapour_volume_sum = 0, v_sum = 0;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      p_min = std::min(p_min, cells.pressure[c]);
+      vapour += cells.vapour_mass[c];
+      if (cells.vapour_mass[c] > 0) vapour_volume_sum += vapour_volume(c);
+      v_sum += cells.volume[c];
+    }
+    if (!tracked_) stats.min_pressure = p_min;
+    stats.min_pressure = std::min(stats.min_pressure, p_min);
+    stats.max_vapour_mass = std::max(stats.max_vapour_mass, vapour);
+    if (v_sum > 0) stats.max_vapour_fraction = std::max(stats.max_vapour_fraction, vapour_volume_sum / v_sum);
+    tracked_ = true;
+  }
+  bool tracked_ = false;
+
+  // Volume of the cell's vapour [m3]: the gas volume's vapour share, by volume at the
+  // cavity's pressure (vapour and air at one pressure fill volumes in proportion to m / rho).
+  double vapour_volume(std::size_t c) const {
+    const double mv = cells.vapour_mass[c];
+    if (!(mv > 0)) return 0.0;
+    const double gas_volume = (1.0 - cells.liquid_fraction[c]) * cells.volume[c];
+    const double ma = cells.air_mass[c];
+    if (!(ma > 0)) return gas_volume;
+    const auto& cav = eos.cavitation;
+    const double vv = mv / cav.vapour_density, va = ma / cav.air_density;
+    return gas_volume * vv / (vv + va);
   }
 
   void cell_volumes(std::vector<double>& v) const {
@@ -454,6 +483,7 @@ struct PoreFluid::State {
             "(its volume shrank faster than the fluid could flow out); advance the fluid more "
             "often or reduce remesh_distance");
     stats.last_sub_step = last_h;
+    track_extremes();
     compute_forces(pc);
     stats.time_fluid += seconds_since(t0);
   }
@@ -514,23 +544,27 @@ void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, 
 FluidTotals PoreFluid::totals() const {
   const auto& s = *state_;
   FluidTotals t;
-  double vsum = 0, liquid_carry = 0, gas_carry = 0;
+  double vsum = 0, water_carry = 0, air_carry = 0, vapour_volume = 0;
   for (std::size_t c = 0; c < s.cells.size(); ++c) {
     const double v = s.cells.volume[c];
-    t.liquid_mass += s.cells.liquid_mass[c];
-    t.gas_mass += s.cells.gas_mass[c];
-    liquid_carry += s.cells.liquid_mass_carry[c];
-    gas_carry += s.cells.gas_mass_carry[c];
+    t.water_mass += s.cells.water_mass[c];
+    t.gas_mass += s.cells.air_mass[c];
+    t.vapour_mass += s.cells.vapour_mass[c];
+    water_carry += s.cells.water_mass_carry[c];
+    air_carry += s.cells.air_mass_carry[c];
     if (!(v > 0)) continue;
     vsum += v;
     t.mean_pressure += v * s.cells.pressure[c];
     t.mean_liquid_fraction += v * s.cells.liquid_fraction[c];
+    vapour_volume += s.vapour_volume(c);
   }
-  t.liquid_mass += liquid_carry;
-  t.gas_mass += gas_carry;
+  t.water_mass += water_carry;
+  t.gas_mass += air_carry;
+  t.liquid_mass = t.water_mass - t.vapour_mass;
   if (vsum > 0) {
     t.mean_pressure /= vsum;
     t.mean_liquid_fraction /= vsum;
+    t.vapour_fraction = vapour_volume / vsum;
   }
   double speed_sum = 0;
   for (std::size_t c = 0; c < s.channels.size(); ++c) {
@@ -554,6 +588,7 @@ FluidSnapshot PoreFluid::snapshot() const {
   out.pore_y = s.geom.centroid_y;
   out.pressure.resize(np);
   out.liquid_fraction.resize(np);
+  out.vapour_fraction.resize(np);
   out.velocity_x.assign(np, 0.0);
   out.velocity_y.assign(np, 0.0);
   out.volume = s.geom.volume;
@@ -563,8 +598,10 @@ FluidSnapshot PoreFluid::snapshot() const {
     out.pore_a[p] = s.net.face_a[f];
     out.pore_b[p] = s.net.face_b[f];
     out.pore_c[p] = s.net.face_c[f];
-    out.pressure[p] = s.cells.pressure[s.pore_cell[p]];
-    out.liquid_fraction[p] = s.cells.liquid_fraction[s.pore_cell[p]];
+    const auto c = s.pore_cell[p];
+    out.pressure[p] = s.cells.pressure[c];
+    out.liquid_fraction[p] = s.cells.liquid_fraction[c];
+    out.vapour_fraction[p] = s.cells.volume[c] > 0 ? s.vapour_volume(c) / s.cells.volume[c] : 0.0;
   }
   const std::size_t nc = s.net.channel_edge.size();
   out.channel_pore_a.resize(nc);
@@ -605,8 +642,8 @@ FluidStatistics PoreFluid::statistics() const {
   st.min_liquid_fraction = std::numeric_limits<double>::infinity();
   st.max_liquid_fraction = -std::numeric_limits<double>::infinity();
   for (std::size_t c = 0; c < s.cells.size(); ++c) {
-    st.min_phase_mass = std::min({st.min_phase_mass, s.cells.liquid_mass[c] + s.cells.liquid_mass_carry[c],
-                                  s.cells.gas_mass[c] + s.cells.gas_mass_carry[c]});
+    st.min_phase_mass = std::min({st.min_phase_mass, s.cells.water_mass[c] + s.cells.water_mass_carry[c],
+                                  s.cells.air_mass[c] + s.cells.air_mass_carry[c]});
     st.min_liquid_fraction = std::min(st.min_liquid_fraction, s.cells.liquid_fraction[c]);
     st.max_liquid_fraction = std::max(st.max_liquid_fraction, s.cells.liquid_fraction[c]);
   }
@@ -634,8 +671,8 @@ SideFlow PoreFluid::side_flow(BoundarySide side) const {
     const bool ia = on_side[a] && s.cells.held[a], ib = on_side[b] && s.cells.held[b];
     if (ia == ib) continue;
     const double sign = ia ? 1.0 : -1.0;  // from the side into the rest
-    f.liquid_mass += sign * s.channels.liquid_mass_flow[c];
-    f.gas_mass += sign * s.channels.gas_mass_flow[c];
+    f.liquid_mass += sign * s.channels.water_mass_flow[c];
+    f.gas_mass += sign * s.channels.air_mass_flow[c];
     f.liquid_volume += sign * s.channels.liquid_flow[c];
     f.gas_volume += sign * s.channels.gas_flow[c];
   }

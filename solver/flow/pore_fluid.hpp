@@ -43,9 +43,12 @@ struct FluidTotals {
   double mean_pressure = 0;         // pore-volume-weighted [Pa]
   double mean_fluid_speed = 0;      // mean over channels of |flow speed| [m/s]
   double max_fluid_speed = 0;       // [m/s]
-  double liquid_mass = 0;           // [kg] (unit third dimension)
-  double gas_mass = 0;              // [kg]
+  double water_mass = 0;            // liquid plus vapour [kg] (unit third dimension)
+  double liquid_mass = 0;           // [kg]
+  double vapour_mass = 0;           // [kg]
+  double gas_mass = 0;              // air [kg]
   double mean_liquid_fraction = 0;  // pore-volume-weighted [-]
+  double vapour_fraction = 0;       // share of the pore volume holding vapour [-]
 };
 
 struct FluidStatistics {
@@ -59,8 +62,11 @@ struct FluidStatistics {
   std::int64_t pores = 0, cells = 0, channels = 0, trimmed_faces = 0, hidden_particles = 0;
   double stable_time_step = 0;  // explicit limit at the end of the last advance [s]
   double last_sub_step = 0;     // sub-step used in the last advance [s]
-  // Mass put in (negative: taken out) by held boundary pores, per phase [kg].
+  // Mass put in (negative: taken out) by held boundary pores: water, air [kg].
   double held_liquid_added = 0, held_gas_added = 0;
+  // Over every advance so far: the lowest cell pressure [Pa], the largest share of the pore
+  // volume holding vapour [-] and the largest vapour mass [kg].
+  double min_pressure = 0, max_vapour_fraction = 0, max_vapour_mass = 0;
   // Smallest mass of either phase in any cell, and the liquid fraction's range [kg], [-].
   double min_phase_mass = 0, min_liquid_fraction = 0, max_liquid_fraction = 0;
 };
@@ -71,7 +77,7 @@ enum class BoundarySide : std::uint8_t { left = 0, right = 1, bottom = 2, top = 
 
 // Flow from the held pores of one side into the rest of the network (last step).
 struct SideFlow {
-  double liquid_mass = 0, gas_mass = 0;      // [kg/s]
+  double liquid_mass = 0, gas_mass = 0;      // water, air [kg/s]
   double liquid_volume = 0, gas_volume = 0;  // [m3/s]
   std::int64_t pores = 0;                    // pores on that side
 };

@@ -4,21 +4,44 @@
 #include <cmath>
 #include <limits>
 
+#include <stdexcept>
+#include <string>
+
 #include "flow/monotone_root.hpp"
+#include "flow/water_vapour.hpp"
 #include "flow/two_layer_channel.hpp"
 
 namespace porodem {
 
+PhaseEos::PhaseEos(const PhaseModel& m)
+    : liquid(m.liquid_eos, m.temperature), gas(kAir, m.temperature, EosBranch::vapour),
+      vapour(kWater, m.temperature, EosBranch::vapour) {
+  if (!m.cavitation) return;
+  auto& c = cavitation;
+  c.enabled = true;
+  const double p_sat = saturation_pressure(m.temperature);
+  c.pressure = std::isnan(m.cavitation_pressure) ? p_sat : m.cavitation_pressure;
+  if (!(c.pressure > liquid.min_pressure()))
+    throw std::invalid_argument("cavitation pressure is below the liquid's tensile end (" +
+                                std::to_string(liquid.min_pressure()) + " Pa)");
+  c.gas_pressure = std::max(c.pressure, p_sat);
+  c.liquid_density = liquid.density(c.pressure);
+  c.vapour_density = vapour.density(c.gas_pressure);
+  c.air_density = gas.density(c.gas_pressure);
+  c.liquid_compliance = 1.0 / liquid.bulk_modulus(c.liquid_density);
+}
+
 void FluidCells::resize(std::size_t n) {
   volume.resize(n);
-  liquid_mass.resize(n);
-  gas_mass.resize(n);
-  liquid_mass_carry.resize(n, 0.0);
-  gas_mass_carry.resize(n, 0.0);
+  water_mass.resize(n);
+  air_mass.resize(n);
+  water_mass_carry.resize(n, 0.0);
+  air_mass_carry.resize(n, 0.0);
   liquid_fraction.resize(n);
   pressure.resize(n);
   liquid_density.resize(n);
   gas_density.resize(n);
+  vapour_mass.resize(n, 0.0);
   compliance.resize(n, 0.0);
   held.resize(n, 0);
   held_pressure.resize(n, 0.0);
@@ -31,8 +54,8 @@ void FluidChannels::resize(std::size_t n) {
   aperture.resize(n);
   liquid_flow.resize(n);
   gas_flow.resize(n);
-  liquid_mass_flow.resize(n);
-  gas_mass_flow.resize(n);
+  water_mass_flow.resize(n);
+  air_mass_flow.resize(n);
   conductance.resize(n);
   liquid_conductance.resize(n);
   gas_conductance.resize(n);
@@ -46,7 +69,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // P on the branch, guarded at its ends: +inf at (or past) the dense end, the branch
 // minimum below its light end.
-void branch_pressure(const PengRobinson& eos, double rho, double& p, double& dp) {
+template <class Branch>
+void branch_pressure(const Branch& eos, double rho, double& p, double& dp) {
   if (rho >= eos.max_density()) {
     p = kInf;
     dp = kInf;
@@ -69,10 +93,11 @@ double branch_compliance(double rho, double dp) {
   return dp > 0 ? 1.0 / (rho * dp) : kInf;
 }
 
-}  // namespace
-
-CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, double v,
-                                     double alpha_guess) {
+// B23 + B10 for two phases on the branches `first` (the volume fraction alpha) and
+// `second`: the liquid and air, or (all water evaporated) the vapour and air.
+template <class First, class Second>
+CellEquilibrium two_phase_state(const First& first, const Second& second, double mq, double mp,
+                                double v, double alpha_guess) {
   CellEquilibrium s;
   if (!(v > 0)) {
     s.liquid_fraction = std::clamp(alpha_guess, 0.0, 1.0);
@@ -89,7 +114,7 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
   if (mp <= 0) {
     s.liquid_fraction = 1;
     s.liquid_density = mq / v;
-    branch_pressure(eos.liquid, std::min(s.liquid_density, eos.liquid.max_density() * (1 - 1e-15)), p, dp);
+    branch_pressure(first, std::min(s.liquid_density, first.max_density() * (1 - 1e-15)), p, dp);
     s.pressure = p;
     s.compliance = branch_compliance(s.liquid_density, dp);
     s.gas_density = 0;  // absent: the caller keeps its last value (never sent, see limiter)
@@ -98,7 +123,7 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
   if (mq <= 0) {
     s.liquid_fraction = 0;
     s.gas_density = mp / v;
-    branch_pressure(eos.gas, std::min(s.gas_density, eos.gas.max_density() * (1 - 1e-15)), p, dp);
+    branch_pressure(second, std::min(s.gas_density, second.max_density() * (1 - 1e-15)), p, dp);
     s.pressure = p;
     s.compliance = branch_compliance(s.gas_density, dp);
     s.liquid_density = 0;
@@ -106,14 +131,14 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
   }
   // Bracket: liquid density below its maximum, gas density below its maximum, liquid
   // density above its branch minimum.
-  const double lo = mq / (eos.liquid.max_density() * v);
-  double hi = 1.0 - mp / (eos.gas.max_density() * v);
-  if (eos.liquid.min_density() > 0) hi = std::min(hi, mq / (eos.liquid.min_density() * v));
+  const double lo = mq / (first.max_density() * v);
+  double hi = 1.0 - mp / (second.max_density() * v);
+  if (first.min_density() > 0) hi = std::min(hi, mq / (first.min_density() * v));
   auto f = [&](double a, double& fv, double& dv) {
     double pq = 0, dq = 0, pp = 0, dpp = 0;
     const double rq = mq / (a * v), rp = mp / ((1.0 - a) * v);
-    branch_pressure(eos.liquid, rq, pq, dq);
-    branch_pressure(eos.gas, rp, pp, dpp);
+    branch_pressure(first, rq, pq, dq);
+    branch_pressure(second, rp, pp, dpp);
     if (pq == kInf) {
       fv = kInf;
       dv = -kInf;
@@ -130,11 +155,11 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
   if (!(hi > lo)) {
     // Both phases compressed to their dense limits: no state fits the volume. Split the
     // volume in proportion to the phases' densest volumes and report the divergent pressure.
-    const double vq = mq / eos.liquid.max_density(), vp = mp / eos.gas.max_density();
+    const double vq = mq / first.max_density(), vp = mp / second.max_density();
     s.liquid_fraction = vq / (vq + vp);
     s.pressure = kInf;
-    s.liquid_density = eos.liquid.max_density();
-    s.gas_density = eos.gas.max_density();
+    s.liquid_density = first.max_density();
+    s.gas_density = second.max_density();
     return s;
   }
   // Relative resolution in alpha: P_q moves by K_q / alpha per unit alpha.
@@ -164,15 +189,56 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
   s.iterations = iterations;
   s.liquid_density = mq / (s.liquid_fraction * v);
   s.gas_density = mp / ((1.0 - s.liquid_fraction) * v);
-  branch_pressure(eos.liquid, s.liquid_density, p, dp);
+  branch_pressure(first, s.liquid_density, p, dp);
   s.pressure = p;
   double pg = 0, dg = 0;
-  branch_pressure(eos.gas, s.gas_density, pg, dg);
+  branch_pressure(second, s.gas_density, pg, dg);
   // Wood's mixture: the phases' compliances add by volume.
   const double aq = s.liquid_fraction, ap = 1.0 - s.liquid_fraction;
   s.compliance = (aq > 0 ? aq * branch_compliance(s.liquid_density, dp) : 0.0) +
                  (ap > 0 ? ap * branch_compliance(s.gas_density, dg) : 0.0);
   return s;
+}
+
+}  // namespace
+
+CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, double v,
+                                     double alpha_guess) {
+  return two_phase_state(eos.liquid, eos.gas, mq, mp, v, alpha_guess);
+}
+
+CellEquilibrium cell_state(const PhaseEos& eos, double water, double air, double v,
+                           double alpha_guess) {
+  CellEquilibrium s = equal_pressure_state(eos, water, air, v, alpha_guess);
+  const Cavitation& cav = eos.cavitation;
+  if (!cav.enabled || !(v > 0) || !(water > 0) || s.pressure >= cav.pressure) return s;
+  const double rq = cav.liquid_density, rv = cav.vapour_density, ra = cav.air_density;
+  const double vapour =
+      std::max(0.0, (v - water / rq - air / ra) / (1.0 / rv - 1.0 / rq));
+  if (vapour < water) {
+    // Liquid and vapour at p_cav, air beside the vapour at the cavity's gas pressure.
+    CellEquilibrium c;
+    c.pressure = cav.pressure;
+    c.vapour_mass = vapour;
+    c.liquid_density = rq;
+    c.liquid_fraction = std::clamp((water - vapour) / (rq * v), 0.0, 1.0);
+    const double gas_volume = (1.0 - c.liquid_fraction) * v;
+    c.gas_density = gas_volume > 0 ? (air + vapour) / gas_volume : rv;
+    const double air_volume = std::min(air / ra, gas_volume);
+    // The vapour volume counts as liquid (see the header).
+    c.compliance = (v - air_volume) / v * cav.liquid_compliance +
+                   (air_volume > 0 ? air_volume / v / eos.gas.bulk_modulus(ra) : 0.0);
+    return c;
+  }
+  // All the water is vapour: a gas of vapour (the "first" phase) and air, below p_cav.
+  CellEquilibrium g = two_phase_state(eos.vapour, eos.gas, water, air, v,
+                                      air > 0 ? std::clamp(alpha_guess, 0.01, 0.99) : 1.0);
+  g.vapour_mass = water;
+  g.gas_density = (water + air) / v;
+  g.liquid_density = rq;
+  g.liquid_fraction = 0;
+  g.compliance = cav.liquid_compliance;
+  return g;
 }
 
 void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch) {
@@ -193,8 +259,17 @@ void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels
     const std::int32_t up = grad >= 0 ? a : b;
     ch.liquid_flow[k] = qq;
     ch.gas_flow[k] = qp;
-    ch.liquid_mass_flow[k] = cells.liquid_density[up] * qq;
-    ch.gas_mass_flow[k] = cells.gas_density[up] * qp;
+    const double liquid = cells.liquid_density[up] * qq, gas = cells.gas_density[up] * qp;
+    const double vapour = cells.vapour_mass[up];
+    if (vapour > 0) {
+      // The gas layer carries the upstream cell's vapour and air in their proportion.
+      const double share = vapour / (vapour + cells.air_mass[up]);
+      ch.water_mass_flow[k] = liquid + gas * share;
+      ch.air_mass_flow[k] = gas * (1.0 - share);
+    } else {
+      ch.water_mass_flow[k] = liquid;
+      ch.air_mass_flow[k] = gas;
+    }
     ch.conductance[k] = (cq + cp) / ch.length[k];
   }
 }
@@ -217,7 +292,7 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
   s.out_liquid.assign(nc, 0.0);
   s.out_gas.assign(nc, 0.0);
   for (std::size_t k = 0; k < n; ++k) {
-    const double mq = ch.liquid_mass_flow[k] * dt, mp = ch.gas_mass_flow[k] * dt;
+    const double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
     s.out_liquid[mq >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mq);
     s.out_gas[mp >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mp);
   }
@@ -229,8 +304,8 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
   };
   // Held cells are reservoirs (reset right after): not limited.
   for (std::size_t i = 0; i < nc; ++i) {
-    s.out_liquid[i] = cells.held[i] ? 1.0 : factor(cells.liquid_mass[i], s.out_liquid[i]);
-    s.out_gas[i] = cells.held[i] ? 1.0 : factor(cells.gas_mass[i], s.out_gas[i]);
+    s.out_liquid[i] = cells.held[i] ? 1.0 : factor(cells.water_mass[i], s.out_liquid[i]);
+    s.out_gas[i] = cells.held[i] ? 1.0 : factor(cells.air_mass[i], s.out_gas[i]);
   }
   // Two-sum: hi + x = s + err exactly; err goes to the carry.
   auto add = [](double& hi, double& carry, double x) {
@@ -241,29 +316,30 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
   };
   for (std::size_t k = 0; k < n; ++k) {
     const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
-    double mq = ch.liquid_mass_flow[k] * dt, mp = ch.gas_mass_flow[k] * dt;
+    double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
     mq *= s.out_liquid[mq >= 0 ? a : b];
     mp *= s.out_gas[mp >= 0 ? a : b];
-    add(cells.liquid_mass[a], cells.liquid_mass_carry[a], -mq);
-    add(cells.liquid_mass[b], cells.liquid_mass_carry[b], mq);
-    add(cells.gas_mass[a], cells.gas_mass_carry[a], -mp);
-    add(cells.gas_mass[b], cells.gas_mass_carry[b], mp);
+    add(cells.water_mass[a], cells.water_mass_carry[a], -mq);
+    add(cells.water_mass[b], cells.water_mass_carry[b], mq);
+    add(cells.air_mass[a], cells.air_mass_carry[a], -mp);
+    add(cells.air_mass[b], cells.air_mass_carry[b], mp);
   }
   for (std::size_t i = 0; i < nc; ++i) {
     // Fold the carry back in (fast two-sum keeps what does not fit).
-    fold_carry(cells.liquid_mass[i], cells.liquid_mass_carry[i], cells.held[i]);
-    fold_carry(cells.gas_mass[i], cells.gas_mass_carry[i], cells.held[i]);
+    fold_carry(cells.water_mass[i], cells.water_mass_carry[i], cells.held[i]);
+    fold_carry(cells.air_mass[i], cells.air_mass_carry[i], cells.held[i]);
   }
 }
 
 void update_states(const PhaseEos& eos, FluidCells& cells) {
   const std::size_t n = cells.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const auto s = equal_pressure_state(eos, cells.liquid_mass[i], cells.gas_mass[i],
-                                        cells.volume[i], cells.liquid_fraction[i]);
+    const auto s = cell_state(eos, cells.water_mass[i], cells.air_mass[i], cells.volume[i],
+                              cells.liquid_fraction[i]);
     cells.liquid_fraction[i] = s.liquid_fraction;
     cells.pressure[i] = s.pressure;
     cells.compliance[i] = s.compliance;
+    cells.vapour_mass[i] = s.vapour_mass;
     if (s.liquid_density > 0) cells.liquid_density[i] = s.liquid_density;
     if (s.gas_density > 0) cells.gas_density[i] = s.gas_density;
   }
@@ -276,15 +352,16 @@ void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added
     const double rq = eos.liquid.density(p), rp = eos.gas.density(p);
     const double a = cells.liquid_fraction[i];
     const double mq = a * rq * cells.volume[i], mp = (1.0 - a) * rp * cells.volume[i];
-    liquid_added += (mq - cells.liquid_mass[i]) - cells.liquid_mass_carry[i];
-    gas_added += (mp - cells.gas_mass[i]) - cells.gas_mass_carry[i];
-    cells.liquid_mass[i] = mq;
-    cells.gas_mass[i] = mp;
-    cells.liquid_mass_carry[i] = 0;
-    cells.gas_mass_carry[i] = 0;
+    liquid_added += (mq - cells.water_mass[i]) - cells.water_mass_carry[i];
+    gas_added += (mp - cells.air_mass[i]) - cells.air_mass_carry[i];
+    cells.water_mass[i] = mq;
+    cells.air_mass[i] = mp;
+    cells.water_mass_carry[i] = 0;
+    cells.air_mass_carry[i] = 0;
     cells.pressure[i] = p;
     cells.liquid_density[i] = rq;
     cells.gas_density[i] = rp;
+    cells.vapour_mass[i] = 0;  // a reservoir above p_cav holds no vapour
     cells.compliance[i] = a / eos.liquid.bulk_modulus(rq) + (1.0 - a) / eos.gas.bulk_modulus(rp);
   }
 }

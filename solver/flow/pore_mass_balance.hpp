@@ -30,15 +30,44 @@
 #include <cstdint>
 #include <vector>
 
+#include <limits>
+
+#include "flow/liquid_eos.hpp"
 #include "flow/peng_robinson.hpp"
 
 namespace porodem {
 
+// Cavitation (model-notes section 3): pore water that would be stretched below p_cav forms
+// vapour. Liquid and vapour coexist in a cell only at P = p_cav; the cavity holds saturated
+// vapour and any air at the gas pressure max(p_cav, p_sat) (equal to p_cav by default,
+// p_cav = p_sat). Densities at those pressures are fixed by T, so they are computed once.
+struct Cavitation {
+  bool enabled = false;
+  double pressure = 0;            // p_cav [Pa]
+  double gas_pressure = 0;        // max(p_cav, p_sat) [Pa]
+  double liquid_density = 0;      // liquid EOS at p_cav [kg/m3]
+  double vapour_density = 0;      // PR water, vapour branch, at gas_pressure [kg/m3]
+  double air_density = 0;         // PR air at gas_pressure [kg/m3]
+  double liquid_compliance = 0;   // 1 / K of the liquid at p_cav [1/Pa]
+};
+
+// What selects the fluid model, in SI: temperature [K], the liquid's EOS, cavitation on or
+// off, and p_cav [Pa] (NaN: the saturation pressure of water at T).
+struct PhaseModel {
+  double temperature = 293.15;
+  LiquidEosKind liquid_eos = LiquidEosKind::peng_robinson;
+  bool cavitation = false;
+  double cavitation_pressure = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct PhaseEos {
-  PengRobinson liquid;
-  PengRobinson gas;
-  explicit PhaseEos(double temperature)
-      : liquid(kWater, temperature, EosBranch::liquid), gas(kAir, temperature, EosBranch::vapour) {}
+  LiquidEos liquid;    // the liquid water (B10 or Tait)
+  PengRobinson gas;    // air (B10), the paper's gas
+  PengRobinson vapour; // water on PR's vapour branch: the vapour of a cavity
+  Cavitation cavitation;
+  // Throws std::invalid_argument when p_cav is outside the liquid branch.
+  explicit PhaseEos(const PhaseModel& model);
+  explicit PhaseEos(double temperature) : PhaseEos(PhaseModel{temperature}) {}
 };
 
 struct Viscosities {
@@ -46,16 +75,20 @@ struct Viscosities {
 };
 
 // One fluid cell per virtual pore (or per group of merged tiny pores). Structure of arrays.
+// The conserved masses are the water (liquid plus vapour) and the air; how the water splits
+// into liquid and vapour follows from the cell's state (update_states), as its pressure does.
 struct FluidCells {
   std::vector<double> volume;            // V [m3]
-  std::vector<double> liquid_mass, gas_mass;  // [kg]
+  std::vector<double> water_mass, air_mass;  // [kg]
   // Round-off carried by the mass updates (compensated summation): the exact mass is
-  // liquid_mass + liquid_mass_carry. A steady flux that changes a cell's mass by less than
-  // its last digit per step still accumulates, and each phase's total stays exact.
-  std::vector<double> liquid_mass_carry, gas_mass_carry;
-  std::vector<double> liquid_fraction;   // alpha_q [-]
+  // water_mass + water_mass_carry. A steady flux that changes a cell's mass by less than
+  // its last digit per step still accumulates, and each total stays exact.
+  std::vector<double> water_mass_carry, air_mass_carry;
+  std::vector<double> liquid_fraction;   // alpha_q: liquid volume / V [-]
   std::vector<double> pressure;          // [Pa]
-  std::vector<double> liquid_density, gas_density;  // [kg/m3] (EOS value at P if absent)
+  // Liquid and gas-phase (air plus vapour) densities [kg/m3] (EOS value at P if absent).
+  std::vector<double> liquid_density, gas_density;
+  std::vector<double> vapour_mass;       // the part of water_mass that is vapour [kg]
   std::vector<double> compliance;        // 1 / K_mix = alpha / K_q + (1 - alpha) / K_p [1/Pa]
   std::vector<std::uint8_t> held;        // 1: pressure held at held_pressure
   std::vector<double> held_pressure;     // [Pa]
@@ -68,9 +101,10 @@ struct FluidCells {
 struct FluidChannels {
   std::vector<std::int32_t> cell_a, cell_b;
   std::vector<double> length, aperture;  // [m]
-  // Outputs of channel_flows(), positive from a to b.
+  // Outputs of channel_flows(), positive from a to b: volume flows of the two layers, and
+  // the mass flows of water (the liquid layer plus the vapour in the gas layer) and of air.
   std::vector<double> liquid_flow, gas_flow;            // [m3/s]
-  std::vector<double> liquid_mass_flow, gas_mass_flow;  // [kg/s]
+  std::vector<double> water_mass_flow, air_mass_flow;   // [kg/s]
   std::vector<double> conductance;  // (c_q + c_p) / L [m3/(Pa s)]: for the stability limit
   // Two-layer conductances c_q, c_p [m3/(Pa s) x m] and the (aperture, alpha_f) they were
   // computed for: within an advance apertures are fixed and a saturated cell's alpha stays
@@ -83,13 +117,27 @@ struct FluidChannels {
 
 struct CellEquilibrium {
   double liquid_fraction = 0, pressure = 0, liquid_density = 0, gas_density = 0;
-  double compliance = 0;  // 1 / K_mix [1/Pa]
+  double vapour_mass = 0;  // [kg]
+  double compliance = 0;   // 1 / K_mix [1/Pa]
   int iterations = 0;
 };
 
-// B23 + B10 for one cell. alpha_guess: the previous value (warm start).
+// B23 + B10 for one cell of liquid and air, no phase change. alpha_guess: the previous value
+// (warm start).
 CellEquilibrium equal_pressure_state(const PhaseEos& eos, double liquid_mass, double gas_mass,
                                      double volume, double alpha_guess);
+
+// The state of a cell holding water_mass of water and air_mass of air in V: with cavitation
+// off (or when the all-liquid state is at or above p_cav) equal_pressure_state with all the
+// water liquid, so vapour condenses first on recompression. Below p_cav a cavity opens:
+// P = p_cav, the liquid at its density there and the vapour mass that fills the rest of V,
+//   m_v = (V - W / rho_q* - m_air / rho_air*) / (1 / rho_v* - 1 / rho_q*),
+// which keeps the water W = m_liquid + m_v exact. Once all the water is vapour the cell is a
+// gas of vapour and air (B23 with the vapour branch in place of the liquid), below p_cav.
+// The compliance of a cell holding vapour counts its vapour volume as liquid: a cavity
+// closes within a step, and the explicit limit must hold for the liquid it becomes.
+CellEquilibrium cell_state(const PhaseEos& eos, double water_mass, double air_mass, double volume,
+                           double alpha_guess);
 
 // Step 1.
 void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch);
@@ -99,7 +147,7 @@ struct MassBalanceScratch {
 };
 // Steps 2 and 3.
 void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s);
-// Step 5 for every cell (uses cells.volume as V^{n+1}).
+// Step 5 for every cell (cell_state; uses cells.volume as V^{n+1}).
 void update_states(const PhaseEos& eos, FluidCells& cells);
 // Step 6. Adds the mass put in (negative: taken out) to the two totals.
 void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added, double& gas_added);

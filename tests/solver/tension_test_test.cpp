@@ -255,8 +255,10 @@ TEST(TensionTest, WetRunCouplesThePoreFluid) {
   EXPECT_NEAR(s.curve.front().mean_pressure, p0, 1e-9 * p0);
   for (const auto& c : s.curve) {
     EXPECT_TRUE(std::isfinite(c.mean_pressure));
-    EXPECT_NEAR(c.liquid_mass, s.curve.front().liquid_mass, 1e-9 * s.curve.front().liquid_mass);
-    EXPECT_NEAR(c.mean_liquid_fraction, 1.0, 1e-6);
+    // Water in either phase is conserved; what is not liquid is vapour (no air here).
+    const double water0 = s.curve.front().liquid_mass + s.curve.front().vapour_mass;
+    EXPECT_NEAR(c.liquid_mass + c.vapour_mass, water0, 1e-9 * water0);
+    EXPECT_NEAR(c.mean_liquid_fraction + c.vapour_fraction, 1.0, 1e-6);
   }
   EXPECT_NE(s.curve.back().mean_pressure, p0);
   const Snapshot* initial = s.find("initial");

@@ -170,7 +170,7 @@ void sealed_jiggle_run(double saturation, double jiggle, int advances, std::uint
     const auto t = fluid.totals();
     const auto st = fluid.statistics();
     if (saturation > 0) {
-      ASSERT_NEAR(t.liquid_mass, t0.liquid_mass, tol * t0.liquid_mass) << "advance " << k;
+      ASSERT_NEAR(t.water_mass, t0.water_mass, tol * t0.water_mass) << "advance " << k;
     }
     if (saturation < 1) {
       ASSERT_NEAR(t.gas_mass, t0.gas_mass, tol * t0.gas_mass) << "advance " << k;

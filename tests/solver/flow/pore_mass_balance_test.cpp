@@ -66,8 +66,8 @@ struct TwoPores {
     const double ps[2] = {p1, p2}, vs[2] = {v1, v2}, as[2] = {alpha1, alpha2};
     for (int i = 0; i < 2; ++i) {
       cells.volume[i] = vs[i];
-      cells.liquid_mass[i] = as[i] * eos().liquid.density(ps[i]) * vs[i];
-      cells.gas_mass[i] = (1 - as[i]) * eos().gas.density(ps[i]) * vs[i];
+      cells.water_mass[i] = as[i] * eos().liquid.density(ps[i]) * vs[i];
+      cells.air_mass[i] = (1 - as[i]) * eos().gas.density(ps[i]) * vs[i];
       cells.liquid_fraction[i] = as[i];
       cells.liquid_density[i] = eos().liquid.density(ps[i]);
       cells.gas_density[i] = eos().gas.density(ps[i]);
@@ -114,7 +114,7 @@ TEST(PoreMassBalance, TwoPoresRelaxExponentially) {
   const double c = poiseuille_conductance(h, mu.liquid) / l;
   const double tau = 1.0 / (c * k * (1 / v1 + 1 / v2));
   const double dt = tau / ref.at("relaxation_steps_per_tau");
-  const double m0 = s.cells.liquid_mass[0] + s.cells.liquid_mass[1];
+  const double m0 = s.cells.water_mass[0] + s.cells.water_mass[1];
   const double dp_start = s.cells.pressure[0] - s.cells.pressure[1];
   MassBalanceScratch scratch;
   channel_flows(mu, s.cells, s.ch);
@@ -133,8 +133,8 @@ TEST(PoreMassBalance, TwoPoresRelaxExponentially) {
     EXPECT_NEAR(dp / dp_start, std::exp(-t / tau), ref.at("relaxation_relative_tolerance") * std::exp(-t / tau))
         << "t / tau = " << t / tau;
   }
-  const double m1 = s.cells.liquid_mass[0] + s.cells.liquid_mass[1] + s.cells.liquid_mass_carry[0] +
-                    s.cells.liquid_mass_carry[1];
+  const double m1 = s.cells.water_mass[0] + s.cells.water_mass[1] + s.cells.water_mass_carry[0] +
+                    s.cells.water_mass_carry[1];
   EXPECT_NEAR(m1, m0, 1e-15 * m0);
   // Mean pressure: volume-weighted, unchanged in the linear regime.
   EXPECT_NEAR((v1 * s.cells.pressure[0] + v2 * s.cells.pressure[1]) / (v1 + v2),
@@ -147,17 +147,17 @@ TEST(PoreMassBalance, OutflowLimitKeepsMassesNonNegative) {
   TwoPores s(1e-9, 1e-7, 3e5, 1e5, 0.01, 0.99, 5e-5, 1e-4);
   const Viscosities mu;
   MassBalanceScratch scratch;
-  const double mq = s.cells.liquid_mass[0] + s.cells.liquid_mass[1];
-  const double mp = s.cells.gas_mass[0] + s.cells.gas_mass[1];
+  const double mq = s.cells.water_mass[0] + s.cells.water_mass[1];
+  const double mp = s.cells.air_mass[0] + s.cells.air_mass[1];
   channel_flows(mu, s.cells, s.ch);
-  ASSERT_GT(s.ch.liquid_mass_flow[0] * 1e-3, s.cells.liquid_mass[0]);  // would overdraw
+  ASSERT_GT(s.ch.water_mass_flow[0] * 1e-3, s.cells.water_mass[0]);  // would overdraw
   update_masses(1e-3, s.cells, s.ch, scratch);
-  EXPECT_GE(s.cells.gas_mass[0] + s.cells.gas_mass_carry[0], 0.0);
-  EXPECT_GE(s.cells.liquid_mass[0] + s.cells.liquid_mass_carry[0], 0.0);
-  EXPECT_NEAR(s.cells.liquid_mass[0] + s.cells.liquid_mass[1] + s.cells.liquid_mass_carry[0] +
-                  s.cells.liquid_mass_carry[1], mq, 1e-15 * mq);
-  EXPECT_NEAR(s.cells.gas_mass[0] + s.cells.gas_mass[1] + s.cells.gas_mass_carry[0] +
-                  s.cells.gas_mass_carry[1], mp, 1e-15 * mp);
+  EXPECT_GE(s.cells.air_mass[0] + s.cells.air_mass_carry[0], 0.0);
+  EXPECT_GE(s.cells.water_mass[0] + s.cells.water_mass_carry[0], 0.0);
+  EXPECT_NEAR(s.cells.water_mass[0] + s.cells.water_mass[1] + s.cells.water_mass_carry[0] +
+                  s.cells.water_mass_carry[1], mq, 1e-15 * mq);
+  EXPECT_NEAR(s.cells.air_mass[0] + s.cells.air_mass[1] + s.cells.air_mass_carry[0] +
+                  s.cells.air_mass_carry[1], mp, 1e-15 * mp);
   update_states(eos(), s.cells);
   for (int i = 0; i < 2; ++i) {
     EXPECT_GE(s.cells.liquid_fraction[i], 0.0);
