@@ -497,6 +497,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     s.time_remesh = st.time_remesh;
     s.extra["fluid_steps"] = st.fluid_steps;
     s.extra["min_pore_pressure_mpa"] = st.min_pressure * 1e-6;
+    s.extra["remesh_pooled_cavities"] = st.pooled_cavities;
     s.extra["fluid_advance_every_dem_steps"] = fluid_every;
     s.extra["pores"] = st.pores;
     s.extra["channels"] = st.channels;

@@ -34,7 +34,7 @@ PermeabilityResult darcy_permeability(std::span<const double> x, std::span<const
   r.length = width;
   r.area = height * 1.0;
   double q_last = 0;
-  const double rho_mean = PhaseEos(fp.temperature).liquid.density(p0 + 0.5 * dp);
+  const double rho_mean = PhaseEos(PhaseModel{fp.temperature, fp.liquid_eos}).liquid.density(p0 + 0.5 * dp);
   auto last_report = std::chrono::steady_clock::now();
   while (true) {
     if (control.cancelled()) throw RunCancelled();

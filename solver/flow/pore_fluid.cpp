@@ -127,8 +127,8 @@ struct PoreFluid::State {
     ++stats.geometry_evaluations;
   }
 
-  void triangulate(const ParticleCoordinates& pc) {
-    net = build_pore_network(pc.x, pc.y, pc.radius);
+  void triangulate(const ParticleCoordinates& pc, const PoreNetwork* previous = nullptr) {
+    net = build_pore_network(pc.x, pc.y, pc.radius, previous);
     exact_geometry(pc);
     x_ref.assign(pc.x.begin(), pc.x.end());
     y_ref.assign(pc.y.begin(), pc.y.end());
@@ -347,11 +347,12 @@ struct PoreFluid::State {
     pore_masses(old_liquid, old_gas);
     const std::vector<double> old_volume(geom.volume);
     PoreNetwork old_net = std::move(net);
-    triangulate(pc);
+    triangulate(pc, &old_net);
     std::vector<double> new_liquid, new_gas;
     const auto report = transfer_pore_masses(old_net, old_liquid, old_gas, old_volume, net, pc,
                                              geom.volume, new_liquid, new_gas);
     stats.remeshed_pores += static_cast<std::int64_t>(report.vanished);
+    stats.pooled_cavities += static_cast<std::int64_t>(report.refilled);
     channels = FluidChannels{};
     channel_net.clear();
     update_apertures(pc, iv);

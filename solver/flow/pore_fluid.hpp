@@ -54,6 +54,7 @@ struct FluidTotals {
 struct FluidStatistics {
   std::int64_t remeshes = 0;
   std::int64_t remeshed_pores = 0;  // pores that vanished in remeshes (state carried over)
+  std::int64_t pooled_cavities = 0; // remesh cavities pooled with their neighbours (remesh.hpp)
   std::int64_t geometry_evaluations = 0;  // exact void-area and force-geometry evaluations
   std::int64_t fluid_steps = 0;
   double time_fluid = 0;   // wall seconds in the flow update

@@ -8,6 +8,8 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <cmath>
+#include <unordered_map>
 #include <deque>
 #include <stdexcept>
 #include <utility>
@@ -28,7 +30,7 @@ using BarePoint = Regular::Bare_point;
 }  // namespace
 
 PoreNetwork build_pore_network(std::span<const double> x, std::span<const double> y,
-                               std::span<const double> radius) {
+                               std::span<const double> radius, const PoreNetwork* previous) {
   const std::size_t n = x.size();
   if (y.size() != n || radius.size() != n)
     throw std::invalid_argument("build_pore_network: x, y and radius differ in length");
@@ -82,12 +84,33 @@ PoreNetwork build_pore_network(std::span<const double> x, std::span<const double
     }
   }
 
-  // Trimming: flood from the outside through open edges, within the hull layer.
-  auto open_edge = [&](std::int32_t a, std::int32_t b) {
+  // Open edges, with the hysteresis against the previous network's states.
+  auto pair_key = [](std::int32_t a, std::int32_t b) {
+    if (a > b) std::swap(a, b);
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+           static_cast<std::uint32_t>(b);
+  };
+  std::unordered_map<std::uint64_t, std::uint8_t> was_open;
+  if (previous) {
+    was_open.reserve(2 * previous->edges());
+    for (std::size_t e = 0; e < previous->edges() && e < previous->edge_open.size(); ++e)
+      was_open.emplace(pair_key(previous->edge_a[e], previous->edge_b[e]), previous->edge_open[e]);
+  }
+  net.edge_open.resize(net.edges());
+  for (std::size_t e = 0; e < net.edges(); ++e) {
+    const auto a = net.edge_a[e], b = net.edge_b[e];
     const double dx = x[a] - x[b], dy = y[a] - y[b];
     const double s = radius[a] + radius[b];
-    return dx * dx + dy * dy > s * s;
-  };
+    const auto it = was_open.find(pair_key(a, b));
+    if (it == was_open.end()) {
+      net.edge_open[e] = dx * dx + dy * dy > s * s;
+    } else {
+      const double margin = (it->second ? -1.0 : 1.0) * kOpenEdgeHysteresis * s;
+      net.edge_open[e] = std::sqrt(dx * dx + dy * dy) - s > margin;
+    }
+  }
+
+  // Trimming: flood from the outside through open edges, within the outer layer.
   // A face belongs to the outer layer when it has a particle on the hull, or when it is a
   // sliver: its orthogonal circle (the circle orthogonal to its three disks, weights R^2) is
   // larger than its largest disk. Nearly collinear boundary particles give stacked slivers
@@ -130,7 +153,7 @@ PoreNetwork build_pore_network(std::span<const double> x, std::span<const double
   for (std::size_t e = 0; e < net.edges(); ++e) {
     if (net.edge_right[e] >= 0) continue;
     const std::int32_t f = net.edge_left[e];
-    if (!trimmed[f] && open_edge(net.edge_a[e], net.edge_b[e]) && touches_hull(f)) {
+    if (!trimmed[f] && net.edge_open[e] && touches_hull(f)) {
       trimmed[f] = 1;
       queue.push_back(f);
     }
@@ -142,7 +165,7 @@ PoreNetwork build_pore_network(std::span<const double> x, std::span<const double
       const std::int32_t g = adjacency[3 * f + k];
       const std::int32_t e = adjacency_edge[3 * f + k];
       if (g < 0 || trimmed[g]) continue;
-      if (open_edge(net.edge_a[e], net.edge_b[e]) && touches_hull(g)) {
+      if (net.edge_open[e] && touches_hull(g)) {
         trimmed[g] = 1;
         queue.push_back(g);
       }

@@ -14,6 +14,12 @@
 // outer-layer condition keeps the flood at the boundary, so a chain of gaps cannot drain
 // the interior.
 //
+// Open-edge hysteresis: a pair whose circles nearly touch would flip between open and closed
+// with every small motion, and the face behind it would appear at one remesh and vanish at
+// the next. Given the previous network, a pair keeps its state until its gap
+// |c_a - c_b| - (R_a + R_b) has crossed the other side of a margin of
+// kOpenEdgeHysteresis (R_a + R_b); a pair new to the network is open when its gap is > 0.
+//
 // Topology only: coordinates change every step and the geometry (void areas, lengths,
 // apertures, forces) is evaluated from the current positions by pore_geometry.
 // CGAL is included only in virtual_pore_network.cpp.
@@ -39,6 +45,7 @@ struct PoreNetwork {
   std::vector<std::int32_t> edge_a, edge_b, edge_left, edge_right;
   std::vector<std::int32_t> channel_edge;  // edges with a pore on both sides
   std::vector<std::int32_t> outer_edge;    // edges with a pore on exactly one side
+  std::vector<std::uint8_t> edge_open;     // per edge: 1 open (the trimming rule's test)
 
   // Neighbours of each particle in the triangulation (CSR), with the edge to each.
   std::vector<std::int32_t> neighbour_offset, neighbours, neighbour_edge;
@@ -53,8 +60,12 @@ struct PoreNetwork {
   std::size_t edges() const { return edge_a.size(); }
 };
 
-// Triangulates the particles (x, y, radius: equal lengths, metres).
+inline constexpr double kOpenEdgeHysteresis = 0.01;  // [-], of R_a + R_b
+
+// Triangulates the particles (x, y, radius: equal lengths, metres). `previous`: the network
+// of the last triangulation (same particle numbering), for the open-edge hysteresis.
 PoreNetwork build_pore_network(std::span<const double> x, std::span<const double> y,
-                               std::span<const double> radius);
+                               std::span<const double> radius,
+                               const PoreNetwork* previous = nullptr);
 
 }  // namespace porodem

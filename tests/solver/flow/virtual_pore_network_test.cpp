@@ -158,5 +158,57 @@ TEST(VirtualPoreNetwork, NoKeptPoreIsASliverAlongTheBoundary) {
   }
 }
 
+// A boundary pair whose circles nearly touch keeps its open/closed state through small
+// motions (the face behind it does not appear at one remesh and vanish at the next), and
+// changes it once the gap has crossed the margin.
+TEST(VirtualPoreNetwork, NearlyTouchingBoundaryPairKeepsItsStateWithinTheMargin) {
+  auto p = small_packing(4);
+  const auto net0 = build_pore_network(p.x, p.y, p.radius);
+  // An open hull edge: the face behind it is trimmed because of it.
+  std::int32_t a = -1, b = -1;
+  for (std::size_t e = 0; e < net0.edges() && a < 0; ++e)
+    if (net0.edge_right[e] < 0 && net0.edge_open[e] && net0.face_pore[net0.edge_left[e]] < 0) {
+      a = net0.edge_a[e];
+      b = net0.edge_b[e];
+    }
+  ASSERT_GE(a, 0);
+  const double s = p.radius[a] + p.radius[b];
+  const double ux0 = p.x[b] - p.x[a], uy0 = p.y[b] - p.y[a], d0 = std::hypot(ux0, uy0);
+  auto set_gap = [&](double gap) {
+    p.x[b] = p.x[a] + ux0 / d0 * (s + gap);
+    p.y[b] = p.y[a] + uy0 / d0 * (s + gap);
+  };
+  auto pair_open = [&](const PoreNetwork& net) {
+    for (std::size_t e = 0; e < net.edges(); ++e)
+      if ((net.edge_a[e] == a && net.edge_b[e] == b) || (net.edge_a[e] == b && net.edge_b[e] == a))
+        return static_cast<int>(net.edge_open[e]);
+    return -1;
+  };
+  const double delta = 0.1 * kOpenEdgeHysteresis * s;
+  set_gap(delta);
+  const auto open = build_pore_network(p.x, p.y, p.radius);
+  ASSERT_EQ(pair_open(open), 1);
+  set_gap(-delta);
+  // Without history the pair closes and the trimming changes; with it nothing changes.
+  const auto fresh = build_pore_network(p.x, p.y, p.radius);
+  ASSERT_EQ(pair_open(fresh), 0);
+  EXPECT_NE(fresh.trimmed_faces, open.trimmed_faces);
+  const auto kept = build_pore_network(p.x, p.y, p.radius, &open);
+  EXPECT_EQ(pair_open(kept), 1);
+  EXPECT_EQ(kept.trimmed_faces, open.trimmed_faces);
+  EXPECT_EQ(kept.pores(), open.pores());
+  // Back and forth within the margin: still the same.
+  set_gap(delta);
+  const auto again = build_pore_network(p.x, p.y, p.radius, &kept);
+  EXPECT_EQ(again.pores(), open.pores());
+  // Past the margin the pair closes, and then stays closed within the margin.
+  set_gap(-2 * kOpenEdgeHysteresis * s);
+  const auto closed = build_pore_network(p.x, p.y, p.radius, &again);
+  EXPECT_EQ(pair_open(closed), 0);
+  set_gap(delta);
+  const auto still_closed = build_pore_network(p.x, p.y, p.radius, &closed);
+  EXPECT_EQ(pair_open(still_closed), 0);
+}
+
 }  // namespace
 }  // namespace porodem
