@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Tabulates bench/wet_study.sh results beside the paper's figures (model-notes section 4).
 
-Usage: tabulate_wet_study.py OUT_DIR   -> prints Markdown tables on stdout.
-Wet-vs-dry changes are computed per seed on the same specimen, then averaged over seeds.
+Usage: tabulate_wet_study.py OUT_DIR   -> prints Markdown tables on stdout, one set per
+outer boundary (sealed, drained). Wet-vs-dry changes are computed per seed on the same
+specimen, then averaged over seeds.
 """
 import glob
 import json
@@ -28,15 +29,29 @@ PAPER = {  # model-notes section 4 (the paper's Figs. 9-18, section 5)
 PAPER_PMAX = {"0.7": "about 0.1002 MPa", "0.3": "about 0.10003 MPa"}
 
 
-def load(out):
+def load(out, boundary):
+    """Runs of one boundary, keyed (seed, rate, sat, mu); the dry runs serve every boundary."""
     runs = {}
     for path in glob.glob(os.path.join(out, "*.json")):
-        m = re.match(r"seed(\d+)_rate([\d.]+)_sat([\d.]+)_mu([\d.e-]+)\.json", os.path.basename(path))
+        m = re.match(r"seed(\d+)_rate([\d.]+)_sat([\d.]+)_mu([\d.e-]+)_(\w+)\.json",
+                     os.path.basename(path))
         if not m:
             continue
+        seed, rate, sat, mu, b = m.groups()
+        if b != boundary and sat != "0":
+            continue
         with open(path) as f:
-            runs[m.groups()] = json.load(f)
+            runs[(seed, rate, sat, mu)] = json.load(f)
     return runs
+
+
+def boundaries(out):
+    found = set()
+    for path in glob.glob(os.path.join(out, "*.json")):
+        m = re.match(r".*_sat(?!0_)[\d.]+_mu[\d.e-]+_(\w+)\.json", os.path.basename(path))
+        if m:
+            found.add(m.group(1))
+    return sorted(found, key=lambda b: (b != "sealed", b))
 
 
 def fmt(values, digits=3):
@@ -51,7 +66,12 @@ def fmt(values, digits=3):
 
 def main():
     out = sys.argv[1]
-    runs = load(out)
+    for boundary in boundaries(out):
+        print(f"## Boundary: {boundary}\n")
+        table(load(out, boundary))
+
+
+def table(runs):
     seeds = sorted({k[0] for k in runs}, key=int)
     rates = sorted({k[1] for k in runs}, key=float)
     sats = ["0", "0.3", "0.5", "0.7", "1.0"]
@@ -60,8 +80,9 @@ def main():
     for rate in rates:
         print(f"### Strain rate {rate} 1/s\n")
         print("| alpha_q | f_t MPa | strain at peak % | mean pore pressure max / min MPa "
-              "| mean fluid speed max m/s | max fluid speed at peak m/s | f_t change vs dry |")
-        print("| --- | --- | --- | --- | --- | --- | --- |")
+              "| mean fluid speed max m/s | max fluid speed at peak m/s | f_t change vs dry "
+              "| cavitated fraction max | breaks near mid-height | stopped by |")
+        print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
         for sat in sats:
             rs = [runs.get((s, rate, sat, mu)) for s in seeds]
             dry = [runs.get((s, rate, "0", mu)) for s in seeds]
@@ -77,14 +98,18 @@ def main():
                 vmean = fmt([r["mean_fluid_speed_max_m_s"] if r else None for r in rs])
                 vpeak = fmt([r["max_fluid_speed_at_peak_m_s"] if r else None for r in rs])
             ch = "-" if sat == "0" else (fmt(change) + " %")
-            print(f"| {sat} | {fmt(ft)} | {fmt(eps)} | {pmax} / {pmin} | {vmean} | {vpeak} | {ch} |")
+            cav = "-" if sat == "0" else fmt([r.get("cavitated_fraction_max", 0) if r else None for r in rs], 2)
+            mid = fmt([r["breaks_near_mid_height_fraction"] if r else None for r in rs], 2)
+            stops = ", ".join(sorted({r["stop_reason"] for r in rs if r})) or "n/a"
+            print(f"| {sat} | {fmt(ft)} | {fmt(eps)} | {pmax} / {pmin} | {vmean} | {vpeak} | {ch} "
+                  f"| {cav} | {mid} | {stops} |")
         rs_v = [runs.get((s, rate, "1.0", "5.01e-4")) for s in seeds]
         rs_1 = [runs.get((s, rate, "1.0", mu)) for s in seeds]
         vchange = [100 * (v["tensile_strength_mpa"] / w["tensile_strength_mpa"] - 1)
                    for v, w in zip(rs_v, rs_1) if v and w]
         print(f"| 1.0, mu_q halved | {fmt([r['tensile_strength_mpa'] if r else None for r in rs_v])} "
               f"| {fmt([r['strain_at_peak_percent'] if r else None for r in rs_v])} | | | "
-              f"| {fmt(vchange)} % vs mu_q = 10.02e-4 |\n")
+              f"| {fmt(vchange)} % vs mu_q = 10.02e-4 | | | |\n")
         sat1 = [runs.get((s, rate, "1.0", mu)) for s in seeds]
         dry = [runs.get((s, rate, "0", mu)) for s in seeds]
         ftc = [100 * (w["tensile_strength_mpa"] / d["tensile_strength_mpa"] - 1) for w, d in zip(sat1, dry) if w and d]

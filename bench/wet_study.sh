@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# The paper's saturation study (issue 3 acceptance): alpha_q in 0, 0.3, 0.5, 0.7, 1.0 at
-# both strain rates, plus the halved liquid viscosity at alpha_q = 1, for each seed; then
-# the table of docs/VALIDATION.md (ours beside the paper's), made by tabulate_wet_study.py.
+# The paper's saturation study: alpha_q in 0, 0.3, 0.5, 0.7, 1.0 at both strain rates, plus
+# the halved liquid viscosity at alpha_q = 1, for each seed and outer boundary; then the
+# tables of docs/VALIDATION.md (ours beside the paper's), made by tabulate_wet_study.py.
 #   bench/wet_study.sh [BUILD_DIR] [OUT_DIR]
-#   env: SEEDS="1 2 3", RATES="1.0 0.01", SATS="0 0.3 0.5 0.7 1.0", HALVED_VISCOSITY=1, JOBS=2
+#   env: SEEDS="1 2 3", RATES="1.0 0.01", SATS="0 0.3 0.5 0.7 1.0", HALVED_VISCOSITY=1,
+#        BOUNDARIES="sealed drained", CAVITATION=on, JOBS=2
+# The dry run (alpha_q = 0) has no fluid, so it is run once per seed and rate and serves
+# both boundaries.
 # Each run is `porodem run --json` on the default 50 x 50 mm specimen; runs already in
 # OUT_DIR are kept, so the script can be resumed.
 set -euo pipefail
@@ -14,6 +17,8 @@ rates="${RATES:-1.0 0.01}"
 jobs="${JOBS:-2}"
 sats="${SATS:-0 0.3 0.5 0.7 1.0}"
 halved="${HALVED_VISCOSITY:-1}"
+boundaries="${BOUNDARIES:-sealed drained}"
+cavitation="${CAVITATION:-on}"
 mkdir -p "$out"
 porodem="$(cd "$build" && pwd)/porodem"
 
@@ -21,19 +26,27 @@ cases=()
 for seed in $seeds; do
   for rate in $rates; do
     for sat in $sats; do
-      cases+=("$seed $rate $sat 10.02e-4")
+      if [[ "$sat" == 0 ]]; then
+        cases+=("$seed $rate 0 10.02e-4 sealed")
+        continue
+      fi
+      for b in $boundaries; do cases+=("$seed $rate $sat 10.02e-4 $b"); done
     done
-    [[ "$halved" == 1 ]] && cases+=("$seed $rate 1.0 5.01e-4")
+    if [[ "$halved" == 1 ]]; then
+      for b in $boundaries; do cases+=("$seed $rate 1.0 5.01e-4 $b"); done
+    fi
   done
 done
 
 run_case() {
-  local seed=$1 rate=$2 sat=$3 mu=$4
-  local name="seed${seed}_rate${rate}_sat${sat}_mu${mu}"
+  local seed=$1 rate=$2 sat=$3 mu=$4 boundary=$5
+  local name="seed${seed}_rate${rate}_sat${sat}_mu${mu}_${boundary}"
   [[ -s "$out/$name.json" ]] && return 0
+  # Only the summary is tabulated: the result file goes to a scratch path and is deleted.
   if "$porodem" run --seed "$seed" --strain_rate_per_s "$rate" --saturation "$sat" \
-       --liquid_viscosity_pa_s "$mu" --out "$out/$name.h5" --json \
-       >"$out/$name.json.part" 2>"$out/$name.log"; then
+       --liquid_viscosity_pa_s "$mu" --boundary "$boundary" --cavitation "$cavitation" \
+       --out "$out/$name.h5" --json >"$out/$name.json.part" 2>"$out/$name.log"; then
+    rm -f "$out/$name.h5" "$out/$name.xdmf"
     mv "$out/$name.json.part" "$out/$name.json"
     echo "done $name" >&2
   else
@@ -42,6 +55,6 @@ run_case() {
   fi
 }
 export -f run_case
-export porodem out
-printf '%s\n' "${cases[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_case $0 $1 $2 $3'
+export porodem out cavitation
+printf '%s\n' "${cases[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_case $0 $1 $2 $3 $4'
 python3 "$(dirname "$0")/tabulate_wet_study.py" "$out"

@@ -100,6 +100,13 @@ void require_size(const V& v, size_t n, const char* what) {
                                 std::to_string(n));
 }
 
+// A fluid model without cavitation leaves vapour_fraction empty: no pore holds vapour. Every
+// wet snapshot gets the dataset, so a reader finds it wherever it finds liquid_fraction.
+std::vector<double> vapour_fraction_of(const FluidSnapshot& f) {
+  return f.vapour_fraction.empty() ? std::vector<double>(f.pore_a.size(), 0.0)
+                                   : f.vapour_fraction;
+}
+
 // Group names keep to [A-Za-z0-9._-] so that they are safe in HDF5 paths and in XDMF's
 // "file:/path" references; the label itself is kept verbatim as an attribute.
 std::string group_label(const std::string& label) {
@@ -139,7 +146,8 @@ struct Hdf5ResultWriter::State {
   std::optional<BufferedColumn<double>> c_time, c_strain, c_stress;
   std::optional<BufferedColumn<std::int64_t>> c_broken_tension, c_broken_shear;
   std::optional<BufferedColumn<double>> c_kinetic_energy, c_mean_pressure, c_mean_fluid_speed,
-      c_max_fluid_speed, c_liquid_mass, c_gas_mass, c_mean_liquid_fraction;
+      c_max_fluid_speed, c_liquid_mass, c_gas_mass, c_mean_liquid_fraction, c_vapour_mass,
+      c_vapour_fraction;
   size_t curve_rows = 0;
 
   std::optional<BufferedColumn<double>> b_time, b_strain;
@@ -153,6 +161,7 @@ struct Hdf5ResultWriter::State {
     c_broken_tension->flush(); c_broken_shear->flush(); c_kinetic_energy->flush();
     c_mean_pressure->flush(); c_mean_fluid_speed->flush(); c_max_fluid_speed->flush();
     c_liquid_mass->flush(); c_gas_mass->flush(); c_mean_liquid_fraction->flush();
+    c_vapour_mass->flush(); c_vapour_fraction->flush();
   }
   void flush_breaks() {
     b_time->flush(); b_strain->flush(); b_bond->flush(); b_particle_a->flush();
@@ -163,6 +172,7 @@ struct Hdf5ResultWriter::State {
     c_broken_tension->close(); c_broken_shear->close(); c_kinetic_energy->close();
     c_mean_pressure->close(); c_mean_fluid_speed->close(); c_max_fluid_speed->close();
     c_liquid_mass->close(); c_gas_mass->close(); c_mean_liquid_fraction->close();
+    c_vapour_mass->close(); c_vapour_fraction->close();
     b_time->close(); b_strain->close(); b_bond->close(); b_particle_a->close();
     b_particle_b->close(); b_x->close(); b_y->close(); b_mode->close();
   }
@@ -171,7 +181,8 @@ struct Hdf5ResultWriter::State {
     c_time.reset(); c_strain.reset(); c_stress.reset(); c_broken_tension.reset();
     c_broken_shear.reset(); c_kinetic_energy.reset(); c_mean_pressure.reset();
     c_mean_fluid_speed.reset(); c_max_fluid_speed.reset(); c_liquid_mass.reset();
-    c_gas_mass.reset(); c_mean_liquid_fraction.reset();
+    c_gas_mass.reset(); c_mean_liquid_fraction.reset(); c_vapour_mass.reset();
+    c_vapour_fraction.reset();
     b_time.reset(); b_strain.reset(); b_bond.reset(); b_particle_a.reset();
     b_particle_b.reset(); b_x.reset(); b_y.reset(); b_mode.reset();
     curve_group.reset(); breaks_group.reset(); snapshots_group.reset();
@@ -269,6 +280,8 @@ void Hdf5ResultWriter::begin(const RunHeader& h) {
   s.c_liquid_mass.emplace(c, "liquid_mass", "kg");
   s.c_gas_mass.emplace(c, "gas_mass", "kg");
   s.c_mean_liquid_fraction.emplace(c, "mean_liquid_fraction", "1");
+  s.c_vapour_mass.emplace(c, "vapour_mass", "kg");
+  s.c_vapour_fraction.emplace(c, "vapour_fraction", "1");
 
   s.breaks_group = hdf5::create_group(root, "breaks");
   const hid_t b = s.breaks_group.get();
@@ -307,6 +320,8 @@ void Hdf5ResultWriter::curve_point(const CurvePoint& p) {
   s.c_liquid_mass->push(p.liquid_mass);
   s.c_gas_mass->push(p.gas_mass);
   s.c_mean_liquid_fraction->push(p.mean_liquid_fraction);
+  s.c_vapour_mass->push(p.vapour_mass);
+  s.c_vapour_fraction->push(p.vapour_fraction);
   if (++s.curve_rows % kBufferRows == 0) s.flush_curve();
 }
 
@@ -346,6 +361,7 @@ void Hdf5ResultWriter::snapshot(const Snapshot& snap) {
   require_size(f.pore_y, pores, "fluid pore_y");
   require_size(f.pressure, pores, "fluid pressure");
   require_size(f.liquid_fraction, pores, "fluid liquid_fraction");
+  if (!f.vapour_fraction.empty()) require_size(f.vapour_fraction, pores, "fluid vapour_fraction");
   require_size(f.velocity_x, pores, "fluid velocity_x");
   require_size(f.velocity_y, pores, "fluid velocity_y");
   require_size(f.volume, pores, "fluid volume");
@@ -391,6 +407,7 @@ void Hdf5ResultWriter::snapshot(const Snapshot& snap) {
     write_column(fid, "pore_y", f.pore_y, "m");
     write_column(fid, "pressure", f.pressure, "Pa");
     write_column(fid, "liquid_fraction", f.liquid_fraction, "1");
+    write_column(fid, "vapour_fraction", vapour_fraction_of(f), "1");
     write_column(fid, "velocity_x", f.velocity_x, "m/s");
     write_column(fid, "velocity_y", f.velocity_y, "m/s");
     write_column(fid, "volume", f.volume, "m3");

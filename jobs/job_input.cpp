@@ -11,10 +11,12 @@ void set_checked_field(Parameters& p, const std::string& name, const nlohmann::j
     throw InputError("unknown_field", shown,
                      "unknown parameter \"" + shown + "\" (GET /api/v1/parameters lists them)");
   const bool is_string = std::holds_alternative<std::string Parameters::*>(f->member);
-  const bool type_ok = is_string ? value.is_string() : (value.is_number() && !value.is_boolean());
+  const bool type_ok = is_string ? value.is_string()
+                                 : (value.is_number() && !value.is_boolean()) ||
+                                       (f->nullable && value.is_null());
   if (!type_ok)
     throw InputError("wrong_type", shown,
-                     shown + " must be a " + (is_string ? "string" : "number") + ", got " +
+                     shown + " must be a " + (is_string ? "string" : f->nullable ? "number or null" : "number") + ", got " +
                          value.dump());
   try {
     set_field(p, name, value);

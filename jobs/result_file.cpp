@@ -45,6 +45,22 @@ nlohmann::json ints(const std::vector<T>& v) {
   return a;
 }
 
+// A curve column; one the file predates (Column::may_be_absent) reads as `rows` zeros.
+template <typename T>
+std::vector<T> curve_column(hid_t f, const result_layout::Column& c, size_t rows) {
+  const std::string ds = std::string("curve/") + c.name;
+  if (c.may_be_absent && !hdf5::exists(f, ds)) return std::vector<T>(rows, T{0});
+  return hdf5::read_array<T>(f, ds);
+}
+
+// A per-pore array; one the file predates (vapour_fraction before the cavitation model)
+// reads as zeros: no pore held vapour.
+std::vector<double> pore_column(hid_t fluid, const char* name, size_t pores) {
+  if (std::string_view(name) == "vapour_fraction" && !hdf5::exists(fluid, name))
+    return std::vector<double>(pores, 0.0);
+  return hdf5::read_array<double>(fluid, name);
+}
+
 // Turns HDF5 failures inside the reader into ResultFileError(invalid).
 template <typename F>
 auto guarded(const std::string& path, F&& f) {
@@ -137,17 +153,15 @@ nlohmann::json ResultFile::curve() const {
     nlohmann::json j = {{"columns", nlohmann::json::array()},
                         {"units", nlohmann::json::array()},
                         {"data", nlohmann::json::object()}};
-    size_t count = 0;
+    // Every file has /curve/time; its length is the row count.
+    const size_t count = hdf5::dataset_shape(f, "curve/time").first;
     for (const auto& c : result_layout::curve_columns()) {
-      const std::string ds = std::string("curve/") + c.name;
       j["columns"].push_back(c.name);
       j["units"].push_back(c.unit);
-      const auto [rows, cols] = hdf5::dataset_shape(f, ds);
-      count = rows;
       if (std::string_view(c.name).starts_with("broken_"))
-        j["data"][c.name] = ints(hdf5::read_array<std::int64_t>(f, ds));
+        j["data"][c.name] = ints(curve_column<std::int64_t>(f, c, count));
       else
-        j["data"][c.name] = exact(hdf5::read_array<double>(f, ds));
+        j["data"][c.name] = exact(curve_column<double>(f, c, count));
     }
     j["count"] = count;
     return j;
@@ -158,12 +172,13 @@ std::string ResultFile::curve_csv() const {
   return guarded(impl_->path, [&] {
     const hid_t f = impl_->file.get();
     const auto& columns = result_layout::curve_columns();
+    const size_t count = hdf5::dataset_shape(f, "curve/time").first;
     std::vector<std::vector<double>> data;
     std::string out;
     for (size_t i = 0; i < columns.size(); ++i) {
       if (i > 0) out += ',';
       out += columns[i].name;
-      data.push_back(hdf5::read_array<double>(f, std::string("curve/") + columns[i].name));
+      data.push_back(curve_column<double>(f, columns[i], count));
     }
     out += '\n';
     const size_t rows = data.front().size();
@@ -302,8 +317,9 @@ nlohmann::json ResultFile::snapshot(const std::string& wanted) const {
                               {"a", ints(pa)},
                               {"b", ints(hdf5::read_array<std::int32_t>(fl, "pore_b"))},
                               {"c", ints(hdf5::read_array<std::int32_t>(fl, "pore_c"))}};
-      for (const char* c : {"pressure", "liquid_fraction", "velocity_x", "velocity_y", "volume"})
-        pores[c] = compact(hdf5::read_array<double>(fl, c));
+      for (const char* c : {"pressure", "liquid_fraction", "vapour_fraction", "velocity_x",
+                            "velocity_y", "volume"})
+        pores[c] = compact(pore_column(fl, c, pa.size()));
       pores["x"] = compact(hdf5::read_array<double>(fl, "pore_x"));
       pores["y"] = compact(hdf5::read_array<double>(fl, "pore_y"));
       const auto ca = hdf5::read_array<std::int32_t>(fl, "channel_pore_a");

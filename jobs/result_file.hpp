@@ -49,7 +49,9 @@ class ResultFile {
   nlohmann::json summary() const;
   // The run's parameters (to_json(Parameters)), as stored.
   nlohmann::json parameters() const;
-  // {"columns": [names], "units": [units], "count": n, "data": {name: [n values]}}.
+  // {"columns": [names], "units": [units], "count": n, "data": {name: [n values]}}, the
+  // columns of result_layout::curve_columns(); a file written before the vapour columns
+  // (vapour_mass, vapour_fraction) existed answers them as zeros.
   nlohmann::json curve() const;
   // The curve as CSV: a header line of the column names, then one line per row, full
   // precision ("%.17g"); SI units as in curve()["units"].
@@ -68,8 +70,9 @@ class ResultFile {
   //                "weak"},
   //  "bonds": {"count", "a", "b", "intact"},
   //  "fluid": {"pores": {"count", "a", "b", "c", "x", "y", "pressure", "liquid_fraction",
-  //                      "velocity_x", "velocity_y", "volume"},
+  //                      "vapour_fraction", "velocity_x", "velocity_y", "volume"},
   //            "channels": {"count", "pore_a", "pore_b", "aperture", "type"}}  (wet runs only)}
+  // vapour_fraction is zeros in a file written before the cavitation model.
   // Throws ResultFileError(not_found) for an unknown snapshot.
   nlohmann::json snapshot(const std::string& name) const;
   // {"time", "strain", "count", "particle_a", "particle_b", "normal_force", "shear_force",

@@ -17,6 +17,7 @@ const std::vector<Column>& curve_columns() {
       {"broken_tension", "1"}, {"broken_shear", "1"},     {"kinetic_energy", "J"},
       {"mean_pressure", "Pa"}, {"mean_fluid_speed", "m/s"}, {"max_fluid_speed", "m/s"},
       {"liquid_mass", "kg"},   {"gas_mass", "kg"},        {"mean_liquid_fraction", "1"},
+      {"vapour_mass", "kg", true}, {"vapour_fraction", "1", true},
   };
   return columns;
 }
@@ -132,6 +133,8 @@ std::string xdmf_document(const std::string& h5_name, std::size_t particles,
                 g + "/fluid/pressure");
       attribute(out, "liquid_fraction", "Scalar", "Cell", m, "Float", 8, h5_name,
                 g + "/fluid/liquid_fraction");
+      attribute(out, "vapour_fraction", "Scalar", "Cell", m, "Float", 8, h5_name,
+                g + "/fluid/vapour_fraction");
       attribute(out, "velocity", "Vector", "Cell", m + " 3", "Float", 8, h5_name,
                 g + "/fluid/velocity");
       out << "      </Grid>\n";

@@ -21,6 +21,9 @@ bool is_reserved_root_attribute(std::string_view name);
 struct Column {
   const char* name;
   const char* unit;  // "1": dimensionless or a count
+  // Added to format 1 later (the cavitation model's vapour columns): a file written before
+  // has none, and the reader reads it as zeros, as a run without vapour would have written.
+  bool may_be_absent = false;
 };
 // /curve, in CurvePoint's order.
 const std::vector<Column>& curve_columns();
@@ -37,9 +40,10 @@ struct XdmfStep {
 // The XDMF 3 document: a temporal collection "particles" (Polyvertex, point attributes
 // radius, role, weak, displacement, rotation, velocity) and, when any snapshot holds pore
 // fluid, a temporal collection "pores" (triangles over that snapshot's particle positions,
-// cell attributes pressure, liquid_fraction, velocity). `h5_name` is the HDF5 file's name
-// relative to the XDMF file (they sit in the same folder). Steps are put in time order and
-// a step at the same time as an earlier one is left out (the same state, written twice).
+// cell attributes pressure, liquid_fraction, vapour_fraction, velocity). `h5_name` is the
+// HDF5 file's name relative to the XDMF file (they sit in the same folder). Steps are put in
+// time order and a step at the same time as an earlier one is left out (the same state,
+// written twice).
 std::string xdmf_document(const std::string& h5_name, std::size_t particles,
                           const std::vector<XdmfStep>& steps);
 

@@ -14,7 +14,7 @@ Local runs:
   run           uniaxial tension test (dry or wet) -> HDF5 result + XDMF
   specimen      generate a specimen and write it as CSV (x,y,r,weak,role)
   permeability  Darcy permeability of a rigid specimen
-  eos           Peng-Robinson density and compressibility of water or gas
+  eos           Peng-Robinson density and compressibility of water, gas or water vapour
 
 Service:
   serve         start the HTTP service (REST API, browser front end, worker pool)

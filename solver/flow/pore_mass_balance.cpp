@@ -187,6 +187,17 @@ CellEquilibrium two_phase_state(const First& first, const Second& second, double
   }
   s.liquid_fraction = std::clamp(x, 0.0, 1.0);
   s.iterations = iterations;
+  if (s.liquid_fraction == 1.0) {
+    // A trace of gas (e.g. 1e-39 kg left by round-off) occupies no volume that alpha can
+    // resolve: the liquid sets the pressure and the trace has the gas's density there (its
+    // mass over zero volume would be infinite, and 0 * inf in a flow is NaN).
+    s.liquid_density = mq / v;
+    branch_pressure(first, std::min(s.liquid_density, first.max_density() * (1 - 1e-15)), p, dp);
+    s.pressure = p;
+    s.compliance = branch_compliance(s.liquid_density, dp);
+    s.gas_density = p > second.min_pressure() && std::isfinite(p) ? second.density(p) : 0.0;
+    return s;
+  }
   s.liquid_density = mq / (s.liquid_fraction * v);
   s.gas_density = mp / ((1.0 - s.liquid_fraction) * v);
   branch_pressure(first, s.liquid_density, p, dp);
@@ -334,8 +345,11 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
 void update_states(const PhaseEos& eos, FluidCells& cells) {
   const std::size_t n = cells.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const auto s = cell_state(eos, cells.water_mass[i], cells.air_mass[i], cells.volume[i],
-                              cells.liquid_fraction[i]);
+    // A held cell is reset to its pressure right after (hold_pressures) at this liquid
+    // fraction: it must not cavitate, or the reservoir would turn the cavity into air.
+    const double w = cells.water_mass[i], a = cells.air_mass[i], v = cells.volume[i];
+    const auto s = cells.held[i] ? equal_pressure_state(eos, w, a, v, cells.liquid_fraction[i])
+                                 : cell_state(eos, w, a, v, cells.liquid_fraction[i]);
     cells.liquid_fraction[i] = s.liquid_fraction;
     cells.pressure[i] = s.pressure;
     cells.compliance[i] = s.compliance;

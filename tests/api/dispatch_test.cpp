@@ -130,6 +130,9 @@ TEST_F(Dispatch, SubmitGetListAndResults) {
   const json done = wait_finished(id);
   ASSERT_EQ(done["status"], "succeeded");
   EXPECT_NEAR(done["summary"]["tensile_strength_mpa"].get<double>(), porodem::testing::fake_tensile_strength_mpa(0, 1), 1e-9);
+  for (const char* k : {"liquid_mass_drift_rel", "water_mass_drift_rel", "cavitated_fraction_max",
+                        "vapour_mass_max_rel"})
+    EXPECT_EQ(done["summary"][k], 0.0) << k;  // a dry run
   EXPECT_TRUE(done["started_at"].is_string());
   EXPECT_TRUE(done["finished_at"].is_string());
 
@@ -144,10 +147,14 @@ TEST_F(Dispatch, SubmitGetListAndResults) {
   ASSERT_EQ(curve.status, 200) << curve.body;
   EXPECT_EQ(curve.json_body()["count"], 20);
   EXPECT_EQ(curve.json_body()["data"]["stress"].size(), 20u);
+  EXPECT_EQ(curve.json_body()["data"]["vapour_mass"].size(), 20u);
+  EXPECT_EQ(curve.json_body()["data"]["vapour_fraction"].size(), 20u);
   auto csv = call("GET", base + "/curve?format=csv");
   ASSERT_EQ(csv.status, 200);
   EXPECT_EQ(csv.content_type.rfind("text/csv", 0), 0u);
   EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'), 21);
+  EXPECT_NE(csv.body.substr(0, csv.body.find('\n')).find(",vapour_mass,vapour_fraction"),
+            std::string::npos);
   auto csv2 = call("GET", base + "/curve", "", {{"Accept", "text/csv"}});
   EXPECT_EQ(csv2.body, csv.body);
 
@@ -216,6 +223,16 @@ TEST_F(Dispatch, BadInputIsRefusedWithCodeAndField) {
   EXPECT_EQ(refusal(post("/api/v1/jobs", {{"kind", 3}})), "400 wrong_type kind");
   EXPECT_EQ(refusal(post("/api/v1/jobs", {{"recompute", "yes"}})), "400 wrong_type recompute");
   EXPECT_EQ(refusal(post("/api/v1/jobs", {{"notch_depth_mm", 30}})), "400 invalid_value notch_depth_mm");
+  // Cavitation fields: the pressure is a number or null, within its range; the initial
+  // pressure must lie above it.
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"cavitation", "maybe"}})), "400 out_of_range cavitation");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"cavitation_pressure_mpa", -500}})),
+            "400 out_of_range cavitation_pressure_mpa");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"cavitation_pressure_mpa", "low"}})),
+            "400 wrong_type cavitation_pressure_mpa");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"saturation", 1.0}, {"initial_pressure_mpa", 0.002}})),
+            "400 invalid_value initial_pressure_mpa");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"liquid_eos", "ideal"}})), "400 out_of_range liquid_eos");
   EXPECT_EQ(refusal(post("/api/v1/jobs", {{"width_mm", 1000}, {"height_mm", 1000}, {"d_min_mm", 0.5}, {"d_max_mm", 0.6}})),
             "422 too_many_particles width_mm");
   EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", "{\"x\": \"" + std::string(1 << 20, 'a') + "\"}")),
@@ -245,6 +262,16 @@ TEST_F(Dispatch, BadInputIsRefusedWithCodeAndField) {
   EXPECT_EQ(refusal(call("POST", "/api/v1/studies/1/summary")), "405 method_not_allowed");
 
   EXPECT_EQ(call("GET", "/api/v1/jobs").json_body()["total"], 0);  // nothing stored
+}
+
+TEST_F(Dispatch, NullCavitationPressureMeansTheVapourPressure) {
+  json with_null = kTiny;
+  with_null["cavitation_pressure_mpa"] = nullptr;
+  const auto r = post("/api/v1/jobs", with_null);
+  ASSERT_EQ(r.status, 201) << r.body;
+  const auto job = json::parse(r.body);
+  EXPECT_TRUE(job["params"]["cavitation_pressure_mpa"].is_null());
+  EXPECT_EQ(job["params"]["cavitation"], "on");
 }
 
 TEST_F(Dispatch, QueueAndStudyLimits) {

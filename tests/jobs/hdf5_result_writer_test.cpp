@@ -71,6 +71,10 @@ TEST(Hdf5ResultWriter, UnfinishedRunLeavesNoFile) {
     Snapshot bad_pore = r.snapshots[1];
     bad_pore.fluid.pore_c[0] = 200;
     EXPECT_THROW(w.snapshot(bad_pore), std::invalid_argument);
+    // vapour_fraction may be empty (no cavitation model), but not of another length.
+    Snapshot bad_vapour = r.snapshots[1];
+    bad_vapour.fluid.vapour_fraction.pop_back();
+    EXPECT_THROW(w.snapshot(bad_vapour), std::invalid_argument);
   }
   EXPECT_TRUE(fs::is_empty(dir));
 }
@@ -160,8 +164,19 @@ TEST_F(Hdf5ResultLayout, GroupsDatasetsAndAttributes) {
 
   for (const char* d : {"time", "strain", "stress", "broken_tension", "broken_shear",
                         "kinetic_energy", "mean_pressure", "mean_fluid_speed", "max_fluid_speed",
-                        "liquid_mass", "gas_mass", "mean_liquid_fraction"})
+                        "liquid_mass", "gas_mass", "mean_liquid_fraction", "vapour_mass",
+                        "vapour_fraction"})
     EXPECT_EQ(hdf5::dataset_shape(id, std::string("curve/") + d).first, run_->curve.size()) << d;
+  {
+    const auto vapour_mass = hdf5::read_array<double>(id, "curve/vapour_mass");
+    const auto vapour_fraction = hdf5::read_array<double>(id, "curve/vapour_fraction");
+    for (size_t i = 0; i < run_->curve.size(); ++i) {
+      ASSERT_EQ(vapour_mass[i], run_->curve[i].vapour_mass) << i;
+      ASSERT_EQ(vapour_fraction[i], run_->curve[i].vapour_fraction) << i;
+    }
+    hdf5::Handle d(H5Dopen2(id, "curve/vapour_mass", H5P_DEFAULT), H5Dclose);
+    EXPECT_EQ(hdf5::read_attribute_string(d.get(), "unit"), "kg");
+  }
   for (const char* d : {"time", "strain", "bond", "particle_a", "particle_b", "x", "y", "mode"})
     EXPECT_EQ(hdf5::dataset_shape(id, std::string("breaks/") + d).first, run_->breaks.size()) << d;
   const auto mode = hdf5::read_array<std::uint8_t>(id, "breaks/mode");
@@ -197,8 +212,17 @@ TEST_F(Hdf5ResultLayout, GroupsDatasetsAndAttributes) {
   const auto tri = hdf5::read_array<std::int32_t>(g.get(), "fluid/triangles");
   EXPECT_EQ(tri[3 * 5 + 2], s.fluid.pore_c[5]);
   for (const char* d : {"pore_a", "pore_b", "pore_c", "pore_x", "pore_y", "pressure",
-                        "liquid_fraction", "velocity_x", "velocity_y", "volume"})
+                        "liquid_fraction", "vapour_fraction", "velocity_x", "velocity_y", "volume"})
     EXPECT_EQ(hdf5::dataset_shape(g.get(), std::string("fluid/") + d).first, pores) << d;
+  EXPECT_EQ(hdf5::read_array<double>(g.get(), "fluid/vapour_fraction"), s.fluid.vapour_fraction);
+  // A wet snapshot without vapour data (a fluid model without cavitation) gets zeros.
+  {
+    const Snapshot& later = run_->snapshots[2];
+    ASSERT_TRUE(later.fluid.vapour_fraction.empty());
+    const std::string ds = "snapshots/002_strain_0.0050pct/fluid/vapour_fraction";
+    EXPECT_EQ(hdf5::read_array<double>(id, ds),
+              std::vector<double>(later.fluid.pore_a.size(), 0.0));
+  }
   for (const char* d : {"channel_pore_a", "channel_pore_b", "channel_aperture", "channel_type"})
     EXPECT_EQ(hdf5::dataset_shape(g.get(), std::string("fluid/") + d).first,
               s.fluid.channel_pore_a.size())
@@ -226,6 +250,14 @@ TEST_F(Hdf5ResultLayout, GroupsDatasetsAndAttributes) {
   EXPECT_EQ(hdf5::read_attribute_string(sum.get(), "stop_reason"), "softened");
   EXPECT_EQ(hdf5::read_attribute_string(sum.get(), "note"), "synthetic");
   EXPECT_EQ(hdf5::read_attribute_string(sum.get(), "series"), "[1,2,3]");
+  EXPECT_EQ(hdf5::read_attribute_double(sum.get(), "water_mass_drift_rel"),
+            run_->summary.water_mass_drift_rel);
+  EXPECT_EQ(hdf5::read_attribute_double(sum.get(), "cavitated_fraction_max"),
+            run_->summary.cavitated_fraction_max);
+  EXPECT_EQ(hdf5::read_attribute_double(sum.get(), "vapour_mass_max_rel"),
+            run_->summary.vapour_mass_max_rel);
+  EXPECT_EQ(hdf5::read_attribute_double(sum.get(), "liquid_mass_drift_rel"),
+            run_->summary.liquid_mass_drift_rel);
   for (const auto& [key, value] : expected.items())
     EXPECT_TRUE(hdf5::has_attribute(sum.get(), key)) << key;
   EXPECT_EQ(nlohmann::json::parse(hdf5::read_string_dataset(id, "summary/json")), expected);
@@ -291,8 +323,12 @@ TEST_F(Hdf5ResultLayout, XdmfIsWellFormedAndReferencesExistingDatasets) {
   size_t declared = 0;
   for (size_t p = 0; (p = text.find("<DataItem", p)) != std::string::npos; ++p) ++declared;
   EXPECT_EQ(items, declared);
-  // Particles: 3 snapshots x (topology, geometry, 6 attributes); pores: 2 wet x 5.
-  EXPECT_EQ(items, 3u * 8u + 2u * 5u);
+  // Particles: 3 snapshots x (topology, geometry, 6 attributes); pores: 2 wet x
+  // (topology, geometry, pressure, liquid_fraction, vapour_fraction, velocity).
+  EXPECT_EQ(items, 3u * 8u + 2u * 6u);
+  EXPECT_NE(text.find("<Attribute Name=\"vapour_fraction\" AttributeType=\"Scalar\" "
+                      "Center=\"Cell\">"),
+            std::string::npos);
 
   // Both temporal collections, times in order.
   EXPECT_NE(text.find("<Grid Name=\"particles\" GridType=\"Collection\" "
@@ -346,6 +382,9 @@ with h5py.File(path, "r") as f:
     assert (s["xyz"][:, 0] == s["x"][:]).all()
     assert (s["displacement"][:, 1] == s["uy"][:]).all()
     assert s["fluid/triangles"].shape == (398, 3)
+    assert s["fluid/vapour_fraction"].shape == (398,)
+    assert f["curve/vapour_mass"].attrs["unit"] == "kg"
+    assert f["summary"].attrs["cavitated_fraction_max"] == 0.075
     assert abs(f["summary"].attrs["tensile_strength_mpa"] - 2.7) < 1e-12
     assert json.loads(f["summary/json"].asstr()[()])["stop_reason"] == "softened"
     assert f["force_network/normal_force"].shape == (4999,)
@@ -356,7 +395,7 @@ with h5py.File(path, "r") as f:
         dims = tuple(int(d) for d in item.get("Dimensions").split())
         assert f[dataset].shape == dims, (dataset, f[dataset].shape, dims)
         items += 1
-    assert items == 34, items
+    assert items == 36, items
 print("ok")
 )PY";
   const std::string cmd = py + " " + script.string() + " " + path_->string() + " " +

@@ -83,6 +83,13 @@ TEST_F(ResultFileTest, IdentityAndSummary) {
   EXPECT_EQ(f.code_version(), "0.1.0+test");
   EXPECT_EQ(f.summary(), summary_to_json(run().summary));
   EXPECT_EQ(f.summary()["series"], nlohmann::json({1, 2, 3}));
+  // The fluid and cavitation figures, under the names of `porodem run --json`.
+  const Summary& s = run().summary;
+  EXPECT_EQ(f.summary()["liquid_mass_drift_rel"].get<double>(), s.liquid_mass_drift_rel);
+  EXPECT_EQ(f.summary()["gas_mass_drift_rel"].get<double>(), s.gas_mass_drift_rel);
+  EXPECT_EQ(f.summary()["water_mass_drift_rel"].get<double>(), s.water_mass_drift_rel);
+  EXPECT_EQ(f.summary()["cavitated_fraction_max"].get<double>(), s.cavitated_fraction_max);
+  EXPECT_EQ(f.summary()["vapour_mass_max_rel"].get<double>(), s.vapour_mass_max_rel);
   EXPECT_EQ(f.parameters(), run().header.parameters);
 }
 
@@ -90,9 +97,13 @@ TEST_F(ResultFileTest, CurveHasEveryColumnAtFullPrecision) {
   const nlohmann::json c = file().curve();
   const auto& pts = run().curve;
   ASSERT_EQ(c["count"].get<size_t>(), pts.size());
-  ASSERT_EQ(c["columns"].size(), 12u);
-  ASSERT_EQ(c["units"].size(), 12u);
+  ASSERT_EQ(c["columns"].size(), 14u);
+  ASSERT_EQ(c["units"].size(), 14u);
   EXPECT_EQ(c["units"][2], "Pa");
+  EXPECT_EQ(c["columns"][12], "vapour_mass");
+  EXPECT_EQ(c["units"][12], "kg");
+  EXPECT_EQ(c["columns"][13], "vapour_fraction");
+  EXPECT_EQ(c["units"][13], "1");
   const auto& d = c["data"];
   for (size_t i = 0; i < pts.size(); ++i) {
     const CurvePoint& p = pts[i];
@@ -108,6 +119,8 @@ TEST_F(ResultFileTest, CurveHasEveryColumnAtFullPrecision) {
     ASSERT_EQ(d["liquid_mass"][i].get<double>(), p.liquid_mass);
     ASSERT_EQ(d["gas_mass"][i].get<double>(), p.gas_mass);
     ASSERT_EQ(d["mean_liquid_fraction"][i].get<double>(), p.mean_liquid_fraction);
+    ASSERT_EQ(d["vapour_mass"][i].get<double>(), p.vapour_mass);
+    ASSERT_EQ(d["vapour_fraction"][i].get<double>(), p.vapour_fraction);
   }
 }
 
@@ -118,19 +131,22 @@ TEST_F(ResultFileTest, CurveCsvRoundTrips) {
   std::getline(in, line);
   EXPECT_EQ(line,
             "time,strain,stress,broken_tension,broken_shear,kinetic_energy,mean_pressure,"
-            "mean_fluid_speed,max_fluid_speed,liquid_mass,gas_mass,mean_liquid_fraction");
+            "mean_fluid_speed,max_fluid_speed,liquid_mass,gas_mass,mean_liquid_fraction,"
+            "vapour_mass,vapour_fraction");
   size_t rows = 0;
   while (std::getline(in, line)) {
     std::istringstream cells(line);
     std::string cell;
     std::vector<double> v;
     while (std::getline(cells, cell, ',')) v.push_back(std::stod(cell));
-    ASSERT_EQ(v.size(), 12u);
+    ASSERT_EQ(v.size(), 14u);
     const CurvePoint& p = run().curve[rows];
     ASSERT_EQ(v[0], p.time);
     ASSERT_EQ(v[2], p.stress);
     ASSERT_EQ(v[3], static_cast<double>(p.broken_tension));
     ASSERT_EQ(v[9], p.liquid_mass);
+    ASSERT_EQ(v[12], p.vapour_mass);
+    ASSERT_EQ(v[13], p.vapour_fraction);
     ++rows;
   }
   EXPECT_EQ(rows, run().curve.size());
@@ -215,6 +231,10 @@ TEST_F(ResultFileTest, SnapshotParticlesBondsAndFluid) {
     expect_rounded(fl.pore_y, pores["y"]);
     expect_rounded(fl.pressure, pores["pressure"]);
     expect_rounded(fl.liquid_fraction, pores["liquid_fraction"]);
+    // A fluid model without cavitation leaves vapour_fraction empty: read back as zeros.
+    expect_rounded(fl.vapour_fraction.empty() ? std::vector<double>(fl.pore_a.size(), 0.0)
+                                              : fl.vapour_fraction,
+                   pores["vapour_fraction"]);
     expect_rounded(fl.velocity_x, pores["velocity_x"]);
     expect_rounded(fl.velocity_y, pores["velocity_y"]);
     expect_rounded(fl.volume, pores["volume"]);
@@ -351,6 +371,57 @@ TEST(ResultFileErrors, DryRunWithoutForceNetwork) {
   EXPECT_EQ(f.breaks()["count"].get<int>(), 0);
   EXPECT_EQ(f.curve()["count"].get<int>(), 10);
   EXPECT_FALSE(f.snapshot("initial").contains("fluid"));
+}
+
+// A file written before the cavitation model has no vapour columns and no per-pore
+// vapour_fraction: the reader answers zeros, as a run without vapour writes.
+TEST(ResultFileErrors, FileWithoutVapourDataReadsZeros) {
+  const auto dir = testing::fresh_test_folder();
+  const std::string path = (dir / "older.h5").string();
+  const SyntheticRun r = testing::make_synthetic_run(40, 30);
+  {
+    Hdf5ResultWriter w(path);
+    r.play(w);
+    w.finish(r.summary);
+  }
+  {
+    hdf5::Lock lock;
+    hdf5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    ASSERT_TRUE(f.valid());
+    for (const char* d : {"curve/vapour_mass", "curve/vapour_fraction",
+                          "snapshots/001_peak/fluid/vapour_fraction"})
+      ASSERT_GE(H5Ldelete(f.get(), d, H5P_DEFAULT), 0) << d;
+  }
+  {
+    const ResultFile f = ResultFile::open(path);
+    const nlohmann::json c = f.curve();
+    ASSERT_EQ(c["count"].get<size_t>(), r.curve.size());
+    EXPECT_EQ(c["columns"].size(), 14u);
+    const nlohmann::json zeros(std::vector<double>(r.curve.size(), 0.0));
+    EXPECT_EQ(c["data"]["vapour_mass"], zeros);
+    EXPECT_EQ(c["data"]["vapour_fraction"], zeros);
+    EXPECT_EQ(c["data"]["liquid_mass"][5].get<double>(), r.curve[5].liquid_mass);
+    std::istringstream csv(f.curve_csv());
+    std::string line, last;
+    std::getline(csv, line);
+    EXPECT_NE(line.find(",vapour_mass,vapour_fraction"), std::string::npos);
+    size_t rows = 0;
+    for (; std::getline(csv, line); ++rows) last = line;
+    EXPECT_EQ(rows, r.curve.size());
+    ASSERT_GT(last.size(), 4u);
+    EXPECT_EQ(last.substr(last.size() - 4), ",0,0");
+    const nlohmann::json peak = f.snapshot("peak");
+    const auto& pores = peak["fluid"]["pores"];
+    EXPECT_EQ(pores["vapour_fraction"],
+              nlohmann::json(std::vector<double>(pores["count"].get<size_t>(), 0.0)));
+  }
+  // Any other missing column is still a broken file.
+  {
+    hdf5::Lock lock;
+    hdf5::Handle h(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    ASSERT_GE(H5Ldelete(h.get(), "curve/gas_mass", H5P_DEFAULT), 0);
+  }
+  EXPECT_EQ(reason_of([&] { ResultFile::open(path).curve(); }), Reason::invalid);
 }
 
 }  // namespace

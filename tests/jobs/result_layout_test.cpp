@@ -44,13 +44,21 @@ TEST(XdmfDocument, PoreGridsOnlyForWetSnapshots) {
   EXPECT_NE(xml.find("<Topology TopologyType=\"Triangle\" NumberOfElements=\"7\">"),
             std::string::npos);
   EXPECT_EQ(xml.find("a&b"), std::string::npos);
+  for (const char* a : {"pressure", "liquid_fraction", "vapour_fraction"})
+    EXPECT_NE(xml.find(std::string("a&amp;b.h5:/snapshots/001_peak/fluid/") + a), std::string::npos)
+        << a;
 }
 
 TEST(ResultLayout, ReservedRootAttributesAndColumns) {
   EXPECT_TRUE(result_layout::is_reserved_root_attribute("complete"));
   EXPECT_TRUE(result_layout::is_reserved_root_attribute("kind"));
   EXPECT_FALSE(result_layout::is_reserved_root_attribute("seed"));
-  EXPECT_EQ(result_layout::curve_columns().size(), 12u);
+  EXPECT_EQ(result_layout::curve_columns().size(), 14u);
+  // The vapour columns came after format 1 was fixed; older files lack them.
+  for (const auto& c : result_layout::curve_columns()) {
+    const std::string name = c.name;
+    EXPECT_EQ(c.may_be_absent, name == "vapour_mass" || name == "vapour_fraction") << name;
+  }
   EXPECT_EQ(result_layout::break_columns().size(), 8u);
 }
 

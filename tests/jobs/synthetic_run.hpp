@@ -1,7 +1,8 @@
 // A hand-made run for the result-file tests: a chain of bonded particles on a grid, a curve
-// long enough to cross the writer's row buffers, breaks of both modes, a dry and a wet
-// snapshot, a force network and a summary. Values are simple functions of the index so
-// that a reader's output can be checked element by element.
+// long enough to cross the writer's row buffers, breaks of both modes, a dry snapshot and
+// two wet ones (the peak with vapour in some pores; the last as a fluid model without
+// cavitation writes it, vapour_fraction empty), a force network and a summary. Values are
+// simple functions of the index so that a reader's output can be checked element by element.
 #pragma once
 
 #include <algorithm>
@@ -88,6 +89,8 @@ inline SyntheticRun make_synthetic_run(size_t particles = 5000, size_t curve_poi
     p.liquid_mass = 1e-6 + 1e-12 * k;
     p.gas_mass = 2e-9;
     p.mean_liquid_fraction = 0.3;
+    p.vapour_mass = 1e-15 * k;
+    p.vapour_fraction = 1e-6 * static_cast<double>(i % 1000);
     r.curve.push_back(p);
   }
 
@@ -104,7 +107,8 @@ inline SyntheticRun make_synthetic_run(size_t particles = 5000, size_t curve_poi
     r.breaks.push_back(b);
   }
 
-  const auto make_snapshot = [&](const std::string& label, size_t row, bool wet) {
+  const auto make_snapshot = [&](const std::string& label, size_t row, bool wet,
+                                 bool vapour) {
     Snapshot s;
     s.label = label;
     s.time = r.curve[row].time;
@@ -132,6 +136,8 @@ inline SyntheticRun make_synthetic_run(size_t particles = 5000, size_t curve_poi
         f.pore_y.push_back(h.y[p] + 3e-4);
         f.pressure.push_back(1e5 + 10.0 * static_cast<double>(p));
         f.liquid_fraction.push_back(0.3 + 1e-3 * static_cast<double>(p % 100));
+        if (vapour)
+          f.vapour_fraction.push_back(p % 5 == 0 ? 1e-2 * static_cast<double>(p % 50) : 0.0);
         f.velocity_x.push_back(1e-5 * static_cast<double>(p));
         f.velocity_y.push_back(-1e-5 * static_cast<double>(p));
         f.volume.push_back(1e-10 * static_cast<double>(p + 1));
@@ -145,9 +151,9 @@ inline SyntheticRun make_synthetic_run(size_t particles = 5000, size_t curve_poi
     }
     return s;
   };
-  r.snapshots.push_back(make_snapshot("initial", 0, false));
-  r.snapshots.push_back(make_snapshot("peak", curve_points / 2, true));
-  r.snapshots.push_back(make_snapshot("strain_0.0050pct", curve_points - 1, true));
+  r.snapshots.push_back(make_snapshot("initial", 0, false, false));
+  r.snapshots.push_back(make_snapshot("peak", curve_points / 2, true, true));
+  r.snapshots.push_back(make_snapshot("strain_0.0050pct", curve_points - 1, true, false));
 
   ForceNetwork& fn = r.network;
   fn.time = r.curve[curve_points / 2].time;
@@ -174,6 +180,11 @@ inline SyntheticRun make_synthetic_run(size_t particles = 5000, size_t curve_poi
   s.achieved_porosity = 0.051;
   s.coordination_number = 3.9;
   s.stop_reason = "softened";
+  s.liquid_mass_drift_rel = -2.5e-7;
+  s.gas_mass_drift_rel = 1.25e-6;
+  s.water_mass_drift_rel = -2.5e-7;
+  s.cavitated_fraction_max = 0.075;
+  s.vapour_mass_max_rel = 3.5e-9;
   s.remeshes = 4;
   s.extra = {{"note", "synthetic"}, {"series", {1, 2, 3}}};
   return r;

@@ -35,6 +35,9 @@ TEST(TensionResultFile, TinyDryRunRoundTrips) {
   EXPECT_EQ(f.kind(), "tension");
   EXPECT_EQ(f.code_version(), code_version());
   EXPECT_EQ(f.summary(), summary_to_json(s));
+  // A dry run: no water, no vapour.
+  EXPECT_EQ(f.summary()["cavitated_fraction_max"].get<double>(), 0.0);
+  EXPECT_EQ(f.summary()["vapour_mass_max_rel"].get<double>(), 0.0);
   EXPECT_EQ(f.parameters(), to_json(p));
 
   const nlohmann::json spec = f.specimen();

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -178,6 +179,11 @@ TEST(TensionTest, HalvedTimeStepGivesTheSameWetStrength) {
     EXPECT_NEAR(b.dt, 0.5 * a.dt, 1e-12 * a.dt);
     EXPECT_GT(a.dt_fluid, 0.0);
     EXPECT_NEAR(b.tensile_strength / a.tensile_strength, 1.0, tol) << "saturation " << saturation;
+    // The saturated case cavitates (the convergence covers the phase change).
+    if (saturation == 1.0) {
+      EXPECT_GT(a.vapour_mass_max_rel, 0.0);
+      EXPECT_GT(b.vapour_mass_max_rel, 0.0);
+    }
   }
 }
 
@@ -268,6 +274,45 @@ TEST(TensionTest, WetRunCouplesThePoreFluid) {
   EXPECT_LT(std::fabs(s.summary.liquid_mass_drift_rel), 1e-9);
   EXPECT_GT(s.summary.mean_pressure_max, 0.0);
   EXPECT_GT(s.summary.time_fluid, 0.0);
+}
+
+TEST(TensionTest, CavitationOffReproducesTheModelWithoutPhaseChange) {
+  // Curves recorded with the coupled model as it was before cavitation (the data file names
+  // the commit); cavitation off must give every value bit for bit, through 45 remeshes.
+  std::ifstream in(std::string(PORODEM_TEST_DATA) + "/solver/cavitation_off_reference.json");
+  const auto ref = nlohmann::json::parse(in);
+  for (const auto& r : ref["runs"]) {
+    nlohmann::json j = ref["params"];
+    j["saturation"] = r["saturation"];
+    j["cavitation"] = "off";
+    const test::MemorySink s = run(parameters_from_json(j));
+    ASSERT_EQ(s.curve.size(), r["stress"].size()) << "saturation " << r["saturation"];
+    EXPECT_EQ(s.summary.remeshes, r["remeshes"].get<std::int64_t>());
+    for (std::size_t k = 0; k < s.curve.size(); ++k) {
+      ASSERT_EQ(s.curve[k].stress, r["stress"][k].get<double>()) << k;
+      ASSERT_EQ(s.curve[k].mean_pressure, r["mean_pressure"][k].get<double>()) << k;
+      ASSERT_EQ(s.curve[k].liquid_mass, r["liquid_mass"][k].get<double>()) << k;
+    }
+  }
+}
+
+TEST(TensionTest, SaturatedRunCavitatesAndHoldsAtTheVapourPressure) {
+  // The same saturated specimen with cavitation on (the default): vapour forms, no pore goes
+  // below p_cav, the water is conserved, and the suction no longer doubles the strength.
+  std::ifstream in(std::string(PORODEM_TEST_DATA) + "/solver/cavitation_off_reference.json");
+  const auto ref = nlohmann::json::parse(in);
+  nlohmann::json j = ref["params"];
+  j["saturation"] = 1.0;
+  const test::MemorySink on = run(parameters_from_json(j));
+  j["saturation"] = 0.0;
+  const test::MemorySink dry = run(parameters_from_json(j));
+  EXPECT_GT(on.summary.vapour_mass_max_rel, 0.0);
+  EXPECT_GT(on.summary.cavitated_fraction_max, 0.0);
+  EXPECT_LT(std::fabs(on.summary.water_mass_drift_rel), 1e-12);
+  const double p_cav = 2339.19;
+  EXPECT_GE(on.summary.extra["min_pore_pressure_mpa"].get<double>(), p_cav * 1e-6 * (1 - 1e-6));
+  for (const auto& c : on.curve) EXPECT_GE(c.mean_pressure, p_cav * (1 - 1e-9));
+  EXPECT_LT(on.summary.tensile_strength / dry.summary.tensile_strength, 1.3);
 }
 
 }  // namespace

@@ -42,7 +42,7 @@ function specimen(p) {
 
 function curveOf(p) {
   const n = 120, peak = 0.0002, ft = 2.7e6 * (1 - 0.05 * p.saturation);
-  const cols = { time: [], strain: [], stress: [], broken_tension: [], broken_shear: [], kinetic_energy: [], mean_pressure: [], mean_fluid_speed: [], max_fluid_speed: [], liquid_mass: [], gas_mass: [], mean_liquid_fraction: [] };
+  const cols = { time: [], strain: [], stress: [], broken_tension: [], broken_shear: [], kinetic_energy: [], mean_pressure: [], mean_fluid_speed: [], max_fluid_speed: [], liquid_mass: [], gas_mass: [], mean_liquid_fraction: [], vapour_mass: [], vapour_fraction: [] };
   for (let i = 0; i < n; i++) {
     const e = (i / (n - 1)) * 0.0003;
     const s = e < peak ? ft * (e / peak) : ft * Math.exp(-(e - peak) / 0.00002);
@@ -54,6 +54,9 @@ function curveOf(p) {
     cols.mean_fluid_speed.push(wet ? 0.0018 * (e / 0.0003) : 0);
     cols.max_fluid_speed.push(wet ? 0.16 * (e / 0.0003) : 0);
     cols.liquid_mass.push(0); cols.gas_mass.push(0); cols.mean_liquid_fraction.push(p.saturation);
+    // Cavitation once the crack opens past the peak (wet runs only).
+    const cav = wet && e > peak ? 0.002 * (1 - Math.exp(-(e - peak) / 0.00003)) : 0;
+    cols.vapour_mass.push(cav * 1e-9); cols.vapour_fraction.push(cav);
   }
   return cols;
 }
@@ -70,17 +73,19 @@ function snapshotOf(job, index) {
     bonds: { count: sp.a.length, a: sp.a, b: sp.b, intact },
   };
   if (p.saturation > 0) {
-    const pa = [], pb = [], pc = [], px = [], py = [], pr = [], lf = [], vx = [], vy = [];
+    const pa = [], pb = [], pc = [], px = [], py = [], pr = [], lf = [], vf = [], vx = [], vy = [];
     for (let j = 0; j + 1 < sp.ny; j++) for (let i = 0; i + 1 < sp.nx; i++) {
       const k = j * sp.nx + i;
       for (const [q, r2, s2] of [[k, k + 1, k + sp.nx], [k + 1, k + sp.nx + 1, k + sp.nx]]) {
         pa.push(q); pb.push(r2); pc.push(s2);
         const cx = (sp.x[q] + sp.x[r2] + sp.x[s2]) / 3, cy = (sp.y[q] + sp.y[r2] + sp.y[s2]) / 3;
         px.push(cx); py.push(cy); pr.push(1e5 * (1 + 0.05 * Math.cos(cx * 500))); lf.push(p.saturation * (0.8 + 0.2 * Math.sin(cy * 700)));
+        // Vapour in the pores along the opening crack (peak and after).
+        vf.push(index >= 2 && Math.abs(cy - mid) < sp.H / 20 ? 0.05 * (1 + Math.cos(cx * 900)) : 0);
         vx.push(0.01 * Math.sin(cy * 300)); vy.push(0.01 * (cy - mid) * 100);
       }
     }
-    out.fluid = { pores: { count: pa.length, a: pa, b: pb, c: pc, x: px, y: py, pressure: pr, liquid_fraction: lf, velocity_x: vx, velocity_y: vy, volume: pa.map(() => 1e-9) } };
+    out.fluid = { pores: { count: pa.length, a: pa, b: pb, c: pc, x: px, y: py, pressure: pr, liquid_fraction: lf, vapour_fraction: vf, velocity_x: vx, velocity_y: vy, volume: pa.map(() => 1e-9) } };
   }
   return out;
 }
@@ -131,7 +136,10 @@ function submit(params, studyId = null) {
       clearInterval(tick);
       j.status = 'succeeded'; j.finished_at = now();
       const sp = specimen(full);
-      j.summary = { tensile_strength_mpa: 2.7 * (1 - 0.05 * full.saturation) + 0.02 * full.seed, strain_at_peak_percent: 0.02, elastic_modulus_gpa: 16, broken_fraction_at_peak: 0.006, particles: sp.x.length, bonds: sp.a.length, steps: 20000, dt_s: 2e-8, dt_fluid_s: full.saturation > 0 ? 1e-8 : 0, wall_s: 1.0, stop_reason: 'softened', mean_pressure_max_mpa: full.saturation > 0 ? 0.104 : 0 };
+      j.summary = { tensile_strength_mpa: 2.7 * (1 - 0.05 * full.saturation) + 0.02 * full.seed, strain_at_peak_percent: 0.02, elastic_modulus_gpa: 16, broken_fraction_at_peak: 0.006, particles: sp.x.length, bonds: sp.a.length, steps: 20000, dt_s: 2e-8, dt_fluid_s: full.saturation > 0 ? 1e-8 : 0, wall_s: 1.0, stop_reason: 'softened', mean_pressure_max_mpa: full.saturation > 0 ? 0.104 : 0,
+        liquid_mass_drift_rel: full.saturation > 0 ? 2e-9 : 0, gas_mass_drift_rel: full.saturation > 0 ? -1e-8 : 0,
+        water_mass_drift_rel: full.saturation > 0 ? 2e-9 : 0, cavitated_fraction_max: full.saturation > 0 ? 0.002 : 0,
+        vapour_mass_max_rel: full.saturation > 0 ? 4e-7 : 0 };
       send('status', { id, study_id: studyId, status: 'succeeded', progress: j.progress, error: null });
     } else send('progress', { id, study_id: studyId, status: 'running', progress: j.progress });
   }, 300);

@@ -209,6 +209,8 @@ export function curve(json) {
     mean_fluid_speed_m_s: col(c, [['mean_fluid_speed_m_s', 1], ['mean_fluid_speed', 1]]),
     max_fluid_speed_m_s: col(c, [['max_fluid_speed_m_s', 1], ['max_fluid_speed', 1]]),
     mean_liquid_fraction: col(c, [['mean_liquid_fraction', 1]]),
+    vapour_mass_kg: col(c, [['vapour_mass', 1], ['vapour_mass_kg', 1]]),
+    vapour_fraction: col(c, [['vapour_fraction', 1]]),
     bonds: isObj(json) ? Number(json.bonds ?? json.bond_count ?? NaN) : NaN,
   };
   return inTimeOrder(out);
@@ -314,6 +316,8 @@ function fluid(json) {
   const px = col(c, [...LENGTH('pore_x'), ...LENGTH('x')]);
   const py = col(c, [...LENGTH('pore_y'), ...LENGTH('y')]);
   if (!px || !px.length) return null;
+  // Results written before the cavitation model have no vapour_fraction: no pore held vapour.
+  const vapour = col(c, [['vapour_fraction', 1]]);
   return {
     n: px.length,
     x: Float64Array.from(px), y: Float64Array.from(py),
@@ -321,6 +325,7 @@ function fluid(json) {
     c: typed(c.pore_c || c.c, Int32Array),
     pressure_mpa: typed(col(c, [['pressure_mpa', 1], ['pressure', 1e-6], ['pressure_pa', 1e-6]]), Float64Array),
     liquid_fraction: typed(col(c, [['liquid_fraction', 1], ['alpha', 1]]), Float64Array),
+    vapour_fraction: vapour && vapour.length === px.length ? Float64Array.from(vapour) : new Float64Array(px.length),
     vx: typed(col(c, [['velocity_x', 1], ['vx', 1], ['velocity_x_m_s', 1]]), Float64Array),
     vy: typed(col(c, [['velocity_y', 1], ['vy', 1], ['velocity_y_m_s', 1]]), Float64Array),
   };

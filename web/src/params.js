@@ -27,6 +27,12 @@ function rangeText(f) {
 // Builds the fields of `table` into fieldsets. idPrefix keeps ids unique when two forms
 // share a page. Returns {element, values(), fieldInput(name), showError(name, message),
 // clearErrors()}.
+function defaultText(f, unit) {
+  if (f.default === undefined) return '–';
+  if (f.default === null) return f.unset ? `unset (${f.unset})` : 'unset';
+  return `${String(f.default)}${unit ? ' ' + unit : ''}`;
+}
+
 export function parameterFields(table, idPrefix, { exclude = [], onInput } = {}) {
   const inputs = new Map();
   const groups = new Map();
@@ -47,7 +53,10 @@ export function parameterFields(table, idPrefix, { exclude = [], onInput } = {})
       } else {
         input = h('input', {
           id, name: f.name, type: 'text', inputmode: f.type === 'integer' ? 'numeric' : 'decimal',
-          value: f.default === undefined ? '' : String(f.default), autocomplete: 'off', spellcheck: 'false',
+          // A nullable field left unset (default null) shows empty, with what applies then.
+          value: f.default === undefined || f.default === null ? '' : String(f.default),
+          placeholder: f.default === null && f.unset ? f.unset : '',
+          autocomplete: 'off', spellcheck: 'false',
           'aria-describedby': `${hintId} ${errId}`, 'data-min': f.min, 'data-max': f.max,
         });
       }
@@ -59,7 +68,7 @@ export function parameterFields(table, idPrefix, { exclude = [], onInput } = {})
         h('label', { for: id }, h('code', null, f.name), unit ? h('span', { class: 'unit' }, ` [${unit}]`) : null),
         input,
         h('p', { class: 'hint', id: hintId }, f.description.replace(/\.?$/, '.'),
-          h('span', { class: 'range' }, ` Default ${f.default === undefined ? '–' : String(f.default)}${unit ? ' ' + unit : ''}; ${rangeText(f)}.`)),
+          h('span', { class: 'range' }, ` Default ${defaultText(f, unit)}; ${rangeText(f)}.`)),
         err);
     });
     const title = GROUP_TITLES[group] || group;
@@ -81,7 +90,7 @@ export function parameterFields(table, idPrefix, { exclude = [], onInput } = {})
         if (raw === '') continue;
         const v = Number(raw);
         if (!Number.isFinite(v)) { out[name] = raw; continue; }
-        if (v !== Number(spec.default)) out[name] = v;
+        if (spec.default === null || v !== Number(spec.default)) out[name] = v;
       }
       return out;
     },

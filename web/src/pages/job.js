@@ -35,13 +35,17 @@ const SUMMARY_FIELDS = [
   ['max_fluid_speed_at_peak_m_s', 'Max fluid speed at peak', 'm/s', 3],
   ['liquid_mass_drift_rel', 'Liquid mass drift (relative)', '', 3],
   ['gas_mass_drift_rel', 'Gas mass drift (relative)', '', 3],
+  ['water_mass_drift_rel', 'Water mass drift, liquid + vapour (relative)', '', 3],
+  ['cavitated_fraction_max', 'Pore volume holding vapour, max', '%', 3, 100],
+  ['vapour_mass_max_rel', 'Vapour mass, max (relative to the water)', '', 3],
   ['remeshes', 'Remeshes', '', 0],
   ['wall_dem_s', 'Wall time, DEM', 'duration'],
   ['wall_fluid_s', 'Wall time, fluid', 'duration'],
   ['wall_remesh_s', 'Wall time, remeshing', 'duration'],
 ];
 const FLUID_SUMMARY = new Set(['dt_fluid_s', 'mean_pressure_max_mpa', 'mean_pressure_min_mpa', 'mean_fluid_speed_max_m_s',
-  'max_fluid_speed_at_peak_m_s', 'liquid_mass_drift_rel', 'gas_mass_drift_rel', 'remeshes', 'wall_fluid_s', 'wall_remesh_s']);
+  'max_fluid_speed_at_peak_m_s', 'liquid_mass_drift_rel', 'gas_mass_drift_rel', 'water_mass_drift_rel',
+  'cavitated_fraction_max', 'vapour_mass_max_rel', 'remeshes', 'wall_fluid_s', 'wall_remesh_s']);
 
 export function jobPage(root, id) {
   const st = {
@@ -372,14 +376,16 @@ export function jobPage(root, id) {
     const sel = h('select', { id: 'fluid-snap', onchange: () => showFluid(sel.value) },
       withFluid.map((s) => h('option', { value: s.name, selected: s === peak }, `${s.label || s.name} (ε_y ${num(s.strain_percent, 4)} %)`)));
     const qty = h('select', { id: 'fluid-qty', onchange: () => { fluidView.setQuantity(qty.value); legend(); } },
-      h('option', { value: 'pressure_mpa' }, 'pore pressure [MPa]'), h('option', { value: 'liquid_fraction' }, 'liquid fraction [-]'));
+      h('option', { value: 'pressure_mpa' }, 'pore pressure [MPa]'), h('option', { value: 'liquid_fraction' }, 'liquid fraction [-]'),
+      h('option', { value: 'vapour_fraction' }, 'vapour fraction [-]'));
     const vec = h('input', { type: 'checkbox', id: 'fluid-vectors', checked: true, onchange: () => fluidView.setVectors(vec.checked) });
     const bar2 = h('div', { class: 'colorbar-box' });
     const info = h('p', { class: 'hint', 'aria-live': 'polite' });
     const legend = () => {
       const [lo, hi] = fluidView.range;
       const p = qty.value === 'pressure_mpa';
-      clear(bar2, colorBar(p ? 'Pore pressure' : 'Liquid fraction', lo, hi, p ? 'MPa' : '', (v) => num(v, p ? 6 : 3)));
+      const title = p ? 'Pore pressure' : qty.value === 'vapour_fraction' ? 'Vapour fraction' : 'Liquid fraction';
+      clear(bar2, colorBar(title, lo, hi, p ? 'MPa' : '', (v) => num(v, p ? 6 : 3)));
     };
     clear(fluidBox,
       h('div', { class: 'controls' },

@@ -1,10 +1,11 @@
-// The pore fluid (Fig. 18): each virtual pore filled by its pressure or liquid fraction
-// (the triangle of its three particles, or a disc at its centroid when the particles are
-// not known), and the pore fluid velocity as arrows scaled to the largest speed.
+// The pore fluid (Fig. 18): each virtual pore filled by its pressure, liquid fraction or
+// vapour fraction (cavitation) (the triangle of its three particles, or a disc at its
+// centroid when the particles are not known), and the pore fluid velocity as arrows scaled
+// to the largest speed.
 import { SpecimenCanvas, viridis } from './specimen_canvas.js';
 
 export class FluidView extends SpecimenCanvas {
-  constructor(label = 'Pore fluid: pressure or liquid fraction per pore, velocity vectors') {
+  constructor(label = 'Pore fluid: pressure, liquid fraction or vapour fraction per pore, velocity vectors') {
     super(label, 560);
     this.fluid = null; this.pos = null;
     this.quantity = 'pressure_mpa';
@@ -29,6 +30,9 @@ export class FluidView extends SpecimenCanvas {
     let lo = Infinity, hi = -Infinity;
     for (const x of v) if (Number.isFinite(x)) { lo = Math.min(lo, x); hi = Math.max(hi, x); }
     if (this.quantity === 'liquid_fraction') { lo = Math.min(lo, 0); hi = Math.max(hi, 1); }
+    // Vapour fills few pores and little of each: scale from 0 to the largest share, so that
+    // a small cavity still stands out; with no vapour anywhere, the full 0..1 scale.
+    if (this.quantity === 'vapour_fraction') { lo = Math.min(lo, 0); if (!(hi > 0)) hi = 1; }
     if (!(hi > lo)) { hi = lo + (Math.abs(lo) * 1e-6 || 1e-9); }
     this.range = [lo, hi];
   }
