@@ -420,7 +420,41 @@ struct PoreFluid::State {
     FluidChannels ch = channels;
     channel_flows(mu, cells, ch);
     MassBalanceScratch scratch_copy;
-    return params.time_step_safety * stability_limit(cells, ch, scratch_copy);
+    return std::min(params.time_step_safety * stability_limit(cells, ch, scratch_copy),
+                    deformation_limit);
+  }
+
+  // The flow limit bounds what the channels do within a step, not what the particles do to
+  // a cell between two advances: a gas-free cell among partly saturated ones (whose gas
+  // allows advances hundreds of DEM steps apart) would be squeezed by its particles past
+  // the liquid's dense limit before the next advance (seed 28, saturation 0.99, reached
+  // 67 GPa). So the advance interval is also bounded by the time in which each cell's own
+  // deformation, at the rate of the last advance, changes its pressure by
+  // kDeformationPressureChange x P0: min over free cells of f P0 V C / |dV/dt|.
+  static constexpr double kDeformationPressureChange = 0.1;
+  double deformation_limit = std::numeric_limits<double>::infinity();
+  // The rate is the larger of the last advance's mean and the current one from the
+  // particles' velocities (sum of dV/dx . v over the pore's disks): a cell whose particles
+  // have just started to move fast must not wait for the next advance to show it.
+  std::vector<double> volume_rate;
+  void update_deformation_limit(double dt, const ParticleView& pv) {
+    deformation_limit = std::numeric_limits<double>::infinity();
+    const double dp = kDeformationPressureChange * params.initial_pressure;
+    volume_rate.assign(cells.size(), 0.0);
+    for (std::size_t p = 0; p < net.pores(); ++p) {
+      double r = 0;
+      for (int k = 0; k < 6; ++k) {
+        const auto j = geom.volume_particle[6 * p + k];
+        if (j < 0) continue;
+        r += geom.volume_gradient[12 * p + 2 * k] * pv.vx[j] + geom.volume_gradient[12 * p + 2 * k + 1] * pv.vy[j];
+      }
+      volume_rate[pore_cell[p]] += r;
+    }
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const double rate = std::max(std::fabs(volume_end[c] - volume_start[c]) / dt, std::fabs(volume_rate[c]));
+      if (cells.held[c] || !(rate > 0) || !(cells.compliance[c] < kInfinity)) continue;
+      deformation_limit = std::min(deformation_limit, dp * cells.volume[c] * cells.compliance[c] / rate);
+    }
   }
 
   // The explicit step has collapsed: name the cell that sets it, so the reason is visible.
@@ -484,6 +518,8 @@ struct PoreFluid::State {
             "(its volume shrank faster than the fluid could flow out); advance the fluid more "
             "often or reduce remesh_distance");
     stats.last_sub_step = last_h;
+    update_deformation_limit(dt, particles_view);
+    stats.stable_time_step = std::min(stats.stable_time_step, deformation_limit);
     track_extremes();
     compute_forces(pc);
     stats.time_fluid += seconds_since(t0);
