@@ -267,9 +267,8 @@ void validate(const Parameters& p) {
                                          format_number(kMaxParticlesPerJob) +
                                          " (reduce width_mm/height_mm or raise d_min_mm)");
   if (p.cavitation == "on" && p.saturation > 0) {
-    const double p_cav = std::isnan(p.cavitation_pressure_mpa)
-                             ? saturation_pressure(p.temperature_k) * 1e-6
-                             : p.cavitation_pressure_mpa;
+    const double p_cav =
+        cavitation_pressure(p.temperature_k, p.cavitation_pressure_mpa * 1e6) * 1e-6;
     if (!(p.initial_pressure_mpa > p_cav))
       throw ParameterError("initial_pressure_mpa",
                            "initial_pressure_mpa must be above the cavitation pressure (" +

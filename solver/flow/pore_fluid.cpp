@@ -116,6 +116,7 @@ struct PoreFluid::State {
   State(const FluidParameters& p, double w, double h, double t)
       : params(p), eos(PhaseModel{p.temperature, p.liquid_eos, p.cavitation, p.cavitation_pressure}), mu{p.liquid_viscosity, p.gas_viscosity},
         law(ApertureLaw::from(p)), width(w), height(h), thickness(t) {
+    stats.min_pressure = kInfinity;  // lowered by track_extremes()
     if (p.boundary == FluidBoundary::drained)
       side_pressure = {p.initial_pressure, p.initial_pressure, p.initial_pressure, p.initial_pressure};
   }
@@ -390,13 +391,10 @@ struct PoreFluid::State {
       if (cells.vapour_mass[c] > 0) vapour_volume_sum += vapour_volume(c);
       v_sum += cells.volume[c];
     }
-    if (!tracked_) stats.min_pressure = p_min;
     stats.min_pressure = std::min(stats.min_pressure, p_min);
     stats.max_vapour_mass = std::max(stats.max_vapour_mass, vapour);
     if (v_sum > 0) stats.max_vapour_fraction = std::max(stats.max_vapour_fraction, vapour_volume_sum / v_sum);
-    tracked_ = true;
   }
-  bool tracked_ = false;
 
   // Volume of the cell's vapour [m3]: the gas volume's vapour share, by volume at the
   // cavity's pressure (vapour and air at one pressure fill volumes in proportion to m / rho).
@@ -459,7 +457,9 @@ struct PoreFluid::State {
 
   // The explicit step has collapsed: name the cell that sets it, so the reason is visible.
   [[noreturn]] void throw_stalled(double dt, double limit, std::int64_t sub_steps) const {
-    const std::size_t c = stiffest_cell(cells, channels);
+    std::size_t c = cells.size();
+    MassBalanceScratch scratch_copy;
+    stability_limit(cells, channels, scratch_copy, &c);
     std::ostringstream m;
     m << "PoreFluid: the fluid cannot advance: ";
     if (sub_steps > params.max_sub_steps)
@@ -550,6 +550,7 @@ PoreFluid::PoreFluid(const FluidParameters& params, double box_width, double box
   s.update_apertures(pc, interactions);
   channel_flows(s.mu, s.cells, s.channels);
   s.stats.stable_time_step = params.time_step_safety * stability_limit(s.cells, s.channels, s.scratch);
+  s.track_extremes();
   s.compute_forces(pc);
   s.stats.time_remesh += seconds_since(t0);
 }

@@ -65,7 +65,7 @@ struct FluidStatistics {
   double last_sub_step = 0;     // sub-step used in the last advance [s]
   // Mass put in (negative: taken out) by held boundary pores: water, air [kg].
   double held_liquid_added = 0, held_gas_added = 0;
-  // Over every advance so far: the lowest cell pressure [Pa], the largest share of the pore
+  // Over the initial state and every advance so far: the lowest cell pressure [Pa], the largest share of the pore
   // volume holding vapour [-] and the largest vapour mass [kg].
   double min_pressure = 0, max_vapour_fraction = 0, max_vapour_mass = 0;
   // Smallest mass of either phase in any cell, and the liquid fraction's range [kg], [-].

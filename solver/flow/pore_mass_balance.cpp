@@ -20,7 +20,7 @@ PhaseEos::PhaseEos(const PhaseModel& m)
   auto& c = cavitation;
   c.enabled = true;
   const double p_sat = saturation_pressure(m.temperature);
-  c.pressure = std::isnan(m.cavitation_pressure) ? p_sat : m.cavitation_pressure;
+  c.pressure = cavitation_pressure(m.temperature, m.cavitation_pressure);
   if (!(c.pressure > liquid.min_pressure()))
     throw std::invalid_argument("cavitation pressure is below the liquid's tensile end (" +
                                 std::to_string(liquid.min_pressure()) + " Pa)");
@@ -380,7 +380,8 @@ void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added
   }
 }
 
-double stability_limit(const FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s) {
+double stability_limit(const FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s,
+                       std::size_t* cell) {
   auto& sum = s.conductance_sum;
   sum.assign(cells.size(), 0.0);
   for (std::size_t k = 0; k < ch.size(); ++k) {
@@ -388,27 +389,14 @@ double stability_limit(const FluidCells& cells, const FluidChannels& ch, MassBal
     sum[ch.cell_b[k]] += ch.conductance[k];
   }
   double dt = kInf;
+  if (cell) *cell = cells.size();
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (cells.held[i] || sum[i] <= 0 || !(cells.volume[i] > 0)) continue;
-    dt = std::min(dt, cells.volume[i] * cells.compliance[i] / sum[i]);
+    const double d = cells.volume[i] * cells.compliance[i] / sum[i];
+    if (cell && d < dt) *cell = i;
+    dt = std::min(dt, d);
   }
   return dt;
-}
-
-std::size_t stiffest_cell(const FluidCells& cells, const FluidChannels& ch) {
-  MassBalanceScratch s;
-  stability_limit(cells, ch, s);
-  std::size_t best = cells.size();
-  double dt = kInf;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (cells.held[i] || s.conductance_sum[i] <= 0 || !(cells.volume[i] > 0)) continue;
-    const double d = cells.volume[i] * cells.compliance[i] / s.conductance_sum[i];
-    if (d < dt) {
-      dt = d;
-      best = i;
-    }
-  }
-  return best;
 }
 
 }  // namespace porodem

@@ -157,8 +157,8 @@ void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added
 // update_states) and the channels' conductances C_f = (c_q + c_p) / L from the last
 // channel_flows(). Below this step the update of each cell's pressure is a convex
 // combination of its own and its neighbours' (no overshoot).
-double stability_limit(const FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s);
-// The free cell that sets stability_limit() (cells.size() if none): for error messages.
-std::size_t stiffest_cell(const FluidCells& cells, const FluidChannels& ch);
+// `cell`, when given, receives the free cell that sets the limit (cells.size() if none).
+double stability_limit(const FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s,
+                       std::size_t* cell = nullptr);
 
 }  // namespace porodem

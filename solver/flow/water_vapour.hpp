@@ -10,9 +10,17 @@
 // Units: T [K], p [Pa].
 #pragma once
 
+#include <cmath>
+
 namespace porodem {
 
 // p_sat(T) [Pa]. Throws std::invalid_argument for T <= 0 or T >= Tc.
 double saturation_pressure(double temperature);
+
+// The cavitation pressure p_cav [Pa]: `given` [Pa], or p_sat(T) when `given` is NaN (the
+// job field cavitation_pressure_mpa left null).
+inline double cavitation_pressure(double temperature, double given) {
+  return std::isnan(given) ? saturation_pressure(temperature) : given;
+}
 
 }  // namespace porodem
