@@ -20,7 +20,21 @@ struct SpecimenParameters {
   std::uint64_t seed = 1;
   double notch_depth = 2.5e-3;  // [m]
   double notch_height = 1.4e-3; // [m]
+  // > 0: each notch is the notch_particles particles of the mid-height band nearest its
+  // edge (notch_depth then unused) [-].
+  int notch_particles = 0;
   double thickness = 1.4e-3;    // t [m], stress and fluid forces
+};
+
+enum class InitialStateKind { stress_free, residual };
+
+// The specimen's state at t = 0 (model-notes 1, docs/MODEL.md 3.3; initial_state.cpp).
+struct InitialStateParameters {
+  InitialStateKind kind = InitialStateKind::stress_free;
+  double bonding_stress = 0.0;       // mean contact normal stress Fn / Rs^2 at bonding [Pa]
+  double relaxation_damping = 0.7;   // Cundall damping while the residual field relaxes [-]
+  double kinetic_fraction = 1e-4;    // relaxed once E_kin < this x its peak [-]
+  std::int64_t max_steps = 400000;   // relaxation bound; beyond it the run fails [-]
 };
 
 struct ContactParameters {
@@ -80,6 +94,7 @@ struct FluidParameters {
 
 struct ModelParameters {
   SpecimenParameters specimen;
+  InitialStateParameters initial_state;
   ContactParameters contact;
   LoadingParameters loading;
   FluidParameters fluid;

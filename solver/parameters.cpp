@@ -42,6 +42,22 @@ std::vector<FieldSpec> build_fields() {
        "height of the weak elements, centred at mid-height");
   real("thickness_mm", &P::thickness_mm, 0, 100, "mm", "specimen",
        "specimen thickness t for stress and fluid forces; 0 = mean diameter");
+  integer("notch_particles", &P::notch_particles, 0, 1000, "", "specimen",
+          "weak particles in each notch: the ones of the mid-height band (notch_height_mm) "
+          "nearest the side edge; 0 = every particle within notch_depth_mm of the edge");
+  choice("initial_state", &P::initial_state, {"stress_free", "residual"}, "specimen",
+         "bonds at t = 0: stress_free (U0 = the overlap at bonding) or residual (bonded under "
+         "bonding_stress_mpa, then relaxed without walls to a self-equilibrated field)");
+  real("bonding_stress_mpa", &P::bonding_stress_mpa, 0, 200, "MPa", "specimen",
+       "mean contact normal stress Fn / Rs^2 under which the specimen is bonded "
+       "(initial_state residual)");
+  real("relaxation_damping", &P::relaxation_damping, 0, 0.99, "-", "specimen",
+       "Cundall damping while the residual field relaxes (does not change the relaxed state)");
+  real("relaxation_kinetic_fraction", &P::relaxation_kinetic_fraction, 1e-12, 0.1, "-",
+       "specimen", "the residual field is relaxed once the kinetic energy is below this "
+       "fraction of its peak");
+  integer("relaxation_max_steps", &P::relaxation_max_steps, 100, 1e8, "", "specimen",
+          "most DEM steps of the relaxation; a specimen that has not relaxed by then fails");
 
   real("contact_modulus_gpa", &P::contact_modulus_gpa, 0.1, 1000, "GPa", "contact",
        "modulus of elasticity of contact E_c (A3)");
@@ -260,6 +276,10 @@ void validate(const Parameters& p) {
     throw ParameterError("notch_depth_mm", "notch_depth_mm must be below half the width (" +
                                                format_number(p.width_mm / 2) + " mm), got " +
                                                format_number(p.notch_depth_mm));
+  if (p.initial_state == "stress_free" && p.bonding_stress_mpa > 0)
+    throw ParameterError("bonding_stress_mpa",
+                         "bonding_stress_mpa applies only with initial_state \"residual\", got " +
+                             format_number(p.bonding_stress_mpa) + " with \"stress_free\"");
   const double n = estimated_particle_count(p);
   if (n > kMaxParticlesPerJob)
     throw ParameterError("width_mm", "specimen too large: about " + format_number(std::round(n)) +
@@ -320,7 +340,15 @@ ModelParameters to_model(const Parameters& p) {
   s.seed = static_cast<std::uint64_t>(p.seed);
   s.notch_depth = p.notch_depth_mm * 1e-3;
   s.notch_height = p.notch_height_mm * 1e-3;
+  s.notch_particles = static_cast<int>(p.notch_particles);
   s.thickness = (p.thickness_mm > 0 ? p.thickness_mm : 0.5 * (p.d_min_mm + p.d_max_mm)) * 1e-3;
+
+  auto& is = m.initial_state;
+  is.kind = p.initial_state == "residual" ? InitialStateKind::residual : InitialStateKind::stress_free;
+  is.bonding_stress = p.bonding_stress_mpa * 1e6;
+  is.relaxation_damping = p.relaxation_damping;
+  is.kinetic_fraction = p.relaxation_kinetic_fraction;
+  is.max_steps = p.relaxation_max_steps;
 
   auto& c = m.contact;
   c.modulus = p.contact_modulus_gpa * 1e9;

@@ -28,6 +28,14 @@ struct Parameters {
   double notch_depth_mm = 2.5;
   double notch_height_mm = 1.4;
   double thickness_mm = 0.0;       // 0: the mean diameter (d_min + d_max) / 2
+  std::int64_t notch_particles = 0; // > 0: weak particles per notch (replaces notch_depth_mm)
+
+  // Initial state (model-notes 1, docs/MODEL.md 3.3)
+  std::string initial_state = "stress_free";   // stress_free | residual
+  double bonding_stress_mpa = 0.0;             // mean Fn / Rs^2 at bonding (residual)
+  double relaxation_damping = 0.7;             // alpha_d while the residual field relaxes
+  double relaxation_kinetic_fraction = 1e-4;   // relaxed once E_kin < this x its peak
+  std::int64_t relaxation_max_steps = 400000;  // bound on the relaxation steps
 
   // DEM contact law (Appendix A, Table 1)
   double contact_modulus_gpa = 27.0;     // E_c

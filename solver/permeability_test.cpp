@@ -3,9 +3,12 @@
 // liquid-saturated pore network (flow/darcy_permeability.hpp).
 #include <nlohmann/json.hpp>
 
+#include "dem/dem_model.hpp"
+#include "dem/time_step.hpp"
 #include "flow/darcy_permeability.hpp"
 #include "model_parameters.hpp"
 #include "simulation.hpp"
+#include "specimen/initial_state.hpp"
 #include "specimen/specimen.hpp"
 
 namespace porodem {
@@ -13,9 +16,21 @@ namespace porodem {
 nlohmann::json run_permeability_test(const Parameters& params, const RunControl& control) {
   const ModelParameters m = to_model(params);
   SpecimenReport report;
-  const Specimen s = generate_specimen(m.specimen, &report);
+  Specimen s = generate_specimen(m.specimen, &report);
+  // The specimen's initial state reaches B1 through its contact forces (rigid: the
+  // particles stay where the initial state left them).
+  const double dt = dem_time_step(make_particle_state(s, m.contact.density), m.contact.modulus,
+                                  m.loading.time_step_safety, m.loading.dt_cap);
+  InitialStateReport initial =
+      bond_specimen(s, m.initial_state, m.contact, dt, m.loading.threads, control);
+  DemModel dem(s, s.bonds, m.contact, m.loading.threads);
+  dem.compute_forces(dt);
+  describe_initial_state(dem, s, m.specimen.thickness, initial);
+  const Interactions& it = dem.interactions();
+  const InteractionView interactions{it.size(), it.a.data(), it.b.data(), it.fn.data(),
+                                     it.state.data(), it.version};
   const auto r = darcy_permeability(s.x, s.y, s.radius, s.width, s.height, m.specimen.thickness,
-                                    m.fluid, control);
+                                    m.fluid, control, {}, interactions);
   return {{"permeability_m2", r.permeability},
           {"paper_permeability_m2", 4.0e-16},
           {"flux_m3_s", r.flux},
@@ -35,6 +50,10 @@ nlohmann::json run_permeability_test(const Parameters& params, const RunControl&
           {"dt_fluid_s", r.dt_fluid},
           {"simulated_time_s", r.simulated_time},
           {"converged", r.converged},
+          {"initial_state", params.initial_state},
+          {"initial_mean_compressive_contact_stress_mpa", initial.mean_compressive_stress * 1e-6},
+          {"initial_bonds_in_tension_fraction", initial.tension_fraction},
+          {"initial_relaxation_steps", initial.relaxation_steps},
           {"wall_s", r.wall_s}};
 }
 

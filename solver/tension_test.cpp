@@ -32,6 +32,7 @@
 #include "flow/pore_fluid.hpp"
 #include "model_parameters.hpp"
 #include "simulation.hpp"
+#include "specimen/initial_state.hpp"
 #include "specimen/specimen.hpp"
 #include "tension_boundary.hpp"
 
@@ -196,17 +197,20 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   } else {
     spec = generate_specimen(m.specimen, &report);
   }
-  const BondTable bonds = find_bonds(spec);
   const double porosity = given ? void_fraction(spec) : report.void_fraction;
   const double width = spec.width, height = spec.height, thickness = m.specimen.thickness;
   const double rate = m.loading.strain_rate;
   const double v_top = rate * height;
+  const double dt = dem_time_step(make_particle_state(spec, m.contact.density), m.contact.modulus,
+                                  m.loading.time_step_safety, m.loading.dt_cap);
+  InitialStateReport initial =
+      bond_specimen(spec, m.initial_state, m.contact, dt, m.loading.threads, control);
+  const BondTable& bonds = spec.bonds;
 
   DemModel dem(spec, bonds, m.contact, m.loading.threads);
   ParticleState& p = dem.particles();
   const std::vector<std::int32_t> top = apply_tension_boundary(p, spec, v_top);
   if (top.empty()) throw ParameterError("specimen", "the specimen has no top-row particle (role 2)");
-  const double dt = dem_time_step(p, m.contact.modulus, m.loading.time_step_safety, m.loading.dt_cap);
   const Interactions& it = dem.interactions();
 
   std::optional<PoreFluid> fluid;
@@ -228,7 +232,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   std::vector<std::uint8_t> strong(bonds.size());
   std::size_t strong_count = 0;
   for (std::size_t k = 0; k < bonds.size(); ++k) {
-    strong[k] = it.tensile_limit[k] > 0 || it.shear_limit[k] > 0;
+    strong[k] = (it.tensile_limit[k] > 0 || it.shear_limit[k] > 0) && it.state[k] == kBonded;
     strong_count += strong[k];
   }
 
@@ -261,6 +265,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
 
   std::vector<CurvePoint> curve;
   std::int64_t broken_tension = 0, broken_shear = 0, strong_broken = 0, strong_mid = 0;
+  double damage_onset_strain = 0;  // strain of the first full-strength bond break
   double peak = -std::numeric_limits<double>::infinity(), peak_strain = 0, peak_time = 0;
   std::int64_t peak_broken = 0, peak_strong_broken = 0;
   StateCopy peak_copy, post_copy;
@@ -324,6 +329,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     time = static_cast<double>(step) * dt;
     strain = rate * time;
     dem.compute_forces(dt);
+    if (step == 0) describe_initial_state(dem, spec, thickness, initial);
     if (fluid) {
       const auto t_fluid = Clock::now();
       const ParticleView pv = particle_view(p);
@@ -355,6 +361,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
       e.mode = static_cast<BreakMode>(it.broke[k]);
       (e.mode == BreakMode::tension ? broken_tension : broken_shear)++;
       if (strong[k]) {
+        if (strong_broken == 0) damage_onset_strain = strain;
         ++strong_broken;
         if (std::fabs(e.y - mid) <= band) ++strong_mid;
       }
@@ -475,6 +482,18 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   s.extra["mid_height_band_mm"] = band * 1e3;
   s.extra["radius_scale"] = given ? 1.0 : report.radius_scale;
   s.extra["contact_list_builds"] = dem.contact_list_builds();
+  const NotchCount notch = count_notch_particles(spec);
+  s.extra["notch_particles_left"] = static_cast<std::int64_t>(notch.left);
+  s.extra["notch_particles_right"] = static_cast<std::int64_t>(notch.right);
+  s.extra["damage_onset_strain_percent"] = damage_onset_strain * 100.0;
+  s.extra["initial_relaxation_steps"] = initial.relaxation_steps;
+  s.extra["initial_broken_bonds"] = initial.broken_bonds;
+  s.extra["initial_broken_strong_bonds"] = initial.broken_strong_bonds;
+  s.extra["initial_mean_contact_stress_mpa"] = initial.mean_contact_stress * 1e-6;
+  s.extra["initial_mean_compressive_contact_stress_mpa"] = initial.mean_compressive_stress * 1e-6;
+  s.extra["initial_bonds_in_tension_fraction"] = initial.tension_fraction;
+  s.extra["initial_max_tension_to_strength"] = initial.max_tension_to_strength;
+  s.extra["initial_mean_stress_mpa"] = initial.mean_stress * 1e-6;
   s.wall_time = seconds_since(wall0);
   s.time_dem = s.wall_time - time_fluid_calls;
   if (fluid) {

@@ -12,6 +12,9 @@
 #include "jobs/hdf5_result_writer.hpp"
 #include "model_parameters.hpp"
 #include "simulation.hpp"
+#include "dem/particle_state.hpp"
+#include "dem/time_step.hpp"
+#include "specimen/initial_state.hpp"
 #include "specimen/specimen_csv.hpp"
 
 namespace porodem::cli {
@@ -121,7 +124,11 @@ int specimen_command(const Args& args) {
     if (!out || out->empty()) throw UsageError("--out FILE.csv is required (see --help)");
     const ModelParameters m = to_model(f.params);
     SpecimenReport report;
-    const Specimen s = generate_specimen(m.specimen, &report);
+    Specimen s = generate_specimen(m.specimen, &report);
+    // The specimen as a run would load it: with a residual state, relaxed and with its bonds.
+    const double dt = dem_time_step(make_particle_state(s, m.contact.density), m.contact.modulus,
+                                    m.loading.time_step_safety, m.loading.dt_cap);
+    const InitialStateReport initial = bond_specimen(s, m.initial_state, m.contact, dt, m.loading.threads);
     {
       const std::string part = *out + ".part";
       std::ofstream file(part, std::ios::trunc);
@@ -137,6 +144,12 @@ int specimen_command(const Args& args) {
                               {"void_fraction", report.void_fraction},
                               {"coordination_number", report.coordination_number},
                               {"radius_scale", report.radius_scale},
+                              {"notch_particles_left", report.notch_particles_left},
+                              {"notch_particles_right", report.notch_particles_right},
+                              {"initial_state", f.params.initial_state},
+                              {"bonding_scale", initial.bonding_scale},
+                              {"initial_relaxation_steps", initial.relaxation_steps},
+                              {"initial_broken_bonds", initial.broken_bonds},
                               {"out", *out}};
     if (f.has("json")) {
       std::cout << j.dump() << std::endl;
@@ -144,7 +157,9 @@ int specimen_command(const Args& args) {
       std::cout << report.particles << " particles, " << report.bonds << " bonds, void fraction "
                 << format("%.4f", report.void_fraction) << " (target " << format("%.4f", m.specimen.porosity)
                 << "), coordination number " << format("%.3f", report.coordination_number)
-                << ", radius factor " << format("%.4f", report.radius_scale) << "\n"
+                << ", radius factor " << format("%.4f", report.radius_scale) << ", notches "
+                << report.notch_particles_left << " + " << report.notch_particles_right
+                << " particles\n"
                 << "written: " << *out << "\n";
     }
     return 0;

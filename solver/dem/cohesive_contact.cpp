@@ -15,6 +15,9 @@ void add_bonds(Interactions& c, const Specimen& s, const BondTable& bonds,
   c.b = bonds.b;
   c.u0 = bonds.u0;
   c.state.assign(nb, kBonded);
+  if (!bonds.broken.empty())
+    for (std::size_t k = 0; k < nb; ++k)
+      if (bonds.broken[k]) c.state[k] = kBroken;
   c.kn.resize(nb);
   c.ks.resize(nb);
   c.tensile_limit.resize(nb);
@@ -28,7 +31,8 @@ void add_bonds(Interactions& c, const Specimen& s, const BondTable& bonds,
     c.tensile_limit[k] = weak ? 0.0 : prm.tensile_strength * rs * rs;
     c.shear_limit[k] = weak ? 0.0 : prm.cohesion * rs * rs;
   }
-  c.fs.assign(nb, 0.0);
+  if (bonds.has_state()) c.fs = bonds.shear_force;
+  else c.fs.assign(nb, 0.0);
   c.fn.assign(nb, 0.0);
   c.fxa.assign(nb, 0.0);
   c.fya.assign(nb, 0.0);

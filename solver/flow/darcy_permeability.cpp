@@ -12,7 +12,8 @@ namespace porodem {
 PermeabilityResult darcy_permeability(std::span<const double> x, std::span<const double> y,
                                       std::span<const double> radius, double width, double height,
                                       double thickness, const FluidParameters& fluid,
-                                      const RunControl& control, const SteadyFlowCriterion& steady) {
+                                      const RunControl& control, const SteadyFlowCriterion& steady,
+                                      const InteractionView& interactions) {
   const auto t0 = std::chrono::steady_clock::now();
   FluidParameters fp = fluid;
   fp.enabled = true;
@@ -21,9 +22,6 @@ PermeabilityResult darcy_permeability(std::span<const double> x, std::span<const
   const std::size_t n = x.size();
   std::vector<double> zero(n, 0.0);
   const ParticleView particles{n, x.data(), y.data(), radius.data(), zero.data(), zero.data()};
-  // No DEM interactions: every overlapping pair is an unloaded S2S channel (B1 at
-  // sigma_n = 0, as for the stress-free bonds of a fresh specimen), gaps are T2T.
-  const InteractionView interactions{};
   PoreFluid pf(fp, width, height, thickness, particles, interactions);
   const double p0 = fp.initial_pressure, dp = fp.pressure_difference;
   pf.hold_side(BoundarySide::left, p0 + dp);

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <span>
 
+#include "flow/pore_fluid.hpp"
 #include "model_parameters.hpp"
 #include "run_control.hpp"
 
@@ -37,11 +38,14 @@ struct SteadyFlowCriterion {
 
 // x, y, radius: the particles [m]; box [0, width] x [0, height]. `fluid` supplies
 // viscosities, P0, temperature, aperture law, dP (pressure_difference), remesh distance and
-// time-step safety; saturation and boundary are overridden (1, sealed).
+// time-step safety; saturation and boundary are overridden (1, sealed). `interactions`:
+// the specimen's bonds and contacts with their normal forces, which set the S2S
+// apertures through B1; empty: every overlapping pair is an unloaded S2S channel.
 PermeabilityResult darcy_permeability(std::span<const double> x, std::span<const double> y,
                                       std::span<const double> radius, double width, double height,
                                       double thickness, const FluidParameters& fluid,
                                       const RunControl& control = {},
-                                      const SteadyFlowCriterion& steady = {});
+                                      const SteadyFlowCriterion& steady = {},
+                                      const InteractionView& interactions = {});
 
 }  // namespace porodem

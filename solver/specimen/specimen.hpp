@@ -1,6 +1,7 @@
 // A specimen: the packed, bonded particles of one tension or permeability test.
 // Structure of arrays, SI units. Produced by generate_specimen() (specimen_generator.cpp)
-// or read from CSV (specimen_csv.cpp); bonds are formed by bond_specimen().
+// or read from CSV (specimen_csv.cpp); bonds are formed by bond_specimen()
+// (initial_state.hpp), stress-free or with a relaxed residual field.
 #pragma once
 
 #include <cstdint>
@@ -10,13 +11,28 @@ namespace porodem {
 
 enum class ParticleRole : std::uint8_t { free = 0, bottom = 1, top = 2, fixed = 3 };
 
+// The bonds of a specimen at t = 0, a < b, sorted by (a, b). A stress-free specimen has
+// U0 = the overlap at bonding (find_bonds); a residual one (initial_state.cpp) has U0 below
+// it, so each bond already carries Kn (U - U0), and after relaxation a shear force and
+// possibly a few bonds broken. shear_force and broken are empty or of the bonds' size.
+struct BondTable {
+  std::vector<std::int32_t> a, b;
+  std::vector<double> u0;           // reference overlap U0 [m]
+  std::vector<double> shear_force;  // Fs at t = 0 along t = (-n_y, n_x) on a [N]
+  std::vector<std::uint8_t> broken; // 1: broken while the residual field relaxed
+  std::size_t size() const { return a.size(); }
+  bool has_state() const { return !shear_force.empty(); }
+};
+
 struct Specimen {
   double width = 0, height = 0;       // W0, H0 [m]; the box is [0, W0] x [0, H0]
   std::vector<double> x, y, radius;   // centres and radii [m]
   std::vector<std::uint8_t> weak;     // 1: inside a notch, its bonds have C = T = 0
   std::vector<std::uint8_t> role;     // ParticleRole
+  BondTable bonds;                    // empty until bond_specimen() (or a CSV with bonds)
 
   std::size_t size() const { return x.size(); }
+  bool bonded() const { return bonds.size() > 0; }
 };
 
 // What the generator achieved (reported by `porodem specimen` and stored in results).
@@ -26,7 +42,14 @@ struct SpecimenReport {
   double void_fraction = 0;       // achieved 2D void fraction [-]
   double coordination_number = 0; // 2 bonds / particles
   double radius_scale = 1;        // final factor applied to the sampled radii
+  std::size_t notch_particles_left = 0, notch_particles_right = 0;  // weak particles per notch
 };
+
+// Weak particles of each notch (left: centre in the left half) of a specimen.
+struct NotchCount {
+  std::size_t left = 0, right = 0;
+};
+NotchCount count_notch_particles(const Specimen& specimen);
 
 }  // namespace porodem
 
@@ -34,16 +57,10 @@ struct SpecimenReport {
 
 namespace porodem {
 
-// Every overlapping pair of a specimen, a < b, sorted by (a, b): the bonds at t = 0.
-struct BondTable {
-  std::vector<std::int32_t> a, b;
-  std::vector<double> u0;  // reference overlap U0 = R_a + R_b - |x_a - x_b| [m]
-  std::size_t size() const { return a.size(); }
-};
-
 // Deterministic for a seed on every platform (specimen_generator.cpp, model-notes 1).
 Specimen generate_specimen(const SpecimenParameters& params, SpecimenReport* report = nullptr);
-// Overlapping pairs (specimen_bonds.cpp); cost linear in the particle count.
+// Every overlapping pair, U0 = R_a + R_b - |x_a - x_b|: the stress-free bonds
+// (specimen_bonds.cpp); cost linear in the particle count.
 BondTable find_bonds(const Specimen& specimen);
 // Exact 2D void fraction of the specimen box (area not covered by the union of the disks).
 double void_fraction(const Specimen& specimen);

@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "specimen/portable_random.hpp"
 #include "specimen/specimen.hpp"
@@ -255,13 +257,36 @@ void assign_roles_and_notches(Specimen& s, const SpecimenParameters& p) {
       s.role[i] = static_cast<std::uint8_t>(ParticleRole::top);
     }
     const bool in_notch_x = s.x[i] <= p.notch_depth || s.x[i] >= s.width - p.notch_depth;
-    if (p.notch_depth > 0 && in_notch_x && std::fabs(s.y[i] - 0.5 * s.height) <= 0.5 * p.notch_height)
+    if (p.notch_particles == 0 && p.notch_depth > 0 && in_notch_x &&
+        std::fabs(s.y[i] - 0.5 * s.height) <= 0.5 * p.notch_height)
       s.weak[i] = 1;
   }
   if (middle < n) s.role[middle] = static_cast<std::uint8_t>(ParticleRole::fixed);
+  if (p.notch_particles > 0) {
+    // A notch of a given particle count: the band's particles nearest each side edge, by
+    // distance of the centre from the edge (ties by index), so the flaw grows inward.
+    std::vector<std::pair<double, std::size_t>> left, right;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::fabs(s.y[i] - 0.5 * s.height) > 0.5 * p.notch_height) continue;
+      if (s.x[i] < 0.5 * s.width) left.emplace_back(s.x[i], i);
+      else right.emplace_back(s.width - s.x[i], i);
+    }
+    for (auto* side : {&left, &right}) {
+      std::sort(side->begin(), side->end());
+      const std::size_t take = std::min<std::size_t>(side->size(), static_cast<std::size_t>(p.notch_particles));
+      for (std::size_t k = 0; k < take; ++k) s.weak[(*side)[k].second] = 1;
+    }
+  }
 }
 
 }  // namespace
+
+NotchCount count_notch_particles(const Specimen& s) {
+  NotchCount c;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.weak[i]) (s.x[i] < 0.5 * s.width ? c.left : c.right)++;
+  return c;
+}
 
 Specimen generate_specimen(const SpecimenParameters& p, SpecimenReport* report) {
   const double unit = 0.5 * (p.d_min + p.d_max);
@@ -307,6 +332,9 @@ Specimen generate_specimen(const SpecimenParameters& p, SpecimenReport* report) 
     report->void_fraction = void_fraction(out);
     report->coordination_number = n ? 2.0 * static_cast<double>(bonds.size()) / static_cast<double>(n) : 0.0;
     report->radius_scale = pk.s;
+    const NotchCount notch = count_notch_particles(out);
+    report->notch_particles_left = notch.left;
+    report->notch_particles_right = notch.right;
   }
   return out;
 }
