@@ -20,6 +20,7 @@
 #include "dem/dem_model.hpp"
 #include "dem/time_step.hpp"
 #include "model_parameters.hpp"
+#include "parameters.hpp"
 #include "simulation.hpp"
 #include "specimen/specimen_csv.hpp"
 #include "tension_boundary.hpp"

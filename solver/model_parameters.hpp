@@ -7,7 +7,6 @@
 #include <limits>
 
 #include "flow/liquid_eos.hpp"
-#include "parameters.hpp"
 
 namespace porodem {
 
@@ -99,8 +98,5 @@ struct ModelParameters {
   LoadingParameters loading;
   FluidParameters fluid;
 };
-
-// Validates (validate()) and converts. Throws ParameterError.
-ModelParameters to_model(const Parameters& p);
 
 }  // namespace porodem

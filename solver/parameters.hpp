@@ -14,6 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model_parameters.hpp"
+#include "parameter_error.hpp"
+
 namespace porodem {
 
 // Every user-settable field of a job. Defaults: the paper's Table 1 and model-notes.
@@ -82,18 +85,6 @@ struct Parameters {
   double pressure_difference_mpa = 0.01;
 };
 
-// A bad value: names the field and the allowed range. The CLI prints it and exits non-zero;
-// the API answers 400 with {"error": {"code", "message", "field"}}.
-class ParameterError : public std::invalid_argument {
- public:
-  ParameterError(std::string field, const std::string& message)
-      : std::invalid_argument(message), field_(std::move(field)) {}
-  const std::string& field() const { return field_; }
-
- private:
-  std::string field_;
-};
-
 // One row of the field table. Exactly one of the member pointers is set.
 struct FieldSpec {
   std::string_view name;
@@ -138,5 +129,8 @@ inline constexpr double kMaxParticlesPerJob = 200000.0;
 
 // The JSON schema (OpenAPI 3 flavour) of the parameter object, built from the table.
 nlohmann::json parameters_schema();
+
+// Validates (validate()) and converts to the physics' SI structs. Throws ParameterError.
+ModelParameters to_model(const Parameters& p);
 
 }  // namespace porodem

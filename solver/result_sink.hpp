@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-namespace porodem {
+#include "interaction_state.hpp"
 
-enum class BreakMode : std::uint8_t { tension = 1, shear = 2 };
+namespace porodem {
 
 // The run's inputs and identity, written once before anything else.
 struct RunHeader {

@@ -11,6 +11,7 @@
 #include "cli/parameter_flags.hpp"
 #include "jobs/hdf5_result_writer.hpp"
 #include "model_parameters.hpp"
+#include "parameters.hpp"
 #include "simulation.hpp"
 #include "dem/particle_state.hpp"
 #include "dem/time_step.hpp"

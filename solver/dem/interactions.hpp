@@ -9,12 +9,9 @@
 #include <cstdint>
 #include <vector>
 
-namespace porodem {
+#include "interaction_state.hpp"
 
-// Same numbering as InteractionState (flow/pore_fluid.hpp), so the fluid can read `state`.
-inline constexpr std::uint8_t kContact = 0;
-inline constexpr std::uint8_t kBonded = 1;
-inline constexpr std::uint8_t kBroken = 2;
+namespace porodem {
 
 struct Interactions {
   std::size_t bonds = 0;

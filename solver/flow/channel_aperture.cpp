@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "interaction_state.hpp"
+
 namespace porodem {
 
 double s2s_aperture(const ApertureLaw& law, double normal_force, double rs) {
@@ -16,7 +18,6 @@ double t2t_aperture(const ApertureLaw& law, double free_gap, double sin_omega) {
 
 ApertureResult channel_aperture(const ApertureLaw& law, int state, double fn, double ra,
                                 double rb, double d, double sin_omega) {
-  constexpr int kBonded = 1, kBroken = 2;  // InteractionState values
   const double rs = std::min(ra, rb);
   const double gap = d - ra - rb;
   if (state == kBonded || (state >= 0 && fn > 0)) return {s2s_aperture(law, fn, rs), ChannelType::s2s};

@@ -30,6 +30,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <string>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -39,6 +40,7 @@
 #include "flow/pore_mass_balance.hpp"
 #include "flow/remesh.hpp"
 #include "flow/two_layer_channel.hpp"
+#include "flow/union_find.hpp"
 #include "flow/virtual_pore_network.hpp"
 
 namespace porodem {
@@ -54,20 +56,6 @@ ParticleCoordinates coordinates(const ParticleView& p) {
           std::span<const double>(p.radius, p.n)};
 }
 
-std::uint64_t pair_key(std::int32_t a, std::int32_t b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
-
-struct UnionFind {
-  std::vector<std::int32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  std::int32_t find(std::int32_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  }
-};
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -240,7 +228,7 @@ struct PoreFluid::State {
         }
         if (other < 0) continue;
         const auto r2 = uf.find(other);
-        uf.parent[root] = r2;
+        uf.unite(root, r2);
         vol[r2] += vol[root];
         changed = true;
       }
@@ -571,7 +559,14 @@ void PoreFluid::advance(double dt, const ParticleView& particles, const Interact
 void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy,
                            std::span<double> torque) const {
   const auto& s = *state_;
-  const std::size_t n = std::min({particles.n, s.force_x.size(), fx.size(), fy.size(), torque.size()});
+  const std::size_t n = particles.n;
+  // Every array is one entry per particle: a mismatch is a programming error, never a
+  // state to run on (it would silently drop the fluid force on some particles).
+  if (s.force_x.size() != n || fx.size() != n || fy.size() != n || torque.size() != n)
+    throw std::logic_error("PoreFluid::add_forces: " + std::to_string(n) + " particles but " +
+                           std::to_string(s.force_x.size()) + " fluid forces and force arrays of " +
+                           std::to_string(fx.size()) + ", " + std::to_string(fy.size()) + ", " +
+                           std::to_string(torque.size()));
   for (std::size_t i = 0; i < n; ++i) {
     fx[i] += s.force_x[i];
     fy[i] += s.force_y[i];

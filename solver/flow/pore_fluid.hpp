@@ -13,6 +13,7 @@
 #include <memory>
 #include <span>
 
+#include "interaction_state.hpp"
 #include "model_parameters.hpp"
 #include "result_sink.hpp"
 
@@ -27,7 +28,6 @@ struct ParticleView {
   const double* vy = nullptr;
 };
 
-enum class InteractionState : std::uint8_t { contact = 0, bonded = 1, broken = 2 };
 
 // Every DEM interaction (candidate pair) of this step. Pairs not listed do not touch.
 struct InteractionView {

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "flow/union_find.hpp"
+
 namespace porodem {
 
 bool needs_remesh(const ParticleCoordinates& now, std::span<const double> x_ref,
@@ -26,16 +28,6 @@ std::uint64_t face_key(std::int32_t a, std::int32_t b, std::int32_t c) {
 }
 
 namespace {
-
-struct UnionFind {
-  std::vector<std::int32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  std::int32_t find(std::int32_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  void unite(std::int32_t a, std::int32_t b) { parent[find(a)] = find(b); }
-};
 
 // Shares `total` among `members` in proportion to `weight` (equally when all are zero);
 // the last member takes the remainder so that the shares add up to total exactly... to

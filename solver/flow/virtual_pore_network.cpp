@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "interaction_state.hpp"
+
 namespace porodem {
 namespace {
 
@@ -85,11 +87,6 @@ PoreNetwork build_pore_network(std::span<const double> x, std::span<const double
   }
 
   // Open edges, with the hysteresis against the previous network's states.
-  auto pair_key = [](std::int32_t a, std::int32_t b) {
-    if (a > b) std::swap(a, b);
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-           static_cast<std::uint32_t>(b);
-  };
   std::unordered_map<std::uint64_t, std::uint8_t> was_open;
   if (previous) {
     was_open.reserve(2 * previous->edges());

@@ -9,6 +9,7 @@
 #include "dem/dem_model.hpp"
 #include "dem/time_step.hpp"
 #include "model_parameters.hpp"
+#include "parameters.hpp"
 #include "solver/test_support.hpp"
 #include "specimen/portable_random.hpp"
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "model_parameters.hpp"
+#include "parameters.hpp"
 #include "specimen/specimen_csv.hpp"
 
 namespace porodem {

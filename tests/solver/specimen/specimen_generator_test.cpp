@@ -8,6 +8,7 @@
 
 #include "dem/dem_model.hpp"
 #include "model_parameters.hpp"
+#include "parameters.hpp"
 #include "solver/test_support.hpp"
 #include "specimen/specimen.hpp"
 

@@ -7,6 +7,7 @@
 #include "dem/time_step.hpp"
 #include "flow/darcy_permeability.hpp"
 #include "model_parameters.hpp"
+#include "parameters.hpp"
 #include "simulation.hpp"
 #include "specimen/initial_state.hpp"
 #include "specimen/specimen.hpp"

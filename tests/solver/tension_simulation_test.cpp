@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "model_parameters.hpp"
+#include "parameters.hpp"
 #include "simulation.hpp"
 #include "solver/test_support.hpp"
 #include "specimen/specimen_csv.hpp"

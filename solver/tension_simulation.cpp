@@ -1,0 +1,518 @@
+// The uniaxial tension test (paper sections 3-4, model-notes 1-2).
+//
+// Boundary: the bottom row has vy = 0 and is free in x (smooth), the bottom-middle particle
+// is also held in x, the top row moves at vy = strain_rate H0 and is free in x, the sides
+// are free. Measured each step:
+//   sigma_y = -(sum of the vertical forces the top row receives) / (W0 t)   [Pa], tension > 0
+//   eps_y   = top displacement / H0 = strain_rate t                        [-]
+// The run stops at max_strain, or once past the peak (strain above 1.1 eps_peak, a bond of
+// nonzero strength broken) when sigma_y < stop_stress_fraction x f_t, or on cancel.
+//
+// Wet runs (saturation > 0): the pore fluid (flow/pore_fluid.hpp) is advanced every m DEM
+// steps by m dt, with m = floor(fluid stable step / dt) >= 1 re-chosen after every advance
+// (sub-steps inside the fluid when its stable step is below dt), and its pressure and shear
+// forces are added to the contact forces every step, before damping and before sigma_y is
+// measured (the top row receives them like any other force).
+//
+// Peak-related snapshots (tension_states.hpp) are emitted once the run has ended and the
+// peak is known; periodic snapshots are emitted as they happen, so snapshots do not arrive
+// in time order; each carries its time.
+//
+// The pieces, in the order a run uses them: the specimen and its initial state
+// (prepare_specimen), the header (make_header), the fluid coupling (FluidCoupling), the
+// curve (CurveRecorder), bond breaks (BreakTally), the step loop (run_tension_test) and
+// the summary (summarize).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+
+#include "dem/dem_model.hpp"
+#include "dem/time_step.hpp"
+#include "flow/pore_fluid.hpp"
+#include "model_parameters.hpp"
+#include "parameters.hpp"
+#include "simulation.hpp"
+#include "specimen/initial_state.hpp"
+#include "specimen/specimen.hpp"
+#include "tension_boundary.hpp"
+#include "tension_states.hpp"
+
+namespace porodem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Band around mid-height for the "one macro-crack" check, as a fraction of H0.
+constexpr double kMidBand = 0.1;
+
+ParticleView particle_view(const ParticleState& p) {
+  return {p.size(), p.x.data(), p.y.data(), p.radius.data(), p.vx.data(), p.vy.data()};
+}
+
+// Rebuilt before each use: the contact list may have been reallocated.
+InteractionView interaction_view(const Interactions& c) {
+  return {c.size(), c.a.data(), c.b.data(), c.fn.data(), c.state.data(), c.version};
+}
+
+std::string strain_label(double strain) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "strain_%.4fpct", strain * 100.0);
+  return buf;
+}
+
+// Least-squares slope of stress over strain [Pa].
+double fitted_slope(const std::vector<CurvePoint>& pts) {
+  const double n = static_cast<double>(pts.size());
+  if (pts.size() < 2) return 0.0;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const auto& p : pts) {
+    sx += p.strain;
+    sy += p.stress;
+    sxx += p.strain * p.strain;
+    sxy += p.strain * p.stress;
+  }
+  const double den = n * sxx - sx * sx;
+  return den > 0 ? (n * sxy - sx * sy) / den : 0.0;
+}
+
+// E from the initial linear part: the rising branch between 10 % and 40 % of f_t.
+double elastic_modulus(const std::vector<CurvePoint>& curve, double peak, double peak_time) {
+  std::vector<CurvePoint> part;
+  for (const auto& p : curve)
+    if (p.time <= peak_time && p.stress >= 0.1 * peak && p.stress <= 0.4 * peak) part.push_back(p);
+  if (part.size() >= 3) return fitted_slope(part);
+  // Too few recorded points in that band: secant from the origin to 40 % of the peak.
+  for (const auto& p : curve)
+    if (p.time <= peak_time && p.stress >= 0.4 * peak && p.strain > 0) return p.stress / p.strain;
+  return 0.0;
+}
+
+// The specimen a run loads: the given one (checked) or a generated one, bonded in its
+// initial state (specimen/initial_state.hpp).
+struct LoadedSpecimen {
+  Specimen specimen;
+  SpecimenReport report;
+  InitialStateReport initial;
+  double porosity = 0;
+  double dt = 0;
+};
+
+LoadedSpecimen prepare_specimen(const ModelParameters& m, const Specimen* given,
+                                const RunControl& control) {
+  LoadedSpecimen out;
+  Specimen& spec = out.specimen;
+  if (given) {
+    spec = *given;
+    if (spec.size() == 0) throw ParameterError("specimen", "the given specimen has no particles");
+    if (spec.weak.size() != spec.size() || spec.role.size() != spec.size() ||
+        spec.radius.size() != spec.size() || spec.y.size() != spec.size())
+      throw ParameterError("specimen", "the given specimen's arrays differ in length");
+    if (!(spec.width > 0) || !(spec.height > 0))
+      throw ParameterError("specimen", "the given specimen needs a positive width and height");
+    out.porosity = void_fraction(spec);
+  } else {
+    spec = generate_specimen(m.specimen, &out.report);
+    out.porosity = out.report.void_fraction;
+  }
+  out.dt = dem_time_step(make_particle_state(spec, m.contact.density), m.contact.modulus,
+                         m.loading.time_step_safety, m.loading.dt_cap);
+  out.initial = bond_specimen(spec, m.initial_state, m.contact, out.dt, m.loading.threads, control);
+  return out;
+}
+
+RunHeader make_header(const Parameters& params, const Specimen& spec, const Interactions& it,
+                      double thickness, double dt, double dt_fluid) {
+  RunHeader h;
+  h.kind = "tension";
+  h.parameters = to_json(params);
+  h.code_version = code_version();
+  h.x = spec.x;
+  h.y = spec.y;
+  h.radius = spec.radius;
+  h.weak = spec.weak;
+  h.role = spec.role;
+  const BondTable& bonds = spec.bonds;
+  const auto nb = static_cast<std::ptrdiff_t>(bonds.size());
+  h.bond_a = bonds.a;
+  h.bond_b = bonds.b;
+  h.bond_u0 = bonds.u0;
+  h.bond_tensile_limit.assign(it.tensile_limit.begin(), it.tensile_limit.begin() + nb);
+  h.bond_shear_limit.assign(it.shear_limit.begin(), it.shear_limit.begin() + nb);
+  h.width = spec.width;
+  h.height = spec.height;
+  h.thickness = thickness;
+  h.dt = dt;
+  h.dt_fluid = dt_fluid;
+  return h;
+}
+
+// The pore fluid as the DEM loop drives it: advanced every `every` DEM steps by every x dt,
+// its forces added every step.
+class FluidCoupling {
+ public:
+  FluidCoupling(const FluidParameters& params, const Specimen& spec, double thickness,
+                const DemModel& dem, double dt, int threads)
+      : dt_(dt) {
+    if (!params.enabled) return;
+    fluid_.emplace(params, spec.width, spec.height, thickness, particle_view(dem.particles()),
+                   interaction_view(dem.interactions()));
+    fluid_->set_threads(threads);
+    choose_interval();
+    dt_fluid_initial_ = dt_fluid_;
+    initial_ = fluid_->totals();
+  }
+
+  const PoreFluid* fluid() const { return fluid_ ? &*fluid_ : nullptr; }
+  double dt_fluid_initial() const { return dt_fluid_initial_; }
+  const FluidTotals& initial_totals() const { return initial_; }
+  std::int64_t every() const { return every_; }
+  double time_in_calls() const { return time_in_calls_; }
+
+  // After the contact forces of `step`: advance when due, then add the fluid forces.
+  void couple(std::int64_t step, ParticleState& p, const Interactions& it) {
+    if (!fluid_) return;
+    const auto t0 = Clock::now();
+    const ParticleView pv = particle_view(p);
+    if (step == next_advance_) {
+      fluid_->advance(static_cast<double>(every_) * dt_, pv, interaction_view(it));
+      next_advance_ = step + every_;
+      choose_interval();
+    }
+    fluid_->add_forces(pv, p.fx, p.fy, p.torque);
+    time_in_calls_ += seconds_since(t0);
+  }
+
+ private:
+  void choose_interval() {
+    const double stable = fluid_->statistics().stable_time_step;
+    every_ = stable > dt_ ? static_cast<std::int64_t>(std::floor(stable / dt_)) : 1;
+    dt_fluid_ = stable > dt_ ? static_cast<double>(every_) * dt_ : stable;
+  }
+
+  double dt_;
+  std::optional<PoreFluid> fluid_;
+  std::int64_t every_ = 1;  // m: DEM steps per fluid advance
+  std::int64_t next_advance_ = 0;
+  double dt_fluid_ = 0, dt_fluid_initial_ = 0;
+  double time_in_calls_ = 0;
+  FluidTotals initial_;
+};
+
+// The stress-strain curve as recorded: points in time order, with the peak point kept
+// even when it falls between two recording strains, and the fluid's extremes over them.
+class CurveRecorder {
+ public:
+  CurveRecorder(ResultSink& sink, const DemModel& dem, const PoreFluid* fluid)
+      : sink_(sink), dem_(dem), fluid_(fluid) {}
+
+  CurvePoint make_point(double time, double strain, double stress, std::int64_t broken_tension,
+                        std::int64_t broken_shear) const {
+    CurvePoint c;
+    c.time = time;
+    c.strain = strain;
+    c.stress = stress;
+    c.broken_tension = broken_tension;
+    c.broken_shear = broken_shear;
+    c.kinetic_energy = dem_.kinetic_energy();
+    if (fluid_) {
+      const FluidTotals ft = fluid_->totals();
+      c.mean_pressure = ft.mean_pressure;
+      c.mean_fluid_speed = ft.mean_fluid_speed;
+      c.max_fluid_speed = ft.max_fluid_speed;
+      c.liquid_mass = ft.liquid_mass;
+      c.gas_mass = ft.gas_mass;
+      c.mean_liquid_fraction = ft.mean_liquid_fraction;
+      c.vapour_mass = ft.vapour_mass;
+      c.vapour_fraction = ft.vapour_fraction;
+    }
+    return c;
+  }
+
+  void emit(const CurvePoint& c) {
+    if (c.time <= last_time_) return;
+    if (fluid_) {
+      mean_pressure_max_ = have_fluid_ ? std::max(mean_pressure_max_, c.mean_pressure) : c.mean_pressure;
+      mean_pressure_min_ = have_fluid_ ? std::min(mean_pressure_min_, c.mean_pressure) : c.mean_pressure;
+      mean_speed_max_ = std::max(mean_speed_max_, c.mean_fluid_speed);
+      have_fluid_ = true;
+    }
+    sink_.curve_point(c);
+    curve_.push_back(c);
+    last_time_ = c.time;
+  }
+
+  // A new maximum of the stress: its point waits for the next recording strain.
+  void hold_peak(const CurvePoint& c) { pending_peak_ = c; }
+  void release_peak_before(double time, double stress) {
+    if (pending_peak_ && pending_peak_->time < time && pending_peak_->stress > stress)
+      emit(*pending_peak_);
+    pending_peak_.reset();
+  }
+  void flush_peak_before(double time) {
+    if (pending_peak_ && pending_peak_->time < time) emit(*pending_peak_);
+  }
+
+  const std::vector<CurvePoint>& curve() const { return curve_; }
+  double mean_pressure_max() const { return mean_pressure_max_; }
+  double mean_pressure_min() const { return mean_pressure_min_; }
+  double mean_speed_max() const { return mean_speed_max_; }
+
+ private:
+  ResultSink& sink_;
+  const DemModel& dem_;
+  const PoreFluid* fluid_;
+  std::vector<CurvePoint> curve_;
+  std::optional<CurvePoint> pending_peak_;
+  double last_time_ = -1;
+  double mean_pressure_max_ = 0, mean_pressure_min_ = 0, mean_speed_max_ = 0;
+  bool have_fluid_ = false;
+};
+
+// Bond breaks: each one reported with its contact point, counted by mode, and for the
+// full-strength bonds (not in a notch, intact at t = 0) by whether it lies near mid-height.
+class BreakTally {
+ public:
+  BreakTally(const Interactions& it, double height) : mid_(0.5 * height), band_(kMidBand * height) {
+    strong_.resize(it.bonds);
+    for (std::size_t k = 0; k < it.bonds; ++k) {
+      strong_[k] = (it.tensile_limit[k] > 0 || it.shear_limit[k] > 0) && it.state[k] == kBonded;
+      strong_count_ += strong_[k];
+    }
+  }
+
+  void record(const DemModel& dem, double time, double strain, ResultSink& sink) {
+    const ParticleState& p = dem.particles();
+    const Interactions& it = dem.interactions();
+    for (std::int32_t k : dem.broken_now()) {
+      BondBreak e;
+      e.time = time;
+      e.strain = strain;
+      e.bond = k;
+      e.particle_a = it.a[k];
+      e.particle_b = it.b[k];
+      const double dx = p.x[e.particle_b] - p.x[e.particle_a];
+      const double dy = p.y[e.particle_b] - p.y[e.particle_a];
+      const double d = std::sqrt(dx * dx + dy * dy);
+      const double la = p.radius[e.particle_a] - 0.5 * (p.radius[e.particle_a] + p.radius[e.particle_b] - d);
+      e.x = p.x[e.particle_a] + (d > 0 ? la * dx / d : 0.0);
+      e.y = p.y[e.particle_a] + (d > 0 ? la * dy / d : 0.0);
+      e.mode = static_cast<BreakMode>(it.broke[k]);
+      (e.mode == BreakMode::tension ? tension : shear)++;
+      if (strong_[k]) {
+        if (strong_broken == 0) onset_strain = strain;
+        ++strong_broken;
+        if (std::fabs(e.y - mid_) <= band_) ++strong_mid;
+      }
+      sink.bond_break(e);
+    }
+  }
+
+  std::int64_t all() const { return tension + shear; }
+  std::size_t strong_count() const { return strong_count_; }
+  double band() const { return band_; }
+
+  std::int64_t tension = 0, shear = 0, strong_broken = 0, strong_mid = 0;
+  double onset_strain = 0;  // strain of the first full-strength bond break
+
+ private:
+  double mid_, band_;
+  std::vector<std::uint8_t> strong_;
+  std::size_t strong_count_ = 0;
+};
+
+struct Peak {
+  double stress = -std::numeric_limits<double>::infinity(), strain = 0, time = 0;
+  std::int64_t broken = 0, strong_broken = 0;
+};
+
+Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const FluidCoupling& coupling,
+                  const CurveRecorder& curve, const BreakTally& breaks, const Peak& peak,
+                  const PeakStates& peaks, std::int64_t steps, double dt, bool given,
+                  const std::string& stop_reason) {
+  const Specimen& spec = loaded.specimen;
+  const std::size_t nb = spec.bonds.size();
+  const InitialStateReport& initial = loaded.initial;
+  Summary s;
+  s.tensile_strength = std::max(0.0, peak.stress);
+  s.strain_at_peak = peak.strain;
+  s.elastic_modulus = elastic_modulus(curve.curve(), peak.stress, peak.time);
+  s.broken_fraction_at_peak = nb ? static_cast<double>(peak.broken) / static_cast<double>(nb) : 0.0;
+  s.particles = static_cast<std::int64_t>(spec.size());
+  s.bonds = static_cast<std::int64_t>(nb);
+  s.steps = steps;
+  s.dt = dt;
+  s.achieved_porosity = loaded.porosity;
+  s.coordination_number =
+      spec.size() ? 2.0 * static_cast<double>(nb) / static_cast<double>(spec.size()) : 0.0;
+  s.stop_reason = stop_reason;
+  const std::size_t strong = breaks.strong_count();
+  s.extra["broken_fraction_at_peak_strong"] =
+      strong ? static_cast<double>(peak.strong_broken) / static_cast<double>(strong) : 0.0;
+  s.extra["weak_bonds"] = static_cast<std::int64_t>(nb - strong);
+  s.extra["breaks_tension"] = breaks.tension;
+  s.extra["breaks_shear"] = breaks.shear;
+  s.extra["breaks_near_mid_height_fraction"] =
+      breaks.strong_broken ? static_cast<double>(breaks.strong_mid) / static_cast<double>(breaks.strong_broken) : 0.0;
+  s.extra["mid_height_band_mm"] = breaks.band() * 1e3;
+  s.extra["radius_scale"] = given ? 1.0 : loaded.report.radius_scale;
+  s.extra["contact_list_builds"] = dem.contact_list_builds();
+  const NotchCount notch = count_notch_particles(spec);
+  s.extra["notch_particles_left"] = static_cast<std::int64_t>(notch.left);
+  s.extra["notch_particles_right"] = static_cast<std::int64_t>(notch.right);
+  s.extra["damage_onset_strain_percent"] = breaks.onset_strain * 100.0;
+  s.extra["initial_relaxation_steps"] = initial.relaxation_steps;
+  s.extra["initial_broken_bonds"] = initial.broken_bonds;
+  s.extra["initial_broken_strong_bonds"] = initial.broken_strong_bonds;
+  s.extra["initial_mean_contact_stress_mpa"] = initial.mean_contact_stress * 1e-6;
+  s.extra["initial_mean_compressive_contact_stress_mpa"] = initial.mean_compressive_stress * 1e-6;
+  s.extra["initial_bonds_in_tension_fraction"] = initial.tension_fraction;
+  s.extra["initial_max_tension_to_strength"] = initial.max_tension_to_strength;
+  s.extra["initial_mean_stress_mpa"] = initial.mean_stress * 1e-6;
+  if (const PoreFluid* fluid = coupling.fluid()) {
+    const FluidStatistics st = fluid->statistics();
+    const FluidTotals end = fluid->totals();
+    const FluidTotals& start = coupling.initial_totals();
+    s.dt_fluid = coupling.dt_fluid_initial();
+    s.mean_pressure_max = curve.mean_pressure_max();
+    s.mean_pressure_min = curve.mean_pressure_min();
+    s.mean_fluid_speed_max = curve.mean_speed_max();
+    s.max_fluid_speed_at_peak = peaks.peak_state().fluid_totals.max_fluid_speed;
+    const double water0 = start.water_mass;
+    s.water_mass_drift_rel = water0 > 0 ? (end.water_mass - water0) / water0 : 0.0;
+    s.liquid_mass_drift_rel = s.water_mass_drift_rel;
+    s.cavitated_fraction_max = st.max_vapour_fraction;
+    s.vapour_mass_max_rel = water0 > 0 ? st.max_vapour_mass / water0 : 0.0;
+    s.gas_mass_drift_rel = start.gas_mass > 0 ? (end.gas_mass - start.gas_mass) / start.gas_mass : 0.0;
+    s.remeshes = st.remeshes;
+    s.time_fluid = st.time_fluid;
+    s.time_remesh = st.time_remesh;
+    s.extra["fluid_steps"] = st.fluid_steps;
+    s.extra["min_pore_pressure_mpa"] = st.min_pressure * 1e-6;
+    s.extra["remesh_pooled_cavities"] = st.pooled_cavities;
+    s.extra["fluid_advance_every_dem_steps"] = coupling.every();
+    s.extra["pores"] = st.pores;
+    s.extra["channels"] = st.channels;
+  }
+  return s;
+}
+
+}  // namespace
+
+Summary run_tension_test(const Parameters& params, const Specimen* given, ResultSink& sink,
+                         const RunControl& control) {
+  const auto wall0 = Clock::now();
+  const ModelParameters m = to_model(params);
+  LoadedSpecimen loaded = prepare_specimen(m, given, control);
+  const Specimen& spec = loaded.specimen;
+  const double dt = loaded.dt;
+  const double width = spec.width, height = spec.height, thickness = m.specimen.thickness;
+  const double rate = m.loading.strain_rate;
+
+  DemModel dem(spec, spec.bonds, m.contact, m.loading.threads);
+  ParticleState& p = dem.particles();
+  const std::vector<std::int32_t> top = apply_tension_boundary(p, spec, rate * height);
+  if (top.empty()) throw ParameterError("specimen", "the specimen has no top-row particle (role 2)");
+  const Interactions& it = dem.interactions();
+
+  FluidCoupling coupling(m.fluid, spec, thickness, dem, dt, m.loading.threads);
+  const PoreFluid* fluid = coupling.fluid();
+  BreakTally breaks(it, height);
+  sink.begin(make_header(params, spec, it, thickness, dt, coupling.dt_fluid_initial()));
+
+  RunState now;
+  capture(now, dem, fluid, spec, 0.0, 0.0, 0.0, false);
+  now.snapshot.label = "initial";
+  sink.snapshot(now.snapshot);
+
+  CurveRecorder curve(sink, dem, fluid);
+  PeakStates peaks;
+  Peak peak;
+  std::string stop_reason = "max_strain";
+  const double curve_step = m.loading.curve_interval_strain;
+  const double snap_step = m.loading.snapshot_interval_strain;
+  const double max_strain = m.loading.max_strain;
+  const double stop_fraction = m.loading.stop_stress_fraction;
+  double next_curve = 0, next_snap = 1;  // multiples of the intervals
+
+  auto last_report = Clock::now();
+  std::int64_t step = 0;
+  double time = 0, strain = 0, stress = 0;
+  for (;; ++step) {
+    time = static_cast<double>(step) * dt;
+    strain = rate * time;
+    dem.compute_forces(dt);
+    if (step == 0) describe_initial_state(dem, spec, thickness, loaded.initial);
+    coupling.couple(step, p, it);
+    double fy_top = 0;
+    for (std::int32_t i : top) fy_top += p.fy[i];
+    stress = -fy_top / (width * thickness);
+    breaks.record(dem, time, strain, sink);
+
+    const bool new_peak = stress > peak.stress;
+    if (new_peak) {
+      peak = {stress, strain, time, breaks.all(), breaks.strong_broken};
+      curve.hold_peak(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
+    }
+    peaks.observe(new_peak, peak.stress, dem, fluid, spec, time, strain, stress);
+
+    if (strain >= next_curve * curve_step) {
+      curve.release_peak_before(time, stress);
+      curve.emit(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
+      while (next_curve * curve_step <= strain) next_curve += 1;
+    }
+    if (strain >= next_snap * snap_step) {
+      capture(now, dem, fluid, spec, time, strain, stress, false);
+      now.snapshot.label = strain_label(next_snap * snap_step);
+      sink.snapshot(now.snapshot);
+      while (next_snap * snap_step <= strain) next_snap += 1;
+    }
+
+    if (strain >= max_strain) break;
+    if (stop_fraction > 0 && peak.stress > 0 && breaks.strong_broken > 0 &&
+        strain > 1.1 * peak.strain && stress < stop_fraction * peak.stress) {
+      stop_reason = "softened";
+      break;
+    }
+
+    if ((step & 255) == 0) {
+      if (control.cancelled()) throw RunCancelled();
+      if (control.report && seconds_since(last_report) >= control.report_interval_s) {
+        last_report = Clock::now();
+        Progress pr;
+        pr.fraction = std::min(1.0, strain / max_strain);
+        pr.strain = strain;
+        pr.stress = stress;
+        pr.steps = step;
+        const double elapsed = seconds_since(wall0);
+        pr.steps_per_s = elapsed > 0 ? static_cast<double>(step) / elapsed : 0.0;
+        pr.eta_s = pr.fraction > 0 ? elapsed * (1.0 - pr.fraction) / pr.fraction : 0.0;
+        control.report(pr);
+      }
+    }
+    dem.advance(dt);
+  }
+
+  // The run is over: the peak is known.
+  curve.flush_peak_before(time);
+  curve.emit(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
+  capture(now, dem, fluid, spec, time, strain, stress, false);
+  peaks.emit(sink, peak.stress, now);
+  now.snapshot.label = "final";
+  sink.snapshot(now.snapshot);
+
+  Summary s = summarize(loaded, dem, coupling, curve, breaks, peak, peaks, step, dt, given != nullptr,
+                        stop_reason);
+  s.wall_time = seconds_since(wall0);
+  s.time_dem = s.wall_time - coupling.time_in_calls();
+  sink.finish(s);
+  return s;
+}
+
+}  // namespace porodem
