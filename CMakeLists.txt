@@ -25,15 +25,20 @@ find_package(Boost 1.74 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
 
-# The code version stored with every result (and part of the result-reuse key).
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE PORODEM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT PORODEM_GIT_DESCRIBE)
-  set(PORODEM_GIT_DESCRIBE "unknown")
-endif()
-set(PORODEM_VERSION_STRING "${PROJECT_VERSION}+${PORODEM_GIT_DESCRIBE}")
+# The code version stored with every result and the solver identity in the result-reuse
+# key: stamped at build time by cmake/build_stamp.cmake (a rebuild without reconfiguring
+# must not keep an old version), into generated headers that change only when they differ.
+# (solver/generated: where configure_file wrote version.hpp before, so no flag changes.)
+set(PORODEM_GENERATED_DIR ${CMAKE_BINARY_DIR}/solver/generated)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+set(PORODEM_BUILD_CONFIG "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}")
+add_custom_target(porodem_build_stamp ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT_DIR=${PORODEM_GENERATED_DIR}
+          -DPROJECT_VERSION=${PROJECT_VERSION} "-DBUILD_CONFIG=${PORODEM_BUILD_CONFIG}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_stamp.cmake
+  BYPRODUCTS ${PORODEM_GENERATED_DIR}/porodem/version.hpp ${PORODEM_GENERATED_DIR}/porodem/solver_identity.hpp
+  COMMENT "Stamping the version and the solver identity"
+  VERBATIM)
 
 add_subdirectory(solver)
 add_subdirectory(jobs)

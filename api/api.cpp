@@ -2,8 +2,11 @@
 
 #include <charconv>
 #include <cmath>
+#include <set>
+#include <vector>
 
 #include "api/event_stream.hpp"
+#include "api/request_guard.hpp"
 #include "jobs/study.hpp"
 #include "solver/parameters.hpp"
 #include "solver/simulation.hpp"
@@ -125,8 +128,34 @@ nlohmann::json parse_body(const Request& r) {
       --depth;
     }
   }
-  auto j = nlohmann::json::parse(r.body, nullptr, false);
+  // A key given twice would otherwise be silently dropped (the last one wins): refuse it.
+  struct Level {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+  };
+  std::vector<Level> levels;
+  std::string duplicate;
+  auto note = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start || event == E::array_start) {
+      levels.push_back({event == E::object_start, {}, {}});
+    } else if (event == E::object_end || event == E::array_end) {
+      if (!levels.empty()) levels.pop_back();
+    } else if (event == E::key && !levels.empty()) {
+      Level& top = levels.back();
+      top.key = parsed.get<std::string>();
+      if (!top.keys.insert(top.key).second && duplicate.empty())
+        for (const auto& l : levels)
+          if (l.object) duplicate += (duplicate.empty() ? "" : ".") + l.key;
+    }
+    return true;
+  };
+  auto j = nlohmann::json::parse(r.body, note, false);
   if (j.is_discarded()) refuse(400, "invalid_json", "the body is not valid JSON");
+  if (!duplicate.empty())
+    refuse(400, "duplicate_key",
+           "the key \"" + duplicate + "\" is given more than once; give each field once", duplicate);
   if (!j.is_object()) refuse(400, "invalid_json", "the body must be a JSON object");
   return j;
 }
@@ -141,12 +170,37 @@ JobKind take_kind(nlohmann::json& body) {
   return *k;
 }
 
-bool take_recompute(nlohmann::json& body) {
-  if (!body.contains("recompute")) return false;
-  const auto v = body["recompute"];
-  body.erase("recompute");
-  if (!v.is_boolean()) refuse(400, "wrong_type", "recompute must be true or false", "recompute");
+bool take_flag(nlohmann::json& body, const char* name) {
+  if (!body.contains(name)) return false;
+  const auto v = body[name];
+  body.erase(name);
+  if (!v.is_boolean()) refuse(400, "wrong_type", std::string(name) + " must be true or false", name);
   return v.get<bool>();
+}
+
+constexpr double kMaxTimeLimitS = 30 * 24 * 3600.0;
+
+// The submission fields that are not parameters: recompute, reuse_any_solver, time_limit_s.
+SubmitOptions take_submit_options(nlohmann::json& body) {
+  SubmitOptions how;
+  how.recompute = take_flag(body, "recompute");
+  how.reuse_any_solver = take_flag(body, "reuse_any_solver");
+  if (body.contains("time_limit_s")) {
+    const auto v = body["time_limit_s"];
+    body.erase("time_limit_s");
+    if (!v.is_null()) {
+      if (!v.is_number() || v.is_boolean())
+        refuse(400, "wrong_type", "time_limit_s must be a number of seconds or null", "time_limit_s");
+      const double t = v.get<double>();
+      if (!(t >= 1 && t <= kMaxTimeLimitS))
+        refuse(400, "out_of_range",
+               "time_limit_s must be in [1, " + std::to_string(static_cast<long>(kMaxTimeLimitS)) +
+                   "] seconds (null: the server's default), got " + v.dump(),
+               "time_limit_s");
+      how.time_limit_s = t;
+    }
+  }
+  return how;
 }
 
 nlohmann::json or_null(const std::string& s) { return s.empty() ? nlohmann::json() : nlohmann::json(s); }
@@ -198,7 +252,7 @@ nlohmann::json parameter_table() {
 
 }  // namespace
 
-nlohmann::json job_to_json(const JobRecord& j) {
+nlohmann::json job_to_json(const JobRecord& j, std::optional<double> time_limit_s) {
   return {{"id", j.id},
           {"kind", to_string(j.kind)},
           {"status", to_string(j.status)},
@@ -206,11 +260,18 @@ nlohmann::json job_to_json(const JobRecord& j) {
           {"params", j.params},
           {"summary", j.summary},
           {"error", or_null(j.error)},
+          {"error_code", or_null(j.error_code)},
+          {"stalled", j.stalled},
+          {"stalled_for_s", j.stalled_for_s},
+          {"time_limit_s", time_limit_s ? nlohmann::json(*time_limit_s)
+                                        : j.time_limit_s ? nlohmann::json(*j.time_limit_s)
+                                                         : nlohmann::json()},
           {"created_at", or_null(j.created_at)},
           {"started_at", or_null(j.started_at)},
           {"finished_at", or_null(j.finished_at)},
           {"study_id", or_null(j.study_id)},
           {"code_version", j.code_version},
+          {"solver_id", j.solver_id},
           {"seed", j.seed},
           {"reused_from", or_null(j.reused_from)},
           {"attempts", j.attempts}};
@@ -258,14 +319,17 @@ Response Api::dispatch(const Request& request) {
     r = error_response(a);
   } catch (const ResultFileError& e) {
     using R = ResultFileError::Reason;
-    const int status = e.reason() == R::invalid ? 500 : e.reason() == R::incomplete ? 409 : 404;
-    const char* code = e.reason() == R::not_found  ? "not_found"
-                       : e.reason() == R::missing  ? "result_missing"
-                       : e.reason() == R::incomplete ? "result_incomplete"
-                                                     : "result_unreadable";
-    r = error_response(ApiError{status, code, e.what(), "", {}});
+    if (e.reason() == R::invalid) {
+      r = internal_error(request.method + " " + request.target + ": " + e.what());
+    } else {
+      const int status = e.reason() == R::incomplete ? 409 : 404;
+      const char* code = e.reason() == R::not_found  ? "not_found"
+                         : e.reason() == R::missing  ? "result_missing"
+                                                     : "result_incomplete";
+      r = error_response(ApiError{status, code, e.what(), "", {}});
+    }
   } catch (const std::exception& e) {
-    r = error_response(ApiError{500, "internal", e.what(), "", {}});
+    r = internal_error(request.method + " " + request.target + ": " + e.what());
   }
   (r.status >= 500 ? responses_5xx_ : r.status >= 400 ? responses_4xx_ : responses_2xx_)++;
   return r;
@@ -275,9 +339,8 @@ Response Api::route(const Request& request) {
   const Target target = parse_target(request.target);
   const auto seg = split_path(target.path);
 
-  const bool mutating = request.method == "POST" || request.method == "PUT" ||
-                        request.method == "PATCH" || request.method == "DELETE";
-  if (mutating && !options_.token.empty()) {
+  if (auto refused = check_site(request, options_.site)) return std::move(*refused);
+  if (is_mutating(request) && !options_.token.empty()) {
     const std::string auth = request.header("Authorization");
     const std::string prefix = "Bearer ";
     if (auth.rfind(prefix, 0) != 0 ||
@@ -345,7 +408,7 @@ Response Api::jobs_collection(const Request& r, const Target& t) {
     f.limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
     f.offset = query_count(t, "offset", 0, INT64_MAX / 2);
     nlohmann::json list = nlohmann::json::array();
-    for (const auto& j : service_.jobs(f)) list.push_back(job_to_json(j));
+    for (const auto& j : service_.jobs(f)) list.push_back(job_json(j));
     JobFilter all = f;
     return Response::json(200, {{"jobs", list},
                                 {"total", service_.store().count_jobs(all)},
@@ -354,9 +417,9 @@ Response Api::jobs_collection(const Request& r, const Target& t) {
   }
   nlohmann::json body = parse_body(r);
   const JobKind kind = take_kind(body);
-  const bool recompute = take_recompute(body);
-  const JobRecord job = service_.submit(kind, body, recompute);
-  Response out = Response::json(201, job_to_json(job));
+  const SubmitOptions how = take_submit_options(body);
+  const JobRecord job = service_.submit(kind, body, how);
+  Response out = Response::json(201, job_json(job));
   out.headers["Location"] = "/api/v1/jobs/" + std::to_string(job.id);
   return out;
 }
@@ -418,7 +481,7 @@ Response Api::job_resource(const Request& r, const Target& t, const std::vector<
   if (seg.size() == 4) {
     allow(r, {"GET", "DELETE"});
     require_job();
-    if (is_get(r)) return Response::json(200, job_to_json(*job));
+    if (is_get(r)) return Response::json(200, job_json(*job));
     switch (service_.cancel_job(id)) {
       case CancelOutcome::not_found: refuse(404, "job_not_found", "no job " + std::to_string(id));
       case CancelOutcome::already_finished:
@@ -427,7 +490,7 @@ Response Api::job_resource(const Request& r, const Target& t, const std::vector<
                    std::string(to_string(service_.job(id)->status)));
       case CancelOutcome::cancelled: break;
     }
-    return Response::json(200, job_to_json(*service_.job(id)));
+    return Response::json(200, job_json(*service_.job(id)));
   }
   const std::string& sub = seg[4];
   const bool known = (seg.size() == 5 && (sub == "curve" || sub == "breaks" || sub == "snapshots" ||
@@ -504,14 +567,15 @@ Response Api::studies_collection(const Request& r, const Target& t) {
   }
   nlohmann::json body = parse_body(r);
   const JobKind kind = take_kind(body);
-  const bool recompute = take_recompute(body);
+  const SubmitOptions how = take_submit_options(body);
   for (const auto& [k, v] : body.items())
     if (k != "base" && k != "sweep")
       refuse(400, "unknown_field",
-             "unknown field \"" + k + "\" in a study (base, sweep, kind, recompute)", k);
+             "unknown field \"" + k + "\" in a study (base, sweep, kind, recompute, "
+             "reuse_any_solver, time_limit_s)", k);
   if (!body.contains("sweep")) refuse(400, "invalid_value", "a study needs a sweep", "sweep");
   const nlohmann::json base = body.value("base", nlohmann::json::object());
-  const StudyCreated created = service_.submit_study(kind, base, body["sweep"], recompute);
+  const StudyCreated created = service_.submit_study(kind, base, body["sweep"], how);
   std::vector<JobRecord> jobs = service_.jobs(
       JobFilter{std::nullopt, created.study.id, INT64_MAX, 0});
   nlohmann::json out = study_to_json(created.study, service_.store().status_counts(created.study.id), &jobs);
@@ -569,6 +633,10 @@ Response Api::events(const Target& t) {
   return r;
 }
 
+nlohmann::json Api::job_json(const JobRecord& job) const {
+  return job_to_json(job, service_.time_limit_of(job));
+}
+
 Response Api::health() {
   nlohmann::json h = {{"status", "ok"},
                       {"version", code_version()},
@@ -610,6 +678,9 @@ Response Api::metrics() {
   s += "porodem_job_duration_seconds_bucket{le=\"+Inf\"} " + std::to_string(m.duration_count) + "\n";
   s += "porodem_job_duration_seconds_sum " + num(m.duration_sum_s) + "\n";
   s += "porodem_job_duration_seconds_count " + std::to_string(m.duration_count) + "\n";
+  metric("porodem_jobs_stalled", "gauge",
+         "Running jobs whose progress has not moved for the service's stall time.");
+  s += "porodem_jobs_stalled " + std::to_string(service_.stalled_count()) + "\n";
   metric("porodem_event_subscribers", "gauge", "Open event streams.");
   s += "porodem_event_subscribers " + std::to_string(service_.events().subscribers()) + "\n";
   metric("porodem_http_responses_total", "counter", "API responses by status class (this process).");

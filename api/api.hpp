@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "api/http_message.hpp"
+#include "api/request_guard.hpp"
 #include "jobs/job_service.hpp"
 #include "jobs/result_file.hpp"
 
@@ -23,6 +24,7 @@ struct ApiOptions {
   std::size_t max_body_bytes = 1 << 20;    // 1 MiB
   std::size_t max_list = 1000;             // largest ?limit= of a list
   std::size_t body_cache_bytes = 64 << 20; // rendered curves kept in memory
+  SiteGuard site;                          // Host, Origin and Content-Type rules
 };
 
 class Api {
@@ -43,6 +45,8 @@ class Api {
   Response events(const Target& t);
   Response metrics();
   Response health();
+  // A job as every route shows it, with the wall-time limit that applies to it.
+  nlohmann::json job_json(const JobRecord& job) const;
   ResultFile result_of(const JobRecord& job);
   // A rendered answer from a complete result file (immutable): built once, then served.
   std::shared_ptr<const std::string> cached(const std::string& key,
@@ -59,7 +63,8 @@ class Api {
 };
 
 // JSON of a job and of a study, as every route shows them.
-nlohmann::json job_to_json(const JobRecord& job);
+// `time_limit_s`: the limit that applies (else the job's own, or null).
+nlohmann::json job_to_json(const JobRecord& job, std::optional<double> time_limit_s = std::nullopt);
 nlohmann::json study_to_json(const StudyRecord& study, const StatusCounts& counts,
                              const std::vector<JobRecord>* jobs);
 // The OpenAPI 3 document of this API (parameters from parameters_schema()).

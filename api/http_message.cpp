@@ -1,7 +1,11 @@
 #include "http_message.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
 
 namespace porodem::api {
 
@@ -34,6 +38,25 @@ Response Response::text(int status, std::string body, std::string content_type) 
 nlohmann::json Response::json_body() const {
   auto j = nlohmann::json::parse(body, nullptr, false);
   return j.is_discarded() ? nlohmann::json() : j;
+}
+
+Response internal_error(const std::string& detail) {
+  // The start time in the id keeps ids unique across restarts of the service.
+  static const auto started = static_cast<unsigned long long>(
+      std::chrono::duration_cast<std::chrono::seconds>(
+          std::chrono::system_clock::now().time_since_epoch()).count());
+  static std::atomic<unsigned long long> counter{0};
+  char id[40];
+  std::snprintf(id, sizeof id, "%llx-%llu", started, ++counter);
+  std::cerr << "porodem: request " << id << ": internal error: " << detail << std::endl;
+  Response r = Response::json(
+      500, {{"error", {{"code", "internal"},
+                       {"message", std::string("internal error; the server log has the details under "
+                                               "request id ") + id},
+                       {"field", nullptr},
+                       {"request_id", id}}}});
+  r.headers["X-Request-Id"] = id;
+  return r;
 }
 
 std::optional<std::string> percent_decode(std::string_view s, bool plus_is_space) {

@@ -45,6 +45,10 @@ struct Response {
   nlohmann::json json_body() const;
 };
 
+// A 500 that tells the client nothing of the internals: `detail` goes to the log (stderr)
+// under a fresh request id, and the client gets that id (body and X-Request-Id) to quote.
+Response internal_error(const std::string& detail);
+
 // "/a/b?x=1&y=%20" -> path "/a/b" (percent-decoded per segment by split_path), query map.
 struct Target {
   std::string path;

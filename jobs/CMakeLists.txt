@@ -4,3 +4,5 @@ add_library(porodem_jobs STATIC ${JOBS_SOURCES})
 target_include_directories(porodem_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${HDF5_INCLUDE_DIRS})
 target_link_libraries(porodem_jobs PUBLIC porodem_solver SQLite::SQLite3 ${HDF5_C_LIBRARIES}
                       Threads::Threads PRIVATE porodem_warnings)
+# jobs/job_input.cpp reads porodem/solver_identity.hpp from the build stamp.
+add_dependencies(porodem_jobs porodem_build_stamp)

@@ -1,6 +1,11 @@
 #include "job_input.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <numbers>
+
+#include "porodem/solver_identity.hpp"
 
 namespace porodem {
 
@@ -47,7 +52,7 @@ Parameters parse_parameters(const nlohmann::json& fields, const std::string& pre
   return p;
 }
 
-std::string reuse_key(JobKind kind, const nlohmann::json& params, const std::string& code_version) {
+std::string reuse_key(JobKind kind, const nlohmann::json& params) {
   std::uint64_t h = 14695981039346656037ull;
   auto mix = [&](std::string_view s) {
     for (unsigned char c : s) {
@@ -58,11 +63,32 @@ std::string reuse_key(JobKind kind, const nlohmann::json& params, const std::str
     h *= 1099511628211ull;
   };
   mix(to_string(kind));
-  mix(code_version);
   mix(params.dump());  // keys sorted, numbers in shortest round-trip form: canonical
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+
+const char* solver_identity() { return PORODEM_SOLVER_ID; }
+
+double estimated_step_count(const Parameters& p) {
+  // dt = safety sqrt(m_min / k_max) with m = rho pi r^2 t and k ~ E t: the thickness cancels.
+  const double r_min = 0.5e-3 * p.d_min_mm;
+  double dt = p.time_step_safety * r_min *
+              std::sqrt(std::numbers::pi * p.density_kg_m3 / (p.contact_modulus_gpa * 1e9));
+  if (p.dt_cap_s > 0) dt = std::min(dt, p.dt_cap_s);
+  const double strain_per_step = p.strain_rate_per_s * dt;
+  return strain_per_step > 0 ? 1e-2 * p.max_strain_percent / strain_per_step : 0;
+}
+
+double default_time_limit_s(JobKind kind, const Parameters& p) {
+  constexpr double kSetUp = 600;
+  constexpr double kWeek = 7 * 24 * 3600.0;
+  const double particles = estimated_particle_count(p);
+  if (kind == JobKind::permeability) return std::min(kWeek, kSetUp + 10 * particles * 1e-3);
+  // Measured: ~25-150 ns per particle and step dry, ~1 us saturated (bench/README.md).
+  const double per_particle_step = p.saturation > 0 ? 2e-6 : 2e-7;
+  return std::min(kWeek, kSetUp + 10 * particles * estimated_step_count(p) * per_particle_step);
 }
 
 }  // namespace porodem

@@ -38,8 +38,20 @@ Parameters parse_parameters(const nlohmann::json& fields, const std::string& pre
 // The cross-field checks on a built parameter set, as InputError.
 void validate_checked(const Parameters& p, const std::string& prefix = "");
 
-// Hex FNV-1a 64 of kind, code version and the canonical parameter JSON: jobs with equal keys
-// and equal inputs share a result.
-std::string reuse_key(JobKind kind, const nlohmann::json& params, const std::string& code_version);
+// Hex FNV-1a 64 of kind and the canonical parameter JSON. With the solver identity (stored
+// beside it and matched too) it decides which jobs share a result; equal inputs confirm.
+std::string reuse_key(JobKind kind, const nlohmann::json& params);
+
+// The identity of the solver built into this program: SHA-256 (16 hex digits) of the solver
+// sources and their build settings, stamped at build time (cmake/build_stamp.cmake).
+const char* solver_identity();
+
+// About how many DEM steps a tension run of `p` takes (max strain over the strain per step,
+// the time step estimated as the solver computes it from the smallest disk).
+double estimated_step_count(const Parameters& p);
+// The wall-time limit a job gets when neither it nor the server sets one: ten times a
+// pessimistic estimate from the step and particle counts (wet runs cost more per step),
+// plus ten minutes for set-up; at most a week.
+double default_time_limit_s(JobKind kind, const Parameters& p);
 
 }  // namespace porodem

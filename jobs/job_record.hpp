@@ -45,9 +45,16 @@ struct JobRecord {
   std::optional<std::int64_t> reused_from;  // the job whose result this one shares
   std::string created_at, started_at, finished_at;  // ISO 8601 UTC; empty when not yet
   std::string error;
+  std::string error_code;         // why it failed: run_failed, time_limit, storage, ...
   nlohmann::json summary;         // null until succeeded
   std::string result_path;        // empty when the kind writes no result file
   std::int64_t attempts = 0;      // runs started (more than 1 after a restart)
+  std::optional<double> time_limit_s;  // set by the submitter; else the service's default
+  std::string solver_id;          // identity of the solver it ran (or will run) with
+  // Live state, not stored: a running job whose progress has not moved for the service's
+  // stall_after_s, and for how long.
+  bool stalled = false;
+  double stalled_for_s = 0;
 };
 
 struct StudyRecord {

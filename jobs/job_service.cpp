@@ -1,5 +1,6 @@
 #include "job_service.hpp"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "jobs/study.hpp"
@@ -18,6 +19,9 @@ nlohmann::json progress_to_json(const JobProgress& p) {
 JobService::JobService(ServiceOptions options, std::unique_ptr<Executor> executor)
     : options_(std::move(options)), executor_(std::move(executor)) {
   if (options_.code_version.empty()) options_.code_version = code_version();
+  if (options_.solver_id.empty()) options_.solver_id = solver_identity();
+  // Two services on one folder would both run the queue and re-run each other's jobs.
+  lock_ = std::make_unique<DataFolderLock>(options_.data_dir);
   fs::create_directories(fs::path(options_.data_dir) / "results");
   store_ = std::make_unique<JobStore>((fs::path(options_.data_dir) / "porodem.db").string());
 }
@@ -51,16 +55,102 @@ void JobService::start() {
     } catch (const std::exception& e) {
       // Stored by an older version whose fields this one no longer accepts.
       store_->mark_running(r.id, "");
-      store_->mark_failed(r.id, std::string("parameters no longer valid: ") + e.what());
+      store_->mark_failed(r.id, std::string("parameters no longer valid: ") + e.what(),
+                          "invalid_parameters");
     }
   }
   executor_->start(*this);
+  {
+    std::lock_guard lock(watch_mutex_);
+    watch_stop_ = false;
+  }
+  watcher_ = std::thread([this] { watch(); });
 }
 
 void JobService::stop() {
   if (!started_) return;
   started_ = false;
+  {
+    std::lock_guard lock(watch_mutex_);
+    watch_stop_ = true;
+  }
+  watch_wake_.notify_all();
+  if (watcher_.joinable()) watcher_.join();
   executor_->stop();
+}
+
+double JobService::time_limit_of(const JobRecord& job) const {
+  if (job.time_limit_s) return *job.time_limit_s;
+  if (options_.time_limit_s > 0) return options_.time_limit_s;
+  try {
+    return default_time_limit_s(job.kind, parameters_from_json(job.params));
+  } catch (const std::exception&) {
+    return default_time_limit_s(job.kind, Parameters{});
+  }
+}
+
+void JobService::apply_live(JobRecord& r, const Live& live, Clock::time_point now) const {
+  r.progress = live.progress;
+  const double still = std::chrono::duration<double>(now - live.moved).count();
+  r.stalled = still >= options_.stall_after_s;
+  r.stalled_for_s = r.stalled ? still : 0;
+}
+
+std::size_t JobService::stalled_count() {
+  const auto now = Clock::now();
+  std::lock_guard lock(live_mutex_);
+  std::size_t n = 0;
+  for (const auto& [id, live] : live_)
+    n += std::chrono::duration<double>(now - live.moved).count() >= options_.stall_after_s;
+  return n;
+}
+
+void JobService::watch() {
+  std::unique_lock lock(watch_mutex_);
+  while (!watch_stop_) {
+    watch_wake_.wait_for(lock, std::chrono::duration<double>(options_.watch_interval_s));
+    if (watch_stop_) break;
+    lock.unlock();
+    try {
+      check_running();
+    } catch (const std::exception& e) {
+      // A store that cannot be written now (disk full) must not end the watchdog.
+      std::fprintf(stderr, "porodem: watchdog: %s\n", e.what());
+    }
+    lock.lock();
+  }
+}
+
+void JobService::check_running() {
+  const auto now = Clock::now();
+  std::vector<std::pair<std::int64_t, std::string>> over;
+  std::vector<std::int64_t> stalled;
+  {
+    std::lock_guard lock(live_mutex_);
+    for (auto& [id, live] : live_) {
+      const double ran = std::chrono::duration<double>(now - live.started).count();
+      if (ran >= live.time_limit_s) {
+        char msg[256];
+        std::snprintf(msg, sizeof msg,
+                      "time_limit: the run took longer than its wall-time limit of %.0f s "
+                      "(stopped after %.0f s; set time_limit_s on the job, or --time-limit on "
+                      "the server)",
+                      live.time_limit_s, ran);
+        over.emplace_back(id, msg);
+      } else if (!live.stall_published &&
+                 std::chrono::duration<double>(now - live.moved).count() >= options_.stall_after_s) {
+        live.stall_published = true;
+        stalled.push_back(id);
+      }
+    }
+  }
+  for (const auto& [id, message] : over) {
+    // The store first: whatever the run does from here on cannot mark it succeeded.
+    if (!store_->mark_failed(id, message, "time_limit")) continue;
+    executor_->cancel(id);
+    finished(id);
+  }
+  for (auto id : stalled) publish_status(id);
 }
 
 void JobService::check_queue_room(std::size_t adding) {
@@ -71,17 +161,20 @@ void JobService::check_queue_room(std::size_t adding) {
                          std::to_string(options_.max_queue) + "); retry later");
 }
 
-NewJob JobService::new_job(JobKind kind, const Parameters& params, bool recompute,
+NewJob JobService::new_job(JobKind kind, const Parameters& params, const SubmitOptions& how,
                            std::optional<JobRecord>& source) const {
   NewJob job;
   job.kind = kind;
   job.params = to_json(params);
   job.seed = params.seed;
   job.code_version = options_.code_version;
-  job.reuse_key = reuse_key(kind, job.params, job.code_version);
+  job.solver_id = options_.solver_id;
+  job.reuse_key = reuse_key(kind, job.params);
+  job.time_limit_s = how.time_limit_s;
   source.reset();
-  if (!recompute) {
-    source = store_->find_reusable(job.reuse_key, job.params, kind, job.code_version);
+  if (!how.recompute) {
+    source = store_->find_reusable(job.reuse_key, job.params, kind,
+                                   how.reuse_any_solver ? std::string() : job.solver_id);
     // A result file removed by hand cannot be shared: run the job again.
     if (source && !source->result_path.empty() && !fs::exists(source->result_path))
       source.reset();
@@ -90,8 +183,14 @@ NewJob JobService::new_job(JobKind kind, const Parameters& params, bool recomput
 }
 
 JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, bool recompute) {
+  SubmitOptions how;
+  how.recompute = recompute;
+  return submit(kind, fields, how);
+}
+
+JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, const SubmitOptions& how) {
   std::optional<JobRecord> source;
-  NewJob job = new_job(kind, parse_parameters(fields), recompute, source);
+  NewJob job = new_job(kind, parse_parameters(fields), how, source);
   std::int64_t id;
   {
     std::lock_guard lock(submit_mutex_);
@@ -107,13 +206,20 @@ JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, bool re
 
 StudyCreated JobService::submit_study(JobKind kind, const nlohmann::json& base,
                                       const nlohmann::json& sweep, bool recompute) {
+  SubmitOptions how;
+  how.recompute = recompute;
+  return submit_study(kind, base, sweep, how);
+}
+
+StudyCreated JobService::submit_study(JobKind kind, const nlohmann::json& base,
+                                      const nlohmann::json& sweep, const SubmitOptions& how) {
   const ExpandedStudy expanded = expand_study(base, sweep, options_.max_jobs_per_study);
   std::vector<NewJob> jobs;
   std::vector<std::optional<JobRecord>> sources;
   std::size_t fresh = 0;
   for (const auto& p : expanded.jobs) {
     std::optional<JobRecord> source;
-    NewJob job = new_job(kind, p, recompute, source);
+    NewJob job = new_job(kind, p, how, source);
     fresh += source ? 0 : 1;
     jobs.push_back(std::move(job));
     sources.push_back(std::move(source));
@@ -144,18 +250,20 @@ StudyCreated JobService::submit_study(JobKind kind, const nlohmann::json& base,
 std::optional<JobRecord> JobService::job(std::int64_t id) {
   auto r = store_->job(id);
   if (r && r->status == JobStatus::running) {
+    const auto now = Clock::now();
     std::lock_guard lock(live_mutex_);
-    if (auto it = live_.find(id); it != live_.end()) r->progress = it->second.progress;
+    if (auto it = live_.find(id); it != live_.end()) apply_live(*r, it->second, now);
   }
   return r;
 }
 
 std::vector<JobRecord> JobService::jobs(const JobFilter& filter) {
   auto rs = store_->jobs(filter);
+  const auto now = Clock::now();
   std::lock_guard lock(live_mutex_);
   for (auto& r : rs)
     if (r.status == JobStatus::running)
-      if (auto it = live_.find(r.id); it != live_.end()) r.progress = it->second.progress;
+      if (auto it = live_.find(r.id); it != live_.end()) apply_live(r, it->second, now);
   return rs;
 }
 
@@ -193,6 +301,8 @@ JobEvent JobService::status_event(const JobRecord& r) const {
             {"status", to_string(r.status)},
             {"progress", progress_to_json(r.progress)},
             {"error", r.error.empty() ? nlohmann::json() : nlohmann::json(r.error)},
+            {"error_code", r.error_code.empty() ? nlohmann::json() : nlohmann::json(r.error_code)},
+            {"stalled", r.stalled},
             {"summary", r.summary},
             {"reused_from", r.reused_from ? nlohmann::json(*r.reused_from) : nlohmann::json()}};
   return e;
@@ -206,9 +316,13 @@ bool JobService::on_start(const JobSpec& job) {
   if (!store_->mark_running(job.id, job.result_path)) return false;
   const auto record = store_->job(job.id);
   {
+    const auto now = Clock::now();
+    Live live;
+    live.stored = live.started = live.moved = now;
+    live.study_id = record ? record->study_id : std::nullopt;
+    live.time_limit_s = record ? time_limit_of(*record) : options_.time_limit_s;
     std::lock_guard lock(live_mutex_);
-    live_[job.id] = Live{JobProgress{}, std::chrono::steady_clock::now(),
-                         record ? record->study_id : std::nullopt};
+    live_[job.id] = live;
   }
   publish_status(job.id);
   return true;
@@ -224,6 +338,10 @@ void JobService::on_progress(std::int64_t id, const Progress& p) {
     std::lock_guard lock(live_mutex_);
     auto it = live_.find(id);
     if (it == live_.end()) return;  // cancelled meanwhile
+    if (jp.steps != it->second.progress.steps || jp.fraction != it->second.progress.fraction) {
+      it->second.moved = now;
+      it->second.stall_published = false;
+    }
     it->second.progress = jp;
     study = it->second.study_id;
     if (std::chrono::duration<double>(now - it->second.stored).count() >=
@@ -240,6 +358,7 @@ void JobService::on_progress(std::int64_t id, const Progress& p) {
   e.data = {{"id", id},
             {"study_id", study ? nlohmann::json(*study) : nlohmann::json()},
             {"status", "running"},
+            {"stalled", false},
             {"progress", progress_to_json(jp)}};
   events_.publish(std::move(e));
 }

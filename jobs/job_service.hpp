@@ -5,14 +5,18 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "jobs/data_folder_lock.hpp"
 #include "jobs/event_bus.hpp"
 #include "jobs/executor.hpp"
 #include "jobs/job_input.hpp"
@@ -25,7 +29,20 @@ struct ServiceOptions {
   std::size_t max_queue = 5000;           // queued jobs beyond which submissions are refused
   std::size_t max_jobs_per_study = 500;
   double progress_store_interval_s = 1.0; // progress reaches the store at most this often
-  std::string code_version;               // stored with each job; part of the reuse key
+  std::string code_version;               // stored with each job (shown, not matched)
+  std::string solver_id;                  // matched for reuse; empty: solver_identity()
+  // Wall-time limit of a job that sets none; 0: default_time_limit_s() of its parameters.
+  double time_limit_s = 0;
+  // A running job whose progress has not moved for this long is shown as stalled.
+  double stall_after_s = 300;
+  double watch_interval_s = 1.0;          // how often time limits and stalls are checked
+};
+
+// What a submission may say besides the parameters.
+struct SubmitOptions {
+  bool recompute = false;         // run again even when an identical result exists
+  bool reuse_any_solver = false;  // share a result computed by another solver build too
+  std::optional<double> time_limit_s;
 };
 
 struct StudyCreated {
@@ -51,8 +68,16 @@ class JobService final : public ExecutionListener {
   // Throws InputError. A job whose inputs match a succeeded one shares its result unless
   // `recompute`; it is then stored as succeeded with reused_from set.
   JobRecord submit(JobKind kind, const nlohmann::json& fields, bool recompute);
+  JobRecord submit(JobKind kind, const nlohmann::json& fields, const SubmitOptions& how);
   StudyCreated submit_study(JobKind kind, const nlohmann::json& base, const nlohmann::json& sweep,
                             bool recompute);
+  StudyCreated submit_study(JobKind kind, const nlohmann::json& base, const nlohmann::json& sweep,
+                            const SubmitOptions& how);
+
+  // The wall-time limit that applies to the job: its own, the server's, or the default.
+  double time_limit_of(const JobRecord& job) const;
+  // Running jobs shown as stalled now.
+  std::size_t stalled_count();
 
   // Running jobs show their live progress.
   std::optional<JobRecord> job(std::int64_t id);
@@ -78,21 +103,30 @@ class JobService final : public ExecutionListener {
   void on_interrupted(std::int64_t id) override;
 
  private:
+  using Clock = std::chrono::steady_clock;
   struct Live {
     JobProgress progress;
-    std::chrono::steady_clock::time_point stored;  // last progress written to the store
+    Clock::time_point stored;  // last progress written to the store
     std::optional<std::int64_t> study_id;
+    Clock::time_point started, moved;  // run start, last progress that changed anything
+    double time_limit_s = 0;
+    bool stall_published = false;
   };
   void check_queue_room(std::size_t adding);
+  void apply_live(JobRecord& r, const Live& live, Clock::time_point now) const;
+  // The watchdog: fails jobs past their time limit, publishes newly stalled ones.
+  void watch();
+  void check_running();
   // The record to insert for these parameters, and in `source` the succeeded job whose
   // result it can share (none when `recompute` or when that result file is gone).
-  NewJob new_job(JobKind kind, const Parameters& params, bool recompute,
+  NewJob new_job(JobKind kind, const Parameters& params, const SubmitOptions& how,
                  std::optional<JobRecord>& source) const;
   JobSpec spec_of(const JobRecord& r) const;
   void publish_status(std::int64_t id);
   void finished(std::int64_t id);
 
   ServiceOptions options_;
+  std::unique_ptr<DataFolderLock> lock_;  // before the store: released after it closes
   std::unique_ptr<JobStore> store_;
   std::unique_ptr<Executor> executor_;
   EventBus events_;
@@ -100,6 +134,10 @@ class JobService final : public ExecutionListener {
   std::mutex live_mutex_;
   std::map<std::int64_t, Live> live_;
   bool started_ = false;
+  std::mutex watch_mutex_;
+  std::condition_variable watch_wake_;
+  bool watch_stop_ = false;
+  std::thread watcher_;
 };
 
 // Summary JSON of a job as events and the API show its progress.

@@ -9,7 +9,7 @@ constexpr const char* kJobColumns =
     "id, kind, status, params, seed, code_version, reuse_key, study_id, reused_from, "
     "created_at, started_at, finished_at, error, summary, result_path, attempts, "
     "progress_fraction, progress_strain_percent, progress_stress_mpa, progress_steps, "
-    "progress_steps_per_s, progress_eta_s";
+    "progress_steps_per_s, progress_eta_s, time_limit_s, error_code, solver_id";
 
 // Upper bounds of the job duration histogram [s].
 constexpr std::array<double, 10> kDurationBuckets = {0.5, 1, 2, 5, 10, 30, 60, 300, 1800, 7200};
@@ -76,6 +76,13 @@ CREATE INDEX jobs_by_study ON jobs(study_id, id);
 )sql"},
       {2, "result reuse lookup",
        "CREATE INDEX jobs_by_reuse_key ON jobs(reuse_key, status, id);"},
+      // solver_id '' on older rows: no result of an unknown solver is ever reused.
+      {3, "wall-time limits, failure codes, solver identity",
+       R"sql(
+ALTER TABLE jobs ADD COLUMN time_limit_s REAL;
+ALTER TABLE jobs ADD COLUMN error_code TEXT;
+ALTER TABLE jobs ADD COLUMN solver_id TEXT NOT NULL DEFAULT '';
+)sql"},
   };
   return migrations;
 }
@@ -134,6 +141,9 @@ JobRecord JobStore::read_job(Statement& s) {
   r.result_path = s.text(14);
   r.attempts = s.integer(15);
   r.progress = {s.real(16), s.real(17), s.real(18), s.integer(19), s.real(20), s.real(21)};
+  if (!s.is_null(22)) r.time_limit_s = s.real(22);
+  r.error_code = s.text(23);
+  r.solver_id = s.text(24);
   return r;
 }
 
@@ -147,11 +157,13 @@ void bind_new_job(Statement& s, const NewJob& job, std::string_view status,
       .bind(5, job.code_version)
       .bind(6, job.reuse_key)
       .bind(7, job.study_id)
-      .bind(8, now);
+      .bind(8, now)
+      .bind(15, job.time_limit_s)
+      .bind(16, job.solver_id);
 }
 constexpr const char* kInsertJob =
     "INSERT INTO jobs (kind, status, params, seed, code_version, reuse_key, study_id, "
-    "created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)";
+    "created_at, time_limit_s, solver_id) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?15, ?16)";
 }  // namespace
 
 std::int64_t JobStore::insert_locked(const NewJob& job, const JobRecord* source,
@@ -165,8 +177,9 @@ std::int64_t JobStore::insert_locked(const NewJob& job, const JobRecord* source,
   auto s = writer_.prepare(
       "INSERT INTO jobs (kind, status, params, seed, code_version, reuse_key, study_id, "
       "created_at, reused_from, started_at, finished_at, summary, result_path, "
-      "progress_fraction, progress_strain_percent, progress_stress_mpa, progress_steps) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?8, ?8, ?10, ?11, 1, ?12, ?13, ?14)");
+      "progress_fraction, progress_strain_percent, progress_stress_mpa, progress_steps, "
+      "time_limit_s, solver_id) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?8, ?8, ?10, ?11, 1, ?12, ?13, ?14, ?15, ?16)");
   bind_new_job(s, job, "succeeded", now);
   // A chain of reuses points at the job that computed the result.
   s.bind(9, source->reused_from.value_or(source->id))
@@ -304,7 +317,7 @@ StatusCounts JobStore::status_counts(std::optional<std::int64_t> study_id) {
 
 std::optional<JobRecord> JobStore::find_reusable(const std::string& reuse_key,
                                                  const nlohmann::json& params, JobKind kind,
-                                                 const std::string& code_version) {
+                                                 const std::string& solver_id) {
   std::lock_guard lock(read_mutex_);
   auto s = reader_.prepare(std::string("SELECT ") + kJobColumns +
                            " FROM jobs WHERE reuse_key = ?1 AND status = 'succeeded' "
@@ -314,7 +327,9 @@ std::optional<JobRecord> JobStore::find_reusable(const std::string& reuse_key,
   while (s.step()) {
     JobRecord r = read_job(s);
     // The key is a hash: equal keys are only a hint, equal inputs decide.
-    if (r.kind == kind && r.code_version == code_version && r.params.dump() == wanted) return r;
+    if (r.kind == kind && (solver_id.empty() || r.solver_id == solver_id) &&
+        r.params.dump() == wanted)
+      return r;
   }
   return std::nullopt;
 }
@@ -322,7 +337,8 @@ std::optional<JobRecord> JobStore::find_reusable(const std::string& reuse_key,
 bool JobStore::mark_running(std::int64_t id, const std::string& result_path) {
   std::lock_guard lock(write_mutex_);
   writer_.prepare("UPDATE jobs SET status = 'running', started_at = ?2, result_path = ?3, "
-                  "attempts = attempts + 1, error = NULL WHERE id = ?1 AND status = 'queued'")
+                  "attempts = attempts + 1, error = NULL, error_code = NULL "
+                  "WHERE id = ?1 AND status = 'queued'")
       .bind(1, id)
       .bind(2, utc_now_iso())
       .bind(3, result_path)
@@ -367,13 +383,15 @@ bool JobStore::mark_succeeded(std::int64_t id, const nlohmann::json& summary) {
   return true;
 }
 
-bool JobStore::mark_failed(std::int64_t id, const std::string& error) {
+bool JobStore::mark_failed(std::int64_t id, const std::string& error,
+                           const std::string& error_code) {
   std::lock_guard lock(write_mutex_);
-  writer_.prepare("UPDATE jobs SET status = 'failed', finished_at = ?2, error = ?3 "
-                  "WHERE id = ?1 AND status = 'running'")
+  writer_.prepare("UPDATE jobs SET status = 'failed', finished_at = ?2, error = ?3, "
+                  "error_code = ?4 WHERE id = ?1 AND status = 'running'")
       .bind(1, id)
       .bind(2, utc_now_iso())
       .bind(3, error)
+      .bind(4, error_code.empty() ? std::string("run_failed") : error_code)
       .run();
   return writer_.changes() == 1;
 }

@@ -28,8 +28,10 @@ struct NewJob {
   nlohmann::json params;
   std::int64_t seed = 0;
   std::string code_version;
+  std::string solver_id;     // the solver that will run it (solver_identity())
   std::string reuse_key;
   std::optional<std::int64_t> study_id;
+  std::optional<double> time_limit_s;  // the job's own wall-time limit, when it set one
 };
 
 struct JobFilter {
@@ -74,14 +76,16 @@ class JobStore {
   std::int64_t count_studies();
   StatusCounts status_counts(std::optional<std::int64_t> study_id = std::nullopt);
 
-  // The newest succeeded job with this reuse key and exactly these parameters.
+  // The newest succeeded job with this reuse key, exactly these parameters, computed by
+  // this solver (empty `solver_id`: by any solver).
   std::optional<JobRecord> find_reusable(const std::string& reuse_key, const nlohmann::json& params,
-                                         JobKind kind, const std::string& code_version);
+                                         JobKind kind, const std::string& solver_id);
 
   // State transitions; each applies only from the state it names and returns whether it did.
   bool mark_running(std::int64_t id, const std::string& result_path);
   bool mark_succeeded(std::int64_t id, const nlohmann::json& summary);
-  bool mark_failed(std::int64_t id, const std::string& error);
+  // `error_code`: time_limit, storage, invalid_parameters, ...; empty: run_failed.
+  bool mark_failed(std::int64_t id, const std::string& error, const std::string& error_code = "");
   bool mark_cancelled(std::int64_t id);      // from queued or running
   bool requeue(std::int64_t id);             // running -> queued (shutdown interrupted it)
   void update_progress(std::int64_t id, const JobProgress& progress);

@@ -36,6 +36,9 @@ const char* kServeUsage = R"(usage: porodem serve [--host H] [--port N] [--data 
   --workers N   jobs run at once (env PORODEM_WORKERS, default: the number of cores)
   --token T     bearer token required by every POST and DELETE (env PORODEM_TOKEN)
   --web DIR     the web front end's files (env PORODEM_WEB, default the built bundle)
+  --allowed-host NAMES  comma-separated host names the service answers to besides loopback
+                addresses, localhost and --host (env PORODEM_ALLOWED_HOSTS; "*": any).
+                Requests naming another Host are refused (DNS rebinding).
   --executor E  local (worker threads, default) or slurm (env PORODEM_EXECUTOR); with slurm:
                 --slurm-partition, --slurm-account, --slurm-time, --slurm-cpus-per-task,
                 --slurm-throttle, --slurm-results, --slurm-binary, --slurm-sbatch-args,
@@ -85,7 +88,7 @@ int serve_command(const Args& args) {
         value = args[++i];
       }
       static const std::set<std::string> known = {
-          "host", "port", "data", "workers", "token", "web", "executor", "slurm-partition",
+          "host", "port", "data", "workers", "token", "web", "allowed-host", "executor", "slurm-partition",
           "slurm-account", "slurm-time", "slurm-cpus-per-task", "slurm-throttle", "slurm-results",
           "slurm-binary", "slurm-sbatch-args", "slurm-poll"};
       if (!known.count(name)) throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
@@ -101,6 +104,13 @@ int serve_command(const Args& args) {
         setting(flags, "workers", "PORODEM_WORKERS", std::to_string(cores)), "--workers", 1, 1024));
     const std::string token = setting(flags, "token", "PORODEM_TOKEN", "");
     const std::string web = setting(flags, "web", "PORODEM_WEB", PORODEM_WEB_DIR);
+    api::SiteGuard site;
+    site.bound_host = host;
+    {
+      std::istringstream names(setting(flags, "allowed-host", "PORODEM_ALLOWED_HOSTS", ""));
+      for (std::string name; std::getline(names, name, ',');)
+        if (!name.empty()) site.allowed_hosts.push_back(name);
+    }
     const std::string executor_kind = setting(flags, "executor", "PORODEM_EXECUTOR", "local");
     if (executor_kind != "local" && executor_kind != "slurm")
       throw UsageError("--executor must be local or slurm, got \"" + executor_kind + "\"");
@@ -154,12 +164,16 @@ int serve_command(const Args& args) {
     ServiceOptions service_options;
     service_options.data_dir = data;
     JobService service(service_options, std::move(executor));
-    api::Api api(service, api::ApiOptions{token});
+    api::ApiOptions api_options;
+    api_options.token = token;
+    api_options.site = site;
+    api::Api api(service, api_options);
 
     server::ServerOptions server_options;
     server_options.host = host;
     server_options.port = port;
     server_options.web_dir = web;
+    server_options.site = site;
     server_options.handler_threads = std::max<std::size_t>(4, cores);
     server::HttpServer http(server_options,
                             [&api](const api::Request& r) { return api.dispatch(r); });

@@ -106,6 +106,7 @@ class Session : public std::enable_shared_from_this<Session> {
   api::Response compute(const api::Request& request) {
     try {
       if (is_api_path(request.target)) return server_.handler()(request);
+      if (auto refused = api::check_site(request, server_.options().site)) return std::move(*refused);
       if (request.method != "GET" && request.method != "HEAD") {
         auto r = error_json(405, "method_not_allowed", "static files answer GET and HEAD only");
         r.headers["Allow"] = "GET, HEAD";
@@ -119,7 +120,7 @@ class Session : public std::enable_shared_from_this<Session> {
       r.content_type = found.content_type;
       return r;
     } catch (const std::exception& e) {
-      return error_json(500, "internal", e.what());
+      return api::internal_error(request.method + " " + request.target + ": " + e.what());
     }
   }
 

@@ -19,6 +19,7 @@
 #include <boost/asio/thread_pool.hpp>
 
 #include "api/http_message.hpp"
+#include "api/request_guard.hpp"
 
 namespace porodem::server {
 
@@ -32,6 +33,7 @@ struct ServerOptions {
   std::size_t max_connections = 1024;  // beyond this, new connections are closed at once
   int request_timeout_s = 30;          // reading a request, writing an answer
   int keep_alive_s = 15;               // SSE comment lines at this interval
+  api::SiteGuard site;                 // Host rules for the static files (the API applies its own)
 };
 
 using Handler = std::function<api::Response(const api::Request&)>;

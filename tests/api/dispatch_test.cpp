@@ -8,6 +8,7 @@
 
 #include "api/event_stream.hpp"
 #include "jobs/service_fixture.hpp"
+#include "jobs/sqlite_database.hpp"
 
 namespace porodem::api {
 namespace {
@@ -38,6 +39,9 @@ class Dispatch : public ::testing::Test {
     r.target = target;
     r.body = body;
     r.headers = std::move(headers);
+    // What every client of the API sends with a body (the site rules refuse anything else).
+    if (method != "GET" && method != "DELETE" && !r.headers.count("Content-Type"))
+      r.headers["Content-Type"] = "application/json";
     return api_->dispatch(r);
   }
   Response post(const std::string& target, const json& body) { return call("POST", target, body.dump()); }
@@ -295,7 +299,9 @@ TEST_F(Dispatch, QueueAndStudyLimits) {
 }
 
 TEST_F(Dispatch, TokenGuardsEveryMutatingRequest) {
-  open(ApiOptions{"s3cret"});
+  ApiOptions with_token;
+  with_token.token = "s3cret";
+  open(with_token);
   EXPECT_EQ(refusal(post("/api/v1/jobs", kTiny)), "401 unauthorized");
   EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", kTiny.dump(), {{"Authorization", "Bearer wrong"}})), "401 unauthorized");
   EXPECT_EQ(refusal(call("POST", "/api/v1/studies", "{}", {{"Authorization", "s3cret"}})), "401 unauthorized");
@@ -393,6 +399,114 @@ TEST_F(Dispatch, ResubmissionReusesUnlessRecompute) {
   auto fresh = post("/api/v1/jobs", recompute);
   EXPECT_EQ(fresh.json_body()["status"], "queued");
   EXPECT_TRUE(fresh.json_body()["reused_from"].is_null());
+}
+
+
+// The site rules (api/request_guard.hpp): what a web page could send to a loopback service.
+TEST_F(Dispatch, MutatingRequestsNeedJsonContentType) {
+  const std::string body = kTiny.dump();
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", body, {{"Content-Type", "text/plain"}})),
+            "415 unsupported_media_type");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", body,
+                         {{"Content-Type", "application/x-www-form-urlencoded"}})),
+            "415 unsupported_media_type");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/studies", body, {{"Content-Type", "multipart/form-data"}})),
+            "415 unsupported_media_type");
+  EXPECT_EQ(service_->store().count_jobs(JobFilter{}), 0) << "a refused POST created a job";
+  EXPECT_EQ(call("POST", "/api/v1/jobs", body, {{"Content-Type", "Application/JSON; charset=utf-8"}}).status, 201);
+  // A DELETE carries no body and needs no type.
+  EXPECT_NE(call("DELETE", "/api/v1/jobs/1").status, 415);
+}
+
+TEST_F(Dispatch, CrossSiteOriginOnAMutatingRequestIsRefused) {
+  Headers evil = {{"Host", "127.0.0.1:8080"}, {"Origin", "http://evil.example"}};
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", kTiny.dump(), evil)), "403 cross_origin");
+  EXPECT_EQ(refusal(call("DELETE", "/api/v1/jobs/1", "", evil)), "403 cross_origin");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", kTiny.dump(),
+                         {{"Host", "127.0.0.1:8080"}, {"Origin", "null"}})),
+            "403 cross_origin");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", kTiny.dump(),
+                         {{"Host", "127.0.0.1:8080"}, {"Sec-Fetch-Site", "cross-site"}})),
+            "403 cross_origin");
+  EXPECT_EQ(service_->store().count_jobs(JobFilter{}), 0);
+  // Reading is not a mutation: the page cannot read the answer without CORS anyway.
+  EXPECT_EQ(call("GET", "/api/v1/jobs", "", evil).status, 200);
+  // The front end served by this server: same origin.
+  EXPECT_EQ(call("POST", "/api/v1/jobs", kTiny.dump(),
+                 {{"Host", "127.0.0.1:8080"}, {"Origin", "http://127.0.0.1:8080"}}).status, 201);
+}
+
+TEST_F(Dispatch, HostOutsideTheServersNamesIsRefused) {
+  // DNS rebinding: the page's own name, resolved to 127.0.0.1.
+  EXPECT_EQ(refusal(call("GET", "/api/v1/jobs", "", {{"Host", "evil.example:8080"}})), "403 host_not_allowed");
+  EXPECT_EQ(refusal(call("GET", "/healthz", "", {{"Host", "192.168.1.7"}})), "403 host_not_allowed");
+  for (const char* ok : {"127.0.0.1:8080", "localhost:8080", "LOCALHOST", "app.localhost:1", "[::1]:8080",
+                         "127.0.0.2"})
+    EXPECT_EQ(call("GET", "/healthz", "", {{"Host", ok}}).status, 200) << ok;
+
+  ApiOptions options;
+  options.site.bound_host = "10.0.0.5";
+  options.site.allowed_hosts = {"lab-server.example"};
+  open(options);
+  EXPECT_EQ(call("GET", "/healthz", "", {{"Host", "10.0.0.5:8080"}}).status, 200);
+  EXPECT_EQ(call("GET", "/healthz", "", {{"Host", "Lab-Server.example:8080"}}).status, 200);
+  EXPECT_EQ(refusal(call("GET", "/healthz", "", {{"Host", "10.0.0.6:8080"}})), "403 host_not_allowed");
+  EXPECT_EQ(refusal(call("GET", "/healthz", "", {{"Host", "other.example"}})), "403 host_not_allowed");
+
+  options.site.bound_host = "0.0.0.0";
+  options.site.allowed_hosts.clear();
+  open(options);
+  EXPECT_EQ(call("GET", "/healthz", "", {{"Host", "10.0.0.6:8080"}}).status, 200) << "an IP literal";
+  EXPECT_EQ(refusal(call("GET", "/healthz", "", {{"Host", "rebind.example"}})), "403 host_not_allowed");
+  options.site.allowed_hosts = {"*"};
+  open(options);
+  EXPECT_EQ(call("GET", "/healthz", "", {{"Host", "rebind.example"}}).status, 200);
+}
+
+TEST(HostOfAuthority, PortsBracketsCaseAndTrailingDot) {
+  EXPECT_EQ(host_of_authority("Example.ORG:8080"), "example.org");
+  EXPECT_EQ(host_of_authority("[::1]:8080"), "::1");
+  EXPECT_EQ(host_of_authority("localhost."), "localhost");
+  EXPECT_EQ(host_of_authority("127.0.0.1"), "127.0.0.1");
+}
+
+
+TEST_F(Dispatch, DuplicateKeysAreRefusedNamingTheKey) {
+  auto r = call("POST", "/api/v1/jobs", R"({"seed": 1, "width_mm": 8, "seed": 2})");
+  EXPECT_EQ(refusal(r), "400 duplicate_key seed");
+  EXPECT_NE(r.json_body()["error"]["message"].get<std::string>().find("\"seed\""), std::string::npos);
+  EXPECT_EQ(refusal(call("POST", "/api/v1/studies",
+                         R"({"base": {"width_mm": 8, "width_mm": 9}, "sweep": {"seed": [1, 2]}})")),
+            "400 duplicate_key base.width_mm");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", R"({"recompute": true, "recompute": false})")),
+            "400 duplicate_key recompute");
+  EXPECT_EQ(service_->store().count_jobs(JobFilter{}), 0);
+  // The same key in two different objects is no duplicate.
+  const auto two = call("POST", "/api/v1/studies",
+                        R"({"base": {"width_mm": 8, "height_mm": 8}, "sweep": {"width_mm": [8, 10]}})");
+  EXPECT_EQ(refusal(two).find("duplicate_key"), std::string::npos) << two.body;
+}
+
+TEST_F(Dispatch, InternalErrorsShowARequestIdAndNoInternals) {
+  // Break the store under the service: every read of the jobs table now throws.
+  {
+    porodem::Database db(service_->options().data_dir + "/porodem.db");
+    db.execute("ALTER TABLE jobs RENAME TO jobs_gone");
+  }
+  ::testing::internal::CaptureStderr();
+  const auto r = call("GET", "/api/v1/jobs");
+  const std::string log = ::testing::internal::GetCapturedStderr();
+  ASSERT_EQ(r.status, 500) << r.body;
+  const json e = r.json_body()["error"];
+  EXPECT_EQ(e["code"], "internal");
+  ASSERT_TRUE(e["request_id"].is_string());
+  const std::string id = e["request_id"];
+  EXPECT_EQ(r.headers.at("X-Request-Id"), id);
+  EXPECT_EQ(r.body.find("no such table"), std::string::npos) << r.body;
+  EXPECT_EQ(r.body.find("SQLite"), std::string::npos) << r.body;
+  // The log has what the client does not, under the same id.
+  EXPECT_NE(log.find(id), std::string::npos) << log;
+  EXPECT_NE(log.find("no such table"), std::string::npos) << log;
 }
 
 }  // namespace

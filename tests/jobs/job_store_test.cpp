@@ -19,7 +19,8 @@ NewJob new_job(double saturation, std::int64_t seed = 1) {
   j.params = to_json(p);
   j.seed = seed;
   j.code_version = "v-test";
-  j.reuse_key = reuse_key(JobKind::tension, j.params, j.code_version);
+  j.solver_id = "solver-a";
+  j.reuse_key = reuse_key(JobKind::tension, j.params);
   return j;
 }
 
@@ -54,7 +55,7 @@ TEST(JobStore, OlderSchemaIsMigratedAndDataKept) {
                "VALUES ('tension', 'queued', '{}', 1, 'old', 'k', 'then')");
   }
   JobStore store(path);
-  EXPECT_EQ(store.schema_version(), 2);
+  EXPECT_EQ(store.schema_version(), job_store_migrations().back().version);
   ASSERT_TRUE(store.job(1));
   EXPECT_EQ(store.job(1)->code_version, "old");
   Database check(path);
@@ -63,7 +64,7 @@ TEST(JobStore, OlderSchemaIsMigratedAndDataKept) {
   EXPECT_EQ(s.integer(0), 1);
   // Opening again applies nothing twice.
   JobStore again(path);
-  EXPECT_EQ(again.schema_version(), 2);
+  EXPECT_EQ(again.schema_version(), job_store_migrations().back().version);
 }
 
 TEST(JobStore, CommittedJobSurvivesReopening) {
@@ -136,16 +137,19 @@ TEST(JobStore, ReuseNeedsEqualInputsAndSuccess) {
   JobStore store(testing::fresh_dir("store") + "/jobs.db");
   const NewJob job = new_job(0.3, 2);
   const auto id = store.insert_job(job);
-  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::tension, "v-test"));
+  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::tension, "solver-a"));
   store.mark_running(id, "1.h5");
   store.mark_succeeded(id, {{"tensile_strength_mpa", 3.0}});
-  auto found = store.find_reusable(job.reuse_key, job.params, JobKind::tension, "v-test");
+  auto found = store.find_reusable(job.reuse_key, job.params, JobKind::tension, "solver-a");
   ASSERT_TRUE(found);
   EXPECT_EQ(found->id, id);
-  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::tension, "v-other"));
-  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::permeability, "v-test"));
+  EXPECT_EQ(found->solver_id, "solver-a");
+  // Another solver build never shares it, unless any solver will do ("").
+  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::tension, "solver-b"));
+  EXPECT_TRUE(store.find_reusable(job.reuse_key, job.params, JobKind::tension, ""));
+  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::permeability, "solver-a"));
   const NewJob other = new_job(0.3, 3);
-  EXPECT_FALSE(store.find_reusable(job.reuse_key, other.params, JobKind::tension, "v-test"));
+  EXPECT_FALSE(store.find_reusable(job.reuse_key, other.params, JobKind::tension, "solver-a"));
   EXPECT_NE(job.reuse_key, other.reuse_key);
 
   const auto copy = store.insert_reused_job(job, *found);

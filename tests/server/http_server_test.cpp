@@ -125,7 +125,7 @@ TEST_F(Loopback, ApiDownloadAndEvents) {
 
 TEST_F(Loopback, EventStreamSendsKeepAlivesAndEndsWithTheClient) {
   // A stream with nothing to report still sends comment lines (every second here).
-  const std::string refused = raw("GET /api/v1/events?study=1 HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  const std::string refused = raw("GET /api/v1/events?study=1 HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(refused.rfind("HTTP/1.1 404", 0), 0u);  // no study 1 yet
   ASSERT_EQ(client_->request("POST", "/api/v1/studies", json({{"base", kTiny}, {"sweep", {{"seed", {1, 2}}}}}).dump()).status, 201);
   std::set<std::int64_t> done;
@@ -136,7 +136,7 @@ TEST_F(Loopback, EventStreamSendsKeepAlivesAndEndsWithTheClient) {
     return done.size() < 2;
   });
   EXPECT_EQ(done.size(), 2u);
-  const std::string idle = raw("GET /api/v1/events?study=1 HTTP/1.1\r\nHost: x\r\n\r\n", 2.5);
+  const std::string idle = raw("GET /api/v1/events?study=1 HTTP/1.1\r\nHost: localhost\r\n\r\n", 2.5);
   EXPECT_EQ(idle.rfind("HTTP/1.1 200", 0), 0u);
   EXPECT_NE(idle.find("text/event-stream"), std::string::npos);
   EXPECT_NE(idle.find(": keep-alive"), std::string::npos);
@@ -163,7 +163,7 @@ TEST_F(Loopback, StaticFilesWithTypesAndNoWayOut) {
     EXPECT_EQ(r.body.find("outside the web folder"), std::string::npos) << path;
   }
   // The same over a raw request line, which no client library normalises.
-  const std::string raw_answer = raw("GET /../secret.txt HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  const std::string raw_answer = raw("GET /../secret.txt HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(raw_answer.find("outside the web folder"), std::string::npos);
   EXPECT_EQ(raw_answer.rfind("HTTP/1.1 4", 0), 0u) << raw_answer.substr(0, 40);
 }
@@ -175,10 +175,10 @@ TEST_F(Loopback, RefusalsOverTheWireLeaveTheServerUp) {
   auto big = client_->request("POST", "/api/v1/jobs", huge);
   EXPECT_EQ(big.status, 413);
   EXPECT_EQ(big.json()["error"]["code"], "body_too_large");
-  const std::string chunked = raw("POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: 99999999\r\n\r\n{");
+  const std::string chunked = raw("POST /api/v1/jobs HTTP/1.1\r\nHost: localhost\r\nContent-Length: 99999999\r\n\r\n{");
   EXPECT_EQ(chunked.rfind("HTTP/1.1 413", 0), 0u) << chunked.substr(0, 60);
   EXPECT_EQ(raw("NONSENSE\r\n\r\n").rfind("HTTP/1.1 400", 0), 0u);
-  EXPECT_EQ(raw("GET / HTTP/1.1\r\nHost: x\r\nContent-Length: abc\r\n\r\n").rfind("HTTP/1.1 400", 0), 0u);
+  EXPECT_EQ(raw("GET / HTTP/1.1\r\nHost: localhost\r\nContent-Length: abc\r\n\r\n").rfind("HTTP/1.1 400", 0), 0u);
   EXPECT_EQ(client_->request("POST", "/api/v1/jobs", "{not json").status, 400);
   EXPECT_EQ(client_->request("POST", "/api/v1/jobs", json({{"saturation", "x"}}).dump()).status, 400);
   EXPECT_EQ(client_->request("POST", "/api/v1/jobs", json({{"saturation", 3}}).dump()).status, 400);
@@ -186,11 +186,41 @@ TEST_F(Loopback, RefusalsOverTheWireLeaveTheServerUp) {
   EXPECT_EQ(client_->request("GET", "/api/v1/jobs/99999").status, 404);
   EXPECT_EQ(client_->request("GET", "/api/v1/jobs/-1").status, 404);
   // A client that connects and says nothing, or hangs up mid-request, harms no one.
-  raw("POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n{\"a\"", 0.3);
+  raw("POST /api/v1/jobs HTTP/1.1\r\nHost: localhost\r\nContent-Length: 100\r\n\r\n{\"a\"", 0.3);
   EXPECT_EQ(client_->request("GET", "/healthz").status, 200);
   auto list = client_->request("GET", "/api/v1/jobs");
   EXPECT_EQ(list.json()["total"], 1);
   EXPECT_EQ(list.json()["jobs"][0]["id"], kept);
+}
+
+TEST_F(Loopback, BrowserBorneRequestsAreRefusedOnTheWire) {
+  const std::string host = "Host: 127.0.0.1:" + std::to_string(server_->port()) + "\r\n";
+  const std::string body = kTiny.dump();
+  auto post = [&](const std::string& headers) {
+    return raw("POST /api/v1/jobs HTTP/1.1\r\n" + headers + "Content-Length: " +
+               std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n" + body);
+  };
+  // What a form or fetch() of any page may send without a CORS preflight.
+  const auto plain = post(host + "Content-Type: text/plain\r\n");
+  EXPECT_EQ(plain.rfind("HTTP/1.1 415", 0), 0u) << plain.substr(0, 200);
+  EXPECT_NE(plain.find("unsupported_media_type"), std::string::npos);
+  const auto none = post(host);
+  EXPECT_EQ(none.rfind("HTTP/1.1 415", 0), 0u) << none.substr(0, 200);
+  const auto cross = post(host + "Origin: http://evil.example\r\nContent-Type: application/json\r\n");
+  EXPECT_EQ(cross.rfind("HTTP/1.1 403", 0), 0u) << cross.substr(0, 200);
+  EXPECT_NE(cross.find("cross_origin"), std::string::npos);
+  // DNS rebinding: the attacker's name for 127.0.0.1, on the API and on the static files.
+  const auto rebound = raw("GET /api/v1/jobs HTTP/1.1\r\nHost: evil.example:" +
+                           std::to_string(server_->port()) + "\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(rebound.rfind("HTTP/1.1 403", 0), 0u) << rebound.substr(0, 200);
+  EXPECT_NE(rebound.find("host_not_allowed"), std::string::npos);
+  const auto page = raw("GET /index.html HTTP/1.1\r\nHost: evil.example\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(page.rfind("HTTP/1.1 403", 0), 0u) << page.substr(0, 200);
+  EXPECT_EQ(service_->store().count_jobs(JobFilter{}), 0) << "a refused request created a job";
+  // The same POST as the front end sends it is accepted.
+  const auto ok = post(host + "Origin: http://127.0.0.1:" + std::to_string(server_->port()) +
+                       "\r\nContent-Type: application/json\r\n");
+  EXPECT_EQ(ok.rfind("HTTP/1.1 201", 0), 0u) << ok.substr(0, 200);
 }
 
 TEST_F(Loopback, ManyConcurrentClientsGetWellFormedAnswers) {

@@ -249,6 +249,26 @@ TEST(ServeEndToEnd, SigtermStopsGracefullyAndTheJobRunsAgain) {
   EXPECT_EQ(c.request("GET", "/api/v1/jobs/" + std::to_string(id)).json()["attempts"], 2);
 }
 
+TEST(ServeEndToEnd, SecondServerOnTheDataFolderIsRefusedNamingFolderAndPid) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  ServeProcess first(dir + "/data", 1);
+  // `timeout`: without the lock the second server would run (and this test hang) forever.
+  const std::string cmd = "timeout 20 " + std::string(PORODEM_BINARY) + " serve --port 0 --data '" +
+                          dir + "/data' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string output;
+  char buf[1024];
+  while (const auto n = fread(buf, 1, sizeof buf, p)) output.append(buf, n);
+  const int status = pclose(p);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1) << output;
+  EXPECT_NE(output.find(dir + "/data is in use"), std::string::npos) << output;
+  EXPECT_NE(output.find("PID " + std::to_string(first.pid())), std::string::npos) << output;
+  // The first one still answers.
+  EXPECT_EQ(client_of(first).request("GET", "/healthz").status, 200);
+}
+
 TEST(ServeEndToEnd, CliClientSubmitsWaitsFetchesAndCancels) {
   const auto dir = porodem::testing::fresh_dir("e2e");
   ServeProcess serve(dir + "/data", 2);
