@@ -132,8 +132,8 @@ void JobService::check_running() {
       if (ran >= live.time_limit_s) {
         char msg[256];
         std::snprintf(msg, sizeof msg,
-                      "time_limit: the run took longer than its wall-time limit of %.0f s "
-                      "(stopped after %.0f s; set time_limit_s on the job, or --time-limit on "
+                      "time_limit: the run took longer than its wall-time limit of %g s "
+                      "(stopped after %.1f s; set time_limit_s on the job, or --time-limit on "
                       "the server)",
                       live.time_limit_s, ran);
         over.emplace_back(id, msg);

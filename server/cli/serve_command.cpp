@@ -39,6 +39,11 @@ const char* kServeUsage = R"(usage: porodem serve [--host H] [--port N] [--data 
   --allowed-host NAMES  comma-separated host names the service answers to besides loopback
                 addresses, localhost and --host (env PORODEM_ALLOWED_HOSTS; "*": any).
                 Requests naming another Host are refused (DNS rebinding).
+  --time-limit S  wall-time limit of a job that sets no time_limit_s, in seconds (env
+                PORODEM_TIME_LIMIT; default: from the job's estimated step count, at least
+                10 min); a run past it fails with error_code time_limit
+  --stall-after S  a running job whose progress has not moved for S seconds is shown as
+                stalled (env PORODEM_STALL_AFTER, default 300)
   --executor E  local (worker threads, default) or slurm (env PORODEM_EXECUTOR); with slurm:
                 --slurm-partition, --slurm-account, --slurm-time, --slurm-cpus-per-task,
                 --slurm-throttle, --slurm-results, --slurm-binary, --slurm-sbatch-args,
@@ -59,6 +64,15 @@ long whole_number(const std::string& text, const char* what, long lo, long hi) {
   const long v = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || v < lo || v > hi)
     throw UsageError(std::string(what) + " must be a whole number in [" + std::to_string(lo) +
+                     ", " + std::to_string(hi) + "], got \"" + text + "\"");
+  return v;
+}
+
+double seconds(const std::string& text, const char* what, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi))
+    throw UsageError(std::string(what) + " must be a number of seconds in [" + std::to_string(lo) +
                      ", " + std::to_string(hi) + "], got \"" + text + "\"");
   return v;
 }
@@ -88,7 +102,7 @@ int serve_command(const Args& args) {
         value = args[++i];
       }
       static const std::set<std::string> known = {
-          "host", "port", "data", "workers", "token", "web", "allowed-host", "executor", "slurm-partition",
+          "host", "port", "data", "workers", "token", "web", "allowed-host", "time-limit", "stall-after", "executor", "slurm-partition",
           "slurm-account", "slurm-time", "slurm-cpus-per-task", "slurm-throttle", "slurm-results",
           "slurm-binary", "slurm-sbatch-args", "slurm-poll"};
       if (!known.count(name)) throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
@@ -163,6 +177,10 @@ int serve_command(const Args& args) {
 
     ServiceOptions service_options;
     service_options.data_dir = data;
+    if (const auto t = setting(flags, "time-limit", "PORODEM_TIME_LIMIT", ""); !t.empty())
+      service_options.time_limit_s = seconds(t, "--time-limit", 1, 30 * 24 * 3600.0);
+    service_options.stall_after_s =
+        seconds(setting(flags, "stall-after", "PORODEM_STALL_AFTER", "300"), "--stall-after", 1, 7 * 24 * 3600.0);
     JobService service(service_options, std::move(executor));
     api::ApiOptions api_options;
     api_options.token = token;

@@ -509,5 +509,41 @@ TEST_F(Dispatch, InternalErrorsShowARequestIdAndNoInternals) {
   EXPECT_NE(log.find("no such table"), std::string::npos) << log;
 }
 
+
+TEST_F(Dispatch, TimeLimitFieldIsCheckedAndShown) {
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"width_mm", 8}, {"height_mm", 8}, {"time_limit_s", 0}})),
+            "400 out_of_range time_limit_s");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"width_mm", 8}, {"height_mm", 8}, {"time_limit_s", "1h"}})),
+            "400 wrong_type time_limit_s");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", {{"width_mm", 8}, {"height_mm", 8}, {"reuse_any_solver", 1}})),
+            "400 wrong_type reuse_any_solver");
+  const auto own = post("/api/v1/jobs", {{"width_mm", 8}, {"height_mm", 8}, {"time_limit_s", 90}});
+  ASSERT_EQ(own.status, 201) << own.body;
+  EXPECT_EQ(own.json_body()["time_limit_s"], 90);
+  EXPECT_EQ(own.json_body()["params"].count("time_limit_s"), 0u) << "not a solver parameter";
+  const auto by_default = post("/api/v1/jobs", {{"width_mm", 8}, {"height_mm", 8}, {"seed", 5}});
+  EXPECT_GE(by_default.json_body()["time_limit_s"].get<double>(), 600);
+  EXPECT_EQ(by_default.json_body()["solver_id"], service_->options().solver_id);
+}
+
+TEST_F(Dispatch, StalledRunShowsInTheJobAndMetricsThenFailsWithTimeLimit) {
+  ServiceOptions options;
+  options.stall_after_s = 0.2;
+  options.watch_interval_s = 0.05;
+  open(ApiOptions{}, options, porodem::testing::stalling_runner());
+  const auto r = post("/api/v1/jobs", {{"width_mm", 8}, {"height_mm", 8}, {"time_limit_s", 2}});
+  ASSERT_EQ(r.status, 201);
+  const auto id = r.json_body()["id"].get<std::int64_t>();
+  const std::string path = "/api/v1/jobs/" + std::to_string(id);
+  ASSERT_TRUE(wait_until([&] { return call("GET", path).json_body()["stalled"] == true; }, 5));
+  EXPECT_EQ(call("GET", path).json_body()["status"], "running");
+  EXPECT_NE(call("GET", "/metrics").body.find("porodem_jobs_stalled 1\n"), std::string::npos);
+  const json done = wait_finished(id);
+  EXPECT_EQ(done["status"], "failed");
+  EXPECT_EQ(done["error_code"], "time_limit");
+  EXPECT_EQ(done["stalled"], false);
+  EXPECT_NE(call("GET", "/metrics").body.find("porodem_jobs_stalled 0\n"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace porodem::api

@@ -132,4 +132,19 @@ inline JobRunner fake_runner(int steps = 20, int step_ms = 5) {
   };
 }
 
+// A run that hangs: one progress report, then nothing more until it is cancelled (as a run
+// stuck inside a fluid step does; it still honours the cancel flag).
+inline JobRunner stalling_runner() {
+  return [](const JobSpec&, ResultSink&, const RunControl& control) -> nlohmann::json {
+    if (control.report) {
+      Progress p;
+      p.fraction = 0.1;
+      p.steps = 1000;
+      control.report(p);
+    }
+    while (!control.cancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    throw RunCancelled();
+  };
+}
+
 }  // namespace porodem::testing

@@ -224,5 +224,89 @@ TEST(JobService, EventsFollowAJob) {
   EXPECT_NE(std::find(seen.begin(), seen.end(), "progress:running"), seen.end());
 }
 
+
+TEST(JobService, StalledRunIsShownThenFailsAtItsTimeLimitAndFreesTheWorker) {
+  ServiceOptions options;
+  options.stall_after_s = 0.3;
+  options.watch_interval_s = 0.05;
+  // The hanging run first; the normal one can only run on the same worker once it is gone.
+  auto service = make_service(testing::fresh_dir("svc"), 1, [](const JobSpec& j, ResultSink& s,
+                                                               const RunControl& c) {
+    return j.params.seed == 1 ? testing::stalling_runner()(j, s, c) : testing::fake_runner()(j, s, c);
+  }, options);
+  service->start();
+  SubmitOptions limited;
+  limited.time_limit_s = 1.5;
+  const auto stuck = service->submit(JobKind::tension, tiny({{"seed", 1}}), limited).id;
+  const auto next = service->submit(JobKind::tension, tiny({{"seed", 2}}), false).id;
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, stuck, JobStatus::running); }));
+  EXPECT_FALSE(service->job(stuck)->stalled) << "stalled before stall_after_s";
+  ASSERT_TRUE(wait_until([&] { return service->job(stuck)->stalled; }, 5));
+  EXPECT_GE(service->job(stuck)->stalled_for_s, 0.3);
+  EXPECT_EQ(service->stalled_count(), 1u);
+  EXPECT_EQ(service->job(stuck)->status, JobStatus::running) << "a stall alone fails nothing";
+
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, stuck, JobStatus::failed); }, 10));
+  const auto failed = service->job(stuck).value();
+  EXPECT_EQ(failed.error_code, "time_limit");
+  EXPECT_NE(failed.error.find("wall-time limit of 1.5 s"), std::string::npos) << failed.error;
+  EXPECT_EQ(service->stalled_count(), 0u);
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, next, JobStatus::succeeded); }, 10))
+      << "the worker was not freed";
+  EXPECT_EQ(service->job(stuck)->status, JobStatus::failed) << "the cancelled run overwrote the failure";
+}
+
+TEST(JobService, ServerTimeLimitAppliesToJobsWithoutTheirOwn) {
+  ServiceOptions options;
+  options.time_limit_s = 0.5;
+  options.watch_interval_s = 0.05;
+  auto service = make_service(testing::fresh_dir("svc"), 1, testing::stalling_runner(), options);
+  service->start();
+  const auto id = service->submit(JobKind::tension, tiny(), false).id;
+  EXPECT_DOUBLE_EQ(service->time_limit_of(service->job(id).value()), 0.5);
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::failed); }, 10));
+  EXPECT_EQ(service->job(id)->error_code, "time_limit");
+}
+
+TEST(JobService, DefaultTimeLimitFollowsTheEstimatedWork) {
+  Parameters dry, slow, wet, big;
+  dry.strain_rate_per_s = 1.0;
+  slow.strain_rate_per_s = 0.01;
+  wet = slow;
+  wet.saturation = 1.0;
+  big = slow;
+  big.width_mm = big.height_mm = 100;
+  EXPECT_NEAR(estimated_step_count(slow) / estimated_step_count(dry), 100, 1e-6);
+  EXPECT_GE(default_time_limit_s(JobKind::tension, dry), 600);
+  EXPECT_GT(default_time_limit_s(JobKind::tension, slow), default_time_limit_s(JobKind::tension, dry));
+  EXPECT_GT(default_time_limit_s(JobKind::tension, wet), default_time_limit_s(JobKind::tension, slow));
+  EXPECT_GT(default_time_limit_s(JobKind::tension, big), default_time_limit_s(JobKind::tension, slow));
+  EXPECT_LE(default_time_limit_s(JobKind::tension, big), 7 * 24 * 3600.0);
+}
+
+TEST(JobService, AnotherSolverBuildNeverReusesAResultUnlessAsked) {
+  const auto dir = testing::fresh_dir("svc");
+  std::int64_t first = 0;
+  {
+    ServiceOptions a;
+    a.solver_id = "solver-a";
+    auto service = make_service(dir, 1, testing::fake_runner(), a);
+    service->start();
+    first = service->submit(JobKind::tension, tiny(), false).id;
+    ASSERT_TRUE(wait_until([&] { return job_has_status(*service, first, JobStatus::succeeded); }));
+    EXPECT_EQ(service->submit(JobKind::tension, tiny(), false).reused_from, first) << "same solver";
+  }
+  ServiceOptions b;
+  b.solver_id = "solver-b";  // the same version string, another solver: rebuilt after a change
+  auto service = make_service(dir, 1, testing::fake_runner(), b);
+  service->start();
+  const auto rerun = service->submit(JobKind::tension, tiny(), false);
+  EXPECT_FALSE(rerun.reused_from) << "a changed solver served the old solver's result";
+  EXPECT_EQ(rerun.solver_id, "solver-b");
+  SubmitOptions any;
+  any.reuse_any_solver = true;
+  EXPECT_EQ(service->submit(JobKind::tension, tiny(), any).reused_from, first);
+}
+
 }  // namespace
 }  // namespace porodem

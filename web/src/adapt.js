@@ -101,6 +101,9 @@ export function job(json) {
     id: j.id,
     kind: j.kind || 'tension',
     status: j.status || 'queued',
+    // Running, but its progress has not moved for the service's stall time.
+    stalled: j.status === 'running' && j.stalled === true,
+    error_code: j.error_code ?? null,
     progress: {
       fraction: Number(p.fraction ?? (j.status === 'succeeded' ? 1 : 0)),
       strain_percent: p.strain_percent, stress_mpa: p.stress_mpa, steps: p.steps,

@@ -71,7 +71,7 @@ export function dashboard(root) {
     const tr = h('tr', { 'data-job': j.id },
       h('td', null, h('a', { href: `#/jobs/${j.id}` }, `#${j.id}`)),
       h('td', null, j.kind),
-      h('td', { class: 'status-cell' }, statusBadge(j.status)),
+      h('td', { class: 'status-cell' }, statusBadge(j.status, j.stalled)),
       h('td', null, bar),
       h('td', { class: 'num strain' }, live_(j, 'strain_percent')),
       h('td', { class: 'num stress' }, live_(j, 'stress_mpa')),

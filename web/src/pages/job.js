@@ -83,7 +83,7 @@ export function jobPage(root, id) {
     summaryBox = h('div', { class: 'summary' });
     const wet = Number(j.params.saturation) > 0;
     clear(head,
-      h('div', { class: 'status-line' }, h('span', { id: 'job-status' }, statusBadge(j.status)), ' ',
+      h('div', { class: 'status-line' }, h('span', { id: 'job-status' }, statusBadge(j.status, j.stalled)), ' ',
         h('span', { class: 'kind' }, `${j.kind}, ${wet ? `wet (saturation ${num(j.params.saturation)})` : 'dry'}, strain rate ${num(j.params.strain_rate_per_s)} 1/s, seed ${j.params.seed ?? '–'}`),
         j.study_id != null ? h('span', null, ' · part of ', h('a', { href: `#/studies/${j.study_id}` }, `study #${j.study_id}`)) : null,
         j.reused_from != null ? h('span', null, ' · result reused from ', h('a', { href: `#/jobs/${j.reused_from}` }, `job #${j.reused_from}`)) : null),
@@ -103,7 +103,7 @@ export function jobPage(root, id) {
     const j = st.job;
     const p = j.progress;
     setProgress(bar, j.status === 'succeeded' ? 1 : p.fraction);
-    clear(head.querySelector('#job-status'), statusBadge(j.status));
+    clear(head.querySelector('#job-status'), statusBadge(j.status, j.stalled));
     // A finished job's figures are in its summary; its last progress report may be stale.
     const showProgress = ACTIVE.has(j.status) || !j.summary;
     facts.textContent = [
