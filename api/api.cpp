@@ -38,6 +38,7 @@ int status_of(const InputError& e) {
   const auto& c = e.code();
   if (c == "too_many_particles" || c == "too_many_jobs") return 422;
   if (c == "queue_full") return 429;
+  if (c == "insufficient_storage") return 507;
   return 400;
 }
 
@@ -644,6 +645,12 @@ Response Api::health() {
                       {"workers", service_.executor().workers()},
                       {"running", service_.executor().running()},
                       {"queued", service_.executor().queued()}};
+  const StorageState st = service_.storage();
+  h["storage"] = {{"free_bytes", st.free_bytes},
+                  {"results_bytes", st.results_bytes},
+                  {"min_free_bytes", st.min_free_bytes},
+                  {"accepting_jobs", !st.low()}};
+  if (st.low()) h["status"] = "degraded";
   return Response::json(200, h);
 }
 
@@ -681,6 +688,13 @@ Response Api::metrics() {
   metric("porodem_jobs_stalled", "gauge",
          "Running jobs whose progress has not moved for the service's stall time.");
   s += "porodem_jobs_stalled " + std::to_string(service_.stalled_count()) + "\n";
+  const StorageState st = service_.storage();
+  metric("porodem_data_free_bytes", "gauge", "Free space on the data folder's file system.");
+  s += "porodem_data_free_bytes " + std::to_string(st.free_bytes) + "\n";
+  metric("porodem_data_min_free_bytes", "gauge", "Below this free space new jobs are refused (507).");
+  s += "porodem_data_min_free_bytes " + std::to_string(st.min_free_bytes) + "\n";
+  metric("porodem_results_bytes", "gauge", "Size of the result files (recounted every 10 s).");
+  s += "porodem_results_bytes " + std::to_string(st.results_bytes) + "\n";
   metric("porodem_event_subscribers", "gauge", "Open event streams.");
   s += "porodem_event_subscribers " + std::to_string(service_.events().subscribers()) + "\n";
   metric("porodem_http_responses_total", "counter", "API responses by status class (this process).");

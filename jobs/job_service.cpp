@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <sys/statvfs.h>
+
 #include "jobs/study.hpp"
 #include "solver/simulation.hpp"
 
@@ -153,6 +155,52 @@ void JobService::check_running() {
   for (auto id : stalled) publish_status(id);
 }
 
+StorageState JobService::storage() {
+  StorageState s;
+  s.min_free_bytes = options_.min_free_bytes;
+  struct statvfs v {};
+  const auto results = fs::path(options_.data_dir) / "results";
+  if (statvfs(results.c_str(), &v) == 0)
+    s.free_bytes = static_cast<std::uint64_t>(v.f_bavail) * v.f_frsize;
+  std::lock_guard lock(storage_mutex_);
+  const auto now = Clock::now();
+  if (results_counted_ == Clock::time_point{} || now - results_counted_ > std::chrono::seconds(10)) {
+    std::uint64_t total = 0;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(results, ec); !ec && it != fs::end(it); it.increment(ec))
+      if (std::error_code e; it->is_regular_file(e)) total += it->file_size(e);
+    results_bytes_ = total;
+    results_counted_ = now;
+  }
+  s.results_bytes = results_bytes_;
+  return s;
+}
+
+namespace {
+std::string megabytes(std::uint64_t bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f MB", static_cast<double>(bytes) / 1e6);
+  return buf;
+}
+
+// What the C library and HDF5 (which quotes errno) say when a file system is full.
+bool is_storage_failure(const std::string& error) {
+  for (const char* sign : {"No space left on device", "Disk quota exceeded", "File too large",
+                           "errno = 28", "errno = 27", "errno = 122"})
+    if (error.find(sign) != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+void JobService::check_storage() {
+  const StorageState s = storage();
+  if (s.low())
+    throw InputError("insufficient_storage", "",
+                     "only " + megabytes(s.free_bytes) + " free on the data folder " +
+                         options_.data_dir + " (new jobs need at least " +
+                         megabytes(s.min_free_bytes) + "); free some space, e.g. purge old results");
+}
+
 void JobService::check_queue_room(std::size_t adding) {
   const auto queued = store_->count_jobs(JobFilter{JobStatus::queued, std::nullopt, 0, 0});
   if (static_cast<std::size_t>(queued) + adding > options_.max_queue)
@@ -191,6 +239,7 @@ JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, bool re
 JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, const SubmitOptions& how) {
   std::optional<JobRecord> source;
   NewJob job = new_job(kind, parse_parameters(fields), how, source);
+  if (!source) check_storage();
   std::int64_t id;
   {
     std::lock_guard lock(submit_mutex_);
@@ -224,6 +273,7 @@ StudyCreated JobService::submit_study(JobKind kind, const nlohmann::json& base,
     jobs.push_back(std::move(job));
     sources.push_back(std::move(source));
   }
+  if (fresh > 0) check_storage();
   StudyCreated out;
   std::int64_t study_id;
   {
@@ -383,7 +433,13 @@ void JobService::on_success(std::int64_t id, const nlohmann::json& summary) {
 }
 
 void JobService::on_failure(std::int64_t id, const std::string& error) {
-  store_->mark_failed(id, error);
+  if (is_storage_failure(error)) {
+    store_->mark_failed(id, "storage: the result could not be written (" + megabytes(storage().free_bytes) +
+                                " free on the data folder): " + error,
+                        "storage");
+  } else {
+    store_->mark_failed(id, error);
+  }
   finished(id);
 }
 

@@ -36,6 +36,16 @@ struct ServiceOptions {
   // A running job whose progress has not moved for this long is shown as stalled.
   double stall_after_s = 300;
   double watch_interval_s = 1.0;          // how often time limits and stalls are checked
+  // Below this much free space on the data folder's file system, submissions are refused.
+  std::uint64_t min_free_bytes = 256ull << 20;
+};
+
+// Free space and what the results take, for /metrics and /healthz.
+struct StorageState {
+  std::uint64_t free_bytes = 0;     // available to this process on the data folder's file system
+  std::uint64_t results_bytes = 0;  // every file under <data>/results
+  std::uint64_t min_free_bytes = 0;
+  bool low() const { return free_bytes < min_free_bytes; }
 };
 
 // What a submission may say besides the parameters.
@@ -78,6 +88,8 @@ class JobService final : public ExecutionListener {
   double time_limit_of(const JobRecord& job) const;
   // Running jobs shown as stalled now.
   std::size_t stalled_count();
+  // The results size is recounted at most every 10 s (a walk over every file).
+  StorageState storage();
 
   // Running jobs show their live progress.
   std::optional<JobRecord> job(std::int64_t id);
@@ -113,6 +125,7 @@ class JobService final : public ExecutionListener {
     bool stall_published = false;
   };
   void check_queue_room(std::size_t adding);
+  void check_storage();  // throws InputError insufficient_storage
   void apply_live(JobRecord& r, const Live& live, Clock::time_point now) const;
   // The watchdog: fails jobs past their time limit, publishes newly stalled ones.
   void watch();
@@ -138,6 +151,9 @@ class JobService final : public ExecutionListener {
   std::condition_variable watch_wake_;
   bool watch_stop_ = false;
   std::thread watcher_;
+  std::mutex storage_mutex_;
+  std::chrono::steady_clock::time_point results_counted_;
+  std::uint64_t results_bytes_ = 0;
 };
 
 // Summary JSON of a job as events and the API show its progress.

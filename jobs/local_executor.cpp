@@ -1,6 +1,7 @@
 #include "local_executor.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -86,7 +87,15 @@ void LocalExecutor::work() {
       run = std::make_shared<Run>();
       running_[job.id] = run;
     }
-    if (listener_->on_start(job)) run_one(job, *run);
+    try {
+      if (listener_->on_start(job)) run_one(job, *run);
+    } catch (const std::exception& e) {
+      // The listener could not record the outcome (the store cannot be written: disk full).
+      // The job stays running in the store and runs again on the next start; this worker
+      // goes on with the queue instead of taking the process down.
+      std::fprintf(stderr, "porodem: job %lld: could not record its outcome: %s\n",
+                   static_cast<long long>(job.id), e.what());
+    }
     std::lock_guard lock(mutex_);
     running_.erase(job.id);
   }

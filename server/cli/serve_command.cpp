@@ -44,6 +44,8 @@ const char* kServeUsage = R"(usage: porodem serve [--host H] [--port N] [--data 
                 10 min); a run past it fails with error_code time_limit
   --stall-after S  a running job whose progress has not moved for S seconds is shown as
                 stalled (env PORODEM_STALL_AFTER, default 300)
+  --min-free-mb N  below N MB free on the data folder new jobs are refused with 507 (env
+                PORODEM_MIN_FREE_MB, default 256)
   --executor E  local (worker threads, default) or slurm (env PORODEM_EXECUTOR); with slurm:
                 --slurm-partition, --slurm-account, --slurm-time, --slurm-cpus-per-task,
                 --slurm-throttle, --slurm-results, --slurm-binary, --slurm-sbatch-args,
@@ -102,7 +104,7 @@ int serve_command(const Args& args) {
         value = args[++i];
       }
       static const std::set<std::string> known = {
-          "host", "port", "data", "workers", "token", "web", "allowed-host", "time-limit", "stall-after", "executor", "slurm-partition",
+          "host", "port", "data", "workers", "token", "web", "allowed-host", "time-limit", "stall-after", "min-free-mb", "executor", "slurm-partition",
           "slurm-account", "slurm-time", "slurm-cpus-per-task", "slurm-throttle", "slurm-results",
           "slurm-binary", "slurm-sbatch-args", "slurm-poll"};
       if (!known.count(name)) throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
@@ -179,6 +181,9 @@ int serve_command(const Args& args) {
     service_options.data_dir = data;
     if (const auto t = setting(flags, "time-limit", "PORODEM_TIME_LIMIT", ""); !t.empty())
       service_options.time_limit_s = seconds(t, "--time-limit", 1, 30 * 24 * 3600.0);
+    service_options.min_free_bytes =
+        static_cast<std::uint64_t>(whole_number(setting(flags, "min-free-mb", "PORODEM_MIN_FREE_MB", "256"),
+                                                "--min-free-mb", 0, 1L << 30)) << 20;
     service_options.stall_after_s =
         seconds(setting(flags, "stall-after", "PORODEM_STALL_AFTER", "300"), "--stall-after", 1, 7 * 24 * 3600.0);
     JobService service(service_options, std::move(executor));

@@ -545,5 +545,34 @@ TEST_F(Dispatch, StalledRunShowsInTheJobAndMetricsThenFailsWithTimeLimit) {
   EXPECT_NE(call("GET", "/metrics").body.find("porodem_jobs_stalled 0\n"), std::string::npos);
 }
 
+
+TEST_F(Dispatch, LowFreeSpaceRefusesNewJobsWith507AndShowsInHealthAndMetrics) {
+  auto h = call("GET", "/healthz").json_body();
+  EXPECT_EQ(h["status"], "ok");
+  EXPECT_GT(h["storage"]["free_bytes"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(h["storage"]["accepting_jobs"], true);
+  const auto id = submit();
+  wait_finished(id);
+
+  ServiceOptions tight;
+  tight.min_free_bytes = std::uint64_t{1} << 62;  // more than any disk has
+  open(ApiOptions{}, tight);
+  const auto r = post("/api/v1/jobs", kTiny);
+  EXPECT_EQ(refusal(r), "507 insufficient_storage");
+  EXPECT_NE(r.json_body()["error"]["message"].get<std::string>().find("free on the data folder"),
+            std::string::npos);
+  EXPECT_EQ(refusal(post("/api/v1/studies", {{"base", kTiny}, {"sweep", {{"seed", {1, 2}}}}})),
+            "507 insufficient_storage");
+  EXPECT_EQ(service_->store().count_jobs(JobFilter{}), 0);
+  h = call("GET", "/healthz").json_body();
+  EXPECT_EQ(h["status"], "degraded");
+  EXPECT_EQ(h["storage"]["accepting_jobs"], false);
+  const std::string m = call("GET", "/metrics").body;
+  for (const char* name : {"porodem_data_free_bytes ", "porodem_results_bytes ", "porodem_data_min_free_bytes "})
+    EXPECT_NE(m.find(std::string("\n") + name), std::string::npos) << name;
+  // Reading goes on.
+  EXPECT_EQ(call("GET", "/api/v1/jobs").status, 200);
+}
+
 }  // namespace
 }  // namespace porodem::api

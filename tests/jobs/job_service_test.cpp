@@ -3,7 +3,11 @@
 // service re-runs its interrupted jobs, limits refuse, events follow a job.
 #include "jobs/job_service.hpp"
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -306,6 +310,45 @@ TEST(JobService, AnotherSolverBuildNeverReusesAResultUnlessAsked) {
   SubmitOptions any;
   any.reuse_any_solver = true;
   EXPECT_EQ(service->submit(JobKind::tension, tiny(), any).reused_from, first);
+}
+
+
+// The results folder on a tmpfs of 1 MiB, filled up to 8 KiB: the HDF5 writer hits ENOSPC.
+TEST(JobService, FullDiskFailsTheJobCleanlyAndTheServiceGoesOn) {
+  if (geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs needs root";
+  const auto dir = testing::fresh_dir("svc");
+  const auto results = fs::path(dir) / "results";
+  fs::create_directories(results);
+  if (std::system(("mount -t tmpfs -o size=1m porodem-test " + results.string()).c_str()) != 0)
+    GTEST_SKIP() << "mount -t tmpfs is not permitted here";
+  struct Unmount {
+    std::string path;
+    ~Unmount() { [[maybe_unused]] int rc = std::system(("umount " + path).c_str()); }
+  } unmount{results.string()};
+  {
+    std::ofstream filler(results / "filler");
+    const std::string block(4096, 'x');
+    for (int i = 0; i < 254 && filler; ++i) filler << block;
+  }
+  ServiceOptions options;
+  options.min_free_bytes = 0;  // let the job start: the write itself must fail
+  auto service = make_service(dir, 1, testing::fake_runner(400, 1), options);
+  service->start();
+  const auto id = service->submit(JobKind::tension, tiny(), false).id;
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::failed); }, 20))
+      << "status " << to_string(service->job(id)->status) << ", error " << service->job(id)->error;
+  const auto failed = service->job(id).value();
+  EXPECT_EQ(failed.error_code, "storage") << failed.error;
+  EXPECT_NE(failed.error.find("could not be written"), std::string::npos) << failed.error;
+  // Nothing that looks like a result: no file under the final name, no .part left.
+  EXPECT_FALSE(fs::exists(service->result_path(id)));
+  for (const auto& e : fs::directory_iterator(results)) EXPECT_EQ(e.path().filename(), "filler");
+  // The service goes on: space freed, the next job succeeds.
+  fs::remove(results / "filler");
+  const auto next = service->submit(JobKind::tension, tiny({{"seed", 2}}), false).id;
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, next, JobStatus::succeeded); }, 20))
+      << service->job(next)->error;
+  EXPECT_TRUE(ResultFile::open(service->result_path(next)).complete());
 }
 
 }  // namespace
