@@ -4,7 +4,18 @@ set(PORODEM_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(PORODEM_TEST_OUTPUT ${CMAKE_BINARY_DIR}/test-output)
 file(MAKE_DIRECTORY ${PORODEM_TEST_OUTPUT})
 
+# The one-node Slurm cluster is tried once per CTest run, by this fixture; the tests that
+# need it read its verdict (tests/jobs/slurm_test_cluster.hpp) instead of each trying again
+# (15 tries of ~35 s where slurmd cannot start). Under CI=true a cluster that does not start
+# fails this test and the Slurm tests, with slurmd's reason.
+set(PORODEM_SLURM_PROBE_DIR ${PORODEM_TEST_OUTPUT}/slurm-probe)
+add_test(NAME slurm_cluster_probe
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/jobs/slurm_cluster.sh probe ${PORODEM_SLURM_PROBE_DIR})
+set_tests_properties(slurm_cluster_probe PROPERTIES FIXTURES_SETUP slurm_cluster TIMEOUT 240)
+
+# `slurm_tests`: gtest filter of the layer's tests that need the cluster (optional).
 function(porodem_test_layer name dir lib)
+  set(slurm_tests "${ARGN}")
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT srcs)
     return()
@@ -14,11 +25,19 @@ function(porodem_test_layer name dir lib)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE PORODEM_TEST_DATA="${PORODEM_TEST_DATA}"
     PORODEM_TEST_OUTPUT="${PORODEM_TEST_OUTPUT}" PORODEM_BINARY="$<TARGET_FILE:porodem>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(slurm_tests)
+    gtest_discover_tests(${name} TEST_FILTER "-${slurm_tests}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} TEST_FILTER "${slurm_tests}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED slurm_cluster
+                         ENVIRONMENT "PORODEM_SLURM_PROBE=${PORODEM_SLURM_PROBE_DIR}/verdict")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 porodem_test_layer(porodem_solver_tests solver porodem_solver)
-porodem_test_layer(porodem_jobs_tests jobs porodem_jobs)
+porodem_test_layer(porodem_jobs_tests jobs porodem_jobs "SlurmExecutorTest.*")
 porodem_test_layer(porodem_api_tests api porodem_api)
-porodem_test_layer(porodem_server_tests server porodem_server)
+porodem_test_layer(porodem_server_tests server porodem_server "SlurmServeTest.*")
 add_subdirectory(web)  # browser tests (tests/web/CMakeLists.txt)

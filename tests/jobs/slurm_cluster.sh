@@ -7,14 +7,20 @@
 #                                       the node is idle; prints `SLURM_CONF=DIR/slurm.conf`
 #   slurm_cluster.sh stop DIR           stop the daemons by the PIDs in DIR (never by name)
 #   slurm_cluster.sh status DIR         exit 0 when the controller answers
+#   slurm_cluster.sh probe DIR          start and stop a cluster once; write DIR/verdict:
+#                                       "ok", or "unavailable: <why>". Exit 0, except under
+#                                       CI=true when the cluster does not start. The CTest
+#                                       fixture of the Slurm tests (tests/CMakeLists.txt):
+#                                       they read the verdict instead of each trying again.
 #
 # Clients (sbatch, squeue, scontrol, scancel, sacct -c) find the cluster through SLURM_CONF.
 # Why these settings: auth/none and cred/none need no munge key; proctrack/linuxproc and
 # task/none need no cgroups (containers rarely delegate them); jobcomp/filetxt keeps every
 # final state and exit code, which `sacct -c` reads without slurmdbd; the node is named
 # localhost because slurmd -N localhost does not depend on the machine's host name.
-# On failure the last lines of both daemon logs go to stderr and the exit status is non-zero,
-# so a caller can print why and skip.
+# On failure the last lines of both daemon logs go to stderr, the last line of stderr is
+# "slurm_cluster: <what failed>: <the daemon's own error lines>" and the exit status is
+# non-zero, so a caller can print why and skip (or fail, under CI).
 set -euo pipefail
 
 die() { echo "slurm_cluster: $*" >&2; exit 1; }
@@ -48,6 +54,14 @@ log_tails() {
   for f in "$dir"/log/slurmctld.log "$dir"/log/slurmd.log; do
     [[ -f "$f" ]] && { echo "--- $f" >&2; tail -n 15 "$f" >&2; }
   done
+}
+
+# The daemon's own words: its error and fatal lines (log file and stderr), on one line.
+daemon_reason() {
+  local dir="$1" name="$2" lines
+  lines="$(cat "$dir/log/$name.log" "$dir/log/$name.stderr" 2>/dev/null |
+           grep -iE 'error|fatal|fail' | tail -n 3 | tr '\n' ' ' | sed 's/ *$//')"
+  echo "${lines:-no error in $dir/log/$name.log}"
 }
 
 pid_alive() { [[ -f "$1" ]] && kill -0 "$(cat "$1")" 2>/dev/null; }
@@ -136,8 +150,10 @@ EOF
   export SLURM_CONF="$dir/slurm.conf"
 
   # -c: start clean, whatever an earlier cluster in this folder left.
-  slurmctld -c -f "$SLURM_CONF" || { log_tails "$dir"; die "slurmctld did not start"; }
-  slurmd -N localhost -f "$SLURM_CONF" || { stop_cluster "$dir"; log_tails "$dir"; die "slurmd did not start"; }
+  slurmctld -c -f "$SLURM_CONF" 2>"$dir/log/slurmctld.stderr" ||
+    { log_tails "$dir"; die "slurmctld did not start: $(daemon_reason "$dir" slurmctld)"; }
+  slurmd -N localhost -f "$SLURM_CONF" 2>"$dir/log/slurmd.stderr" ||
+    { stop_cluster "$dir"; log_tails "$dir"; die "slurmd did not start: $(daemon_reason "$dir" slurmd)"; }
 
   local state=""
   for _ in $(seq 150); do
@@ -147,7 +163,28 @@ EOF
   done
   log_tails "$dir"
   stop_cluster "$dir"
-  die "node not idle after 15 s (state '${state:-none}')"
+  die "node not idle after 15 s (state '${state:-none}'): $(daemon_reason "$dir" slurmd)"
+}
+
+probe_cluster() {
+  local dir="$1" err
+  rm -rf "$dir/cluster"
+  mkdir -p "$dir"
+  if err="$(start_cluster "$dir/cluster" 2>&1 >/dev/null)"; then
+    (stop_cluster "$dir/cluster")
+    echo ok >"$dir/verdict"
+    echo "slurm_cluster: the one-node cluster starts" >&2
+    return 0
+  fi
+  echo "$err" >&2
+  local why
+  why="$(grep '^slurm_cluster: ' <<<"$err" | tail -n 1 | sed 's/^slurm_cluster: //')"
+  echo "unavailable: ${why:-start failed}" >"$dir/verdict"
+  if [[ "${CI:-}" == "true" ]]; then
+    echo "slurm_cluster: CI=true and the cluster did not start: $why" >&2
+    return 1
+  fi
+  echo "slurm_cluster: the Slurm tests will skip: $why" >&2
 }
 
 cmd="${1:-}"
@@ -157,5 +194,6 @@ case "$cmd" in
   start) start_cluster "$dir" "${3:-}" ;;
   stop) stop_cluster "$dir" ;;
   status) SLURM_CONF="$dir/slurm.conf" scontrol ping >/dev/null 2>&1 ;;
+  probe) probe_cluster "$dir" ;;
   *) die "unknown command $cmd" ;;
 esac

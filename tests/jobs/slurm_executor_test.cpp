@@ -120,7 +120,7 @@ struct Recorder final : ExecutionListener {
 class SlurmExecutorTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (const auto& why = testing::SlurmTestCluster::start(); !why.empty()) GTEST_SKIP() << why;
+    PORODEM_REQUIRE_SLURM();
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::path(PORODEM_TEST_OUTPUT) / "slurm-executor" / info->name();
     fs::remove_all(dir_);

@@ -3,12 +3,18 @@
 // after the last test. SLURM_CONF then points every Slurm command of the process, and the
 // tasks (which inherit the environment), at it. Where the cluster cannot start (not root,
 // packages missing and no apt, daemons refusing), or with PORODEM_NO_SLURM set, start()
-// returns why, and the tests GTEST_SKIP with it.
+// returns why, and PORODEM_REQUIRE_SLURM() skips the test with it, or fails it under CI=true
+// (a CI run that cannot reach Slurm must not report the Slurm path as passed).
+// Under CTest every test is its own process: the slurm_cluster_probe fixture tries the
+// cluster once and leaves its verdict in the file PORODEM_SLURM_PROBE names; an
+// "unavailable" verdict is taken as it is, without trying again in every test.
 #pragma once
 
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -26,6 +32,7 @@ class SlurmTestCluster : public ::testing::Environment {
   static const std::string& start() {
     static const std::string reason = [] {
       if (std::getenv("PORODEM_NO_SLURM")) return std::string("PORODEM_NO_SLURM is set");
+      if (auto verdict = probe_verdict()) return *verdict;
       dir() = std::filesystem::path(PORODEM_TEST_OUTPUT) / ("slurm-cluster-" + std::to_string(getpid()));
       std::filesystem::remove_all(dir());
       const auto r = run_process({"bash", script(), "start", dir().string(), "4"}, 180);
@@ -37,6 +44,23 @@ class SlurmTestCluster : public ::testing::Environment {
       return std::string();
     }();
     return reason;
+  }
+
+  // The probe fixture's reason why the cluster does not start; none when it started, when
+  // there is no verdict (run outside CTest), or PORODEM_SLURM_PROBE is unset.
+  static std::optional<std::string> probe_verdict() {
+    const char* path = std::getenv("PORODEM_SLURM_PROBE");
+    if (!path || !*path) return std::nullopt;
+    std::ifstream in(path);
+    std::string line;
+    if (!std::getline(in, line) || line.rfind("unavailable: ", 0) != 0) return std::nullopt;
+    return "Slurm did not start (slurm_cluster_probe, tried once for every test): " + line.substr(13);
+  }
+
+  // Under CI a cluster that does not start fails the Slurm tests instead of skipping them.
+  static bool required() {
+    const char* ci = std::getenv("CI");
+    return ci && std::string(ci) == "true";
   }
 
   void TearDown() override {
@@ -54,6 +78,16 @@ class SlurmTestCluster : public ::testing::Environment {
     return d;
   }
 };
+
+// First thing of a test that needs the cluster: skips it (or fails it under CI=true) with
+// the reason the cluster does not run.
+#define PORODEM_REQUIRE_SLURM()                                                                 \
+  do {                                                                                          \
+    if (const auto& why = ::porodem::testing::SlurmTestCluster::start(); !why.empty()) {        \
+      if (::porodem::testing::SlurmTestCluster::required()) GTEST_FAIL() << "CI=true: " << why; \
+      GTEST_SKIP() << why;                                                                      \
+    }                                                                                           \
+  } while (false)
 
 // Polls `pred` every 50 ms until it holds or `timeout` passes; returns its last value.
 template <typename Pred>

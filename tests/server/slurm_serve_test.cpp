@@ -110,7 +110,7 @@ class SlurmServeTest : public ::testing::Test {
       GTEST_SKIP() << PORODEM_BINARY << " serve has no --executor flag in this build";
     if (run_process({PORODEM_BINARY, "run", "--help"}, 30).exit_status != 0)
       GTEST_SKIP() << PORODEM_BINARY << " run is not available in this build";
-    if (const auto& why = testing::SlurmTestCluster::start(); !why.empty()) GTEST_SKIP() << why;
+    PORODEM_REQUIRE_SLURM();
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::path(PORODEM_TEST_OUTPUT) / "slurm-serve" / info->name();
     fs::remove_all(dir_);
