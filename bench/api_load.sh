@@ -30,7 +30,7 @@ wait_status() {  # job id, wanted status
 }
 
 # The job whose status and curve are requested: small, finished.
-id="$(curl -s -X POST "$url/api/v1/jobs" -d '{"width_mm": 16, "height_mm": 16, "notch_depth_mm": 1.0, "strain_rate_per_s": 0.3}' | json_field "['id']")"
+id="$(curl -s -X POST "$url/api/v1/jobs" -H 'Content-Type: application/json' -d '{"width_mm": 16, "height_mm": 16, "notch_depth_mm": 1.0, "strain_rate_per_s": 0.3}' | json_field "['id']")"
 wait_status "$id" succeeded
 points="$(curl -s "$url/api/v1/jobs/$id/curve" | json_field "['count']")"
 
@@ -52,7 +52,7 @@ measure idle "/api/v1/jobs/$id"
 measure idle "/api/v1/jobs/$id/curve"
 
 # Keep both workers busy for longer than the two measurements: a study of slow jobs.
-curl -s -X POST "$url/api/v1/studies" -d '{"base": {"width_mm": 40, "height_mm": 40, "strain_rate_per_s": 0.05, "stop_stress_fraction": 0}, "sweep": {"seed": [11, 12, 13, 14, 15, 16]}}' >/dev/null
+curl -s -X POST "$url/api/v1/studies" -H 'Content-Type: application/json' -d '{"base": {"width_mm": 40, "height_mm": 40, "strain_rate_per_s": 0.05, "stop_stress_fraction": 0}, "sweep": {"seed": [11, 12, 13, 14, 15, 16]}}' >/dev/null
 for _ in $(seq 200); do
   [[ "$(curl -s "$url/healthz" | json_field "['running']")" == "2" ]] && break
   sleep 0.1

@@ -60,7 +60,7 @@ field() { python3 -c "import json, sys; print(json.load(sys.stdin)['$1'])"; }
 run_study() {
   local name="$1" t0 t1 id status
   t0=$(date +%s.%N)
-  id=$(curl -sf -X POST "$url/api/v1/studies" --data-binary @"$work/study.json" | field id)
+  id=$(curl -sf -X POST "$url/api/v1/studies" -H 'Content-Type: application/json' --data-binary @"$work/study.json" | field id)
   while :; do
     status=$(curl -sf "$url/api/v1/studies/$id" | field status)
     [[ "$status" == queued || "$status" == running ]] || break

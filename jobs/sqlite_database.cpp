@@ -1,5 +1,7 @@
 #include "sqlite_database.hpp"
 
+#include <cstdio>
+
 #include <sqlite3.h>
 
 namespace porodem {
@@ -23,6 +25,45 @@ Database::Database(const std::string& path) {
 }
 
 Database::~Database() { sqlite3_close(db_); }
+
+int backup_database(const std::string& from, const std::string& to) {
+  const std::string part = to + ".part";
+  std::remove(part.c_str());
+  int pages = 0;
+  {
+    sqlite3* src = nullptr;
+    if (sqlite3_open_v2(from.c_str(), &src, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+      const std::string m = "cannot open database " + from + ": " + (src ? sqlite3_errmsg(src) : "out of memory");
+      sqlite3_close(src);
+      throw DatabaseError(m);
+    }
+    sqlite3_busy_timeout(src, 5000);
+    Database dst(part);
+    sqlite3_backup* b = sqlite3_backup_init(dst.handle(), "main", src, "main");
+    if (!b) {
+      sqlite3_close(src);
+      fail(dst.handle(), "cannot back up " + from);
+    }
+    // All pages in one step: one read transaction, so one consistent snapshot (WAL readers
+    // do not block the service's writer).
+    int rc = sqlite3_backup_step(b, -1);
+    pages = sqlite3_backup_pagecount(b);
+    sqlite3_backup_finish(b);
+    sqlite3_close(src);
+    if (rc != SQLITE_DONE) {
+      std::remove(part.c_str());
+      throw DatabaseError("backup of " + from + " failed: " + sqlite3_errstr(rc));
+    }
+    // The copy is a plain rollback-journal database, complete in one file.
+    dst.execute("PRAGMA journal_mode=DELETE");
+    dst.execute("PRAGMA integrity_check");
+  }
+  if (std::rename(part.c_str(), to.c_str()) != 0) {
+    std::remove(part.c_str());
+    throw DatabaseError("cannot rename " + part + " to " + to);
+  }
+  return pages;
+}
 
 void Database::execute(std::string_view sql) {
   char* error = nullptr;

@@ -38,6 +38,11 @@ class Database {
   sqlite3* db_ = nullptr;
 };
 
+// SQLite's online backup of the database at `from` into a new file `to`, while other
+// connections (a running service) go on writing: one consistent snapshot, written to
+// `to`.part, synced, then renamed, so that `to` is complete or absent. Returns the pages copied.
+int backup_database(const std::string& from, const std::string& to);
+
 class Statement {
  public:
   Statement(sqlite3* db, std::string_view sql);

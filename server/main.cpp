@@ -18,6 +18,7 @@ Local runs:
 
 Service:
   serve         start the HTTP service (REST API, browser front end, worker pool)
+  backup        copy the job database of a data folder, also while the service runs
 
 Client of a running service (--server URL, default http://127.0.0.1:8080):
   submit        submit one job
@@ -36,7 +37,8 @@ int main(int argc, char** argv) {
   const std::map<std::string, int (*)(const Args&)> commands = {
       {"run", run_command},           {"specimen", specimen_command},
       {"permeability", permeability_command}, {"eos", eos_command},
-      {"serve", serve_command},       {"submit", submit_command},
+      {"serve", serve_command},       {"backup", backup_command},
+      {"submit", submit_command},
       {"study", study_command},       {"status", status_command},
       {"cancel", cancel_command},     {"fetch", fetch_command},
   };

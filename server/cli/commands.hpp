@@ -14,6 +14,7 @@ int specimen_command(const Args& args);      // run_command.cpp: generate / expo
 int permeability_command(const Args& args);  // fluid_commands.cpp
 int eos_command(const Args& args);           // fluid_commands.cpp
 int serve_command(const Args& args);         // serve_command.cpp: the HTTP service
+int backup_command(const Args& args);        // backup_command.cpp: online copy of the job database
 int submit_command(const Args& args);        // client_commands.cpp: REST client
 int study_command(const Args& args);
 int status_command(const Args& args);

@@ -269,6 +269,35 @@ TEST(ServeEndToEnd, SecondServerOnTheDataFolderIsRefusedNamingFolderAndPid) {
   EXPECT_EQ(client_of(first).request("GET", "/healthz").status, 200);
 }
 
+TEST(ServeEndToEnd, BackupWhileServingCopiesEveryJobAndRestores) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  ServeProcess serve(dir + "/data", 1);
+  const auto c = client_of(serve);
+  for (int seed = 1; seed <= 3; ++seed)
+    ASSERT_EQ(c.request("POST", "/api/v1/jobs", json({{"width_mm", 8}, {"height_mm", 8}, {"strain_rate_per_s", 1.0},
+                                                      {"seed", seed}}).dump()).status, 201);
+  std::string out;
+  ASSERT_EQ(porodem::testing::run_porodem({"backup", "--data", dir + "/data", "--out", dir + "/copy.db"}, out), 0) << out;
+  EXPECT_FALSE(fs::exists(dir + "/copy.db.part"));
+  {
+    porodem::Database copy(dir + "/copy.db");
+    auto s = copy.prepare("SELECT COUNT(*) FROM jobs");
+    ASSERT_TRUE(s.step());
+    EXPECT_EQ(s.integer(0), 3);
+  }
+  // Refusals name what is wrong and change nothing.
+  EXPECT_EQ(porodem::testing::run_porodem({"backup", "--data", dir + "/data", "--out", dir + "/copy.db"}, out), 2);
+  EXPECT_NE(out.find("exists already"), std::string::npos) << out;
+  EXPECT_EQ(porodem::testing::run_porodem({"backup", "--data", dir + "/nowhere", "--out", dir + "/x.db"}, out), 2);
+  EXPECT_NE(out.find("holds no porodem.db"), std::string::npos) << out;
+  serve.terminate();
+  // Restore as docs/OPERATIONS.md says: service stopped, the copy in place of porodem.db.
+  fs::create_directories(dir + "/restored");
+  fs::copy_file(dir + "/copy.db", dir + "/restored/porodem.db");
+  ServeProcess restored(dir + "/restored", 1);
+  EXPECT_EQ(client_of(restored).request("GET", "/api/v1/jobs").json()["total"], 3);
+}
+
 TEST(ServeEndToEnd, CliClientSubmitsWaitsFetchesAndCancels) {
   const auto dir = porodem::testing::fresh_dir("e2e");
   ServeProcess serve(dir + "/data", 2);

@@ -92,7 +92,7 @@ struct Reply {
 
 Reply http(const std::string& method, const std::string& url, const std::string& body = "") {
   std::vector<std::string> argv = {"curl", "-s", "-X", method, "-w", "\n%{http_code}", url};
-  if (!body.empty()) argv.insert(argv.end(), {"--data-binary", body});
+  if (!body.empty()) argv.insert(argv.end(), {"-H", "Content-Type: application/json", "--data-binary", body});
   const auto r = run_process(argv, 30);
   Reply out;
   const auto nl = r.out.rfind('\n');
