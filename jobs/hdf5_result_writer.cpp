@@ -208,6 +208,9 @@ Hdf5ResultWriter::~Hdf5ResultWriter() {
   state_->release();
   state_->file.reset();
   std::error_code ec;
+  // When the close failed (disk full), libhdf5 keeps the file open: emptied first, the
+  // deleted .part gives its space back at once instead of when the process ends.
+  std::filesystem::resize_file(part_path_, 0, ec);
   std::filesystem::remove(part_path_, ec);
   std::filesystem::remove(xdmf_path_ + ".part", ec);
 }

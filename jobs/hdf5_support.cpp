@@ -95,6 +95,11 @@ void sync_path(const std::string& path, int flags) {
 }  // namespace
 
 Lock::Lock() : lock_(library_mutex()) {
+  // A file whose close failed (disk full) stays open inside libhdf5; its exit-time cleanup
+  // would then flush into a file that is gone and crash the process on the way out.
+  // Before the first call into the library (every call is under this lock).
+  static const bool no_atexit = (H5dont_atexit(), true);
+  (void)no_atexit;
   if (lock_depth++ == 0 && H5Eget_auto2(H5E_DEFAULT, &saved_func_, &saved_data_) >= 0) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     restore_ = true;

@@ -67,6 +67,53 @@ TEST(JobStore, OlderSchemaIsMigratedAndDataKept) {
   EXPECT_EQ(again.schema_version(), job_store_migrations().back().version);
 }
 
+TEST(JobStore, EveryEarlierSchemaIsMigratedWithItsData) {
+  const auto& migrations = job_store_migrations();
+  for (std::size_t applied = 1; applied < migrations.size(); ++applied) {
+    SCOPED_TRACE("from schema " + std::to_string(migrations[applied - 1].version));
+    const auto path = testing::fresh_dir("store-v" + std::to_string(applied)) + "/jobs.db";
+    {
+      // The database as that version left it: its migrations, a study, a succeeded job in
+      // it with a summary, and a queued one.
+      Database db(path);
+      db.execute("CREATE TABLE schema_migrations (version INTEGER PRIMARY KEY, "
+                 "description TEXT NOT NULL, applied_at TEXT NOT NULL)");
+      for (std::size_t i = 0; i < applied; ++i) {
+        db.execute(migrations[i].sql);
+        db.prepare("INSERT INTO schema_migrations VALUES (?1, ?2, 'then')")
+            .bind(1, static_cast<std::int64_t>(migrations[i].version))
+            .bind(2, std::string_view(migrations[i].description))
+            .run();
+      }
+      db.execute("INSERT INTO studies (kind, base, sweep, job_count, created_at) "
+                 "VALUES ('tension', '{}', '{\"seed\": [1, 2]}', 2, 'then')");
+      db.execute("INSERT INTO jobs (kind, status, params, seed, code_version, reuse_key, study_id, "
+                 "created_at, finished_at, summary, result_path, duration_s) VALUES ('tension', "
+                 "'succeeded', '{\"seed\": 1}', 1, 'old', 'k1', 1, 'then', 'later', "
+                 "'{\"tensile_strength_mpa\": 3.5}', 'results/1.h5', 12.5)");
+      db.execute("INSERT INTO jobs (kind, status, params, seed, code_version, reuse_key, study_id, "
+                 "created_at) VALUES ('tension', 'queued', '{\"seed\": 2}', 2, 'old', 'k2', 1, 'then')");
+    }
+    JobStore store(path);
+    EXPECT_EQ(store.schema_version(), migrations.back().version);
+    const auto done = store.job(1).value();
+    EXPECT_EQ(done.status, JobStatus::succeeded);
+    EXPECT_EQ(done.code_version, "old");
+    EXPECT_DOUBLE_EQ(done.summary["tensile_strength_mpa"].get<double>(), 3.5);
+    EXPECT_EQ(done.result_path, "results/1.h5");
+    EXPECT_EQ(done.study_id, 1);
+    EXPECT_EQ(done.solver_id, "") << "an unknown solver: never reused";
+    EXPECT_FALSE(done.time_limit_s);
+    EXPECT_EQ(store.queued_jobs().size(), 1u);
+    EXPECT_EQ(store.study(1)->job_count, 2);
+    EXPECT_EQ(store.metrics().duration_count, 1);
+    // The migrated store works as a new one: a job goes through its states.
+    ASSERT_TRUE(store.mark_running(2, "results/2.h5"));
+    ASSERT_TRUE(store.mark_failed(2, "boom", "time_limit"));
+    EXPECT_EQ(store.job(2)->error_code, "time_limit");
+  }
+}
+
 TEST(JobStore, CommittedJobSurvivesReopening) {
   const auto path = testing::fresh_dir("store") + "/jobs.db";
   std::int64_t id = 0;
