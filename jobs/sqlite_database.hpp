@@ -38,6 +38,11 @@ class Database {
   sqlite3* db_ = nullptr;
 };
 
+// SQLite's online backup of the database at `from` into a new file `to`, while other
+// connections (a running service) go on writing: one consistent snapshot, written to
+// `to`.part, synced, then renamed, so that `to` is complete or absent. Returns the pages copied.
+int backup_database(const std::string& from, const std::string& to);
+
 class Statement {
  public:
   Statement(sqlite3* db, std::string_view sql);
@@ -52,6 +57,7 @@ class Statement {
   Statement& bind(int index, std::string_view value);
   Statement& bind(int index, std::nullopt_t);
   Statement& bind(int index, const std::optional<std::int64_t>& value);
+  Statement& bind(int index, const std::optional<double>& value);
 
   // true while a row is available; false when done.
   bool step();

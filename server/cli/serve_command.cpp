@@ -36,6 +36,16 @@ const char* kServeUsage = R"(usage: porodem serve [--host H] [--port N] [--data 
   --workers N   jobs run at once (env PORODEM_WORKERS, default: the number of cores)
   --token T     bearer token required by every POST and DELETE (env PORODEM_TOKEN)
   --web DIR     the web front end's files (env PORODEM_WEB, default the built bundle)
+  --allowed-host NAMES  comma-separated host names the service answers to besides loopback
+                addresses, localhost and --host (env PORODEM_ALLOWED_HOSTS; "*": any).
+                Requests naming another Host are refused (DNS rebinding).
+  --time-limit S  wall-time limit of a job that sets no time_limit_s, in seconds (env
+                PORODEM_TIME_LIMIT; default: from the job's estimated step count, at least
+                10 min); a run past it fails with error_code time_limit
+  --stall-after S  a running job whose progress has not moved for S seconds is shown as
+                stalled (env PORODEM_STALL_AFTER, default 300)
+  --min-free-mb N  below N MB free on the data folder new jobs are refused with 507 (env
+                PORODEM_MIN_FREE_MB, default 256)
   --executor E  local (worker threads, default) or slurm (env PORODEM_EXECUTOR); with slurm:
                 --slurm-partition, --slurm-account, --slurm-time, --slurm-cpus-per-task,
                 --slurm-throttle, --slurm-results, --slurm-binary, --slurm-sbatch-args,
@@ -56,6 +66,15 @@ long whole_number(const std::string& text, const char* what, long lo, long hi) {
   const long v = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || v < lo || v > hi)
     throw UsageError(std::string(what) + " must be a whole number in [" + std::to_string(lo) +
+                     ", " + std::to_string(hi) + "], got \"" + text + "\"");
+  return v;
+}
+
+double seconds(const std::string& text, const char* what, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi))
+    throw UsageError(std::string(what) + " must be a number of seconds in [" + std::to_string(lo) +
                      ", " + std::to_string(hi) + "], got \"" + text + "\"");
   return v;
 }
@@ -85,7 +104,7 @@ int serve_command(const Args& args) {
         value = args[++i];
       }
       static const std::set<std::string> known = {
-          "host", "port", "data", "workers", "token", "web", "executor", "slurm-partition",
+          "host", "port", "data", "workers", "token", "web", "allowed-host", "time-limit", "stall-after", "min-free-mb", "executor", "slurm-partition",
           "slurm-account", "slurm-time", "slurm-cpus-per-task", "slurm-throttle", "slurm-results",
           "slurm-binary", "slurm-sbatch-args", "slurm-poll"};
       if (!known.count(name)) throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
@@ -101,6 +120,13 @@ int serve_command(const Args& args) {
         setting(flags, "workers", "PORODEM_WORKERS", std::to_string(cores)), "--workers", 1, 1024));
     const std::string token = setting(flags, "token", "PORODEM_TOKEN", "");
     const std::string web = setting(flags, "web", "PORODEM_WEB", PORODEM_WEB_DIR);
+    api::SiteGuard site;
+    site.bound_host = host;
+    {
+      std::istringstream names(setting(flags, "allowed-host", "PORODEM_ALLOWED_HOSTS", ""));
+      for (std::string name; std::getline(names, name, ',');)
+        if (!name.empty()) site.allowed_hosts.push_back(name);
+    }
     const std::string executor_kind = setting(flags, "executor", "PORODEM_EXECUTOR", "local");
     if (executor_kind != "local" && executor_kind != "slurm")
       throw UsageError("--executor must be local or slurm, got \"" + executor_kind + "\"");
@@ -153,13 +179,24 @@ int serve_command(const Args& args) {
 
     ServiceOptions service_options;
     service_options.data_dir = data;
+    if (const auto t = setting(flags, "time-limit", "PORODEM_TIME_LIMIT", ""); !t.empty())
+      service_options.time_limit_s = seconds(t, "--time-limit", 1, 30 * 24 * 3600.0);
+    service_options.min_free_bytes =
+        static_cast<std::uint64_t>(whole_number(setting(flags, "min-free-mb", "PORODEM_MIN_FREE_MB", "256"),
+                                                "--min-free-mb", 0, 1L << 30)) << 20;
+    service_options.stall_after_s =
+        seconds(setting(flags, "stall-after", "PORODEM_STALL_AFTER", "300"), "--stall-after", 1, 7 * 24 * 3600.0);
     JobService service(service_options, std::move(executor));
-    api::Api api(service, api::ApiOptions{token});
+    api::ApiOptions api_options;
+    api_options.token = token;
+    api_options.site = site;
+    api::Api api(service, api_options);
 
     server::ServerOptions server_options;
     server_options.host = host;
     server_options.port = port;
     server_options.web_dir = web;
+    server_options.site = site;
     server_options.handler_threads = std::max<std::size_t>(4, cores);
     server::HttpServer http(server_options,
                             [&api](const api::Request& r) { return api.dispatch(r); });

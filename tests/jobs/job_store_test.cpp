@@ -19,7 +19,8 @@ NewJob new_job(double saturation, std::int64_t seed = 1) {
   j.params = to_json(p);
   j.seed = seed;
   j.code_version = "v-test";
-  j.reuse_key = reuse_key(JobKind::tension, j.params, j.code_version);
+  j.solver_id = "solver-a";
+  j.reuse_key = reuse_key(JobKind::tension, j.params);
   return j;
 }
 
@@ -54,7 +55,7 @@ TEST(JobStore, OlderSchemaIsMigratedAndDataKept) {
                "VALUES ('tension', 'queued', '{}', 1, 'old', 'k', 'then')");
   }
   JobStore store(path);
-  EXPECT_EQ(store.schema_version(), 2);
+  EXPECT_EQ(store.schema_version(), job_store_migrations().back().version);
   ASSERT_TRUE(store.job(1));
   EXPECT_EQ(store.job(1)->code_version, "old");
   Database check(path);
@@ -63,7 +64,54 @@ TEST(JobStore, OlderSchemaIsMigratedAndDataKept) {
   EXPECT_EQ(s.integer(0), 1);
   // Opening again applies nothing twice.
   JobStore again(path);
-  EXPECT_EQ(again.schema_version(), 2);
+  EXPECT_EQ(again.schema_version(), job_store_migrations().back().version);
+}
+
+TEST(JobStore, EveryEarlierSchemaIsMigratedWithItsData) {
+  const auto& migrations = job_store_migrations();
+  for (std::size_t applied = 1; applied < migrations.size(); ++applied) {
+    SCOPED_TRACE("from schema " + std::to_string(migrations[applied - 1].version));
+    const auto path = testing::fresh_dir("store-v" + std::to_string(applied)) + "/jobs.db";
+    {
+      // The database as that version left it: its migrations, a study, a succeeded job in
+      // it with a summary, and a queued one.
+      Database db(path);
+      db.execute("CREATE TABLE schema_migrations (version INTEGER PRIMARY KEY, "
+                 "description TEXT NOT NULL, applied_at TEXT NOT NULL)");
+      for (std::size_t i = 0; i < applied; ++i) {
+        db.execute(migrations[i].sql);
+        db.prepare("INSERT INTO schema_migrations VALUES (?1, ?2, 'then')")
+            .bind(1, static_cast<std::int64_t>(migrations[i].version))
+            .bind(2, std::string_view(migrations[i].description))
+            .run();
+      }
+      db.execute("INSERT INTO studies (kind, base, sweep, job_count, created_at) "
+                 "VALUES ('tension', '{}', '{\"seed\": [1, 2]}', 2, 'then')");
+      db.execute("INSERT INTO jobs (kind, status, params, seed, code_version, reuse_key, study_id, "
+                 "created_at, finished_at, summary, result_path, duration_s) VALUES ('tension', "
+                 "'succeeded', '{\"seed\": 1}', 1, 'old', 'k1', 1, 'then', 'later', "
+                 "'{\"tensile_strength_mpa\": 3.5}', 'results/1.h5', 12.5)");
+      db.execute("INSERT INTO jobs (kind, status, params, seed, code_version, reuse_key, study_id, "
+                 "created_at) VALUES ('tension', 'queued', '{\"seed\": 2}', 2, 'old', 'k2', 1, 'then')");
+    }
+    JobStore store(path);
+    EXPECT_EQ(store.schema_version(), migrations.back().version);
+    const auto done = store.job(1).value();
+    EXPECT_EQ(done.status, JobStatus::succeeded);
+    EXPECT_EQ(done.code_version, "old");
+    EXPECT_DOUBLE_EQ(done.summary["tensile_strength_mpa"].get<double>(), 3.5);
+    EXPECT_EQ(done.result_path, "results/1.h5");
+    EXPECT_EQ(done.study_id, 1);
+    EXPECT_EQ(done.solver_id, "") << "an unknown solver: never reused";
+    EXPECT_FALSE(done.time_limit_s);
+    EXPECT_EQ(store.queued_jobs().size(), 1u);
+    EXPECT_EQ(store.study(1)->job_count, 2);
+    EXPECT_EQ(store.metrics().duration_count, 1);
+    // The migrated store works as a new one: a job goes through its states.
+    ASSERT_TRUE(store.mark_running(2, "results/2.h5"));
+    ASSERT_TRUE(store.mark_failed(2, "boom", "time_limit"));
+    EXPECT_EQ(store.job(2)->error_code, "time_limit");
+  }
 }
 
 TEST(JobStore, CommittedJobSurvivesReopening) {
@@ -136,16 +184,19 @@ TEST(JobStore, ReuseNeedsEqualInputsAndSuccess) {
   JobStore store(testing::fresh_dir("store") + "/jobs.db");
   const NewJob job = new_job(0.3, 2);
   const auto id = store.insert_job(job);
-  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::tension, "v-test"));
+  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::tension, "solver-a"));
   store.mark_running(id, "1.h5");
   store.mark_succeeded(id, {{"tensile_strength_mpa", 3.0}});
-  auto found = store.find_reusable(job.reuse_key, job.params, JobKind::tension, "v-test");
+  auto found = store.find_reusable(job.reuse_key, job.params, JobKind::tension, "solver-a");
   ASSERT_TRUE(found);
   EXPECT_EQ(found->id, id);
-  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::tension, "v-other"));
-  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::permeability, "v-test"));
+  EXPECT_EQ(found->solver_id, "solver-a");
+  // Another solver build never shares it, unless any solver will do ("").
+  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::tension, "solver-b"));
+  EXPECT_TRUE(store.find_reusable(job.reuse_key, job.params, JobKind::tension, ""));
+  EXPECT_FALSE(store.find_reusable(job.reuse_key, job.params, JobKind::permeability, "solver-a"));
   const NewJob other = new_job(0.3, 3);
-  EXPECT_FALSE(store.find_reusable(job.reuse_key, other.params, JobKind::tension, "v-test"));
+  EXPECT_FALSE(store.find_reusable(job.reuse_key, other.params, JobKind::tension, "solver-a"));
   EXPECT_NE(job.reuse_key, other.reuse_key);
 
   const auto copy = store.insert_reused_job(job, *found);

@@ -249,6 +249,55 @@ TEST(ServeEndToEnd, SigtermStopsGracefullyAndTheJobRunsAgain) {
   EXPECT_EQ(c.request("GET", "/api/v1/jobs/" + std::to_string(id)).json()["attempts"], 2);
 }
 
+TEST(ServeEndToEnd, SecondServerOnTheDataFolderIsRefusedNamingFolderAndPid) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  ServeProcess first(dir + "/data", 1);
+  // `timeout`: without the lock the second server would run (and this test hang) forever.
+  const std::string cmd = "timeout 20 " + std::string(PORODEM_BINARY) + " serve --port 0 --data '" +
+                          dir + "/data' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string output;
+  char buf[1024];
+  while (const auto n = fread(buf, 1, sizeof buf, p)) output.append(buf, n);
+  const int status = pclose(p);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1) << output;
+  EXPECT_NE(output.find(dir + "/data is in use"), std::string::npos) << output;
+  EXPECT_NE(output.find("PID " + std::to_string(first.pid())), std::string::npos) << output;
+  // The first one still answers.
+  EXPECT_EQ(client_of(first).request("GET", "/healthz").status, 200);
+}
+
+TEST(ServeEndToEnd, BackupWhileServingCopiesEveryJobAndRestores) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  ServeProcess serve(dir + "/data", 1);
+  const auto c = client_of(serve);
+  for (int seed = 1; seed <= 3; ++seed)
+    ASSERT_EQ(c.request("POST", "/api/v1/jobs", json({{"width_mm", 8}, {"height_mm", 8}, {"strain_rate_per_s", 1.0},
+                                                      {"seed", seed}}).dump()).status, 201);
+  std::string out;
+  ASSERT_EQ(porodem::testing::run_porodem({"backup", "--data", dir + "/data", "--out", dir + "/copy.db"}, out), 0) << out;
+  EXPECT_FALSE(fs::exists(dir + "/copy.db.part"));
+  {
+    porodem::Database copy(dir + "/copy.db");
+    auto s = copy.prepare("SELECT COUNT(*) FROM jobs");
+    ASSERT_TRUE(s.step());
+    EXPECT_EQ(s.integer(0), 3);
+  }
+  // Refusals name what is wrong and change nothing.
+  EXPECT_EQ(porodem::testing::run_porodem({"backup", "--data", dir + "/data", "--out", dir + "/copy.db"}, out), 2);
+  EXPECT_NE(out.find("exists already"), std::string::npos) << out;
+  EXPECT_EQ(porodem::testing::run_porodem({"backup", "--data", dir + "/nowhere", "--out", dir + "/x.db"}, out), 2);
+  EXPECT_NE(out.find("holds no porodem.db"), std::string::npos) << out;
+  serve.terminate();
+  // Restore as docs/OPERATIONS.md says: service stopped, the copy in place of porodem.db.
+  fs::create_directories(dir + "/restored");
+  fs::copy_file(dir + "/copy.db", dir + "/restored/porodem.db");
+  ServeProcess restored(dir + "/restored", 1);
+  EXPECT_EQ(client_of(restored).request("GET", "/api/v1/jobs").json()["total"], 3);
+}
+
 TEST(ServeEndToEnd, CliClientSubmitsWaitsFetchesAndCancels) {
   const auto dir = porodem::testing::fresh_dir("e2e");
   ServeProcess serve(dir + "/data", 2);
