@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <numbers>
 
-#include "porodem/solver_identity.hpp"
 
 namespace porodem {
 
@@ -68,8 +67,6 @@ std::string reuse_key(JobKind kind, const nlohmann::json& params) {
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
 }
-
-const char* solver_identity() { return PORODEM_SOLVER_ID; }
 
 double estimated_step_count(const Parameters& p) {
   // dt = safety sqrt(m_min / k_max) with m = rho pi r^2 t and k ~ E t: the thickness cancels.

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jobs/job_record.hpp"
+#include "solver/build_stamp.hpp"
 #include "solver/parameters.hpp"
 
 namespace porodem {
@@ -41,10 +42,6 @@ void validate_checked(const Parameters& p, const std::string& prefix = "");
 // Hex FNV-1a 64 of kind and the canonical parameter JSON. With the solver identity (stored
 // beside it and matched too) it decides which jobs share a result; equal inputs confirm.
 std::string reuse_key(JobKind kind, const nlohmann::json& params);
-
-// The identity of the solver built into this program: SHA-256 (16 hex digits) of the solver
-// sources and their build settings, stamped at build time (cmake/build_stamp.cmake).
-const char* solver_identity();
 
 // About how many DEM steps a tension run of `p` takes (max strain over the strain per step,
 // the time step estimated as the solver computes it from the smallest disk).

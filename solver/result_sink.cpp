@@ -1,11 +1,7 @@
 #include "result_sink.hpp"
 
-#include "porodem/version.hpp"
-#include "simulation.hpp"
 
 namespace porodem {
-
-const char* code_version() { return PORODEM_VERSION_STRING; }
 
 nlohmann::json summary_to_json(const Summary& s) {
   nlohmann::json j = {

@@ -6,15 +6,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "build_stamp.hpp"
 #include "parameters.hpp"
 #include "result_sink.hpp"
 #include "run_control.hpp"
 #include "specimen/specimen.hpp"
 
 namespace porodem {
-
-// The code version stored with every result: "<project version>+<git describe>".
-const char* code_version();
 
 // Uniaxial tension of the specimen (generated from the parameters when `given` is null).
 // Reports through `sink` and `control`; throws ParameterError for bad input and
