@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "api/event_stream.hpp"
+#include "jobs/calibration_service.hpp"
 #include "jobs/study.hpp"
 #include "solver/parameters.hpp"
 #include "solver/simulation.hpp"
@@ -34,7 +35,7 @@ Response error_response(const ApiError& e) {
 int status_of(const InputError& e) {
   const auto& c = e.code();
   if (c == "too_many_particles" || c == "too_many_jobs") return 422;
-  if (c == "queue_full") return 429;
+  if (c == "queue_full" || c == "too_many_calibrations") return 429;
   return 400;
 }
 
@@ -254,7 +255,7 @@ Response Api::dispatch(const Request& request) {
     r = error_response(e);
   } catch (const InputError& e) {
     ApiError a{status_of(e), e.code(), e.what(), e.field(), {}};
-    if (e.code() == "queue_full") a.headers["Retry-After"] = "10";
+    if (e.code() == "queue_full" || e.code() == "too_many_calibrations") a.headers["Retry-After"] = "10";
     r = error_response(a);
   } catch (const ResultFileError& e) {
     using R = ResultFileError::Reason;
@@ -311,6 +312,10 @@ Response Api::route(const Request& request) {
   if (what == "studies") {
     if (seg.size() == 3) return studies_collection(request, target);
     return study_resource(request, target, seg);
+  }
+  if (what == "calibrations") {
+    if (seg.size() == 3) return calibrations_collection(request, target);
+    return calibration_resource(request, target, seg);
   }
   if (seg.size() == 3 && what == "events") {
     allow(request, {"GET"});
@@ -547,16 +552,58 @@ Response Api::study_resource(const Request& r, const Target& t, const std::vecto
   return Response::json(200, out);
 }
 
+Response Api::calibrations_collection(const Request& r, const Target& t) {
+  allow(r, {"GET", "POST"});
+  if (is_get(r)) {
+    const auto limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
+    const auto offset = query_count(t, "offset", 0, INT64_MAX / 2);
+    return Response::json(200, service_.calibrations().list(limit, offset));
+  }
+  const nlohmann::json created = service_.calibrations().submit(parse_body(r));
+  Response resp = Response::json(201, created);
+  resp.headers["Location"] = "/api/v1/calibrations/" + std::to_string(created["id"].get<std::int64_t>());
+  return resp;
+}
+
+Response Api::calibration_resource(const Request& r, const Target& t, const std::vector<std::string>& seg) {
+  if (seg.size() != 4) refuse(404, "not_found", "no route " + t.path);
+  const std::int64_t id = require_id(seg[3], "calibration");
+  allow(r, {"GET", "DELETE"});
+  const std::string missing = "no calibration " + std::to_string(id);
+  if (is_get(r)) {
+    auto c = service_.calibrations().get(id);
+    if (!c) refuse(404, "calibration_not_found", missing);
+    return Response::json(200, *c);
+  }
+  switch (service_.calibrations().cancel(id)) {
+    case CancelOutcome::not_found: refuse(404, "calibration_not_found", missing);
+    case CancelOutcome::already_finished:
+      refuse(409, "already_finished", "calibration " + std::to_string(id) + " has already " +
+                                          service_.calibrations().get(id)->value("status", ""));
+    case CancelOutcome::cancelled: break;
+  }
+  return Response::json(200, *service_.calibrations().get(id));
+}
+
 Response Api::events(const Target& t) {
   const auto job = query_id(t, "job");
   const auto study = query_id(t, "study");
+  const auto calibration = query_id(t, "calibration");
   if (job && !service_.job(*job)) refuse(404, "job_not_found", "no job " + std::to_string(*job));
   if (study && !service_.store().study(*study))
     refuse(404, "study_not_found", "no study " + std::to_string(*study));
+  if (calibration && !service_.store().calibration(*calibration))
+    refuse(404, "calibration_not_found", "no calibration " + std::to_string(*calibration));
   // Subscribe before reading the state, so that nothing falls between the two.
-  auto subscription = service_.events().subscribe(job, study);
+  auto subscription = service_.events().subscribe(job, study, calibration);
   std::vector<JobEvent> initial;
-  if (job) {
+  if (calibration) {
+    JobEvent e;
+    e.type = "calibration";
+    e.calibration_id = calibration;
+    e.data = *service_.calibrations().get(*calibration);
+    initial.push_back(std::move(e));
+  } else if (job) {
     initial.push_back(service_.status_event(*service_.job(*job)));
   } else {
     JobFilter f{study ? std::nullopt : std::optional(JobStatus::running), study, INT64_MAX, 0};

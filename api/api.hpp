@@ -40,6 +40,8 @@ class Api {
   Response job_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
   Response studies_collection(const Request& r, const Target& t);
   Response study_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
+  Response calibrations_collection(const Request& r, const Target& t);
+  Response calibration_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
   Response events(const Target& t);
   Response metrics();
   Response health();

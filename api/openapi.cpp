@@ -1,6 +1,7 @@
 // The OpenAPI 3 document served at /api/v1/openapi.json. The parameter schema comes from
 // the field table (parameters_schema()), so the document cannot drift from validation.
 #include "api/api.hpp"
+#include "jobs/calibration.hpp"
 #include "solver/simulation.hpp"
 
 namespace porodem::api {
@@ -22,7 +23,7 @@ json error_responses(std::initializer_list<int> codes) {
                        : c == 409 ? "not in a state that allows this (e.g. results of an unfinished job)"
                        : c == 413 ? "body larger than the limit"
                        : c == 422 ? "over a limit (particles per job, jobs per study)"
-                       : c == 429 ? "queue full; retry after Retry-After seconds"
+                       : c == 429 ? "queue full, or too many calibrations running; retry after Retry-After seconds"
                                   : "error";
     r[std::to_string(c)] = {{"description", what}, {"content", json_content(ref("Error"))}};
   }
@@ -34,13 +35,23 @@ json id_param(const std::string& what) {
           {"description", what + " id"}, {"schema", {{"type", "integer"}, {"minimum", 1}}}};
 }
 
-json get_op(const std::string& summary, json ok, std::initializer_list<int> errors,
-            json params = json::array()) {
+// Reads need no token: security is declared empty on each, so that generators do not send
+// one (and lint rules see it declared).
+json get_op(const std::string& operation_id, const std::string& tag, const std::string& summary,
+            json ok, std::initializer_list<int> errors, json params = json::array()) {
   json responses = error_responses(errors);
   responses["200"] = std::move(ok);
-  json op = {{"summary", summary}, {"responses", responses}};
+  json op = {{"operationId", operation_id}, {"tags", {tag}}, {"summary", summary},
+             {"security", json::array()}, {"responses", responses}};
   if (!params.empty()) op["parameters"] = std::move(params);
   return op;
+}
+
+// POST and DELETE: the bearer token when the service was started with one.
+json write_op(const std::string& operation_id, const std::string& tag, const std::string& summary,
+              json responses) {
+  return {{"operationId", operation_id}, {"tags", {tag}}, {"summary", summary},
+          {"security", json::array({{{"bearer", json::array()}}})}, {"responses", responses}};
 }
 
 json ok_json(const json& schema, const std::string& description = "OK") {
@@ -56,7 +67,6 @@ json query(const std::string& name, const std::string& type, const std::string& 
 
 json openapi_document() {
   const json any_object = {{"type", "object"}};
-  const json bearer = json::array({{{"bearer", json::array()}}});
   json schemas;
   schemas["Parameters"] = parameters_schema();
   schemas["JobRequest"] = {
@@ -138,6 +148,57 @@ json openapi_document() {
         {"series", {{"type", "array"},
                     {"description", "f_t against saturation per strain rate (and other axes): "
                                     "the paper's Fig. 10"}}}}}};
+  json free_names = json::array(), target_props = json::object();
+  for (const auto& f : free_parameters()) free_names.push_back(std::string(f.name));
+  for (const auto& t : calibration_targets())
+    target_props[std::string(t.name)] = {{"type", "number"}, {"exclusiveMinimum", true}, {"minimum", 0},
+                                         {"description", std::string(t.label) + " [" + std::string(t.unit) + "]"}};
+  schemas["CalibrationRequest"] = {
+      {"type", "object"},
+      {"required", {"free", "targets"}},
+      {"additionalProperties", false},
+      {"properties",
+       {{"base", {{"type", "object"}, {"description", "parameter fields (single values, no seed); the "
+                                                      "free parameters start from these"}}},
+        {"free", {{"type", "array"}, {"minItems", 1}, {"uniqueItems", true},
+                  {"items", {{"type", "string"}, {"enum", free_names}}}}},
+        {"targets", {{"type", "object"}, {"minProperties", 1}, {"additionalProperties", false},
+                     {"properties", target_props}}},
+        {"seeds", {{"type", "array"}, {"minItems", 1}, {"maxItems", kMaxCalibrationSeeds},
+                   {"uniqueItems", true}, {"items", {{"type", "integer"}, {"minimum", 0}}},
+                   {"default", {1}}}},
+        {"tolerance", {{"type", "number"}, {"minimum", kMinCalibrationTolerance},
+                       {"maximum", kMaxCalibrationTolerance}, {"default", 0.02},
+                       {"description", "relative: every target's mean over the seeds within this"}}},
+        {"max_iterations", {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxCalibrationIterations},
+                            {"default", kDefaultCalibrationIterations}}}}}};
+  schemas["Calibration"] = {
+      {"type", "object"},
+      {"properties",
+       {{"id", {{"type", "integer"}}},
+        {"status", {{"type", "string"}, {"enum", {"running", "succeeded", "failed", "cancelled"}}}},
+        {"stop_reason", {{"type", "string"}, {"nullable", true},
+                         {"enum", {"converged", "iteration_limit", "unreachable", "jobs_failed", "cancelled"}}}},
+        {"message", nullable_str},
+        {"parameters", {{"type", "object"}, {"description", "calibrated values of the free parameters "
+                                                            "(the best iteration; the current guess before one is measured)"}}},
+        {"result_parameters", {{"type", "object"}, {"description", "base plus the calibrated values: a study's base"}}},
+        {"best_iteration", nullable_int},
+        {"iterations", {{"type", "array"},
+                        {"items", {{"type", "object"},
+                                   {"description", "index, from, parameters, studies (kind -> study id), status, "
+                                                   "targets (name -> mean, std, min, max, n, error, values per seed), "
+                                                   "max_error"}}}}},
+        {"seed_scatter", {{"type", "object"}, {"nullable", true},
+                          {"description", "per target, the value of each seed at the best iteration"}}},
+        {"progress", {{"type", "object"},
+                      {"properties", {{"iteration", {{"type", "integer"}}}, {"max_iterations", {{"type", "integer"}}},
+                                      {"jobs_done", {{"type", "integer"}}}, {"jobs_total", {{"type", "integer"}}},
+                                      {"fraction", {{"type", "number"}}}}}}},
+        {"base", any_object}, {"free", {{"type", "array"}, {"items", {{"type", "string"}}}}},
+        {"targets", any_object}, {"seeds", {{"type", "array"}, {"items", {{"type", "integer"}}}}},
+        {"tolerance", {{"type", "number"}}}, {"max_iterations", {{"type", "integer"}}},
+        {"created_at", {{"type", "string"}}}, {"finished_at", nullable_str}}}};
   schemas["Error"] = {
       {"type", "object"},
       {"properties",
@@ -148,101 +209,148 @@ json openapi_document() {
 
   json paths;
   paths["/api/v1/jobs"]["get"] = get_op(
-      "List jobs", ok_json(ref("JobList")), {400},
+      "listJobs", "jobs", "List jobs", ok_json(ref("JobList")), {400},
       json::array({query("status", "string", "only jobs in this status"),
                    query("study", "integer", "only jobs of this study"),
                    query("limit", "integer", "at most this many (default 100, max 1000)"),
                    query("offset", "integer", "skip this many")}));
-  paths["/api/v1/jobs"]["post"] = {
-      {"summary", "Submit a job (the fields of `porodem run --params`)"},
-      {"security", bearer},
-      {"requestBody", {{"required", true}, {"content", json_content(ref("JobRequest"))}}},
-      {"responses", [] {
-         json r = error_responses({400, 401, 413, 422, 429});
-         r["201"] = ok_json(ref("Job"), "Accepted and stored (or sharing an identical result: reused_from)");
-         return r;
-       }()}};
-  paths["/api/v1/jobs/{id}"]["get"] =
-      get_op("One job", ok_json(ref("Job")), {404}, json::array({id_param("job")}));
-  paths["/api/v1/jobs/{id}"]["delete"] = {
-      {"summary", "Cancel a queued or running job (a running one stops within a second)"},
-      {"security", bearer},
-      {"parameters", json::array({id_param("job")})},
-      {"responses", [&] {
-         json r = error_responses({401, 404, 409});
-         r["200"] = ok_json(ref("Job"));
-         return r;
-       }()}};
+  {
+    json op = write_op("submitJob", "jobs", "Submit a job (the fields of `porodem run --params`)",
+                       [] {
+                         json r = error_responses({400, 401, 413, 422, 429});
+                         r["201"] = ok_json(ref("Job"), "Accepted and stored (or sharing an "
+                                                        "identical result: reused_from)");
+                         return r;
+                       }());
+    op["requestBody"] = {{"required", true}, {"content", json_content(ref("JobRequest"))}};
+    paths["/api/v1/jobs"]["post"] = op;
+  }
   const json job_id = json::array({id_param("job")});
+  paths["/api/v1/jobs/{id}"]["get"] = get_op("getJob", "jobs", "One job", ok_json(ref("Job")), {404}, job_id);
+  paths["/api/v1/jobs/{id}"]["delete"] = write_op(
+      "cancelJob", "jobs", "Cancel a queued or running job (a running one stops within a second)", [] {
+        json r = error_responses({401, 404, 409});
+        r["200"] = ok_json(ref("Job"));
+        return r;
+      }());
+  paths["/api/v1/jobs/{id}"]["delete"]["parameters"] = job_id;
   paths["/api/v1/jobs/{id}/curve"]["get"] = get_op(
+      "getJobCurve", "results",
       "Stress-strain curve (JSON columns, SI units; CSV with ?format=csv or Accept: text/csv)",
       {{"description", "OK"},
        {"content", {{"application/json", {{"schema", any_object}}}, {"text/csv", {{"schema", {{"type", "string"}}}}}}}},
-      {404, 409}, json::array({id_param("job"), query("format", "string", "json (default) or csv")}));
+      {400, 404, 409}, json::array({id_param("job"), query("format", "string", "json (default) or csv")}));
   paths["/api/v1/jobs/{id}/breaks"]["get"] = get_op(
-      "Bond breaks, optionally between two strains", ok_json(any_object), {400, 404, 409},
+      "getJobBreaks", "results", "Bond breaks, optionally between two strains", ok_json(any_object),
+      {400, 404, 409},
       json::array({id_param("job"),
                    query("min_strain", "number", "lowest strain in PERCENT (0.01 = 1e-4)"),
                    query("max_strain", "number", "highest strain in PERCENT")}));
   paths["/api/v1/jobs/{id}/snapshots"]["get"] =
-      get_op("Snapshot list", ok_json(any_object), {404, 409}, job_id);
+      get_op("listJobSnapshots", "results", "Snapshot list", ok_json(any_object), {404, 409}, job_id);
   paths["/api/v1/jobs/{id}/snapshots/{name}"]["get"] = get_op(
-      "One snapshot: particles, bonds, pore fluid", ok_json(any_object), {404, 409},
+      "getJobSnapshot", "results", "One snapshot: particles, bonds, pore fluid", ok_json(any_object),
+      {404, 409},
       json::array({id_param("job"), {{"name", "name"}, {"in", "path"}, {"required", true},
+                                     {"description", "snapshot name, as the list shows it"},
                                      {"schema", {{"type", "string"}}}}}));
-  paths["/api/v1/jobs/{id}/force_network"]["get"] =
-      get_op("Force network at the peak", ok_json(any_object), {404, 409}, job_id);
+  paths["/api/v1/jobs/{id}/force_network"]["get"] = get_op(
+      "getJobForceNetwork", "results", "Force network at the peak", ok_json(any_object), {404, 409}, job_id);
   paths["/api/v1/jobs/{id}/specimen"]["get"] =
-      get_op("The specimen at t = 0", ok_json(any_object), {404, 409}, job_id);
+      get_op("getJobSpecimen", "results", "The specimen at t = 0", ok_json(any_object), {404, 409}, job_id);
   paths["/api/v1/jobs/{id}/result.h5"]["get"] = get_op(
-      "The HDF5 result file",
+      "getJobResultFile", "results", "The HDF5 result file",
       {{"description", "OK"}, {"content", {{"application/x-hdf5", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}},
       {404, 409}, job_id);
   paths["/api/v1/studies"]["get"] =
-      get_op("List studies", ok_json(any_object), {400},
-             json::array({query("limit", "integer", "default 100"), query("offset", "integer", "")}));
-  paths["/api/v1/studies"]["post"] = {
-      {"summary", "Submit a study: base parameters and sweep axes, expanded to their product"},
-      {"security", bearer},
-      {"requestBody", {{"required", true}, {"content", json_content(ref("StudyRequest"))}}},
-      {"responses", [] {
-         json r = error_responses({400, 401, 413, 422, 429});
-         r["201"] = ok_json(ref("Study"));
-         return r;
-       }()}};
+      get_op("listStudies", "studies", "List studies", ok_json(any_object), {400},
+             json::array({query("limit", "integer", "at most this many (default 100)"),
+                          query("offset", "integer", "skip this many")}));
+  {
+    json op = write_op("submitStudy", "studies",
+                       "Submit a study: base parameters and sweep axes, expanded to their product", [] {
+                         json r = error_responses({400, 401, 413, 422, 429});
+                         r["201"] = ok_json(ref("Study"));
+                         return r;
+                       }());
+    op["requestBody"] = {{"required", true}, {"content", json_content(ref("StudyRequest"))}};
+    paths["/api/v1/studies"]["post"] = op;
+  }
   const json study_id = json::array({id_param("study")});
-  paths["/api/v1/studies/{id}"]["get"] = get_op("One study", ok_json(ref("Study")), {404}, study_id);
-  paths["/api/v1/studies/{id}"]["delete"] = {
-      {"summary", "Cancel every queued or running job of the study"},
-      {"security", bearer},
-      {"parameters", study_id},
-      {"responses", [&] {
-         json r = error_responses({401, 404});
-         r["200"] = ok_json(ref("Study"));
-         return r;
-       }()}};
+  paths["/api/v1/studies/{id}"]["get"] =
+      get_op("getStudy", "studies", "One study", ok_json(ref("Study")), {404}, study_id);
+  paths["/api/v1/studies/{id}"]["delete"] =
+      write_op("cancelStudy", "studies", "Cancel every queued or running job of the study", [] {
+        json r = error_responses({401, 404});
+        r["200"] = ok_json(ref("Study"));
+        return r;
+      }());
+  paths["/api/v1/studies/{id}"]["delete"]["parameters"] = study_id;
   paths["/api/v1/studies/{id}/summary"]["get"] = get_op(
-      "Summary table per job and per group, and f_t against saturation", ok_json(ref("StudySummary")),
-      {404}, json::array({id_param("study"), query("format", "string", "json (default) or csv")}));
+      "getStudySummary", "studies", "Summary table per job and per group, and f_t against saturation",
+      {{"description", "OK"},
+       {"content", {{"application/json", {{"schema", ref("StudySummary")}}},
+                    {"text/csv", {{"schema", {{"type", "string"}}}}}}}},
+      {400, 404}, json::array({id_param("study"), query("format", "string", "json (default) or csv")}));
+  paths["/api/v1/calibrations"]["get"] =
+      get_op("listCalibrations", "calibrations", "List calibrations (without their iterations)",
+             ok_json(any_object), {400},
+             json::array({query("limit", "integer", "at most this many (default 100)"),
+                          query("offset", "integer", "skip this many")}));
+  {
+    json op = write_op("submitCalibration", "calibrations",
+                       "Start a calibration: free parameters iterated until the targets are met", [] {
+                         json r = error_responses({400, 401, 413, 422, 429});
+                         r["201"] = ok_json(ref("Calibration"));
+                         return r;
+                       }());
+    op["requestBody"] = {{"required", true}, {"content", json_content(ref("CalibrationRequest"))}};
+    paths["/api/v1/calibrations"]["post"] = op;
+  }
+  const json calibration_id = json::array({id_param("calibration")});
+  paths["/api/v1/calibrations/{id}"]["get"] = get_op(
+      "getCalibration", "calibrations", "One calibration: status, parameters, every iteration",
+      ok_json(ref("Calibration")), {404}, calibration_id);
+  paths["/api/v1/calibrations/{id}"]["delete"] = write_op(
+      "cancelCalibration", "calibrations", "Stop a running calibration and cancel its current jobs", [] {
+        json r = error_responses({401, 404, 409});
+        r["200"] = ok_json(ref("Calibration"));
+        return r;
+      }());
+  paths["/api/v1/calibrations/{id}"]["delete"]["parameters"] = calibration_id;
   paths["/api/v1/events"]["get"] = get_op(
-      "Live job events (Server-Sent Events: event status | progress, data: JSON)",
+      "followEvents", "service",
+      "Live events (Server-Sent Events: event status | progress | calibration, data: JSON)",
       {{"description", "an event stream"}, {"content", {{"text/event-stream", {{"schema", {{"type", "string"}}}}}}}},
       {400, 404},
-      json::array({query("job", "integer", "only this job"), query("study", "integer", "only this study")}));
-  paths["/api/v1/openapi.json"]["get"] = get_op("This document", ok_json(any_object), {});
+      json::array({query("job", "integer", "only this job"), query("study", "integer", "only this study"),
+                   query("calibration", "integer", "only this calibration (its calibration events)")}));
+  paths["/api/v1/openapi.json"]["get"] =
+      get_op("getOpenApi", "service", "This document", ok_json(any_object), {});
   paths["/api/v1/parameters"]["get"] =
-      get_op("The parameter table: units, defaults, ranges, groups; and the limits", ok_json(any_object), {});
-  paths["/healthz"]["get"] = get_op("Health", ok_json(any_object), {});
+      get_op("getParameters", "service",
+             "The parameter table: units, defaults, ranges, groups; and the limits", ok_json(any_object), {});
+  paths["/healthz"]["get"] = get_op("getHealth", "service", "Health", ok_json(any_object), {});
   paths["/metrics"]["get"] = get_op(
-      "Prometheus metrics",
+      "getMetrics", "service", "Prometheus metrics",
       {{"description", "OK"}, {"content", {{"text/plain", {{"schema", {{"type", "string"}}}}}}}}, {});
 
+  const json tags = json::array(
+      {{{"name", "jobs"}, {"description", "single tension or permeability tests"}},
+       {{"name", "results"}, {"description", "what a succeeded job computed: curve, breaks, snapshots, files"}},
+       {{"name", "studies"}, {"description", "parameter studies: a base set and sweep axes"}},
+       {{"name", "calibrations"}, {"description", "micro-parameters iterated until E, f_t, ... match targets"}},
+       {{"name", "service"}, {"description", "events, parameters, this document, health and metrics"}}});
   return {{"openapi", "3.0.3"},
           {"info", {{"title", "PoroDEM job service"},
                     {"version", code_version()},
+                    {"license", {{"name", "MIT"}, {"url", "https://opensource.org/licenses/MIT"}}},
                     {"description", "Tension and permeability tests of wet concrete (DEM/CFD). "
                                     "Mutating requests need a bearer token when the service "
                                     "was started with one."}}},
+          // Relative: the service that served this document (it listens wherever it was told).
+          {"servers", json::array({{{"url", "/"}, {"description", "the service that served this document"}}})},
+          {"tags", tags},
           {"paths", paths},
           {"components", {{"schemas", schemas},
                           {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};

@@ -29,6 +29,7 @@ std::uint64_t EventSubscription::dropped() const {
 bool EventSubscription::matches(const JobEvent& e) const {
   if (job_ && *job_ != e.job_id) return false;
   if (study_ && (!e.study_id || *study_ != *e.study_id)) return false;
+  if (calibration_ && (!e.calibration_id || *calibration_ != *e.calibration_id)) return false;
   return true;
 }
 
@@ -48,8 +49,9 @@ void EventSubscription::push(const JobEvent& e) {
 }
 
 std::shared_ptr<EventSubscription> EventBus::subscribe(std::optional<std::int64_t> job,
-                                                       std::optional<std::int64_t> study) {
-  std::shared_ptr<EventSubscription> s(new EventSubscription(job, study));
+                                                       std::optional<std::int64_t> study,
+                                                       std::optional<std::int64_t> calibration) {
+  std::shared_ptr<EventSubscription> s(new EventSubscription(job, study, calibration));
   std::lock_guard lock(mutex_);
   subscribers_.push_back(s);
   return s;

@@ -1,6 +1,7 @@
 // Job events for live followers (the API's Server-Sent Events): a status change or a
-// progress report of one job. Subscribers filter by job or study and read from a bounded
-// queue of their own, so a slow reader never holds up a worker.
+// progress report of one job, or a change of a calibration. Subscribers filter by job,
+// study or calibration and read from a bounded queue of their own, so a slow reader never
+// holds up a worker.
 #pragma once
 
 #include <chrono>
@@ -20,9 +21,10 @@ namespace porodem {
 
 struct JobEvent {
   std::uint64_t seq = 0;               // increasing over the bus's life
-  std::string type;                    // "status" or "progress"
-  std::int64_t job_id = 0;
+  std::string type;                    // "status", "progress" or "calibration"
+  std::int64_t job_id = 0;             // 0 for a calibration's event
   std::optional<std::int64_t> study_id;
+  std::optional<std::int64_t> calibration_id;
   nlohmann::json data;                 // {id, study_id, status, progress{...}, error, ...}
 };
 
@@ -43,11 +45,12 @@ class EventSubscription {
 
  private:
   friend class EventBus;
-  EventSubscription(std::optional<std::int64_t> job, std::optional<std::int64_t> study)
-      : job_(job), study_(study) {}
+  EventSubscription(std::optional<std::int64_t> job, std::optional<std::int64_t> study,
+                    std::optional<std::int64_t> calibration)
+      : job_(job), study_(study), calibration_(calibration) {}
   void push(const JobEvent& e);
 
-  const std::optional<std::int64_t> job_, study_;
+  const std::optional<std::int64_t> job_, study_, calibration_;
   mutable std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<JobEvent> events_;
@@ -58,7 +61,8 @@ class EventSubscription {
 class EventBus {
  public:
   std::shared_ptr<EventSubscription> subscribe(std::optional<std::int64_t> job,
-                                               std::optional<std::int64_t> study);
+                                               std::optional<std::int64_t> study,
+                                               std::optional<std::int64_t> calibration = std::nullopt);
   // Gives the event its sequence number and queues it for every matching subscriber.
   void publish(JobEvent e);
   std::size_t subscribers();

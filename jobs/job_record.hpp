@@ -59,6 +59,18 @@ struct StudyRecord {
   std::string created_at;
 };
 
+// A calibration: its request and its iteration state (jobs/calibration_service.cpp says
+// what the state holds), both JSON. Running until it stops; then `stop_reason` says why.
+struct CalibrationRecord {
+  std::int64_t id = 0;
+  JobStatus status = JobStatus::running;  // running, succeeded, failed, cancelled
+  nlohmann::json request;         // CalibrationRequest::to_json()
+  nlohmann::json state;
+  std::string stop_reason;        // converged, iteration_limit, unreachable, jobs_failed, cancelled
+  std::string message;
+  std::string created_at, finished_at;
+};
+
 // Job counts by status (of one study, or of the whole store).
 struct StatusCounts {
   std::int64_t queued = 0, running = 0, succeeded = 0, failed = 0, cancelled = 0;

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "jobs/calibration_service.hpp"
 #include "jobs/study.hpp"
 #include "solver/simulation.hpp"
 
@@ -20,6 +21,7 @@ JobService::JobService(ServiceOptions options, std::unique_ptr<Executor> executo
   if (options_.code_version.empty()) options_.code_version = code_version();
   fs::create_directories(fs::path(options_.data_dir) / "results");
   store_ = std::make_unique<JobStore>((fs::path(options_.data_dir) / "porodem.db").string());
+  calibrations_ = std::make_unique<CalibrationService>(*this);
 }
 
 JobService::~JobService() { stop(); }
@@ -55,11 +57,13 @@ void JobService::start() {
     }
   }
   executor_->start(*this);
+  calibrations_->start();
 }
 
 void JobService::stop() {
   if (!started_) return;
   started_ = false;
+  calibrations_->stop();
   executor_->stop();
 }
 

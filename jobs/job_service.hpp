@@ -20,6 +20,8 @@
 
 namespace porodem {
 
+class CalibrationService;
+
 struct ServiceOptions {
   std::string data_dir = "data";          // holds porodem.db and results/
   std::size_t max_queue = 5000;           // queued jobs beyond which submissions are refused
@@ -43,9 +45,11 @@ class JobService final : public ExecutionListener {
   JobService(const JobService&) = delete;
   JobService& operator=(const JobService&) = delete;
 
-  // Re-queues interrupted jobs, hands every queued job to the executor, starts it.
+  // Re-queues interrupted jobs, hands every queued job to the executor, starts it; then
+  // the calibrations carry on where they were.
   void start();
-  // Interrupts running jobs (they stay queued in the store) and joins the workers.
+  // Stops the calibrations' thread, interrupts running jobs (they stay queued in the
+  // store) and joins the workers.
   void stop();
 
   // Throws InputError. A job whose inputs match a succeeded one shares its result unless
@@ -62,6 +66,8 @@ class JobService final : public ExecutionListener {
   std::optional<std::size_t> cancel_study(std::int64_t id);
 
   JobStore& store() { return *store_; }
+  // Calibrations: iterations of studies driven from the job events (calibration_service.hpp).
+  CalibrationService& calibrations() { return *calibrations_; }
   EventBus& events() { return events_; }
   const Executor& executor() const { return *executor_; }
   const ServiceOptions& options() const { return options_; }
@@ -99,6 +105,8 @@ class JobService final : public ExecutionListener {
   std::mutex submit_mutex_;  // queue-length check and insert as one step
   std::mutex live_mutex_;
   std::map<std::int64_t, Live> live_;
+  // Last: it submits through this service, so it goes first.
+  std::unique_ptr<CalibrationService> calibrations_;
   bool started_ = false;
 };
 

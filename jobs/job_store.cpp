@@ -76,6 +76,20 @@ CREATE INDEX jobs_by_study ON jobs(study_id, id);
 )sql"},
       {2, "result reuse lookup",
        "CREATE INDEX jobs_by_reuse_key ON jobs(reuse_key, status, id);"},
+      {3, "calibrations",
+       R"sql(
+CREATE TABLE calibrations (
+  id          INTEGER PRIMARY KEY AUTOINCREMENT,
+  status      TEXT NOT NULL CHECK (status IN ('running', 'succeeded', 'failed', 'cancelled')),
+  request     TEXT NOT NULL,
+  state       TEXT NOT NULL,
+  stop_reason TEXT,
+  message     TEXT,
+  created_at  TEXT NOT NULL,
+  finished_at TEXT
+);
+CREATE INDEX calibrations_by_status ON calibrations(status, id);
+)sql"},
   };
   return migrations;
 }

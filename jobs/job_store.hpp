@@ -93,6 +93,18 @@ class JobStore {
 
   StoreMetrics metrics();
 
+  // Calibrations (calibration_store.cpp). Inserted running; the state changes only while
+  // running, and finish_calibration applies once: a cancel and a last iteration cannot
+  // both win.
+  std::int64_t insert_calibration(const nlohmann::json& request, const nlohmann::json& state);
+  std::optional<CalibrationRecord> calibration(std::int64_t id);
+  std::vector<CalibrationRecord> calibrations(std::int64_t limit, std::int64_t offset);
+  std::int64_t count_calibrations();
+  std::vector<CalibrationRecord> running_calibrations();
+  bool update_calibration_state(std::int64_t id, const nlohmann::json& state);
+  bool finish_calibration(std::int64_t id, JobStatus status, const std::string& stop_reason,
+                          const std::string& message, const nlohmann::json& state);
+
  private:
   void migrate();
   std::int64_t insert_locked(const NewJob& job, const JobRecord* source, const std::string& now);

@@ -22,9 +22,12 @@ Service:
 Client of a running service (--server URL, default http://127.0.0.1:8080):
   submit        submit one job
   study         submit a parameter study (--wait prints its summary table)
-  status        show a job or study
-  cancel        cancel a job or study
+  calibrate     calibrate free parameters to target figures (--wait prints the iterations)
+  status        show a job, study or calibration
+  cancel        cancel a job, study or calibration
   fetch         download a job's curve (CSV) or result (HDF5)
+
+  openapi       print the OpenAPI 3 document of the REST API
 
 `porodem COMMAND --help` lists the command's flags and every parameter field.
 )";
@@ -37,8 +40,10 @@ int main(int argc, char** argv) {
       {"run", run_command},           {"specimen", specimen_command},
       {"permeability", permeability_command}, {"eos", eos_command},
       {"serve", serve_command},       {"submit", submit_command},
-      {"study", study_command},       {"status", status_command},
+      {"study", study_command},       {"calibrate", calibrate_command},
+      {"status", status_command},
       {"cancel", cancel_command},     {"fetch", fetch_command},
+      {"openapi", openapi_command},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::cout << kUsage;

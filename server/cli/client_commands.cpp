@@ -1,4 +1,4 @@
-// The REST client commands: submit, study, status, cancel, fetch. They talk to a running
+// The REST client commands: submit, study, calibrate, status, cancel, fetch. They talk to a running
 // `porodem serve` (--server URL, or PORODEM_SERVER, default http://127.0.0.1:8080) and
 // send the bearer token from --token or PORODEM_TOKEN.
 #include <chrono>
@@ -302,7 +302,125 @@ void wait_for_study(const HttpClient& client, std::int64_t id, std::size_t job_c
   if (!quiet) std::cerr << "\n";
 }
 
+// The last error of the calibration's best iteration, or "-".
+std::string largest_error(const json& calibration) {
+  const auto& its = calibration.value("iterations", json::array());
+  std::string out = "-";
+  for (const auto& it : its)
+    if (it.value("max_error", json()).is_number()) out = fixed(it["max_error"].get<double>() * 100.0, 2) + " %";
+  return out;
+}
+
+// Follows a calibration's events until it has stopped (polling when the stream breaks).
+json wait_for_calibration(const HttpClient& client, std::int64_t id, bool quiet) {
+  const std::string path = "/api/v1/calibrations/" + std::to_string(id);
+  auto print = [&](const json& c) {
+    if (quiet) return;
+    const auto& p = c.value("progress", json::object());
+    std::cerr << "\rcalibration " << id << " " << c.value("status", "") << ": iteration "
+              << p.value("iteration", 0) << "/" << p.value("max_iterations", 0) << ", "
+              << p.value("jobs_done", 0) << "/" << p.value("jobs_total", 0)
+              << " jobs, last error " << largest_error(c) << "   " << std::flush;
+  };
+  for (int attempt = 0;; ++attempt) {
+    try {
+      client.follow_events("/api/v1/events?calibration=" + std::to_string(id),
+                           [&](const std::string& type, const std::string& data) {
+                             if (type != "calibration") return true;
+                             const json c = json::parse(data, nullptr, false);
+                             if (!c.is_object()) return true;
+                             print(c);
+                             return !finished(c.value("status", ""));
+                           });
+    } catch (const std::exception&) {
+      // The stream broke (a restarting server); the calibration itself decides below.
+    }
+    const auto r = client.request("GET", path);
+    if (r.status == 200 && finished(r.json().value("status", ""))) {
+      if (!quiet) std::cerr << "\n";
+      return r.json();
+    }
+    if (r.status == 404) throw std::runtime_error("calibration " + std::to_string(id) + " is gone");
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::min(2000, 200 * (attempt + 1))));
+  }
+}
+
+void print_calibration(const json& c) {
+  std::vector<std::string> free, targets;
+  for (const auto& f : c.value("free", json::array())) free.push_back(f.get<std::string>());
+  for (const auto& [k, v] : c.value("targets", json::object()).items()) targets.push_back(k);
+  std::vector<std::string> header = {"iteration"};
+  header.insert(header.end(), free.begin(), free.end());
+  for (const auto& t : targets) header.push_back(t + " (mean +- std)");
+  header.push_back("largest error");
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& it : c.value("iterations", json::array())) {
+    std::vector<std::string> row = {cell(it.value("index", json()))};
+    for (const auto& f : free) row.push_back(cell(it["parameters"].value(f, json())));
+    for (const auto& t : targets) {
+      const auto& m = it.value("targets", json::object()).value(t, json());
+      row.push_back(m.is_object() ? cell(m.value("mean", json())) + " +- " + cell(m.value("std", json())) : "-");
+    }
+    const auto& e = it.value("max_error", json());
+    row.push_back(e.is_number() ? fixed(e.get<double>() * 100.0, 2) + " %" : "running");
+    rows.push_back(row);
+  }
+  std::cout << "calibration " << c.value("id", 0) << ": " << c.value("status", "");
+  if (c.value("stop_reason", json()).is_string()) std::cout << " (" << c["stop_reason"].get<std::string>() << ")";
+  std::cout << "\n";
+  if (c.value("message", json()).is_string()) std::cout << "  " << c["message"].get<std::string>() << "\n";
+  std::cout << "targets:";
+  for (const auto& [k, v] : c.value("targets", json::object()).items()) std::cout << "  " << k << " = " << cell(v);
+  std::cout << "\n\n";
+  print_table(header, rows);
+  std::cout << "\nparameters (best iteration " << cell(c.value("best_iteration", json())) << "):\n";
+  for (const auto& [k, v] : c.value("parameters", json::object()).items()) std::cout << "  " << k << " = " << cell(v) << "\n";
+  std::cout << "as a study's base: " << c.value("result_parameters", json::object()).dump() << "\n" << std::flush;
+}
+
 }  // namespace
+
+int calibrate_command(const Args& args) {
+  return guarded("calibrate", [&]() -> int {
+    const auto a = parse_client_args(args, {"server", "token"}, {"wait", "json"});
+    if (a.help || a.positional.size() != 1) {
+      std::cout << "usage: porodem calibrate FILE.json [--server URL] [--wait] [--json]\n"
+                   "  FILE.json holds {\"base\": {...}, \"free\": [\"contact_modulus_gpa\", ...],\n"
+                   "                   \"targets\": {\"elastic_modulus_gpa\": 16, ...}, \"seeds\": [1, 2, 3],\n"
+                   "                   \"tolerance\": 0.02, \"max_iterations\": 12}\n"
+                << kClientFlags
+                << "  --wait        follow the calibration and print its iterations and result\n"
+                   "  --json        print the calibration as JSON\n";
+      return a.help ? 0 : 2;
+    }
+    std::ifstream in(a.positional[0]);
+    if (!in) throw UsageError("cannot read \"" + a.positional[0] + "\"");
+    const json body = json::parse(in, nullptr, false);
+    if (!body.is_object()) throw UsageError("\"" + a.positional[0] + "\" must hold a JSON object");
+    const auto client = client_for(a.options);
+    const auto r = client.request("POST", "/api/v1/calibrations", body.dump());
+    if (r.status != 201) return report_error("calibrate", r);
+    json c = r.json();
+    const auto id = c["id"].get<std::int64_t>();
+    if (!a.switches.count("wait")) {
+      if (a.switches.count("json")) std::cout << c.dump(2) << "\n";
+      else std::cout << "calibration " << id << ": " << c.value("status", "") << " (porodem status " << id
+                     << " --calibration, or --wait)\n";
+      return 0;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    c = wait_for_calibration(client, id, a.switches.count("json") > 0);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (a.switches.count("json")) {
+      std::cout << c.dump(2) << "\n";
+    } else {
+      print_calibration(c);
+      std::cout << "\ncalibration " << id << ": " << c.value("iterations", json::array()).size()
+                << " iterations in " << fixed(wall, 1) << " s\n";
+    }
+    return c.value("status", "") == "succeeded" ? 0 : 1;
+  });
+}
 
 int submit_command(const Args& args) {
   return guarded("submit", [&]() -> int {
@@ -378,12 +496,20 @@ int study_command(const Args& args) {
 
 int status_command(const Args& args) {
   return guarded("status", [&]() -> int {
-    const auto a = parse_client_args(args, {"server", "token"}, {"json", "study"});
+    const auto a = parse_client_args(args, {"server", "token"}, {"json", "study", "calibration"});
     if (a.help || a.positional.size() != 1) {
-      std::cout << "usage: porodem status ID [--study] [--server URL] [--json]\n"
-                   "  ID is a job id, or a study id with --study\n"
+      std::cout << "usage: porodem status ID [--study | --calibration] [--server URL] [--json]\n"
+                   "  ID is a job id, a study id with --study, a calibration id with --calibration\n"
                 << kClientFlags;
       return a.help ? 0 : 2;
+    }
+    if (a.switches.count("calibration")) {
+      const auto id = parse_id(a.positional[0], "the calibration");
+      const auto r = client_for(a.options).request("GET", "/api/v1/calibrations/" + std::to_string(id));
+      if (r.status != 200) return report_error("status", r);
+      if (a.switches.count("json")) std::cout << r.json().dump(2) << "\n";
+      else print_calibration(r.json());
+      return 0;
     }
     const bool study = a.switches.count("study") > 0;
     const auto id = parse_id(a.positional[0], study ? "the study" : "the job");
@@ -409,12 +535,20 @@ int status_command(const Args& args) {
 
 int cancel_command(const Args& args) {
   return guarded("cancel", [&]() -> int {
-    const auto a = parse_client_args(args, {"server", "token"}, {"study"});
+    const auto a = parse_client_args(args, {"server", "token"}, {"study", "calibration"});
     if (a.help || a.positional.size() != 1) {
-      std::cout << "usage: porodem cancel ID [--study] [--server URL]\n"
-                   "  cancels a queued or running job, or with --study every job of a study\n"
+      std::cout << "usage: porodem cancel ID [--study | --calibration] [--server URL]\n"
+                   "  cancels a queued or running job, with --study every job of a study, with\n"
+                   "  --calibration a calibration (and the jobs of its current iteration)\n"
                 << kClientFlags;
       return a.help ? 0 : 2;
+    }
+    if (a.switches.count("calibration")) {
+      const auto id = parse_id(a.positional[0], "the calibration");
+      const auto r = client_for(a.options).request("DELETE", "/api/v1/calibrations/" + std::to_string(id));
+      if (r.status != 200) return report_error("cancel", r);
+      std::cout << "calibration " << id << ": " << r.json().value("status", "") << "\n";
+      return 0;
     }
     const bool study = a.switches.count("study") > 0;
     const auto id = parse_id(a.positional[0], study ? "the study" : "the job");

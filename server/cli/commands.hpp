@@ -16,8 +16,10 @@ int eos_command(const Args& args);           // fluid_commands.cpp
 int serve_command(const Args& args);         // serve_command.cpp: the HTTP service
 int submit_command(const Args& args);        // client_commands.cpp: REST client
 int study_command(const Args& args);
+int calibrate_command(const Args& args);
 int status_command(const Args& args);
 int cancel_command(const Args& args);
 int fetch_command(const Args& args);
+int openapi_command(const Args& args);      // openapi_command.cpp: the OpenAPI document
 
 }  // namespace porodem::cli

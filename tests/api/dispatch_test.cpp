@@ -3,6 +3,7 @@
 #include "api/api.hpp"
 
 #include <filesystem>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -393,6 +394,69 @@ TEST_F(Dispatch, ResubmissionReusesUnlessRecompute) {
   auto fresh = post("/api/v1/jobs", recompute);
   EXPECT_EQ(fresh.json_body()["status"], "queued");
   EXPECT_TRUE(fresh.json_body()["reused_from"].is_null());
+}
+
+TEST_F(Dispatch, CalibrationsRoutesRefusalsAndEvents) {
+  // The fake solver's E is 30 GPa whatever the parameters: a target of 30 is met at once.
+  const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
+                     {"targets", {{"elastic_modulus_gpa", 30.0}}}, {"seeds", {1, 2}}};
+  auto r = post("/api/v1/calibrations", body);
+  ASSERT_EQ(r.status, 201) << r.body;
+  const auto id = r.json_body()["id"].get<std::int64_t>();
+  EXPECT_EQ(r.headers["Location"], "/api/v1/calibrations/" + std::to_string(id));
+  for (const char* k : {"status", "parameters", "iterations", "progress", "result_parameters", "stop_reason"})
+    EXPECT_TRUE(r.json_body().contains(k)) << k;
+  auto events = call("GET", "/api/v1/events?calibration=" + std::to_string(id));
+  ASSERT_EQ(events.status, 200);
+  EXPECT_NE(events.events->take().find("event: calibration\ndata: {"), std::string::npos);
+
+  json c;
+  ASSERT_TRUE(wait_until([&] {
+    c = call("GET", "/api/v1/calibrations/" + std::to_string(id)).json_body();
+    return c["status"] != "running";
+  }));
+  EXPECT_EQ(c["status"], "succeeded");
+  EXPECT_EQ(c["stop_reason"], "converged");
+  EXPECT_EQ(c["iterations"].size(), 1u);
+  EXPECT_DOUBLE_EQ(c["iterations"][0]["targets"]["elastic_modulus_gpa"]["mean"].get<double>(), 30.0);
+  EXPECT_EQ(c["parameters"]["contact_modulus_gpa"], 27.0);
+  EXPECT_NE(events.events->take().find("\"status\":\"succeeded\""), std::string::npos);
+
+  const json list = call("GET", "/api/v1/calibrations").json_body();
+  EXPECT_EQ(list["total"], 1);
+  EXPECT_FALSE(list["calibrations"][0].contains("iterations"));
+  EXPECT_EQ(refusal(call("DELETE", "/api/v1/calibrations/" + std::to_string(id))), "409 already_finished");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/calibrations/99")), "404 calibration_not_found");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/calibrations/1/x")), "404 not_found");
+  EXPECT_EQ(refusal(call("GET", "/api/v1/events?calibration=99")), "404 calibration_not_found");
+  EXPECT_EQ(refusal(call("PUT", "/api/v1/calibrations")), "405 method_not_allowed");
+  json bad = body;
+  bad["free"] = {"friction_angle_deg"};
+  EXPECT_EQ(refusal(post("/api/v1/calibrations", bad)), "400 out_of_range free[0]");
+  bad = body;
+  bad["targets"] = {{"elastic_modulus_gpa", "high"}};
+  EXPECT_EQ(refusal(post("/api/v1/calibrations", bad)), "400 out_of_range targets.elastic_modulus_gpa");
+  bad = body;
+  bad["base"]["width_mm"] = 1e5;
+  EXPECT_EQ(refusal(post("/api/v1/calibrations", bad)), "400 out_of_range base.width_mm");
+  EXPECT_EQ(refusal(call("POST", "/api/v1/calibrations", "[1]")), "400 invalid_json");
+}
+
+TEST_F(Dispatch, OpenApiDeclaresOperationIdsSecurityAndServers) {
+  const json doc = call("GET", "/api/v1/openapi.json").json_body();
+  ASSERT_TRUE(doc["servers"].is_array());
+  EXPECT_FALSE(doc["servers"].empty());
+  EXPECT_TRUE(doc["paths"].contains("/api/v1/calibrations/{id}"));
+  std::set<std::string> ids;
+  for (const auto& [path, item] : doc["paths"].items())
+    for (const auto& [method, op] : item.items()) {
+      ASSERT_TRUE(op.contains("operationId")) << method << " " << path;
+      EXPECT_TRUE(ids.insert(op["operationId"].get<std::string>()).second) << op["operationId"];
+      ASSERT_TRUE(op.contains("security")) << method << " " << path;
+      // The token on writes, nothing on reads.
+      if (method == "get") EXPECT_TRUE(op["security"].empty()) << path;
+      else EXPECT_EQ(op["security"], json::array({{{"bearer", json::array()}}})) << method << " " << path;
+    }
 }
 
 }  // namespace

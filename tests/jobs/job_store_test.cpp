@@ -54,7 +54,7 @@ TEST(JobStore, OlderSchemaIsMigratedAndDataKept) {
                "VALUES ('tension', 'queued', '{}', 1, 'old', 'k', 'then')");
   }
   JobStore store(path);
-  EXPECT_EQ(store.schema_version(), 2);
+  EXPECT_EQ(store.schema_version(), job_store_migrations().back().version);
   ASSERT_TRUE(store.job(1));
   EXPECT_EQ(store.job(1)->code_version, "old");
   Database check(path);
@@ -63,7 +63,7 @@ TEST(JobStore, OlderSchemaIsMigratedAndDataKept) {
   EXPECT_EQ(s.integer(0), 1);
   // Opening again applies nothing twice.
   JobStore again(path);
-  EXPECT_EQ(again.schema_version(), 2);
+  EXPECT_EQ(again.schema_version(), job_store_migrations().back().version);
 }
 
 TEST(JobStore, CommittedJobSurvivesReopening) {

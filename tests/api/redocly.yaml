@@ -1,0 +1,3 @@
+# Redocly CLI's recommended rules over the served OpenAPI document (ctest api.openapi_lint).
+extends:
+  - recommended
