@@ -22,3 +22,22 @@ porodem_test_layer(porodem_jobs_tests jobs porodem_jobs)
 porodem_test_layer(porodem_api_tests api porodem_api)
 porodem_test_layer(porodem_server_tests server porodem_server)
 add_subdirectory(web)  # browser tests (tests/web/CMakeLists.txt)
+
+# The OpenAPI document against Redocly CLI's recommended rules (web/ installs @redocly/cli).
+add_test(NAME api.openapi_lint
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/api/openapi_lint.sh $<TARGET_FILE:porodem>
+                 ${CMAKE_SOURCE_DIR}/web/node_modules/.bin/redocly
+                 ${CMAKE_CURRENT_SOURCE_DIR}/api/redocly.yaml ${PORODEM_TEST_OUTPUT}/openapi)
+set_tests_properties(api.openapi_lint PROPERTIES TIMEOUT 120)
+
+# The Python client (clients/python) with pytest against a real `porodem serve`. Debian's
+# interpreter: it sees the Debian packages numpy, h5py, matplotlib and pytest.
+find_program(PORODEM_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT PORODEM_SYSTEM_PYTHON)
+  find_program(PORODEM_SYSTEM_PYTHON python3)
+endif()
+add_test(NAME clients.python
+         COMMAND ${PORODEM_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+                 ${CMAKE_CURRENT_SOURCE_DIR}/clients/python)
+set_tests_properties(clients.python PROPERTIES TIMEOUT 900
+  ENVIRONMENT "PORODEM_BINARY=$<TARGET_FILE:porodem>;PORODEM_TEST_OUTPUT=${PORODEM_TEST_OUTPUT}")
