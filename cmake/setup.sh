@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages PoroDEM needs (only those missing), then configures and
 # builds into build/ (Release). Used by server/start.sh and tests/run.sh; safe to re-run.
 #   cmake/setup.sh            runtime + build packages
-#   cmake/setup.sh --tests    also what the test suite needs (Chromium, h5py, Slurm)
+#   cmake/setup.sh --tests    also what the test suite needs (Chromium, h5py, pytest, Slurm)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -10,7 +10,9 @@ packages=(build-essential cmake git pkg-config libeigen3-dev libcgal-dev libboos
           nlohmann-json3-dev libsqlite3-dev sqlite3 libhdf5-dev hdf5-tools libgtest-dev
           nodejs npm curl)
 if [[ "${1:-}" == "--tests" ]]; then
-  packages+=(chromium python3 python3-h5py python3-numpy wrk slurmctld slurmd slurm-client)
+  packages+=(chromium python3 python3-h5py python3-numpy python3-pytest python3-matplotlib
+             python3-venv python3-pip python3-setuptools python3-wheel wrk slurmctld slurmd
+             slurm-client)
 fi
 
 # A package counts as present when dpkg has it, or (for tools that may come from elsewhere,
