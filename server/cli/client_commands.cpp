@@ -346,22 +346,25 @@ json wait_for_calibration(const HttpClient& client, std::int64_t id, bool quiet)
 }
 
 void print_calibration(const json& c) {
-  std::vector<std::string> free, targets;
-  for (const auto& f : c.value("free", json::array())) free.push_back(f.get<std::string>());
-  for (const auto& [k, v] : c.value("targets", json::object()).items()) targets.push_back(k);
+  // Named copies: items() of a temporary would dangle in a range-for.
+  const json free_list = c.value("free", json::array());
+  const json targets = c.value("targets", json::object());
+  const json parameters = c.value("parameters", json::object());
+  const json iterations = c.value("iterations", json::array());
   std::vector<std::string> header = {"iteration"};
-  header.insert(header.end(), free.begin(), free.end());
-  for (const auto& t : targets) header.push_back(t + " (mean +- std)");
+  for (const auto& f : free_list) header.push_back(f.get<std::string>());
+  for (const auto& [t, v] : targets.items()) header.push_back(t + " (mean +- std)");
   header.push_back("largest error");
   std::vector<std::vector<std::string>> rows;
-  for (const auto& it : c.value("iterations", json::array())) {
+  for (const auto& it : iterations) {
     std::vector<std::string> row = {cell(it.value("index", json()))};
-    for (const auto& f : free) row.push_back(cell(it["parameters"].value(f, json())));
-    for (const auto& t : targets) {
-      const auto& m = it.value("targets", json::object()).value(t, json());
+    for (const auto& f : free_list) row.push_back(cell(it["parameters"].value(f.get<std::string>(), json())));
+    const json measured = it.value("targets", json::object());
+    for (const auto& [t, v] : targets.items()) {
+      const json m = measured.value(t, json());
       row.push_back(m.is_object() ? cell(m.value("mean", json())) + " +- " + cell(m.value("std", json())) : "-");
     }
-    const auto& e = it.value("max_error", json());
+    const json e = it.value("max_error", json());
     row.push_back(e.is_number() ? fixed(e.get<double>() * 100.0, 2) + " %" : "running");
     rows.push_back(row);
   }
@@ -370,11 +373,11 @@ void print_calibration(const json& c) {
   std::cout << "\n";
   if (c.value("message", json()).is_string()) std::cout << "  " << c["message"].get<std::string>() << "\n";
   std::cout << "targets:";
-  for (const auto& [k, v] : c.value("targets", json::object()).items()) std::cout << "  " << k << " = " << cell(v);
+  for (const auto& [k, v] : targets.items()) std::cout << "  " << k << " = " << cell(v);
   std::cout << "\n\n";
   print_table(header, rows);
   std::cout << "\nparameters (best iteration " << cell(c.value("best_iteration", json())) << "):\n";
-  for (const auto& [k, v] : c.value("parameters", json::object()).items()) std::cout << "  " << k << " = " << cell(v) << "\n";
+  for (const auto& [k, v] : parameters.items()) std::cout << "  " << k << " = " << cell(v) << "\n";
   std::cout << "as a study's base: " << c.value("result_parameters", json::object()).dump() << "\n" << std::flush;
 }
 
