@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "api/event_stream.hpp"
+#include "jobs/calibration.hpp"
 #include "jobs/calibration_service.hpp"
 #include "jobs/study.hpp"
 #include "solver/parameters.hpp"
@@ -197,6 +198,23 @@ nlohmann::json parameter_table() {
   return rows;
 }
 
+// What a calibration may vary and aim at, and its limits (the browser's form is built from it).
+nlohmann::json calibration_table() {
+  nlohmann::json free = nlohmann::json::array(), targets = nlohmann::json::array();
+  for (const auto& f : free_parameters()) free.push_back(std::string(f.name));
+  for (const auto& t : calibration_targets())
+    targets.push_back({{"name", std::string(t.name)}, {"unit", std::string(t.unit)},
+                       {"label", std::string(t.label)}, {"kind", std::string(to_string(t.kind))}});
+  return {{"free", free},
+          {"targets", targets},
+          {"limits", {{"max_seeds", kMaxCalibrationSeeds},
+                      {"max_iterations", kMaxCalibrationIterations},
+                      {"default_iterations", kDefaultCalibrationIterations},
+                      {"min_tolerance", kMinCalibrationTolerance},
+                      {"max_tolerance", kMaxCalibrationTolerance},
+                      {"max_running", kMaxRunningCalibrations}}}};
+}
+
 }  // namespace
 
 nlohmann::json job_to_json(const JobRecord& j) {
@@ -328,6 +346,7 @@ Response Api::route(const Request& request) {
   if (seg.size() == 3 && what == "parameters") {
     allow(request, {"GET"});
     return Response::json(200, {{"fields", parameter_table()},
+                                {"calibration", calibration_table()},
                                 {"limits", {{"max_particles_per_job", kMaxParticlesPerJob},
                                             {"max_jobs_per_study", service_.options().max_jobs_per_study},
                                             {"max_queue", service_.options().max_queue},

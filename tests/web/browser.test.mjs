@@ -387,6 +387,39 @@ await step('a small study shows its job count, table and Fig. 10', async () => {
   return { study: studyId, count, fig10_pixels: fig10.mean, rows };
 });
 
+await step('a calibration: refusal at its field, convergence per target, a study from the set', async () => {
+  // The target: E of this tiny specimen at E_c = 35 GPa; the calibration starts at 27 GPa.
+  const ref = await api('POST', '/api/v1/jobs', { width_mm: 8, height_mm: 8, strain_rate_per_s: 1.0, seed: 5, contact_modulus_gpa: 35 });
+  check(ref.status === 201, `POST answered ${ref.status}: ${ref.text}`);
+  const target = (await waitJob(ref.json.id, 120)).summary.elastic_modulus_gpa;
+  await page.goto(`${base}/#/calibrations/new`);
+  await page.waitForSelector('#cal-target-elastic_modulus_gpa');
+  await page.fill('#cal-target-elastic_modulus_gpa', String(target));
+  await page.uncheck('#cal-free-contact_tensile_strength_mpa');
+  await page.fill('#calbase-width_mm', '8');
+  await page.fill('#calbase-height_mm', '8');
+  await page.fill('#calbase-strain_rate_per_s', '1.0');
+  await page.fill('#cal-seeds', '5, 5');
+  await page.click('#calibration-submit');
+  await page.waitForFunction(() => document.querySelector('#cal-seeds-error')?.textContent.length > 0, null, { timeout: 10000 });
+  const refusal = await page.textContent('#cal-seeds-error');
+  await page.fill('#cal-seeds', '5');
+  await page.click('#calibration-submit');
+  await page.waitForURL(/#\/calibrations\/\d+$/, { timeout: 15000 });
+  await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#calibration-status')?.textContent), null, { timeout: 300000, polling: 500 });
+  const status = await page.textContent('#calibration-status');
+  check(status === 'succeeded', `the calibration ${status}: ${await page.textContent('#calibration-reason')}`);
+  await page.waitForSelector('#convergence canvas', { timeout: 15000 });
+  await page.waitForTimeout(500);
+  const plot = await canvasPixels('#convergence canvas', { mean: STRESS_BLUE });
+  check(plot.mean > 10, `the convergence plot drew ${plot.mean} pixels of its mean line`);
+  const iterations = await page.$$eval('#calibration-iterations tbody tr', (trs) => trs.length);
+  await shot('calibration');
+  await page.click('#study-from-calibration');
+  await page.waitForURL(/#\/studies\/\d+$/, { timeout: 15000 });
+  return { target, refusal, iterations, convergence_pixels: plot.mean, study: page.url() };
+});
+
 await step('a running job is cancelled from the dashboard', async () => {
   const r = await api('POST', '/api/v1/jobs', { width_mm: 40, height_mm: 40, strain_rate_per_s: 0.01, seed: 7 });
   check(r.status === 201, `POST answered ${r.status}: ${r.text}`);

@@ -360,6 +360,45 @@ export function forceNetwork(json) {
   };
 }
 
+// What a calibration may vary and aim at (GET /parameters, "calibration"):
+// {free: [name], targets: [{name, unit, label, kind}], limits: {...}}.
+export function calibrationTable(json) {
+  const c = (isObj(json) && isObj(json.calibration)) ? json.calibration : {};
+  return {
+    free: Array.isArray(c.free) ? c.free.map(String) : [],
+    targets: Array.isArray(c.targets) ? c.targets.map((t) => ({ name: t.name, unit: t.unit || '', label: t.label || t.name, kind: t.kind || 'tension' })) : [],
+    limits: c.limits || {},
+  };
+}
+
+// A calibration: {id, status, stop_reason, message, free, targets {name: value}, seeds,
+// tolerance, max_iterations, parameters, result_parameters, best_iteration, progress
+// {iteration, max_iterations, jobs_done, jobs_total, fraction}, iterations: [{index,
+// parameters, studies, status, targets {name: {mean, std, min, max, n, error, values}},
+// max_error}], created_at, finished_at}.
+export function calibration(json) {
+  const c = json || {};
+  const p = c.progress || {};
+  return {
+    id: c.id, status: c.status || 'running', stop_reason: c.stop_reason || '', message: c.message || '',
+    base: c.base || {}, free: c.free || [], targets: c.targets || {}, seeds: c.seeds || [],
+    tolerance: Number(c.tolerance), max_iterations: Number(c.max_iterations ?? p.max_iterations),
+    parameters: c.parameters || {}, result_parameters: c.result_parameters || {},
+    best_iteration: c.best_iteration ?? null,
+    iterations: (c.iterations || []).map((it) => ({
+      index: it.index, parameters: it.parameters || {}, studies: it.studies || {}, status: it.status,
+      targets: it.targets || {}, max_error: it.max_error ?? null,
+    })),
+    progress: { iteration: Number(p.iteration || 0), jobs_done: Number(p.jobs_done || 0), jobs_total: Number(p.jobs_total || 0),
+      fraction: Number(p.fraction || 0) },
+    created_at: c.created_at, finished_at: c.finished_at,
+  };
+}
+
+export function calibrationList(json) {
+  return listOf(json, ['calibrations', 'items']).map(calibration);
+}
+
 // One Server-Sent Event of /events, as {type: 'job'|'study', id, data} or null. Accepts the
 // job (or study) JSON itself, or {type, job|study|data}, or a progress record with an id.
 export function event(name, text) {

@@ -41,6 +41,7 @@ async function request(method, path, body) {
 
 export const api = {
   parameters: async () => adapt.parameterTable(await request('GET', '/parameters')),
+  calibrationTable: async () => adapt.calibrationTable(await request('GET', '/parameters')),
   jobs: async () => adapt.jobList(await request('GET', '/jobs')),
   job: async (id) => adapt.job(await request('GET', `/jobs/${id}`)),
   createJob: async (params) => adapt.job(await request('POST', '/jobs', params)),
@@ -56,6 +57,10 @@ export const api = {
   studySummary: async (id) => adapt.studySummary(await request('GET', `/studies/${id}/summary`)),
   createStudy: async (body) => adapt.study(await request('POST', '/studies', body)),
   cancelStudy: (id) => request('DELETE', `/studies/${id}`),
+  calibrations: async () => adapt.calibrationList(await request('GET', '/calibrations')),
+  calibration: async (id) => adapt.calibration(await request('GET', `/calibrations/${id}`)),
+  createCalibration: async (body) => adapt.calibration(await request('POST', '/calibrations', body)),
+  cancelCalibration: (id) => request('DELETE', `/calibrations/${id}`),
 };
 
 export const downloads = {

@@ -6,6 +6,8 @@ import { newJob } from './pages/new_job.js';
 import { newStudy } from './pages/new_study.js';
 import { jobPage } from './pages/job.js';
 import { studyPage } from './pages/study.js';
+import { newCalibration } from './pages/new_calibration.js';
+import { calibrationPage } from './pages/calibration.js';
 import { CrackViewer } from './views/crack_viewer.js';
 import * as live from './live.js';
 
@@ -15,6 +17,8 @@ const routes = [
   [/^#\/studies\/new\/?$/, newStudy, 'New study'],
   [/^#\/jobs\/(\d+)\/?$/, jobPage, 'Job'],
   [/^#\/studies\/(\d+)\/?$/, studyPage, 'Study'],
+  [/^#\/calibrations\/new\/?$/, newCalibration, 'New calibration'],
+  [/^#\/calibrations\/(\d+)\/?$/, calibrationPage, 'Calibration'],
 ];
 
 let cleanup = null;

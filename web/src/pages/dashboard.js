@@ -1,5 +1,5 @@
-// Dashboard: every job and study with status and live progress (Server-Sent Events, with
-// a slow refresh behind them), filters, and cancel.
+// Dashboard: every job, study and calibration with status and live progress (Server-Sent
+// Events, with a slow refresh behind them), filters, and cancel.
 import { api } from '../api.js';
 import { h, clear, note, progressBar, setProgress, statusBadge } from '../dom.js';
 import { num, time } from '../format.js';
@@ -14,6 +14,8 @@ export function dashboard(root) {
   const studyBody = h('tbody');
   const jobNote = h('div');
   const studyNote = h('div');
+  const calibrationBody = h('tbody');
+  const calibrationNote = h('div');
   const rowsById = new Map();
   let loaded = false;
 
@@ -30,7 +32,8 @@ export function dashboard(root) {
     h('h1', { tabindex: '-1' }, 'Dashboard'),
     h('p', { class: 'actions' },
       h('a', { class: 'button primary', href: '#/jobs/new' }, 'New job'),
-      h('a', { class: 'button', href: '#/studies/new' }, 'New study')),
+      h('a', { class: 'button', href: '#/studies/new' }, 'New study'),
+      h('a', { class: 'button', href: '#/calibrations/new' }, 'New calibration')),
     h('section', { class: 'panel', 'aria-labelledby': 'studies-h' },
       h('h2', { id: 'studies-h' }, 'Studies'),
       studyNote,
@@ -38,6 +41,13 @@ export function dashboard(root) {
         h('caption', { class: 'visually-hidden' }, 'Parameter studies'),
         h('thead', null, h('tr', null, ['Study', 'Status', 'Jobs', 'Progress', 'Swept', 'Created', ''].map((t) => h('th', { scope: 'col' }, t)))),
         studyBody)),
+    h('section', { class: 'panel', 'aria-labelledby': 'calibrations-h' },
+      h('h2', { id: 'calibrations-h' }, 'Calibrations'),
+      calibrationNote,
+      h('table', { class: 'data', id: 'calibrations-table' },
+        h('caption', { class: 'visually-hidden' }, 'Calibrations'),
+        h('thead', null, h('tr', null, ['Calibration', 'Status', 'Iteration', 'Free', 'Targets', 'Created'].map((t) => h('th', { scope: 'col' }, t)))),
+        calibrationBody)),
     h('section', { class: 'panel', 'aria-labelledby': 'jobs-h' },
       h('h2', { id: 'jobs-h' }, 'Jobs'),
       h('div', { class: 'filters', role: 'group', 'aria-label': 'Filter jobs' },
@@ -116,6 +126,17 @@ export function dashboard(root) {
     clear(studyNote, list.length ? null : note('No studies yet. Start one with “New study”.', 'empty'));
   }
 
+  function renderCalibrations(list) {
+    clear(calibrationBody, [...list].sort((a, b) => Number(b.id) - Number(a.id)).map((c) => h('tr', { 'data-calibration': c.id },
+      h('td', null, h('a', { href: `#/calibrations/${c.id}` }, `#${c.id}`)),
+      h('td', null, statusBadge(c.status), c.stop_reason ? ` ${c.stop_reason}` : ''),
+      h('td', { class: 'num' }, `${c.progress.iteration} / ${c.max_iterations}`),
+      h('td', null, c.free.join(', ')),
+      h('td', null, Object.entries(c.targets).map(([k, v]) => `${k} ${v}`).join('; ')),
+      h('td', null, time(c.created_at)))));
+    clear(calibrationNote, list.length ? null : note('No calibrations yet. Start one with “New calibration”.', 'empty'));
+  }
+
   async function cancelJob(id, btn) {
     btn.disabled = true;
     try { await api.cancelJob(id); await refreshJob(id); } catch (e) { clear(jobNote, note(`Cancel failed: ${e.message}`, 'error')); btn.disabled = false; }
@@ -133,7 +154,9 @@ export function dashboard(root) {
 
   async function load() {
     try {
-      const [jobs, studies] = await Promise.all([api.jobs(), api.studies().catch(() => [])]);
+      const [jobs, studies, calibrations] = await Promise.all([api.jobs(), api.studies().catch(() => []),
+        api.calibrations().catch(() => [])]);
+      renderCalibrations(calibrations);
       // Rebuild the tables only when a job or study appeared or changed state; otherwise
       // patch the numbers in place, so focus and scroll stay where the reader left them.
       const sig = (m) => [...m.values()].map((x) => `${x.id}:${x.status}`).join(',');
