@@ -112,6 +112,8 @@ TEST_F(Dispatch, HealthMetricsOpenApiParameters) {
   EXPECT_EQ(fields[1]["unit"], "mm");
   EXPECT_EQ(fields[1]["default"], 50.0);
   EXPECT_EQ(p.json_body()["limits"]["max_particles_per_job"], kMaxParticlesPerJob);
+  EXPECT_EQ(p.json_body()["calibration"]["free"][0], "contact_modulus_gpa");
+  EXPECT_EQ(p.json_body()["calibration"]["targets"][3]["kind"], "permeability");
 }
 
 TEST_F(Dispatch, SubmitGetListAndResults) {
