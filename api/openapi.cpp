@@ -178,7 +178,7 @@ json openapi_document() {
        {{"id", {{"type", "integer"}}},
         {"status", {{"type", "string"}, {"enum", {"running", "succeeded", "failed", "cancelled"}}}},
         {"stop_reason", {{"type", "string"}, {"nullable", true},
-                         {"enum", {"converged", "iteration_limit", "unreachable", "jobs_failed", "cancelled"}}}},
+                         {"enum", {"converged", "iteration_limit", "unreachable", "jobs_failed", "invalid_request", "cancelled"}}}},
         {"message", nullable_str},
         {"parameters", {{"type", "object"}, {"description", "calibrated values of the free parameters "
                                                             "(the best iteration; the current guess before one is measured)"}}},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "jobs/calibration.hpp"
@@ -90,7 +91,17 @@ void CalibrationService::run() {
 void CalibrationService::advance_all() {
   for (const auto& record : jobs_.store().running_calibrations()) {
     if (stopping_) return;
-    advance(record);
+    try {
+      advance(record);
+    } catch (const InputError& e) {
+      // A stored request this version no longer accepts, or a guess it refuses: it would
+      // fail the same way on every pass.
+      std::lock_guard lock(mutex_);
+      finish(record.id, JobStatus::failed, "invalid_request", e.what(), record.state);
+    } catch (const nlohmann::json::exception& e) {
+      std::lock_guard lock(mutex_);
+      finish(record.id, JobStatus::failed, "invalid_request", std::string("unreadable state: ") + e.what(), record.state);
+    }
   }
 }
 
@@ -317,8 +328,11 @@ json CalibrationService::view(const CalibrationRecord& r) {
     done += c.succeeded + c.failed + c.cancelled;
     total += c.total();
   }
-  const std::int64_t expected =
-      static_cast<std::int64_t>(request["seeds"].size() * parse_calibration_request(request).kinds().size());
+  // From the stored targets as they are: a view never refuses (the request may predate this version).
+  std::set<JobKind> kinds;
+  for (const auto& t : calibration_targets())
+    if (request.value("targets", json::object()).contains(std::string(t.name))) kinds.insert(t.kind);
+  const std::int64_t expected = static_cast<std::int64_t>(request.value("seeds", json::array()).size() * kinds.size());
   total = std::max(total, expected);
   json scatter = nullptr;
   if (has_best) {

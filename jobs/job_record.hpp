@@ -66,7 +66,7 @@ struct CalibrationRecord {
   JobStatus status = JobStatus::running;  // running, succeeded, failed, cancelled
   nlohmann::json request;         // CalibrationRequest::to_json()
   nlohmann::json state;
-  std::string stop_reason;        // converged, iteration_limit, unreachable, jobs_failed, cancelled
+  std::string stop_reason;        // converged, iteration_limit, unreachable, jobs_failed, invalid_request, cancelled
   std::string message;
   std::string created_at, finished_at;
 };

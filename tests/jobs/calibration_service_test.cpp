@@ -203,6 +203,22 @@ TEST_F(Calibrations, CancelStopsItsJobsAndEventsFollowIt) {
   for (const auto& e : got) EXPECT_EQ(e.calibration_id, id);
 }
 
+TEST_F(Calibrations, AStoredRequestNoLongerValidStopsInsteadOfRetrying) {
+  open(model_runner(Model{}));
+  // As an older version might have stored it: a free parameter this one does not know.
+  json iteration = {{"index", 0}, {"from", nullptr}, {"parameters", {{"bonding_stress_mpa", 1.0}}},
+                    {"studies", json::object()}, {"status", "running"}, {"targets", json::object()},
+                    {"max_error", nullptr}};
+  const auto id = service_->store().insert_calibration(
+      {{"base", kTiny}, {"free", {"bonding_stress_mpa"}}, {"targets", {{"elastic_modulus_gpa", 16.0}}},
+       {"seeds", {1}}, {"tolerance", 0.02}, {"max_iterations", 12}},
+      {{"iterations", json::array({iteration})}, {"jacobian", {{1.0}}}, {"best", nullptr}});
+  const json c = wait_stopped(id);
+  EXPECT_EQ(c["status"], "failed");
+  EXPECT_EQ(c["stop_reason"], "invalid_request");
+  EXPECT_NE(c["message"].get<std::string>().find("bonding_stress_mpa"), std::string::npos) << c["message"];
+}
+
 TEST_F(Calibrations, AtMostAFewRunAtOnce) {
   open(model_runner(Model{}, 500, 10));
   const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
