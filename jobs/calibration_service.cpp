@@ -69,22 +69,33 @@ void CalibrationService::start() {
 
 void CalibrationService::stop() {
   stopping_ = true;
+  wake();
   if (thread_.joinable()) thread_.join();
 }
 
+void CalibrationService::wake() {
+  {
+    std::lock_guard lock(wake_mutex_);
+    woken_ = true;
+  }
+  wake_cv_.notify_one();
+}
+
 void CalibrationService::run() {
-  // Every job event may finish an iteration; the timeout also covers events dropped by a
-  // full queue and iterations waiting for room in the job queue.
-  auto events = jobs_.events().subscribe(std::nullopt, std::nullopt);
+  // The timeout covers what no job's end announces: an iteration waiting for room in the
+  // queue, a study cancelled by hand, a restart.
   while (!stopping_) {
-    events->wait(std::chrono::milliseconds(500));
-    events->drain();
+    {
+      std::unique_lock lock(wake_mutex_);
+      wake_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] { return woken_ || stopping_.load(); });
+      woken_ = false;
+    }
+    if (stopping_) return;
     try {
       advance_all();
     } catch (const std::exception&) {
       // A store error now (disk full, locked) is retried on the next pass.
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
 }
 

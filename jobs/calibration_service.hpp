@@ -14,6 +14,7 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -50,6 +51,8 @@ class CalibrationService {
 
   // One pass over the running calibrations (the thread calls it; tests may too).
   void advance_all();
+  // A job has finished: look at the calibrations now rather than at the next tick.
+  void wake();
 
  private:
   void run();
@@ -64,6 +67,9 @@ class CalibrationService {
   std::mutex mutex_;  // one calibration changes at a time (the thread, submit and cancel)
   std::map<std::int64_t, std::string> published_;  // last progress published, per calibration
   std::atomic<bool> stopping_{false};
+  std::mutex wake_mutex_;
+  std::condition_variable wake_cv_;
+  bool woken_ = false;
   std::thread thread_;
 };
 

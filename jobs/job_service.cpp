@@ -254,6 +254,7 @@ void JobService::finished(std::int64_t id) {
     live_.erase(id);
   }
   publish_status(id);
+  calibrations_->wake();  // it may have been the last job of an iteration
 }
 
 void JobService::on_success(std::int64_t id, const nlohmann::json& summary) {
