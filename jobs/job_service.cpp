@@ -5,6 +5,7 @@
 
 #include <sys/statvfs.h>
 
+#include "jobs/calibration_service.hpp"
 #include "jobs/study.hpp"
 #include "solver/simulation.hpp"
 
@@ -26,6 +27,7 @@ JobService::JobService(ServiceOptions options, std::unique_ptr<Executor> executo
   lock_ = std::make_unique<DataFolderLock>(options_.data_dir);
   fs::create_directories(fs::path(options_.data_dir) / "results");
   store_ = std::make_unique<JobStore>((fs::path(options_.data_dir) / "porodem.db").string());
+  calibrations_ = std::make_unique<CalibrationService>(*this);
 }
 
 JobService::~JobService() { stop(); }
@@ -67,6 +69,7 @@ void JobService::start() {
     watch_stop_ = false;
   }
   watcher_ = std::thread([this] { watch(); });
+  calibrations_->start();
 }
 
 void JobService::stop() {
@@ -78,6 +81,7 @@ void JobService::stop() {
   }
   watch_wake_.notify_all();
   if (watcher_.joinable()) watcher_.join();
+  calibrations_->stop();
   executor_->stop();
 }
 
@@ -419,6 +423,7 @@ void JobService::finished(std::int64_t id) {
     live_.erase(id);
   }
   publish_status(id);
+  calibrations_->wake();  // it may have been the last job of an iteration
 }
 
 void JobService::on_success(std::int64_t id, const nlohmann::json& summary) {

@@ -83,6 +83,20 @@ ALTER TABLE jobs ADD COLUMN time_limit_s REAL;
 ALTER TABLE jobs ADD COLUMN error_code TEXT;
 ALTER TABLE jobs ADD COLUMN solver_id TEXT NOT NULL DEFAULT '';
 )sql"},
+      {4, "calibrations",
+       R"sql(
+CREATE TABLE calibrations (
+  id          INTEGER PRIMARY KEY AUTOINCREMENT,
+  status      TEXT NOT NULL CHECK (status IN ('running', 'succeeded', 'failed', 'cancelled')),
+  request     TEXT NOT NULL,
+  state       TEXT NOT NULL,
+  stop_reason TEXT,
+  message     TEXT,
+  created_at  TEXT NOT NULL,
+  finished_at TEXT
+);
+CREATE INDEX calibrations_by_status ON calibrations(status, id);
+)sql"},
   };
   return migrations;
 }
