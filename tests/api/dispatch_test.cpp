@@ -575,6 +575,8 @@ TEST_F(Dispatch, LowFreeSpaceRefusesNewJobsWith507AndShowsInHealthAndMetrics) {
     EXPECT_NE(m.find(std::string("\n") + name), std::string::npos) << name;
   // Reading goes on.
   EXPECT_EQ(call("GET", "/api/v1/jobs").status, 200);
+}
+
 TEST_F(Dispatch, CalibrationsRoutesRefusalsAndEvents) {
   // The fake solver's E is 30 GPa whatever the parameters: a target of 30 is met at once.
   const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
