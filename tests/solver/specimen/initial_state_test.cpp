@@ -223,6 +223,18 @@ TEST(InitialState, BondingStressNeedsTheResidualState) {
   }
 }
 
+TEST(InitialState, SaturatedRunOnAResidualSpecimenEndsAndConservesWater) {
+  // The pore network is built on the relaxed positions, its S2S channels narrowed by the
+  // residual contact forces (B1): the coupled run must go through as on a stress-free one.
+  Parameters p = small(15.7);
+  p.saturation = 1.0;
+  test::MemorySink sink;
+  const Summary s = run_tension_test(p, nullptr, sink, {});
+  EXPECT_GT(s.tensile_strength, 0.5e6);
+  EXPECT_LT(std::fabs(s.water_mass_drift_rel), 1e-12);
+  EXPECT_GT(s.extra.at("initial_relaxation_steps").get<std::int64_t>(), 0);
+}
+
 TEST(Notch, SizeInParticles) {
   for (int n : {1, 3, 6}) {
     Parameters p = small(0);
