@@ -84,6 +84,9 @@ const std::vector<FreeParameter>& free_parameters() {
       {"contact_tensile_strength_mpa", {0.0, 1.0, 1.0, 0.0}, ""},
       {"cohesion_mpa", {0.0, 0.3, 0.3, 0.0}, ""},
       {"aperture_h0_m", {0.0, 0.0, 0.0, 3.0}, "aperture_h_inf_m"},
+      // The residual field's bonding stress (base needs initial_state "residual"); slopes
+      // measured between 10 and 15 MPa on seeds 111-115 (docs/VALIDATION.md).
+      {"bonding_stress_mpa", {0.0, -0.25, -0.1, -0.9}, ""},
   };
   return params;
 }

@@ -71,6 +71,19 @@ TEST(Calibration, RefusalsNameTheField) {
   EXPECT_EQ(refusal(with("max_iterations", kMaxCalibrationIterations + 1)), "out_of_range:max_iterations");
 }
 
+TEST(Calibration, TheBondingStressIsAFreeParameterOfAResidualBase) {
+  json body = kValid;
+  body["free"] = {"bonding_stress_mpa"};
+  body["targets"] = {{"tensile_strength_mpa", 2.7}, {"permeability_m2", 4e-16}};
+  body["base"] = {{"width_mm", 8}, {"height_mm", 8}, {"initial_state", "residual"},
+                  {"bonding_stress_mpa", 10}};
+  EXPECT_EQ(refusal(body), "accepted");
+  body["base"]["bonding_stress_mpa"] = 0;
+  EXPECT_EQ(refusal(body), "invalid_value:base.bonding_stress_mpa") << "log space needs a start above 0";
+  body["base"] = {{"width_mm", 8}, {"height_mm", 8}, {"bonding_stress_mpa", 10}};
+  EXPECT_NE(refusal(body), "accepted") << "a bonding stress needs the residual state";
+}
+
 TEST(Calibration, EveryFreeParameterIsAFieldWithASlopePerTarget) {
   for (const auto& f : free_parameters()) {
     EXPECT_NE(find_field(f.name), nullptr) << f.name;
