@@ -1,9 +1,11 @@
 #include "cli/parameter_flags.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <sstream>
+#include <vector>
 
 namespace porodem::cli {
 
@@ -83,26 +85,30 @@ ParsedFlags parse_flags(const std::vector<std::string>& args,
 std::string parameter_help() {
   std::ostringstream s;
   const Parameters defaults;
-  std::string_view group;
-  for (const auto& f : parameter_fields()) {
-    if (f.group != group) {
-      group = f.group;
-      s << "\n  " << group << ":\n";
+  // Each group once, in the order the field table first names it (threads sits after the
+  // output fields in the table but belongs to loading).
+  std::vector<std::string_view> groups;
+  for (const auto& f : parameter_fields())
+    if (std::find(groups.begin(), groups.end(), f.group) == groups.end()) groups.push_back(f.group);
+  for (const auto group : groups) {
+    s << "\n  " << group << ":\n";
+    for (const auto& f : parameter_fields()) {
+      if (f.group != group) continue;
+      std::ostringstream def;
+      if (f.nullable && field_value(defaults, f).is_null()) def << "null (" << f.unset << ")";
+      else std::visit([&](auto m) { def << defaults.*m; }, f.member);
+      std::ostringstream range;
+      if (!f.choices.empty()) {
+        for (std::size_t i = 0; i < f.choices.size(); ++i) range << (i ? "|" : "") << f.choices[i];
+      } else {
+        range << "[" << f.min << ", " << f.max << "]" << (f.nullable ? " or null" : "");
+      }
+      std::string unit = (f.unit.empty() || f.unit == "-") ? "" : " " + std::string(f.unit);
+      s << "    --" << f.name << " VALUE" << std::string(f.name.size() < 30 ? 30 - f.name.size() : 1, ' ')
+        << f.description << "\n"
+        << std::string(42, ' ') << "default " << def.str() << unit << ", range " << range.str()
+        << "\n";
     }
-    std::ostringstream def;
-    if (f.nullable && field_value(defaults, f).is_null()) def << "null (" << f.unset << ")";
-    else std::visit([&](auto m) { def << defaults.*m; }, f.member);
-    std::ostringstream range;
-    if (!f.choices.empty()) {
-      for (std::size_t i = 0; i < f.choices.size(); ++i) range << (i ? "|" : "") << f.choices[i];
-    } else {
-      range << "[" << f.min << ", " << f.max << "]" << (f.nullable ? " or null" : "");
-    }
-    std::string unit = (f.unit.empty() || f.unit == "-") ? "" : " " + std::string(f.unit);
-    s << "    --" << f.name << " VALUE" << std::string(f.name.size() < 30 ? 30 - f.name.size() : 1, ' ')
-      << f.description << "\n"
-      << std::string(42, ' ') << "default " << def.str() << unit << ", range " << range.str()
-      << "\n";
   }
   return s.str();
 }

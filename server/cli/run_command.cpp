@@ -28,8 +28,9 @@ extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 const char* kRunUsage = R"(usage: porodem run [--params FILE.json] [--FIELD VALUE ...] --out FILE.h5
                    [--specimen FILE.csv] [--json]
 
-Uniaxial tension test (dry). Writes FILE.h5 (atomically: FILE.h5.part until complete) and
-FILE.xdmf beside it for ParaView. A progress line goes to stderr.
+Uniaxial tension test, dry or wet (saturation > 0 couples the pore fluid). Writes FILE.h5
+(atomically: FILE.h5.part until complete) and FILE.xdmf beside it for ParaView. A progress
+line goes to stderr.
   --out FILE.h5        result file (required)
   --specimen FILE.csv  run this packing (header x,y,r,weak,role, metres) instead of
                        generating one; width_mm/height_mm give its box
