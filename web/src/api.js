@@ -47,7 +47,6 @@ export const api = {
   createJob: async (params) => adapt.job(await request('POST', '/jobs', params)),
   cancelJob: (id) => request('DELETE', `/jobs/${id}`),
   curve: async (id) => adapt.curve(await request('GET', `/jobs/${id}/curve`)),
-  breaks: async (id) => adapt.breaks(await request('GET', `/jobs/${id}/breaks`)),
   snapshots: async (id) => adapt.snapshotList(await request('GET', `/jobs/${id}/snapshots`)),
   snapshot: async (id, name) =>
     adapt.snapshot(await request('GET', `/jobs/${id}/snapshots/${encodeURIComponent(name)}`)),

@@ -9,8 +9,6 @@ const listeners = new Set();
 let source = null;
 let retry = 1000;
 let connected = false;
-const EVENT_NAMES = ['job', 'progress', 'status', 'job_progress', 'job_status', 'job_update',
-  'study', 'study_progress', 'study_status', 'study_update'];
 
 function dispatch(name, text) {
   const ev = adapt.event(name, text);
@@ -22,8 +20,7 @@ function open() {
   if (source || typeof EventSource === 'undefined') return;
   source = new EventSource(`${BASE}/events`);
   source.onopen = () => { connected = true; retry = 1000; setIndicator(true); };
-  source.onmessage = (e) => dispatch('message', e.data);
-  for (const n of EVENT_NAMES) source.addEventListener(n, (e) => dispatch(n, e.data));
+  for (const n of adapt.EVENT_NAMES) source.addEventListener(n, (e) => dispatch(n, e.data));
   source.onerror = () => {
     connected = false;
     setIndicator(false);

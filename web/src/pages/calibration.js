@@ -140,7 +140,7 @@ export function calibrationPage(root, id) {
   let timer = null;
   const reload = () => { if (!timer) timer = setTimeout(() => { timer = null; load(); }, 500); };
   const off = live.subscribe((ev) => {
-    if (ev.type === 'job' && ev.data.status && ev.data.status !== 'running') reload();
+    if ((ev.type === 'calibration' && String(ev.id) === String(id)) || (ev.type === 'job' && ev.data.status && ev.data.status !== 'running')) reload();
   });
   const poll = setInterval(() => { if (st.cal && st.cal.status === 'running') load(); }, 2000);
   load();

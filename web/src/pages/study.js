@@ -237,8 +237,8 @@ export function studyPage(root, id) {
   let timer = null;
   const reload = () => { if (!timer) timer = setTimeout(() => { timer = null; load(); }, 800); };
   const off = live.subscribe((ev) => {
-    if (ev.type === 'study' && String(ev.id) === String(id)) reload();
-    else if (ev.type === 'job' && String(ev.data.study_id) === String(id) && ev.data.status && ev.data.status !== 'running') reload();
+    // The service sends no study events: a job of this study that changed status is the news.
+    if (ev.type === 'job' && String(ev.data.study_id) === String(id) && ev.data.status && ev.data.status !== 'running') reload();
   });
   const poll = setInterval(() => { if (st.study && ACTIVE.has(st.study.status)) load(); }, 3000);
   load();

@@ -23,12 +23,9 @@ export class ForceView extends SpecimenCanvas {
     for (let k = 0; k < n; k++) {
       const f = net.normal[k] * this.sign;
       if (!(f > 0)) continue;
-      let xa, ya, xb, yb;
-      if (net.xa) { xa = net.xa[k]; ya = net.ya[k]; xb = net.xb[k]; yb = net.yb[k]; } else if (pos && net.a) {
-        const a = net.a[k], b = net.b[k];
-        xa = pos.x[a]; ya = pos.y[a]; xb = pos.x[b]; yb = pos.y[b];
-      } else continue;
-      lines.push([xa, ya, xb, yb, f]);
+      if (!pos) continue;
+      const a = net.a[k], b = net.b[k];
+      lines.push([pos.x[a], pos.y[a], pos.x[b], pos.y[b], f]);
       if (f > maxF) maxF = f;
     }
     this.lines = lines;
