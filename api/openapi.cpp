@@ -2,6 +2,7 @@
 // the field table (parameters_schema()), so the document cannot drift from validation.
 #include "api/api.hpp"
 #include "jobs/calibration.hpp"
+#include "jobs/result_layout.hpp"
 #include "solver/simulation.hpp"
 
 namespace porodem::api {
@@ -82,7 +83,8 @@ json openapi_document() {
       {"type", "object"},
       {"properties", {{"fraction", {{"type", "number"}}}, {"strain_percent", {{"type", "number"}}},
                       {"stress_mpa", {{"type", "number"}}}, {"steps", {{"type", "integer"}}},
-                      {"steps_per_s", {{"type", "number"}}}, {"eta_s", {{"type", "number"}}}}}};
+                      {"steps_per_s", {{"type", "number"}}}, {"eta_s", {{"type", "number"}}}}},
+      {"required", {"fraction", "strain_percent", "stress_mpa", "steps", "steps_per_s", "eta_s"}}};
   const json nullable_int = {{"type", "integer"}, {"nullable", true}};
   const json nullable_str = {{"type", "string"}, {"nullable", true}};
   schemas["Job"] = {
@@ -104,12 +106,27 @@ json openapi_document() {
         {"code_version", {{"type", "string"}}},
         {"seed", {{"type", "integer"}}},
         {"reused_from", nullable_int},
-        {"attempts", {{"type", "integer"}}}}}};
+        {"attempts", {{"type", "integer"}}},
+        {"stalled", {{"type", "boolean"}, {"description", "running, but no progress for the stall time"}}}}},
+      {"required", {"id", "kind", "status", "progress", "params", "summary", "error", "created_at",
+                    "started_at", "finished_at", "study_id", "reused_from", "stalled"}}};
   schemas["JobList"] = {{"type", "object"},
                         {"properties", {{"jobs", {{"type", "array"}, {"items", ref("Job")}}},
                                         {"total", {{"type", "integer"}}},
                                         {"limit", {{"type", "integer"}}},
-                                        {"offset", {{"type", "integer"}}}}}};
+                                        {"offset", {{"type", "integer"}}}}},
+                        {"required", {"jobs", "total", "limit", "offset"}}};
+  // The data of the events "status" and "progress" of /events (a "progress" event carries
+  // only id, study_id, status, stalled and progress).
+  schemas["JobEvent"] = {
+      {"type", "object"},
+      {"required", {"id", "study_id", "status", "progress"}},
+      {"properties", {{"id", {{"type", "integer"}}}, {"study_id", nullable_int},
+                      {"status", {{"type", "string"},
+                                  {"enum", {"queued", "running", "succeeded", "failed", "cancelled"}}}},
+                      {"progress", ref("Progress")}, {"stalled", {{"type", "boolean"}}},
+                      {"error", nullable_str}, {"summary", {{"type", "object"}, {"nullable", true}}},
+                      {"reused_from", nullable_int}}}};
   schemas["StudyRequest"] = {
       {"type", "object"},
       {"required", {"sweep"}},
@@ -135,8 +152,16 @@ json openapi_document() {
         {"job_count", {{"type", "integer"}}},
         {"counts", any_object},
         {"job_ids", {{"type", "array"}, {"items", {{"type", "integer"}}}}},
-        {"progress", any_object},
-        {"created_at", {{"type", "string"}}}}}};
+        {"progress", {{"type", "object"}, {"required", {"fraction"}},
+                      {"properties", {{"fraction", {{"type", "number"}}}}}}},
+        {"created_at", {{"type", "string"}}}}},
+      {"required", {"id", "kind", "status", "base", "sweep", "job_count", "counts", "progress", "created_at"}}};
+  schemas["StudyList"] = {{"type", "object"},
+                          {"required", {"studies", "total", "limit", "offset"}},
+                          {"properties", {{"studies", {{"type", "array"}, {"items", ref("Study")}}},
+                                          {"total", {{"type", "integer"}}},
+                                          {"limit", {{"type", "integer"}}},
+                                          {"offset", {{"type", "integer"}}}}}};
   schemas["StudySummary"] = {
       {"type", "object"},
       {"properties",
@@ -147,7 +172,82 @@ json openapi_document() {
                                     "tensile_strength_mpa, strain_at_peak_percent, elastic_modulus_gpa"}}},
         {"series", {{"type", "array"},
                     {"description", "f_t against saturation per strain rate (and other axes): "
-                                    "the paper's Fig. 10"}}}}}};
+                                    "the paper's Fig. 10"}}},
+        {"counts", any_object},
+        {"spread", {{"type", "string"}}}}},
+      {"required", {"axes", "jobs", "counts", "groups", "series"}}};
+  // The result routes: columns of numbers in SI units (m, Pa, strain as a fraction).
+  const json numbers{{"type", "array"}, {"items", {{"type", "number"}}}};
+  const json integers{{"type", "array"}, {"items", {{"type", "integer"}}}};
+  auto columns = [](std::initializer_list<std::pair<const char*, json>> cols) {
+    json props = json::object(), required = json::array();
+    for (const auto& [name, schema] : cols) {
+      props[name] = schema;
+      required.push_back(name);
+    }
+    return json{{"type", "object"}, {"required", required}, {"properties", props}};
+  };
+  json curve_data = columns({});
+  for (const auto& c : result_layout::curve_columns()) {
+    curve_data["properties"][c.name] = std::string_view(c.name).starts_with("broken_") ? integers : numbers;
+    curve_data["required"].push_back(c.name);
+  }
+  schemas["Curve"] = {{"type", "object"},
+                      {"required", {"columns", "units", "count", "data"}},
+                      {"properties", {{"columns", {{"type", "array"}, {"items", {{"type", "string"}}}}},
+                                      {"units", {{"type", "array"}, {"items", {{"type", "string"}}}}},
+                                      {"count", {{"type", "integer"}}},
+                                      {"data", curve_data}}}};
+  const json snapshot_meta = {{"name", {{"type", "string"}}}, {"label", {{"type", "string"}}},
+                              {"time", {{"type", "number"}}}, {"strain", {{"type", "number"}}},
+                              {"stress", {{"type", "number"}}}};
+  json list_item = {{"type", "object"}, {"required", {"name", "label", "time", "strain", "stress", "particles", "fluid"}},
+                    {"properties", snapshot_meta}};
+  list_item["properties"]["particles"] = {{"type", "integer"}, {"description", "particle count"}};
+  list_item["properties"]["fluid"] = {{"type", "boolean"}, {"description", "holds the pore fluid"}};
+  schemas["SnapshotList"] = {{"type", "object"},
+                             {"required", {"job_id", "snapshots"}},
+                             {"properties", {{"job_id", {{"type", "integer"}}},
+                                             {"snapshots", {{"type", "array"}, {"items", list_item}}}}}};
+  json snapshot = {{"type", "object"}, {"required", {"name", "label", "time", "strain", "stress", "particles", "bonds"}},
+                   {"properties", snapshot_meta}};
+  snapshot["properties"]["particles"] = columns({{"count", {{"type", "integer"}}}, {"x", numbers}, {"y", numbers},
+                                                 {"ux", numbers}, {"uy", numbers}, {"radius", numbers},
+                                                 {"role", integers}, {"weak", integers}});
+  snapshot["properties"]["bonds"] = columns({{"count", {{"type", "integer"}}}, {"a", integers}, {"b", integers},
+                                             {"intact", integers}});
+  snapshot["properties"]["fluid"] = columns(
+      {{"pores", columns({{"count", {{"type", "integer"}}}, {"a", integers}, {"b", integers}, {"c", integers},
+                          {"x", numbers}, {"y", numbers}, {"pressure", numbers}, {"liquid_fraction", numbers},
+                          {"vapour_fraction", numbers}, {"velocity_x", numbers}, {"velocity_y", numbers},
+                          {"volume", numbers}})},
+       {"channels", any_object}});
+  snapshot["properties"]["fluid"]["description"] = "wet runs only";
+  schemas["Snapshot"] = snapshot;
+  schemas["ForceNetwork"] = columns({{"time", {{"type", "number"}}}, {"strain", {{"type", "number"}}},
+                                     {"count", {{"type", "integer"}}}, {"particle_a", integers},
+                                     {"particle_b", integers}, {"normal_force", numbers},
+                                     {"shear_force", numbers}, {"bonded", integers}});
+  json field_row = {{"type", "object"}, {"required", {"name", "unit", "description", "group", "default", "type"}},
+                    {"properties", {{"name", {{"type", "string"}}}, {"unit", {{"type", "string"}}},
+                                    {"description", {{"type", "string"}}}, {"group", {{"type", "string"}}},
+                                    {"type", {{"type", "string"}, {"enum", {"number", "integer", "string"}}}},
+                                    {"min", {{"type", "number"}}}, {"max", {{"type", "number"}}},
+                                    {"choices", {{"type", "array"}, {"items", {{"type", "string"}}}}},
+                                    {"nullable", {{"type", "boolean"}}}, {"unset", {{"type", "string"}}}}}};
+  schemas["ParameterTable"] = {
+      {"type", "object"},
+      {"required", {"fields", "calibration", "limits"}},
+      {"properties",
+       {{"fields", {{"type", "array"}, {"items", field_row}}},
+        {"calibration", {{"type", "object"}, {"required", {"free", "targets", "limits"}},
+                         {"properties", {{"free", {{"type", "array"}, {"items", {{"type", "string"}}}}},
+                                         {"targets", {{"type", "array"}, {"items", columns({{"name", {{"type", "string"}}},
+                                                                                            {"unit", {{"type", "string"}}},
+                                                                                            {"label", {{"type", "string"}}},
+                                                                                            {"kind", {{"type", "string"}}}})}}},
+                                         {"limits", any_object}}}}},
+        {"limits", any_object}}}};
   json free_names = json::array(), target_props = json::object();
   for (const auto& f : free_parameters()) free_names.push_back(std::string(f.name));
   for (const auto& t : calibration_targets())
@@ -198,7 +298,17 @@ json openapi_document() {
         {"base", any_object}, {"free", {{"type", "array"}, {"items", {{"type", "string"}}}}},
         {"targets", any_object}, {"seeds", {{"type", "array"}, {"items", {{"type", "integer"}}}}},
         {"tolerance", {{"type", "number"}}}, {"max_iterations", {{"type", "integer"}}},
-        {"created_at", {{"type", "string"}}}, {"finished_at", nullable_str}}}};
+        {"created_at", {{"type", "string"}}}, {"finished_at", nullable_str}}},
+      {"required", {"id", "status", "stop_reason", "message", "base", "free", "targets", "seeds", "tolerance",
+                    "max_iterations", "parameters", "result_parameters", "best_iteration", "progress",
+                    "created_at", "finished_at"}}};
+  schemas["CalibrationList"] = {
+      {"type", "object"},
+      {"required", {"calibrations", "total", "limit", "offset"}},
+      {"properties", {{"calibrations", {{"type", "array"}, {"items", ref("Calibration")},
+                                        {"description", "each without its iterations"}}},
+                      {"total", {{"type", "integer"}}}, {"limit", {{"type", "integer"}}},
+                      {"offset", {{"type", "integer"}}}}}};
   schemas["Error"] = {
       {"type", "object"},
       {"properties",
@@ -238,7 +348,7 @@ json openapi_document() {
       "getJobCurve", "results",
       "Stress-strain curve (JSON columns, SI units; CSV with ?format=csv or Accept: text/csv)",
       {{"description", "OK"},
-       {"content", {{"application/json", {{"schema", any_object}}}, {"text/csv", {{"schema", {{"type", "string"}}}}}}}},
+       {"content", {{"application/json", {{"schema", ref("Curve")}}}, {"text/csv", {{"schema", {{"type", "string"}}}}}}}},
       {400, 404, 409}, json::array({id_param("job"), query("format", "string", "json (default) or csv")}));
   paths["/api/v1/jobs/{id}/breaks"]["get"] = get_op(
       "getJobBreaks", "results", "Bond breaks, optionally between two strains", ok_json(any_object),
@@ -247,15 +357,15 @@ json openapi_document() {
                    query("min_strain", "number", "lowest strain in PERCENT (0.01 = 1e-4)"),
                    query("max_strain", "number", "highest strain in PERCENT")}));
   paths["/api/v1/jobs/{id}/snapshots"]["get"] =
-      get_op("listJobSnapshots", "results", "Snapshot list", ok_json(any_object), {404, 409}, job_id);
+      get_op("listJobSnapshots", "results", "Snapshot list", ok_json(ref("SnapshotList")), {404, 409}, job_id);
   paths["/api/v1/jobs/{id}/snapshots/{name}"]["get"] = get_op(
-      "getJobSnapshot", "results", "One snapshot: particles, bonds, pore fluid", ok_json(any_object),
+      "getJobSnapshot", "results", "One snapshot: particles, bonds, pore fluid", ok_json(ref("Snapshot")),
       {404, 409},
       json::array({id_param("job"), {{"name", "name"}, {"in", "path"}, {"required", true},
                                      {"description", "snapshot name, as the list shows it"},
                                      {"schema", {{"type", "string"}}}}}));
   paths["/api/v1/jobs/{id}/force_network"]["get"] = get_op(
-      "getJobForceNetwork", "results", "Force network at the peak", ok_json(any_object), {404, 409}, job_id);
+      "getJobForceNetwork", "results", "Force network at the peak", ok_json(ref("ForceNetwork")), {404, 409}, job_id);
   paths["/api/v1/jobs/{id}/specimen"]["get"] =
       get_op("getJobSpecimen", "results", "The specimen at t = 0", ok_json(any_object), {404, 409}, job_id);
   paths["/api/v1/jobs/{id}/result.h5"]["get"] = get_op(
@@ -263,7 +373,7 @@ json openapi_document() {
       {{"description", "OK"}, {"content", {{"application/x-hdf5", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}},
       {404, 409}, job_id);
   paths["/api/v1/studies"]["get"] =
-      get_op("listStudies", "studies", "List studies", ok_json(any_object), {400},
+      get_op("listStudies", "studies", "List studies", ok_json(ref("StudyList")), {400},
              json::array({query("limit", "integer", "at most this many (default 100)"),
                           query("offset", "integer", "skip this many")}));
   {
@@ -294,7 +404,7 @@ json openapi_document() {
       {400, 404}, json::array({id_param("study"), query("format", "string", "json (default) or csv")}));
   paths["/api/v1/calibrations"]["get"] =
       get_op("listCalibrations", "calibrations", "List calibrations (without their iterations)",
-             ok_json(any_object), {400},
+             ok_json(ref("CalibrationList")), {400},
              json::array({query("limit", "integer", "at most this many (default 100)"),
                           query("offset", "integer", "skip this many")}));
   {
@@ -320,7 +430,7 @@ json openapi_document() {
   paths["/api/v1/calibrations/{id}"]["delete"]["parameters"] = calibration_id;
   paths["/api/v1/events"]["get"] = get_op(
       "followEvents", "service",
-      "Live events (Server-Sent Events: event status | progress | calibration, data: JSON)",
+      "Live events (Server-Sent Events: event status | progress, data: JobEvent; event calibration, data: Calibration)",
       {{"description", "an event stream"}, {"content", {{"text/event-stream", {{"schema", {{"type", "string"}}}}}}}},
       {400, 404},
       json::array({query("job", "integer", "only this job"), query("study", "integer", "only this study"),
@@ -329,7 +439,7 @@ json openapi_document() {
       get_op("getOpenApi", "service", "This document", ok_json(any_object), {});
   paths["/api/v1/parameters"]["get"] =
       get_op("getParameters", "service",
-             "The parameter table: units, defaults, ranges, groups; and the limits", ok_json(any_object), {});
+             "The parameter table: units, defaults, ranges, groups; and the limits", ok_json(ref("ParameterTable")), {});
   paths["/healthz"]["get"] = get_op("getHealth", "service", "Health", ok_json(any_object), {});
   paths["/metrics"]["get"] = get_op(
       "getMetrics", "service", "Prometheus metrics",
