@@ -90,9 +90,12 @@ function snapshotOf(job, index) {
   return out;
 }
 
-function jobJson(j) { return { ...j }; }
-function studyJson(s) {
-  const list = s.job_ids.map((id) => jobs.get(id));
+function jobJson(j) { return { ...j, stalled: false }; }
+// A job's status event, as jobs/job_service.cpp sends it.
+const statusEvent = (j) => ({ id: j.id, study_id: j.study_id, status: j.status, progress: j.progress, error: j.error, stalled: false, summary: j.summary, reused_from: j.reused_from });
+// A study; the list leaves out job_ids, as the service does (ids: the study's jobs then).
+function studyJson(s, ids = s.job_ids) {
+  const list = ids.map((id) => jobs.get(id));
   const counts = { queued: 0, running: 0, succeeded: 0, failed: 0, cancelled: 0 };
   for (const j of list) counts[j.status]++;
   const done = counts.succeeded + counts.failed + counts.cancelled;
@@ -122,14 +125,14 @@ function validate(params, prefix = '') {
 function submit(params, studyId = null) {
   const id = nextJob++;
   const full = { ...defaults, ...params };
-  const j = { id, kind: 'tension', status: 'queued', progress: { fraction: 0, strain_percent: 0, stress_mpa: 0, steps: 0, steps_per_s: 0, eta_s: 0 }, params: full, summary: null, error: null, created_at: now(), started_at: null, finished_at: null, study_id: studyId, seed: full.seed };
+  const j = { id, kind: 'tension', status: 'queued', progress: { fraction: 0, strain_percent: 0, stress_mpa: 0, steps: 0, steps_per_s: 0, eta_s: 0 }, params: full, summary: null, error: null, created_at: now(), started_at: null, finished_at: null, study_id: studyId, seed: full.seed, reused_from: null };
   jobs.set(id, j);
   let t = 0;
   const c = curveOf(full);
   const tick = setInterval(() => {
     if (j.status === 'cancelled') { clearInterval(tick); return; }
     t += 0.1;
-    if (j.status === 'queued') { j.status = 'running'; j.started_at = now(); send('status', { id, study_id: studyId, status: 'running', progress: j.progress, error: null }); }
+    if (j.status === 'queued') { j.status = 'running'; j.started_at = now(); send('status', statusEvent(j)); }
     const i = Math.min(c.strain.length - 1, Math.floor(t * c.strain.length));
     j.progress = { fraction: Math.min(1, t), strain_percent: c.strain[i] * 100, stress_mpa: c.stress[i] * 1e-6, steps: Math.round(t * 20000), steps_per_s: 20000, eta_s: Math.max(0, 1 - t) };
     if (t >= 1) {
@@ -140,10 +143,35 @@ function submit(params, studyId = null) {
         liquid_mass_drift_rel: full.saturation > 0 ? 2e-9 : 0, gas_mass_drift_rel: full.saturation > 0 ? -1e-8 : 0,
         water_mass_drift_rel: full.saturation > 0 ? 2e-9 : 0, cavitated_fraction_max: full.saturation > 0 ? 0.002 : 0,
         vapour_mass_max_rel: full.saturation > 0 ? 4e-7 : 0 };
-      send('status', { id, study_id: studyId, status: 'succeeded', progress: j.progress, error: null });
+      send('status', statusEvent(j));
     } else send('progress', { id, study_id: studyId, status: 'running', progress: j.progress });
   }, 300);
   return j;
+}
+
+// Calibrations: accepted and listed, never run (the calibration page shows one at its start).
+const CALIBRATION = {
+  free: ['contact_modulus_gpa', 'cohesion_mpa', 'contact_tensile_strength_mpa'],
+  targets: [{ name: 'elastic_modulus_gpa', unit: 'GPa', label: 'Elastic modulus E', kind: 'tension' },
+    { name: 'tensile_strength_mpa', unit: 'MPa', label: 'Tensile strength f_t', kind: 'tension' }],
+  limits: { max_seeds: 10, max_iterations: 20, default_iterations: 8, min_tolerance: 0.001, max_tolerance: 0.5, max_running: 2 },
+};
+const calibrations = new Map();
+function calibrationRoute(req, res, id, body) {
+  if (!id && req.method === 'POST') {
+    const b = JSON.parse(body || '{}');
+    const c = { id: calibrations.size + 1, status: 'running', stop_reason: null, message: null, base: b.base || {}, free: b.free,
+      targets: b.targets, seeds: b.seeds || [1], tolerance: b.tolerance ?? 0.02, max_iterations: b.max_iterations ?? 8,
+      parameters: {}, result_parameters: { ...(b.base || {}) }, best_iteration: null, seed_scatter: null, iterations: [],
+      progress: { iteration: 0, max_iterations: b.max_iterations ?? 8, jobs_done: 0, jobs_total: 0, fraction: 0 },
+      created_at: now(), finished_at: null };
+    calibrations.set(c.id, c);
+    return json(res, 201, c);
+  }
+  if (!id) return json(res, 200, { calibrations: [...calibrations.values()].reverse().map(({ iterations, ...c }) => c), total: calibrations.size, limit: 100, offset: 0 });
+  const c = calibrations.get(Number(id)); if (!c) return refuse(res, 404, 'calibration_not_found', `no calibration ${id}`);
+  if (req.method === 'DELETE') { c.status = 'cancelled'; c.stop_reason = 'cancelled'; c.finished_at = now(); }
+  return json(res, 200, c);
 }
 
 const TYPES = { '.html': 'text/html; charset=utf-8', '.js': 'text/javascript', '.css': 'text/css', '.map': 'application/json' };
@@ -160,7 +188,8 @@ http.createServer(async (req, res) => {
     try { const data = await readFile(file); res.writeHead(200, { 'Content-Type': TYPES[extname(file)] || 'application/octet-stream' }); return res.end(data); } catch { return refuse(res, 404, 'not_found', 'no file'); }
   }
   const [, , what, id, sub, name] = seg;
-  if (what === 'parameters') return json(res, 200, { fields });
+  if (what === 'parameters') return json(res, 200, { fields, calibration: CALIBRATION, limits: { max_particles_per_job: 200000, max_jobs_per_study: 1000, max_queue: 1000, max_body_bytes: 1048576 } });
+  if (what === 'calibrations') return calibrationRoute(req, res, id, body);
   if (what === 'events') {
     res.writeHead(200, { 'Content-Type': 'text/event-stream', 'Cache-Control': 'no-cache' });
     res.write('retry: 2000\n\n');
@@ -173,12 +202,12 @@ http.createServer(async (req, res) => {
       const bad = validate(p); if (bad) return refuse(res, ...bad);
       return json(res, 201, jobJson(submit(p)));
     }
-    return json(res, 200, { jobs: [...jobs.values()].reverse().map(jobJson), total: jobs.size });
+    return json(res, 200, { jobs: [...jobs.values()].reverse().map(jobJson), total: jobs.size, limit: 100, offset: 0 });
   }
   if (what === 'jobs') {
     const j = jobs.get(Number(id)); if (!j) return refuse(res, 404, 'job_not_found', `no job ${id}`);
     if (!sub) {
-      if (req.method === 'DELETE') { if (j.status === 'succeeded') return refuse(res, 409, 'already_finished', 'done'); j.status = 'cancelled'; j.error = 'cancelled by request'; send('status', { id: j.id, study_id: j.study_id, status: 'cancelled' }); }
+      if (req.method === 'DELETE') { if (j.status === 'succeeded') return refuse(res, 409, 'already_finished', 'done'); j.status = 'cancelled'; j.error = 'cancelled by request'; send('status', statusEvent(j)); }
       return json(res, 200, jobJson(j));
     }
     if (j.status !== 'succeeded') return refuse(res, 409, 'not_ready', `job ${id} is ${j.status}; results are served once it has succeeded`);
@@ -211,13 +240,14 @@ http.createServer(async (req, res) => {
       s.job_ids = combos.map((c) => submit({ ...(b.base || {}), ...c }, sid).id);
       return json(res, 201, studyJson(s));
     }
-    return json(res, 200, { studies: [...studies.values()].reverse().map(studyJson) });
+    return json(res, 200, { studies: [...studies.values()].reverse().map(({ job_ids, ...s }) => studyJson(s, job_ids)), total: studies.size, limit: 100, offset: 0 });
   }
   if (what === 'studies') {
     const s = studies.get(Number(id)); if (!s) return refuse(res, 404, 'study_not_found', `no study ${id}`);
     if (!sub) return json(res, 200, studyJson(s));
     const axes = Object.keys(s.sweep);
-    return json(res, 200, { study_id: s.id, axes, jobs: s.job_ids.map((jid) => { const j = jobs.get(jid); const row = { job_id: jid, status: j.status }; for (const a of axes) row[a] = j.params[a]; for (const f of ['tensile_strength_mpa', 'strain_at_peak_percent', 'elastic_modulus_gpa']) row[f] = j.summary ? j.summary[f] : null; return row; }), groups: [], series: [], spread: 'sample standard deviation over the seeds (n - 1); 0 for one job' });
+    const { counts } = studyJson(s);
+    return json(res, 200, { study_id: s.id, axes, counts, jobs: s.job_ids.map((jid) => { const j = jobs.get(jid); const row = { job_id: jid, status: j.status }; for (const a of axes) row[a] = j.params[a]; for (const f of ['tensile_strength_mpa', 'strain_at_peak_percent', 'elastic_modulus_gpa']) row[f] = j.summary ? j.summary[f] : null; return row; }), groups: [], series: [], spread: 'sample standard deviation over the seeds (n - 1); 0 for one job' });
   }
   refuse(res, 404, 'not_found', `no route ${url.pathname}`);
 }).listen(port, '127.0.0.1', () => console.log(`mock PoroDEM on http://127.0.0.1:${port}`));

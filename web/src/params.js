@@ -18,7 +18,7 @@ const GROUP_TITLES = {
 };
 const OPEN_GROUPS = new Set(['specimen', 'loading', 'fluid']);
 
-function rangeText(f) {
+export function rangeText(f) {
   if (f.choices) return `one of ${f.choices.join(', ')}`;
   if (f.min === undefined || f.max === undefined) return '';
   return `${num(f.min, 4)} – ${num(f.max, 4)}${f.unit ? ' ' + unitText(f.unit) : ''}`;
@@ -27,20 +27,27 @@ function rangeText(f) {
 // Builds the fields of `table` into fieldsets. idPrefix keeps ids unique when two forms
 // share a page. Returns {element, values(), fieldInput(name), showError(name, message),
 // clearErrors()}.
-function defaultText(f, unit) {
+export function defaultText(f, unit) {
   if (f.default === undefined) return '–';
   if (f.default === null) return f.unset ? `unset (${f.unset})` : 'unset';
   return `${String(f.default)}${unit ? ' ' + unit : ''}`;
 }
 
-export function parameterFields(table, idPrefix, { exclude = [], onInput } = {}) {
-  const inputs = new Map();
+// The fields by group: each group once, in the order the table first names it (a field
+// listed late, such as threads after the output fields, joins its group). [[group, fields]].
+export function fieldGroups(table, exclude = []) {
   const groups = new Map();
   for (const f of table) {
     if (exclude.includes(f.name)) continue;
     if (!groups.has(f.group)) groups.set(f.group, []);
     groups.get(f.group).push(f);
   }
+  return [...groups];
+}
+
+export function parameterFields(table, idPrefix, { exclude = [], onInput } = {}) {
+  const inputs = new Map();
+  const groups = fieldGroups(table, exclude);
   const sets = [];
   for (const [group, fields] of groups) {
     const rows = fields.map((f) => {

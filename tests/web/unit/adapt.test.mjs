@@ -1,0 +1,52 @@
+// adapt.js on the shapes the service sends (api/api.cpp, jobs/result_file.cpp).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import * as adapt from '../../../web/src/adapt.js';
+
+test('a curve in SI columns becomes %, MPa and summed breaks, in time order', () => {
+  const c = adapt.curve({ columns: [], units: [], count: 3, data: {
+    time: [0, 2, 1], strain: [0, 0.0002, 0.0001], stress: [0, 2e6, 1e6], broken_tension: [0, 3, 1], broken_shear: [0, 1, 0],
+    mean_pressure: [1e5, 1e5, 1e5], mean_fluid_speed: [0, 0, 0], max_fluid_speed: [0, 0, 0], mean_liquid_fraction: [1, 1, 1],
+    vapour_mass: [0, 0, 0], vapour_fraction: [0, 0, 0] } });
+  assert.deepEqual(c.strain_percent, [0, 0.01, 0.02]);
+  assert.deepEqual(c.stress_mpa, [0, 1, 2]);
+  assert.deepEqual(c.broken, [0, 1, 4]);
+  assert.ok(c.mean_pressure_mpa.every((p) => Math.abs(p - 0.1) < 1e-12));
+});
+
+test('a snapshot gives reference positions from current positions and displacements', () => {
+  const s = adapt.snapshot({ name: '002_peak', label: 'peak', time: 1, strain: 0.0002, stress: 2e6,
+    particles: { count: 2, x: [1, 2], y: [3, 4], ux: [0.5, 0], uy: [0, 1], radius: [0.1, 0.1], role: [1, 2], weak: [0, 1] },
+    bonds: { count: 1, a: [0], b: [1], intact: [0] } });
+  assert.deepEqual([...s.x0], [0.5, 2]);
+  assert.deepEqual([...s.y0], [3, 3]);
+  assert.equal(s.strain_percent, 0.02);
+  assert.equal(s.fluid, null);
+  assert.deepEqual([...s.intact], [0]);
+});
+
+test('the snapshot list is sorted by strain, in %', () => {
+  const list = adapt.snapshotList({ job_id: 1, snapshots: [
+    { name: '002_peak', label: 'peak', time: 2, strain: 0.0002, stress: 2e6, particles: 2, fluid: true },
+    { name: '000_initial', label: 'initial', time: 0, strain: 0, stress: 0, particles: 2, fluid: true }] });
+  assert.deepEqual(list.map((s) => s.name), ['000_initial', '002_peak']);
+  assert.equal(list[1].stress_mpa, 2);
+});
+
+test('events: status and progress are job events, calibration its own; no JSON is null', () => {
+  assert.deepEqual(adapt.event('progress', '{"id":3,"status":"running"}'), { type: 'job', id: 3, data: { id: 3, status: 'running' } });
+  assert.equal(adapt.event('calibration', '{"id":2}').type, 'calibration');
+  assert.equal(adapt.event('status', 'not json'), null);
+});
+
+test('an API error keeps code, message and field', () => {
+  assert.deepEqual(adapt.apiError({ error: { code: 'out_of_range', message: 'm', field: 'seed' } }), { code: 'out_of_range', message: 'm', field: 'seed' });
+  assert.deepEqual(adapt.apiError(null), { code: '', message: '', field: '' });
+});
+
+test('a study from the list has no job ids', () => {
+  const s = adapt.study({ id: 1, kind: 'tension', status: 'queued', base: {}, sweep: { seed: [1, 2] }, job_count: 2,
+    counts: { queued: 2, running: 0, succeeded: 0, failed: 0, cancelled: 0 }, progress: { fraction: 0 }, created_at: 't' });
+  assert.deepEqual(s.job_ids, []);
+  assert.equal(s.fraction, 0);
+});
