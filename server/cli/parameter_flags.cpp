@@ -103,7 +103,7 @@ std::string parameter_help() {
       } else {
         range << "[" << f.min << ", " << f.max << "]" << (f.nullable ? " or null" : "");
       }
-      std::string unit = (f.unit.empty() || f.unit == "-") ? "" : " " + std::string(f.unit);
+      std::string unit = (f.unit.empty() || f.unit == "-") ? "" : std::string(" ").append(f.unit);
       s << "    --" << f.name << " VALUE" << std::string(f.name.size() < 30 ? 30 - f.name.size() : 1, ' ')
         << f.description << "\n"
         << std::string(42, ' ') << "default " << def.str() << unit << ", range " << range.str()

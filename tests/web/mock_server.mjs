@@ -85,7 +85,8 @@ function snapshotOf(job, index) {
         vx.push(0.01 * Math.sin(cy * 300)); vy.push(0.01 * (cy - mid) * 100);
       }
     }
-    out.fluid = { pores: { count: pa.length, a: pa, b: pb, c: pc, x: px, y: py, pressure: pr, liquid_fraction: lf, vapour_fraction: vf, velocity_x: vx, velocity_y: vy, volume: pa.map(() => 1e-9) } };
+    out.fluid = { pores: { count: pa.length, a: pa, b: pb, c: pc, x: px, y: py, pressure: pr, liquid_fraction: lf, vapour_fraction: vf, velocity_x: vx, velocity_y: vy, volume: pa.map(() => 1e-9) },
+      channels: { count: 0, pore_a: [], pore_b: [], aperture: [], type: [] } };
   }
   return out;
 }
