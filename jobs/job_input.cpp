@@ -5,50 +5,23 @@
 #include <cstdio>
 #include <numbers>
 
-
 namespace porodem {
 
 void set_checked_field(Parameters& p, const std::string& name, const nlohmann::json& value,
                        const std::string& shown) {
-  const FieldSpec* f = find_field(name);
-  if (!f)
-    throw InputError("unknown_field", shown,
-                     "unknown parameter \"" + shown + "\" (GET /api/v1/parameters lists them)");
-  const bool is_string = std::holds_alternative<std::string Parameters::*>(f->member);
-  const bool type_ok = is_string ? value.is_string()
-                                 : (value.is_number() && !value.is_boolean()) ||
-                                       (f->nullable && value.is_null());
-  if (!type_ok)
-    throw InputError("wrong_type", shown,
-                     shown + " must be a " + (is_string ? "string" : f->nullable ? "number or null" : "number") + ", got " +
-                         value.dump());
   try {
-    set_field(p, name, value);
+    set_field(p, name, value, shown);
   } catch (const ParameterError& e) {
-    std::string message = e.what();
-    if (shown != name) message = shown + message.substr(std::min(message.size(), name.size()));
-    throw InputError("out_of_range", shown, message);
-  }
-}
-
-void validate_checked(const Parameters& p, const std::string& prefix) {
-  try {
-    validate(p);
-  } catch (const ParameterError& e) {
-    const bool too_big = estimated_particle_count(p) > kMaxParticlesPerJob;
-    throw InputError(too_big ? "too_many_particles" : "invalid_value",
-                     e.field().empty() ? "" : prefix + e.field(), e.what());
+    throw InputError(e);
   }
 }
 
 Parameters parse_parameters(const nlohmann::json& fields, const std::string& prefix) {
-  if (!fields.is_object())
-    throw InputError("wrong_type", prefix.empty() ? "" : prefix.substr(0, prefix.size() - 1),
-                     "parameters must be a JSON object, got " + fields.dump().substr(0, 60));
-  Parameters p;
-  for (const auto& [key, value] : fields.items()) set_checked_field(p, key, value, prefix + key);
-  validate_checked(p, prefix);
-  return p;
+  try {
+    return parameters_from_json(fields, prefix);
+  } catch (const ParameterError& e) {
+    throw InputError(e);
+  }
 }
 
 std::string reuse_key(JobKind kind, const nlohmann::json& params) {

@@ -14,12 +14,16 @@
 namespace porodem {
 
 // A refused input. `code` is one of: unknown_field, wrong_type, out_of_range, invalid_value,
-// too_many_particles, too_many_jobs, queue_full, invalid_json. `field` names the JSON field
-// ("saturation", "sweep.seed", "base.width_mm") or is empty.
+// too_many_particles (the solver's ParameterError codes, passed on), too_many_jobs,
+// queue_full, too_many_calibrations, insufficient_storage, invalid_json. `field` names the
+// JSON field ("saturation", "sweep.seed", "base.width_mm") or is empty.
 class InputError : public std::runtime_error {
  public:
   InputError(std::string code, std::string field, const std::string& message)
       : std::runtime_error(message), code_(std::move(code)), field_(std::move(field)) {}
+  // The solver's refusal, code, field and message unchanged.
+  explicit InputError(const ParameterError& e)
+      : InputError(std::string(e.code_name()), e.field(), e.what()) {}
   const std::string& code() const { return code_; }
   const std::string& field() const { return field_; }
 
@@ -27,17 +31,12 @@ class InputError : public std::runtime_error {
   std::string code_, field_;
 };
 
-// Checks one field (known name, JSON type, range) and sets it. `shown` is the name used in
-// the error (e.g. "sweep.saturation"). Throws InputError.
+// The solver's parser (set_field, parameters_from_json in solver/parameters.hpp), its
+// ParameterError thrown on as InputError. `shown` / `prefix` name the field as the request
+// does ("sweep.saturation", "base.").
 void set_checked_field(Parameters& p, const std::string& name, const nlohmann::json& value,
                        const std::string& shown);
-
-// Every key of `fields` over the defaults, then the cross-field checks (validate()).
-// `prefix` is put before field names in errors ("base."). Throws InputError.
 Parameters parse_parameters(const nlohmann::json& fields, const std::string& prefix = "");
-
-// The cross-field checks on a built parameter set, as InputError.
-void validate_checked(const Parameters& p, const std::string& prefix = "");
 
 // Hex FNV-1a 64 of kind and the canonical parameter JSON. With the solver identity (stored
 // beside it and matched too) it decides which jobs share a result; equal inputs confirm.

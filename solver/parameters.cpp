@@ -155,26 +155,30 @@ std::string range_text(const FieldSpec& f) {
          (f.nullable ? " or null" : "");
 }
 
-[[noreturn]] void fail(const FieldSpec& f, const std::string& got) {
-  throw ParameterError(std::string(f.name), std::string(f.name) + " must be " + range_text(f) +
-                                                ", got " + got);
+using Code = ParameterError::Code;
+
+[[noreturn]] void fail(Code code, const FieldSpec& f, const std::string& shown,
+                       const std::string& got) {
+  throw ParameterError(code, shown, shown + " must be " + range_text(f) + ", got " + got);
 }
 
-void set_number(Parameters& p, const FieldSpec& f, double v, const std::string& shown) {
-  if (!std::isfinite(v) || v < f.min || v > f.max) fail(f, shown);
+void set_number(Parameters& p, const FieldSpec& f, double v, const std::string& shown,
+                const std::string& got) {
+  if (!std::isfinite(v) || v < f.min || v > f.max) fail(Code::out_of_range, f, shown, got);
   if (auto m = std::get_if<double P::*>(&f.member)) {
     p.*(*m) = v;
   } else if (auto mi = std::get_if<std::int64_t P::*>(&f.member)) {
-    if (std::floor(v) != v) fail(f, shown);
+    if (std::floor(v) != v) fail(Code::out_of_range, f, shown, got);
     p.*(*mi) = static_cast<std::int64_t>(v);
   }
 }
 
-const FieldSpec& require_field(std::string_view name) {
+const FieldSpec& require_field(std::string_view name, const std::string& shown) {
   const FieldSpec* f = find_field(name);
   if (!f) {
-    throw ParameterError(std::string(name), "unknown parameter \"" + std::string(name) +
-                                                "\" (see `porodem run --help` or the OpenAPI schema)");
+    throw ParameterError(Code::unknown_field, shown,
+                         "unknown parameter \"" + shown +
+                             "\" (`porodem run --help` or GET /api/v1/parameters lists them)");
   }
   return *f;
 }
@@ -199,28 +203,36 @@ nlohmann::json field_value(const Parameters& p, const FieldSpec& f) {
   return j;
 }
 
-void set_field(Parameters& p, std::string_view name, const nlohmann::json& value) {
-  const FieldSpec& f = require_field(name);
+void set_field(Parameters& p, std::string_view name, const nlohmann::json& value,
+               std::string_view shown_as) {
+  const std::string shown(shown_as.empty() ? name : shown_as);
+  const FieldSpec& f = require_field(name, shown);
   if (f.nullable && value.is_null()) {
     p.*std::get<double P::*>(f.member) = std::numeric_limits<double>::quiet_NaN();
     return;
   }
-  if (auto m = std::get_if<std::string P::*>(&f.member)) {
-    if (!value.is_string()) fail(f, value.dump());
+  const auto string_member = std::get_if<std::string P::*>(&f.member);
+  const bool type_ok = string_member ? value.is_string() : value.is_number() && !value.is_boolean();
+  if (!type_ok)
+    throw ParameterError(Code::wrong_type, shown,
+                         shown + " must be a " +
+                             (string_member ? "string" : f.nullable ? "number or null" : "number") +
+                             ", got " + value.dump());
+  if (string_member) {
     const auto s = value.get<std::string>();
     for (auto c : f.choices)
       if (c == s) {
-        p.*(*m) = s;
+        p.*(*string_member) = s;
         return;
       }
-    fail(f, value.dump());
+    fail(Code::out_of_range, f, shown, value.dump());
   }
-  if (!value.is_number() || value.is_boolean()) fail(f, value.dump());
-  set_number(p, f, value.get<double>(), value.dump());
+  set_number(p, f, value.get<double>(), shown, value.dump());
 }
 
 void set_field_from_string(Parameters& p, std::string_view name, std::string_view text) {
-  const FieldSpec& f = require_field(name);
+  const std::string shown(name);
+  const FieldSpec& f = require_field(name, shown);
   if (std::holds_alternative<std::string P::*>(f.member)) {
     set_field(p, name, nlohmann::json(std::string(text)));
     return;
@@ -232,19 +244,29 @@ void set_field_from_string(Parameters& p, std::string_view name, std::string_vie
   double v = 0;
   const char* end = text.data() + text.size();
   auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (ec != std::errc() || ptr != end) fail(f, "\"" + std::string(text) + "\"");
-  set_number(p, f, v, std::string(text));
+  if (ec != std::errc() || ptr != end) fail(Code::wrong_type, f, shown, "\"" + std::string(text) + "\"");
+  set_number(p, f, v, shown, std::string(text));
 }
 
-Parameters parameters_from_json(const nlohmann::json& j, const std::vector<std::string_view>& ignored) {
-  if (!j.is_object()) throw ParameterError("", "parameters must be a JSON object");
-  Parameters p;
-  for (const auto& [key, value] : j.items()) {
-    bool skip = false;
-    for (auto i : ignored) skip = skip || i == key;
-    if (!skip) set_field(p, key, value);
+void set_fields(Parameters& p, const nlohmann::json& fields, std::string_view field_prefix) {
+  if (!fields.is_object()) {
+    const std::string whole(field_prefix.substr(0, field_prefix.empty() ? 0 : field_prefix.size() - 1));
+    throw ParameterError(Code::wrong_type, whole,
+                         "parameters must be a JSON object, got " + fields.dump().substr(0, 60));
   }
-  validate(p);
+  for (const auto& [key, value] : fields.items())
+    set_field(p, key, value, std::string(field_prefix) + key);
+}
+
+Parameters parameters_from_json(const nlohmann::json& fields, std::string_view field_prefix) {
+  Parameters p;
+  set_fields(p, fields, field_prefix);
+  try {
+    validate(p);
+  } catch (const ParameterError& e) {
+    if (field_prefix.empty() || e.field().empty()) throw;
+    throw ParameterError(e.code(), std::string(field_prefix) + e.field(), e.what());
+  }
   return p;
 }
 
@@ -264,25 +286,25 @@ double estimated_particle_count(const Parameters& p) {
 
 void validate(const Parameters& p) {
   if (p.d_min_mm > p.d_max_mm)
-    throw ParameterError("d_min_mm", "d_min_mm must not exceed d_max_mm (" +
+    throw ParameterError(Code::invalid_value, "d_min_mm", "d_min_mm must not exceed d_max_mm (" +
                                          format_number(p.d_max_mm) + "), got " +
                                          format_number(p.d_min_mm));
   const double size = std::min(p.width_mm, p.height_mm);
   if (p.d_max_mm * 4 > size)
-    throw ParameterError("d_max_mm", "d_max_mm must be at most a quarter of the smaller specimen "
+    throw ParameterError(Code::invalid_value, "d_max_mm", "d_max_mm must be at most a quarter of the smaller specimen "
                                      "side (" + format_number(size / 4) + " mm), got " +
                                          format_number(p.d_max_mm));
   if (2 * p.notch_depth_mm >= p.width_mm)
-    throw ParameterError("notch_depth_mm", "notch_depth_mm must be below half the width (" +
+    throw ParameterError(Code::invalid_value, "notch_depth_mm", "notch_depth_mm must be below half the width (" +
                                                format_number(p.width_mm / 2) + " mm), got " +
                                                format_number(p.notch_depth_mm));
   if (p.initial_state == "stress_free" && p.bonding_stress_mpa > 0)
-    throw ParameterError("bonding_stress_mpa",
+    throw ParameterError(Code::invalid_value, "bonding_stress_mpa",
                          "bonding_stress_mpa applies only with initial_state \"residual\", got " +
                              format_number(p.bonding_stress_mpa) + " with \"stress_free\"");
   const double n = estimated_particle_count(p);
   if (n > kMaxParticlesPerJob)
-    throw ParameterError("width_mm", "specimen too large: about " + format_number(std::round(n)) +
+    throw ParameterError(Code::too_many_particles, "width_mm", "specimen too large: about " + format_number(std::round(n)) +
                                          " particles, the limit is " +
                                          format_number(kMaxParticlesPerJob) +
                                          " (reduce width_mm/height_mm or raise d_min_mm)");
@@ -290,13 +312,13 @@ void validate(const Parameters& p) {
     const double p_cav =
         cavitation_pressure(p.temperature_k, p.cavitation_pressure_mpa * 1e6) * 1e-6;
     if (!(p.initial_pressure_mpa > p_cav))
-      throw ParameterError("initial_pressure_mpa",
+      throw ParameterError(Code::invalid_value, "initial_pressure_mpa",
                            "initial_pressure_mpa must be above the cavitation pressure (" +
                                format_number(p_cav) + " MPa) when cavitation is on, got " +
                                format_number(p.initial_pressure_mpa));
   }
   if (p.aperture_h_inf_m > p.aperture_h0_m)
-    throw ParameterError("aperture_h_inf_m", "aperture_h_inf_m must not exceed aperture_h0_m (" +
+    throw ParameterError(Code::invalid_value, "aperture_h_inf_m", "aperture_h_inf_m must not exceed aperture_h0_m (" +
                                                  format_number(p.aperture_h0_m) + "), got " +
                                                  format_number(p.aperture_h_inf_m));
 }

@@ -108,18 +108,28 @@ nlohmann::json field_value(const Parameters& p, const FieldSpec& f);
 const std::vector<FieldSpec>& parameter_fields();
 const FieldSpec* find_field(std::string_view name);
 
-// Set one field from JSON (type and range checked). Throws ParameterError.
-void set_field(Parameters& p, std::string_view name, const nlohmann::json& value);
-// Set one field from a command-line string ("0.3", "sealed"). Throws ParameterError.
+// The one parser from JSON to parameters, used by jobs/ (API requests, studies,
+// calibrations, stored jobs) and the CLI (--params files). Every refusal is a
+// ParameterError whose code, field and message callers pass on unchanged.
+//
+// Set one field from JSON: known name (unknown_field), JSON type (wrong_type), range or
+// choices (out_of_range). `shown_as` is the field as the request names it
+// ("sweep.saturation"), for the error's field and message; empty: `name`.
+void set_field(Parameters& p, std::string_view name, const nlohmann::json& value,
+               std::string_view shown_as = {});
+// Set one field from a command-line string ("0.3", "sealed"); text that is no number is
+// wrong_type. Throws ParameterError.
 void set_field_from_string(Parameters& p, std::string_view name, std::string_view text);
-
-// Parse a JSON object of fields over the defaults. Unknown fields, wrong types and
-// out-of-range values throw ParameterError; `ignored` names keys to skip (e.g. "kind").
-Parameters parameters_from_json(const nlohmann::json& j,
-                                const std::vector<std::string_view>& ignored = {});
+// Set every key of a JSON object, without the cross-field checks (the CLI applies its
+// --FIELD flags after a --params file, then validates). `field_prefix` ("base.") is put
+// before field names in errors; a non-object is wrong_type on the prefix's field.
+void set_fields(Parameters& p, const nlohmann::json& fields, std::string_view field_prefix = {});
+// set_fields() over the defaults, then validate() (its errors' fields prefixed too).
+Parameters parameters_from_json(const nlohmann::json& fields, std::string_view field_prefix = {});
 nlohmann::json to_json(const Parameters& p);
 
-// Cross-field checks (d_min <= d_max, notch fits, particle count under the limit).
+// Cross-field checks (d_min <= d_max, notch fits, ...: invalid_value; particle count over
+// kMaxParticlesPerJob: too_many_particles). Throws ParameterError.
 void validate(const Parameters& p);
 
 // Estimated particle count of the specimen these parameters describe.

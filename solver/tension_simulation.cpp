@@ -110,12 +110,12 @@ LoadedSpecimen prepare_specimen(const ModelParameters& m, const Specimen* given,
   Specimen& spec = out.specimen;
   if (given) {
     spec = *given;
-    if (spec.size() == 0) throw ParameterError("specimen", "the given specimen has no particles");
+    if (spec.size() == 0) throw ParameterError(ParameterError::Code::invalid_value, "specimen", "the given specimen has no particles");
     if (spec.weak.size() != spec.size() || spec.role.size() != spec.size() ||
         spec.radius.size() != spec.size() || spec.y.size() != spec.size())
-      throw ParameterError("specimen", "the given specimen's arrays differ in length");
+      throw ParameterError(ParameterError::Code::invalid_value, "specimen", "the given specimen's arrays differ in length");
     if (!(spec.width > 0) || !(spec.height > 0))
-      throw ParameterError("specimen", "the given specimen needs a positive width and height");
+      throw ParameterError(ParameterError::Code::invalid_value, "specimen", "the given specimen needs a positive width and height");
     out.porosity = void_fraction(spec);
   } else {
     spec = generate_specimen(m.specimen, &out.report);
@@ -418,7 +418,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   DemModel dem(spec, spec.bonds, m.contact, m.loading.threads);
   ParticleState& p = dem.particles();
   const std::vector<std::int32_t> top = apply_tension_boundary(p, spec, rate * height);
-  if (top.empty()) throw ParameterError("specimen", "the specimen has no top-row particle (role 2)");
+  if (top.empty()) throw ParameterError(ParameterError::Code::invalid_value, "specimen", "the specimen has no top-row particle (role 2)");
   const Interactions& it = dem.interactions();
 
   FluidCoupling coupling(m.fluid, spec, thickness, dem, dt, m.loading.threads);

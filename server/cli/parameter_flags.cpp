@@ -68,7 +68,7 @@ ParsedFlags parse_flags(const std::vector<std::string>& args,
         throw UsageError("--params file \"" + value + "\" is not valid JSON: " + e.what());
       }
       if (!j.is_object()) throw UsageError("--params file \"" + value + "\" must hold a JSON object");
-      for (const auto& [k, v] : j.items()) set_field(out.params, k, v);
+      set_fields(out.params, j);
     } else if (is_field) {
       overrides.emplace_back(name, value);
     } else {
