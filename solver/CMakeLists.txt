@@ -6,5 +6,5 @@ add_dependencies(porodem_solver porodem_build_stamp)
 target_include_directories(porodem_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PORODEM_GENERATED_DIR})
 target_link_libraries(porodem_solver
-  PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen OpenMP::OpenMP_CXX
+  PUBLIC nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE CGAL::CGAL porodem_warnings)
