@@ -17,6 +17,7 @@
 #include "http/http_server.hpp"
 #include "jobs/local_executor.hpp"
 #include "jobs/slurm_executor.hpp"
+#include "jobs/slurm_settings.hpp"
 #include "jobs/solver_runner.hpp"
 #include "solver/simulation.hpp"
 
@@ -46,11 +47,11 @@ const char* kServeUsage = R"(usage: porodem serve [--host H] [--port N] [--data 
                 stalled (env PORODEM_STALL_AFTER, default 300)
   --min-free-mb N  below N MB free on the data folder new jobs are refused with 507 (env
                 PORODEM_MIN_FREE_MB, default 256)
-  --executor E  local (worker threads, default) or slurm (env PORODEM_EXECUTOR); with slurm:
-                --slurm-partition, --slurm-account, --slurm-time, --slurm-cpus-per-task,
-                --slurm-throttle, --slurm-results, --slurm-binary, --slurm-sbatch-args,
-                --slurm-poll (each also PORODEM_SLURM_*; see docs/CLUSTER.md)
+  --executor E  local (worker threads, default) or slurm (env PORODEM_EXECUTOR); with slurm
+                (see docs/CLUSTER.md):
+)";
 
+const char* kServeUsageEnd = R"(
 Stops on SIGINT or SIGTERM: running jobs are interrupted and run again on the next start.
 )";
 
@@ -91,7 +92,7 @@ int serve_command(const Args& args) {
     for (std::size_t i = 0; i < args.size(); ++i) {
       std::string a = args[i];
       if (a == "--help" || a == "-h") {
-        std::cout << kServeUsage;
+        std::cout << kServeUsage << slurm_settings_help() << kServeUsageEnd;
         return 0;
       }
       if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument \"" + a + "\"");
@@ -104,10 +105,8 @@ int serve_command(const Args& args) {
         value = args[++i];
       }
       static const std::set<std::string> known = {
-          "host", "port", "data", "workers", "token", "web", "allowed-host", "time-limit", "stall-after", "min-free-mb", "executor", "slurm-partition",
-          "slurm-account", "slurm-time", "slurm-cpus-per-task", "slurm-throttle", "slurm-results",
-          "slurm-binary", "slurm-sbatch-args", "slurm-poll"};
-      if (!known.count(name)) throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
+          "host", "port", "data", "workers", "token", "web", "allowed-host", "time-limit", "stall-after", "min-free-mb", "executor"};
+      if (!known.count(name) && !is_slurm_setting_flag(name)) throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
       flags[name] = value;
     }
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -147,29 +146,13 @@ int serve_command(const Args& args) {
       SlurmSettings defaults;
       defaults.results_dir = std::filesystem::path(data) / "results" / "slurm";
       SlurmSettings slurm = SlurmSettings::from_environment(defaults);
-      auto flag = [&](const char* name) -> const std::string* {
-        auto it = flags.find(name);
-        return it == flags.end() ? nullptr : &it->second;
-      };
-      if (auto v = flag("slurm-partition")) slurm.partition = *v;
-      if (auto v = flag("slurm-account")) slurm.account = *v;
-      if (auto v = flag("slurm-time")) slurm.time_limit = *v;
-      if (auto v = flag("slurm-cpus-per-task"))
-        slurm.cpus_per_task = static_cast<int>(whole_number(*v, "--slurm-cpus-per-task", 1, 1024));
-      if (auto v = flag("slurm-throttle"))
-        slurm.array_throttle = static_cast<int>(whole_number(*v, "--slurm-throttle", 0, 100000));
-      if (auto v = flag("slurm-results")) slurm.results_dir = *v;
-      if (auto v = flag("slurm-binary")) slurm.porodem_binary = *v;
-      if (auto v = flag("slurm-sbatch-args")) {
-        slurm.extra_sbatch_args.clear();
-        std::istringstream words(*v);
-        for (std::string w; words >> w;) slurm.extra_sbatch_args.push_back(w);
-      }
-      if (auto v = flag("slurm-poll")) {
-        char* end = nullptr;
-        slurm.poll_interval_s = std::strtod(v->c_str(), &end);
-        if (v->empty() || *end != '\0' || !(slurm.poll_interval_s > 0))
-          throw UsageError("--slurm-poll must be a positive number of seconds, got \"" + *v + "\"");
+      for (const auto& [name, value] : flags) {
+        if (!is_slurm_setting_flag(name)) continue;
+        try {
+          set_slurm_setting(slurm, name, value);
+        } catch (const std::invalid_argument& e) {
+          throw UsageError(e.what());
+        }
       }
       executor = std::make_unique<SlurmExecutor>(slurm);
     } else {

@@ -27,6 +27,7 @@
 #include "jobs/job_service.hpp"
 #include "jobs/local_executor.hpp"
 #include "jobs/result_file.hpp"
+#include "jobs/process.hpp"
 #include "jobs/slurm_executor.hpp"
 #include "jobs/solver_runner.hpp"
 #include "jobs/slurm_test_cluster.hpp"

@@ -22,6 +22,7 @@
 
 #include <gtest/gtest.h>
 
+#include "jobs/process.hpp"
 #include "jobs/slurm_executor.hpp"
 
 namespace porodem::testing {

@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "jobs/process.hpp"
 #include "jobs/slurm_executor.hpp"
 #include "jobs/slurm_test_cluster.hpp"
 

@@ -1,0 +1,63 @@
+// The one table of Slurm settings behind `porodem serve --slurm-*` and PORODEM_SLURM_*.
+#include "jobs/slurm_settings.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+namespace porodem {
+namespace {
+
+TEST(SlurmSettings, LimitsOfTheNumbers) {
+  SlurmSettings s;
+  set_slurm_setting(s, "slurm-cpus-per-task", "1024");
+  EXPECT_EQ(s.cpus_per_task, 1024);
+  for (const char* bad : {"0", "1025", "2.5", "", "four"})
+    EXPECT_THROW(set_slurm_setting(s, "slurm-cpus-per-task", bad), std::invalid_argument) << bad;
+  set_slurm_setting(s, "slurm-throttle", "0");
+  EXPECT_EQ(s.array_throttle, 0);
+  EXPECT_THROW(set_slurm_setting(s, "slurm-throttle", "100001"), std::invalid_argument);
+  EXPECT_THROW(set_slurm_setting(s, "slurm-throttle", "-1"), std::invalid_argument);
+  set_slurm_setting(s, "slurm-poll", "0.3");
+  EXPECT_DOUBLE_EQ(s.poll_interval_s, 0.3);
+  for (const char* bad : {"0", "-1", "nan", "inf", "1s"})
+    EXPECT_THROW(set_slurm_setting(s, "slurm-poll", bad), std::invalid_argument) << bad;
+  EXPECT_THROW(set_slurm_setting(s, "slurm-bogus", "1"), std::invalid_argument);
+}
+
+TEST(SlurmSettings, SbatchArgumentsAreWords) {
+  SlurmSettings s;
+  set_slurm_setting(s, "slurm-sbatch-args", " --qos=short  --mem=2G ");
+  EXPECT_EQ(s.extra_sbatch_args, (std::vector<std::string>{"--qos=short", "--mem=2G"}));
+}
+
+TEST(SlurmSettings, EnvironmentUsesTheSameTable) {
+  ::setenv("PORODEM_SLURM_CPUS_PER_TASK", "4", 1);
+  ::setenv("PORODEM_SLURM_PARTITION", "compute", 1);
+  const SlurmSettings s = SlurmSettings::from_environment({});
+  EXPECT_EQ(s.cpus_per_task, 4);
+  EXPECT_EQ(s.partition, "compute");
+  ::setenv("PORODEM_SLURM_CPUS_PER_TASK", "5000", 1);
+  try {
+    SlurmSettings::from_environment({});
+    ADD_FAILURE() << "5000 CPUs per task must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("PORODEM_SLURM_CPUS_PER_TASK"), std::string::npos) << e.what();
+  }
+  ::unsetenv("PORODEM_SLURM_CPUS_PER_TASK");
+  ::unsetenv("PORODEM_SLURM_PARTITION");
+}
+
+TEST(SlurmSettings, HelpListsEveryFlagAndVariable) {
+  const std::string help = slurm_settings_help();
+  for (const auto& f : slurm_setting_fields()) {
+    EXPECT_NE(help.find("--" + std::string(f.flag) + " "), std::string::npos) << f.flag;
+    EXPECT_NE(help.find(std::string(f.env)), std::string::npos) << f.env;
+    EXPECT_TRUE(is_slurm_setting_flag(f.flag));
+  }
+  EXPECT_FALSE(is_slurm_setting_flag("executor"));
+}
+
+}  // namespace
+}  // namespace porodem
