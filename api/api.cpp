@@ -294,7 +294,9 @@ nlohmann::json job_to_json(const JobRecord& j, std::optional<double> time_limit_
           {"solver_id", j.solver_id},
           {"seed", j.seed},
           {"reused_from", or_null(j.reused_from)},
-          {"attempts", j.attempts}};
+          {"attempts", j.attempts},
+          {"purged", j.purged()},
+          {"purged_at", or_null(j.purged_at)}};
 }
 
 nlohmann::json study_to_json(const StudyRecord& s, const StatusCounts& c,
@@ -450,6 +452,11 @@ Response Api::jobs_collection(const Request& r, const Target& t) {
 }
 
 ResultFile Api::result_of(const JobRecord& job) {
+  if (job.purged())
+    refuse(410, "result_purged",
+           "the result files of job " + std::to_string(job.id) + " were purged at " + job.purged_at +
+               "; its summary is still in GET /api/v1/jobs/" + std::to_string(job.id) +
+               " (submit it again with recompute to get the files back)");
   if (job.kind != JobKind::tension || job.result_path.empty()) {
     if (job.status == JobStatus::succeeded)
       refuse(404, "no_result_file", "job " + std::to_string(job.id) + " (" +
@@ -507,6 +514,13 @@ Response Api::job_resource(const Request& r, const Target& t, const std::vector<
     allow(r, {"GET", "DELETE"});
     require_job();
     if (is_get(r)) return Response::json(200, job_json(*job));
+    bool purge = false;
+    if (auto it = t.query.find("purge"); it != t.query.end()) {
+      if (it->second == "true" || it->second == "1") purge = true;
+      else if (it->second != "false" && it->second != "0")
+        refuse(400, "invalid_query", "purge must be true or false, got \"" + it->second + "\"", "purge");
+    }
+    if (purge) return purge_job(id);
     switch (service_.cancel_job(id)) {
       case CancelOutcome::not_found: refuse(404, "job_not_found", "no job " + std::to_string(id));
       case CancelOutcome::already_finished:
@@ -575,6 +589,42 @@ Response Api::job_resource(const Request& r, const Target& t, const std::vector<
   out.file_path = job->result_path;
   out.headers["Content-Disposition"] = "attachment; filename=\"job-" + std::to_string(id) + ".h5\"";
   return out;
+}
+
+Response Api::purge_job(std::int64_t id) {
+  const PurgeResult p = service_.purge_job(id);
+  switch (p.outcome) {
+    case PurgeOutcome::not_found: refuse(404, "job_not_found", "no job " + std::to_string(id));
+    case PurgeOutcome::not_finished:
+      refuse(409, "job_not_finished",
+             "job " + std::to_string(id) + " is " + std::string(to_string(service_.job(id)->status)) +
+                 "; cancel it first (DELETE /api/v1/jobs/" + std::to_string(id) +
+                 " without purge), then purge its results");
+    case PurgeOutcome::failed:
+      // Our own message (which file, the OS's reason), not an exception's text.
+      refuse(500, "purge_failed", p.error + "; nothing was marked purged, retry once fixed");
+    case PurgeOutcome::purged: break;
+  }
+  {
+    // Cached open files and rendered bodies of the deleted file go too: an open handle
+    // would hold the space until evicted.
+    std::lock_guard lock(results_mutex_);
+    const auto path = service_.job(id)->result_path;
+    results_.remove_if([&](const auto& e) { return e.first == path; });
+    for (auto it = bodies_.begin(); it != bodies_.end();) {
+      if (it->first.find("|" + path + "|") != std::string::npos) {
+        bodies_bytes_ -= it->second->size();
+        it = bodies_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  nlohmann::json out = job_json(*service_.job(id));
+  out["purge"] = {{"job_ids", p.job_ids},
+                  {"files_deleted", p.files_deleted},
+                  {"bytes_freed", p.bytes_freed}};
+  return Response::json(200, out);
 }
 
 Response Api::studies_collection(const Request& r, const Target& t) {

@@ -40,6 +40,8 @@ class Api {
   Response route(const Request& request);
   Response jobs_collection(const Request& r, const Target& t);
   Response job_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
+  // DELETE /api/v1/jobs/{id}?purge=true: the stored result files, not the job.
+  Response purge_job(std::int64_t id);
   Response studies_collection(const Request& r, const Target& t);
   Response study_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
   Response calibrations_collection(const Request& r, const Target& t);

@@ -23,7 +23,9 @@ json error_responses(std::initializer_list<int> codes) {
                        : c == 409 ? "not in a state that allows this (e.g. results of an unfinished job)"
                        : c == 413 ? "body larger than the limit"
                        : c == 422 ? "over a limit (particles per job, jobs per study)"
+                       : c == 410 ? "the job's result files were purged (code result_purged)"
                        : c == 429 ? "queue full, or too many calibrations running; retry after Retry-After seconds"
+                       : c == 500 ? "internal error, or purge_failed: a result file could not be deleted"
                                   : "error";
     r[std::to_string(c)] = {{"description", what}, {"content", json_content(ref("Error"))}};
   }
@@ -104,7 +106,11 @@ json openapi_document() {
         {"code_version", {{"type", "string"}}},
         {"seed", {{"type", "integer"}}},
         {"reused_from", nullable_int},
-        {"attempts", {{"type", "integer"}}}}}};
+        {"attempts", {{"type", "integer"}}},
+        {"purged", {{"type", "boolean"},
+                    {"description", "its result files were deleted (purge or retention); "
+                                    "result routes answer 410 result_purged"}}},
+        {"purged_at", nullable_str}}}};
   schemas["JobList"] = {{"type", "object"},
                         {"properties", {{"jobs", {{"type", "array"}, {"items", ref("Job")}}},
                                         {"total", {{"type", "integer"}}},
@@ -228,40 +234,50 @@ json openapi_document() {
   const json job_id = json::array({id_param("job")});
   paths["/api/v1/jobs/{id}"]["get"] = get_op("getJob", "jobs", "One job", ok_json(ref("Job")), {404}, job_id);
   paths["/api/v1/jobs/{id}"]["delete"] = write_op(
-      "cancelJob", "jobs", "Cancel a queued or running job (a running one stops within a second)", [] {
-        json r = error_responses({401, 404, 409});
+      "cancelJob", "jobs",
+      "Cancel a queued or running job (a running one stops within a second); with "
+      "?purge=true, delete a finished job's result files instead and keep the job",
+      [] {
+        json r = error_responses({400, 401, 404, 409, 500});
         r["200"] = ok_json(ref("Job"));
         return r;
       }());
-  paths["/api/v1/jobs/{id}"]["delete"]["parameters"] = job_id;
+  {
+    json params = job_id;
+    params.push_back(query("purge", "boolean",
+                           "true: delete the result files (HDF5, XDMF) of a finished job and "
+                           "mark it purged (409 job_not_finished while queued or running); "
+                           "absent or false: cancel"));
+    paths["/api/v1/jobs/{id}"]["delete"]["parameters"] = params;
+  }
   paths["/api/v1/jobs/{id}/curve"]["get"] = get_op(
       "getJobCurve", "results",
       "Stress-strain curve (JSON columns, SI units; CSV with ?format=csv or Accept: text/csv)",
       {{"description", "OK"},
        {"content", {{"application/json", {{"schema", any_object}}}, {"text/csv", {{"schema", {{"type", "string"}}}}}}}},
-      {400, 404, 409}, json::array({id_param("job"), query("format", "string", "json (default) or csv")}));
+      {400, 404, 409, 410}, json::array({id_param("job"), query("format", "string", "json (default) or csv")}));
   paths["/api/v1/jobs/{id}/breaks"]["get"] = get_op(
       "getJobBreaks", "results", "Bond breaks, optionally between two strains", ok_json(any_object),
-      {400, 404, 409},
+      {400, 404, 409, 410},
       json::array({id_param("job"),
                    query("min_strain", "number", "lowest strain in PERCENT (0.01 = 1e-4)"),
                    query("max_strain", "number", "highest strain in PERCENT")}));
   paths["/api/v1/jobs/{id}/snapshots"]["get"] =
-      get_op("listJobSnapshots", "results", "Snapshot list", ok_json(any_object), {404, 409}, job_id);
+      get_op("listJobSnapshots", "results", "Snapshot list", ok_json(any_object), {404, 409, 410}, job_id);
   paths["/api/v1/jobs/{id}/snapshots/{name}"]["get"] = get_op(
       "getJobSnapshot", "results", "One snapshot: particles, bonds, pore fluid", ok_json(any_object),
-      {404, 409},
+      {404, 409, 410},
       json::array({id_param("job"), {{"name", "name"}, {"in", "path"}, {"required", true},
                                      {"description", "snapshot name, as the list shows it"},
                                      {"schema", {{"type", "string"}}}}}));
   paths["/api/v1/jobs/{id}/force_network"]["get"] = get_op(
-      "getJobForceNetwork", "results", "Force network at the peak", ok_json(any_object), {404, 409}, job_id);
+      "getJobForceNetwork", "results", "Force network at the peak", ok_json(any_object), {404, 409, 410}, job_id);
   paths["/api/v1/jobs/{id}/specimen"]["get"] =
-      get_op("getJobSpecimen", "results", "The specimen at t = 0", ok_json(any_object), {404, 409}, job_id);
+      get_op("getJobSpecimen", "results", "The specimen at t = 0", ok_json(any_object), {404, 409, 410}, job_id);
   paths["/api/v1/jobs/{id}/result.h5"]["get"] = get_op(
       "getJobResultFile", "results", "The HDF5 result file",
       {{"description", "OK"}, {"content", {{"application/x-hdf5", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}},
-      {404, 409}, job_id);
+      {404, 409, 410}, job_id);
   paths["/api/v1/studies"]["get"] =
       get_op("listStudies", "studies", "List studies", ok_json(any_object), {400},
              json::array({query("limit", "integer", "at most this many (default 100)"),

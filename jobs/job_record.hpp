@@ -1,6 +1,7 @@
 // What the service knows about a job and a study: the rows of the job store, in memory.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -51,6 +52,9 @@ struct JobRecord {
   std::int64_t attempts = 0;      // runs started (more than 1 after a restart)
   std::optional<double> time_limit_s;  // set by the submitter; else the service's default
   std::string solver_id;          // identity of the solver it ran (or will run) with
+  // When its result files were deleted (purge or retention); the row and summary stay.
+  std::string purged_at;
+  bool purged() const { return !purged_at.empty(); }
   // Live state, not stored: a running job whose progress has not moved for the service's
   // stall_after_s, and for how long.
   bool stalled = false;
@@ -86,5 +90,7 @@ struct StatusCounts {
 
 // Current UTC time as "2026-12-14T18:58:02.123Z".
 std::string utc_now_iso();
+// The same format for any time point (the retention sweep's cutoff).
+std::string utc_iso(std::chrono::system_clock::time_point t);
 
 }  // namespace porodem

@@ -2,10 +2,12 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 #include <sys/statvfs.h>
 
 #include "jobs/calibration_service.hpp"
+#include "jobs/hdf5_result_writer.hpp"
 #include "jobs/study.hpp"
 #include "solver/simulation.hpp"
 
@@ -119,6 +121,13 @@ void JobService::watch() {
     lock.unlock();
     try {
       check_running();
+      const auto now = Clock::now();
+      if (options_.retention_days > 0 &&
+          (last_sweep_ == Clock::time_point{} ||
+           std::chrono::duration<double>(now - last_sweep_).count() >= options_.retention_sweep_interval_s)) {
+        last_sweep_ = now;
+        sweep_retention(std::chrono::system_clock::now());
+      }
     } catch (const std::exception& e) {
       // A store that cannot be written now (disk full) must not end the watchdog.
       std::fprintf(stderr, "porodem: watchdog: %s\n", e.what());
@@ -241,6 +250,7 @@ JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, bool re
 }
 
 JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, const SubmitOptions& how) {
+  std::shared_lock purging(purge_mutex_);
   std::optional<JobRecord> source;
   NewJob job = new_job(kind, parse_parameters(fields), how, source);
   if (!source) check_storage();
@@ -267,6 +277,7 @@ StudyCreated JobService::submit_study(JobKind kind, const nlohmann::json& base,
 StudyCreated JobService::submit_study(JobKind kind, const nlohmann::json& base,
                                       const nlohmann::json& sweep, const SubmitOptions& how) {
   const ExpandedStudy expanded = expand_study(base, sweep, options_.max_jobs_per_study);
+  std::shared_lock purging(purge_mutex_);
   std::vector<NewJob> jobs;
   std::vector<std::optional<JobRecord>> sources;
   std::size_t fresh = 0;
@@ -336,6 +347,80 @@ CancelOutcome JobService::cancel_job(std::int64_t id) {
   return CancelOutcome::cancelled;
 }
 
+PurgeResult JobService::purge_job(std::int64_t id) {
+  PurgeResult out;
+  std::unique_lock purging(purge_mutex_);
+  const auto r = store_->job(id);
+  if (!r) return out;
+  if (!is_finished(r->status)) {
+    out.outcome = PurgeOutcome::not_finished;
+    return out;
+  }
+  // Files first, the store after: a failed delete leaves the row as it was (nothing
+  // claims a result is gone while it is still there), and a crash in between leaves a
+  // row whose file is missing, which reads as result_missing and purges again cleanly.
+  if (!r->result_path.empty()) {
+    const std::string h5 = r->result_path;
+    const std::string xdmf = xdmf_path_for(h5);
+    for (const auto& path : {h5, xdmf, h5 + ".part", xdmf + ".part"}) {
+      std::error_code ec;
+      const auto size = fs::file_size(path, ec);
+      if (!fs::remove(path, ec) && !ec) continue;  // was not there
+      if (ec) {
+        out.outcome = PurgeOutcome::failed;
+        out.error = "cannot delete " + path + ": " + ec.message();
+        return out;
+      }
+      ++out.files_deleted;
+      out.bytes_freed += size == static_cast<std::uintmax_t>(-1) ? 0 : size;
+    }
+  }
+  out.job_ids = store_->mark_purged(id);
+  out.outcome = PurgeOutcome::purged;
+  {
+    std::lock_guard lock(storage_mutex_);
+    results_counted_ = {};  // the next storage() recounts
+  }
+  // Followers may submit in answer to an event: never while the purge lock is held.
+  purging.unlock();
+  for (auto j : out.job_ids) publish_status(j);
+  return out;
+}
+
+std::size_t JobService::sweep_retention(std::chrono::system_clock::time_point now) {
+  if (options_.retention_days <= 0) return 0;
+  const auto age = std::chrono::duration_cast<std::chrono::system_clock::duration>(
+      std::chrono::duration<double>(options_.retention_days * 86400.0));
+  const std::string cutoff = utc_iso(now - age);
+  std::size_t purged = 0, failed = 0;
+  std::set<std::int64_t> tried;
+  // Batches keep each read short; a job whose files cannot be deleted is tried once per
+  // sweep, and the sweep ends when a batch brings nothing new.
+  constexpr std::int64_t kBatch = 200;
+  for (;;) {
+    const auto ids = store_->purgeable_before(cutoff, kBatch + static_cast<std::int64_t>(tried.size()));
+    bool any_new = false;
+    for (auto id : ids) {
+      if (!tried.insert(id).second) continue;
+      any_new = true;
+      const PurgeResult p = purge_job(id);
+      if (p.outcome == PurgeOutcome::purged) {
+        purged += p.job_ids.size();
+        for (auto j : p.job_ids) tried.insert(j);
+      } else if (p.outcome == PurgeOutcome::failed) {
+        ++failed;
+        std::fprintf(stderr, "porodem: retention: job %lld: %s\n", static_cast<long long>(id),
+                     p.error.c_str());
+      }
+    }
+    if (!any_new) break;
+  }
+  if (purged || failed)
+    std::fprintf(stderr, "porodem: retention: purged the results of %zu jobs finished before %s%s\n",
+                 purged, cutoff.c_str(), failed ? " (some could not be deleted, see above)" : "");
+  return purged;
+}
+
 std::optional<std::size_t> JobService::cancel_study(std::int64_t id) {
   if (!store_->study(id)) return std::nullopt;
   std::size_t n = 0;
@@ -358,7 +443,8 @@ JobEvent JobService::status_event(const JobRecord& r) const {
             {"error_code", r.error_code.empty() ? nlohmann::json() : nlohmann::json(r.error_code)},
             {"stalled", r.stalled},
             {"summary", r.summary},
-            {"reused_from", r.reused_from ? nlohmann::json(*r.reused_from) : nlohmann::json()}};
+            {"reused_from", r.reused_from ? nlohmann::json(*r.reused_from) : nlohmann::json()},
+            {"purged", r.purged()}};
   return e;
 }
 

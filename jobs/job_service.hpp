@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <shared_mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,6 +41,10 @@ struct ServiceOptions {
   double watch_interval_s = 1.0;          // how often time limits and stalls are checked
   // Below this much free space on the data folder's file system, submissions are refused.
   std::uint64_t min_free_bytes = 256ull << 20;
+  // Results of jobs finished longer ago than this are purged by a periodic sweep; 0: kept
+  // forever.
+  double retention_days = 0;
+  double retention_sweep_interval_s = 3600;
 };
 
 // Free space and what the results take, for /metrics and /healthz.
@@ -64,6 +69,15 @@ struct StudyCreated {
 };
 
 enum class CancelOutcome { not_found, already_finished, cancelled };
+
+enum class PurgeOutcome { not_found, not_finished, failed, purged };
+struct PurgeResult {
+  PurgeOutcome outcome = PurgeOutcome::not_found;
+  std::vector<std::int64_t> job_ids;  // every job marked purged (sharers of the file too)
+  std::size_t files_deleted = 0;
+  std::uint64_t bytes_freed = 0;
+  std::string error;                  // failed: which file and why; nothing was marked
+};
 
 class JobService final : public ExecutionListener {
  public:
@@ -99,6 +113,14 @@ class JobService final : public ExecutionListener {
   std::optional<JobRecord> job(std::int64_t id);
   std::vector<JobRecord> jobs(const JobFilter& filter);
   CancelOutcome cancel_job(std::int64_t id);
+  // Deletes a finished job's result files (HDF5, XDMF and any leftover .part), then marks
+  // it, and every job sharing that file, purged. Idempotent: a purged job purges again
+  // with nothing to delete.
+  PurgeResult purge_job(std::int64_t id);
+  // Purges every finished job whose finished_at is more than retention_days before `now`
+  // (a parameter so that tests can move the clock); returns how many jobs were purged.
+  // Does nothing when retention_days is 0.
+  std::size_t sweep_retention(std::chrono::system_clock::time_point now);
   // Cancels every queued or running job of the study; returns how many.
   std::optional<std::size_t> cancel_study(std::int64_t id);
 
@@ -150,6 +172,10 @@ class JobService final : public ExecutionListener {
   std::unique_ptr<Executor> executor_;
   EventBus events_;
   std::mutex submit_mutex_;  // queue-length check and insert as one step
+  // Submissions hold it shared from the reuse lookup to the insert, a purge exclusively:
+  // no new job can start sharing a file that a purge is deleting.
+  std::shared_mutex purge_mutex_;
+  Clock::time_point last_sweep_{};
   std::mutex live_mutex_;
   std::map<std::int64_t, Live> live_;
   // Last: it submits through this service, so it goes first.

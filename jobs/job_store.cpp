@@ -9,7 +9,7 @@ constexpr const char* kJobColumns =
     "id, kind, status, params, seed, code_version, reuse_key, study_id, reused_from, "
     "created_at, started_at, finished_at, error, summary, result_path, attempts, "
     "progress_fraction, progress_strain_percent, progress_stress_mpa, progress_steps, "
-    "progress_steps_per_s, progress_eta_s, time_limit_s, error_code, solver_id";
+    "progress_steps_per_s, progress_eta_s, time_limit_s, error_code, solver_id, purged_at";
 
 // Upper bounds of the job duration histogram [s].
 constexpr std::array<double, 10> kDurationBuckets = {0.5, 1, 2, 5, 10, 30, 60, 300, 1800, 7200};
@@ -97,6 +97,13 @@ CREATE TABLE calibrations (
 );
 CREATE INDEX calibrations_by_status ON calibrations(status, id);
 )sql"},
+      // NULL on every older row: nothing was purged before purging existed. The index
+      // serves the retention sweep (finished, unpurged, oldest first).
+      {5, "result purging",
+       R"sql(
+ALTER TABLE jobs ADD COLUMN purged_at TEXT;
+CREATE INDEX jobs_by_finished ON jobs(purged_at, finished_at);
+)sql"},
   };
   return migrations;
 }
@@ -158,6 +165,7 @@ JobRecord JobStore::read_job(Statement& s) {
   if (!s.is_null(22)) r.time_limit_s = s.real(22);
   r.error_code = s.text(23);
   r.solver_id = s.text(24);
+  r.purged_at = s.text(25);
   return r;
 }
 
@@ -335,7 +343,7 @@ std::optional<JobRecord> JobStore::find_reusable(const std::string& reuse_key,
   std::lock_guard lock(read_mutex_);
   auto s = reader_.prepare(std::string("SELECT ") + kJobColumns +
                            " FROM jobs WHERE reuse_key = ?1 AND status = 'succeeded' "
-                           "ORDER BY id DESC");
+                           "AND purged_at IS NULL ORDER BY id DESC");
   s.bind(1, reuse_key);
   const std::string wanted = params.dump();
   while (s.step()) {
@@ -459,6 +467,41 @@ std::vector<std::int64_t> JobStore::requeue_interrupted() {
   writer_.execute(std::string("UPDATE jobs SET status = 'queued', started_at = NULL, ") +
                   kResetProgress + " WHERE status = 'running'");
   t.commit();
+  return ids;
+}
+
+std::vector<std::int64_t> JobStore::mark_purged(std::int64_t id) {
+  std::lock_guard lock(write_mutex_);
+  Transaction t(writer_);
+  auto q = writer_.prepare("SELECT result_path FROM jobs WHERE id = ?1 AND "
+                           "status IN ('succeeded', 'failed', 'cancelled')");
+  q.bind(1, id);
+  if (!q.step()) return {};
+  const std::string path = q.text(0);
+  // Jobs that reused this one's result share its file: once the file is gone, all are purged.
+  std::vector<std::int64_t> ids;
+  auto sel = writer_.prepare(
+      path.empty() ? "SELECT id FROM jobs WHERE id = ?1 AND purged_at IS NULL"
+                   : "SELECT id FROM jobs WHERE (id = ?1 OR result_path = ?2) AND purged_at IS NULL "
+                     "AND status IN ('succeeded', 'failed', 'cancelled') ORDER BY id");
+  sel.bind(1, id);
+  if (!path.empty()) sel.bind(2, path);
+  while (sel.step()) ids.push_back(sel.integer(0));
+  const std::string now = utc_now_iso();
+  for (auto j : ids)
+    writer_.prepare("UPDATE jobs SET purged_at = ?2 WHERE id = ?1").bind(1, j).bind(2, now).run();
+  t.commit();
+  return ids;
+}
+
+std::vector<std::int64_t> JobStore::purgeable_before(const std::string& cutoff, std::int64_t limit) {
+  std::lock_guard lock(read_mutex_);
+  auto s = reader_.prepare("SELECT id FROM jobs WHERE purged_at IS NULL AND finished_at IS NOT NULL "
+                           "AND finished_at < ?1 AND status IN ('succeeded', 'failed', 'cancelled') "
+                           "ORDER BY finished_at, id LIMIT ?2");
+  s.bind(1, cutoff).bind(2, limit);
+  std::vector<std::int64_t> ids;
+  while (s.step()) ids.push_back(s.integer(0));
   return ids;
 }
 

@@ -90,6 +90,16 @@ class JobStore {
   bool requeue(std::int64_t id);             // running -> queued (shutdown interrupted it)
   void update_progress(std::int64_t id, const JobProgress& progress);
 
+  // Marks a finished job purged (its result files are gone), with every unpurged finished
+  // job that shares its result_path (reuses of it, or the one it reused), in one
+  // transaction. Returns the ids marked; empty when the job is not finished or unknown.
+  // The caller deletes the files first: a crash in between leaves an unpurged row whose
+  // file is missing (served as result_missing, and purged again by the next purge/sweep).
+  std::vector<std::int64_t> mark_purged(std::int64_t id);
+  // Finished, unpurged jobs whose finished_at (ISO UTC, compared as text) is before
+  // `cutoff`, oldest first, at most `limit`.
+  std::vector<std::int64_t> purgeable_before(const std::string& cutoff, std::int64_t limit);
+
   // On start: every job left running by a killed process goes back to queued.
   std::vector<std::int64_t> requeue_interrupted();
   // Queued jobs in submission order.

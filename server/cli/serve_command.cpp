@@ -46,6 +46,9 @@ const char* kServeUsage = R"(usage: porodem serve [--host H] [--port N] [--data 
                 stalled (env PORODEM_STALL_AFTER, default 300)
   --min-free-mb N  below N MB free on the data folder new jobs are refused with 507 (env
                 PORODEM_MIN_FREE_MB, default 256)
+  --retention-days N  purge the result files (HDF5, XDMF) of jobs finished more than N days
+                ago, checked at start and hourly (env PORODEM_RETENTION_DAYS; 0 or absent:
+                keep forever); the jobs and their summaries stay, marked purged
   --executor E  local (worker threads, default) or slurm (env PORODEM_EXECUTOR); with slurm:
                 --slurm-partition, --slurm-account, --slurm-time, --slurm-cpus-per-task,
                 --slurm-throttle, --slurm-results, --slurm-binary, --slurm-sbatch-args,
@@ -104,7 +107,7 @@ int serve_command(const Args& args) {
         value = args[++i];
       }
       static const std::set<std::string> known = {
-          "host", "port", "data", "workers", "token", "web", "allowed-host", "time-limit", "stall-after", "min-free-mb", "executor", "slurm-partition",
+          "host", "port", "data", "workers", "token", "web", "allowed-host", "time-limit", "stall-after", "min-free-mb", "retention-days", "executor", "slurm-partition",
           "slurm-account", "slurm-time", "slurm-cpus-per-task", "slurm-throttle", "slurm-results",
           "slurm-binary", "slurm-sbatch-args", "slurm-poll"};
       if (!known.count(name)) throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
@@ -186,6 +189,8 @@ int serve_command(const Args& args) {
                                                 "--min-free-mb", 0, 1L << 30)) << 20;
     service_options.stall_after_s =
         seconds(setting(flags, "stall-after", "PORODEM_STALL_AFTER", "300"), "--stall-after", 1, 7 * 24 * 3600.0);
+    service_options.retention_days = static_cast<double>(
+        whole_number(setting(flags, "retention-days", "PORODEM_RETENTION_DAYS", "0"), "--retention-days", 0, 36500));
     JobService service(service_options, std::move(executor));
     api::ApiOptions api_options;
     api_options.token = token;
@@ -210,6 +215,9 @@ int serve_command(const Args& args) {
               << (executor_kind == "slurm" ? "Slurm executor, throttle " + std::to_string(shown_workers)
                                            : std::to_string(workers) + " workers")
               << (token.empty() ? "" : ", token required for POST and DELETE")
+              << (service_options.retention_days > 0
+                      ? ", results kept " + std::to_string(static_cast<long>(service_options.retention_days)) + " days"
+                      : std::string())
               << (has_web ? ", web " + web : ", no web front end at " + web) << ")" << std::endl;
 
     int signal = 0;

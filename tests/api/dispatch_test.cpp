@@ -217,6 +217,46 @@ TEST_F(Dispatch, ResultsOfUnfinishedOrFailedJobsAreRefused) {
   EXPECT_EQ(refusal(call("GET", "/api/v1/jobs/" + std::to_string(failed) + "/curve")), "409 not_ready");
 }
 
+TEST_F(Dispatch, PurgeDeletesResultsKeepsTheJobAndRefusesUnfinishedJobs) {
+  open(ApiOptions{}, {}, porodem::testing::fake_runner(3000, 5));
+  const auto slow = submit();
+  const std::string slow_base = "/api/v1/jobs/" + std::to_string(slow);
+  ASSERT_TRUE(wait_until([&] { return call("GET", slow_base).json_body()["status"] == "running"; }));
+  const auto refused = call("DELETE", slow_base + "?purge=true");
+  EXPECT_EQ(refusal(refused), "409 job_not_finished");
+  EXPECT_NE(refused.json_body()["error"]["message"].get<std::string>().find("cancel it first"), std::string::npos);
+  EXPECT_EQ(call("GET", slow_base).json_body()["status"], "running") << "a refused purge cancels nothing";
+  EXPECT_EQ(refusal(call("DELETE", slow_base + "?purge=yes")), "400 invalid_query purge");
+  // Without purge (or purge=false) DELETE still cancels, as before.
+  EXPECT_EQ(call("DELETE", slow_base + "?purge=false").json_body()["status"], "cancelled");
+  EXPECT_EQ(refusal(call("DELETE", "/api/v1/jobs/4242?purge=true")), "404 job_not_found");
+
+  open(ApiOptions{});
+  const auto id = submit();
+  const std::string base = "/api/v1/jobs/" + std::to_string(id);
+  const json done = wait_finished(id);
+  ASSERT_EQ(done["status"], "succeeded");
+  EXPECT_EQ(done["purged"], false);
+  ASSERT_EQ(call("GET", base + "/curve").status, 200);  // now cached: the purge must drop it
+  const std::string path = service_->job(id)->result_path;
+  const auto purged = call("DELETE", base + "?purge=true");
+  ASSERT_EQ(purged.status, 200) << purged.body;
+  const json p = purged.json_body();
+  EXPECT_EQ(p["purged"], true);
+  EXPECT_EQ(p["status"], "succeeded");
+  EXPECT_EQ(p["summary"], done["summary"]);
+  EXPECT_EQ(p["purge"]["files_deleted"], 2);
+  EXPECT_EQ(p["purge"]["job_ids"], json::array({id}));
+  EXPECT_FALSE(std::filesystem::exists(path));
+  const json later = call("GET", base).json_body();
+  EXPECT_EQ(later["purged"], true);
+  EXPECT_TRUE(later["purged_at"].is_string());
+  for (const char* sub : {"/curve", "/curve?format=csv", "/breaks", "/snapshots", "/result.h5", "/specimen"})
+    EXPECT_EQ(refusal(call("GET", base + sub)), "410 result_purged") << sub;
+  EXPECT_EQ(call("DELETE", base + "?purge=true").status, 200) << "purging again is harmless";
+  EXPECT_EQ(refusal(call("DELETE", base)), "409 already_finished");
+}
+
 TEST_F(Dispatch, BadInputIsRefusedWithCodeAndField) {
   EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", "{\"width_mm\": 8,")), "400 invalid_json");
   EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", "")), "400 invalid_json");

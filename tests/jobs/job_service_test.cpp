@@ -11,7 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include "jobs/hdf5_result_writer.hpp"
 #include "jobs/result_file.hpp"
+#include "jobs/sqlite_database.hpp"
 #include "jobs/service_fixture.hpp"
 #include "jobs/study.hpp"
 
@@ -349,6 +351,126 @@ TEST(JobService, FullDiskFailsTheJobCleanlyAndTheServiceGoesOn) {
   ASSERT_TRUE(wait_until([&] { return job_has_status(*service, next, JobStatus::succeeded); }, 20))
       << service->job(next)->error;
   EXPECT_TRUE(ResultFile::open(service->result_path(next)).complete());
+}
+
+// --- Purge and retention -------------------------------------------------------------
+
+// Sets a job's finished_at as an older run of the service would have left it.
+void set_finished_at(const std::string& dir, std::int64_t id, std::chrono::system_clock::time_point t) {
+  Database db((fs::path(dir) / "porodem.db").string());
+  db.prepare("UPDATE jobs SET finished_at = ?2 WHERE id = ?1").bind(1, id).bind(2, utc_iso(t)).run();
+}
+
+TEST(JobService, PurgeDeletesTheResultFilesOfAFinishedJobAndKeepsItsRow) {
+  auto service = make_service(testing::fresh_dir("svc"), 1, testing::fake_runner(3000, 5));
+  service->start();
+  const auto slow = service->submit(JobKind::tension, tiny({{"seed", 9}}), false).id;
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, slow, JobStatus::running); }));
+  // Refused while it runs: a purge must not pull the file from under the writer.
+  EXPECT_EQ(service->purge_job(slow).outcome, PurgeOutcome::not_finished);
+  EXPECT_FALSE(service->job(slow)->purged());
+  ASSERT_EQ(service->cancel_job(slow), CancelOutcome::cancelled);
+  EXPECT_EQ(service->purge_job(424242).outcome, PurgeOutcome::not_found);
+
+  service->stop();
+  service = make_service(testing::fresh_dir("svc"));
+  service->start();
+  const auto id = service->submit(JobKind::tension, tiny({{"seed", 4}}), false).id;
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
+  const auto h5 = service->job(id)->result_path;
+  const auto xdmf = xdmf_path_for(h5);
+  ASSERT_TRUE(fs::exists(h5));
+  ASSERT_TRUE(fs::exists(xdmf));
+  const auto summary = service->job(id)->summary;
+  const auto sharer = service->submit(JobKind::tension, tiny({{"seed", 4}}), false);
+  ASSERT_EQ(sharer.reused_from, id);
+
+  const PurgeResult p = service->purge_job(sharer.id);
+  ASSERT_EQ(p.outcome, PurgeOutcome::purged);
+  EXPECT_EQ(p.files_deleted, 2u);
+  EXPECT_GT(p.bytes_freed, 0u);
+  // The file was shared: both jobs lose it, both say so.
+  EXPECT_EQ(p.job_ids, (std::vector<std::int64_t>{id, sharer.id}));
+  EXPECT_FALSE(fs::exists(h5));
+  EXPECT_FALSE(fs::exists(xdmf));
+  const auto after = service->job(id).value();
+  EXPECT_TRUE(after.purged());
+  EXPECT_EQ(after.status, JobStatus::succeeded);
+  EXPECT_EQ(after.summary, summary);
+  EXPECT_TRUE(service->job(sharer.id)->purged());
+  // A purged result is never reused: the same inputs run again.
+  EXPECT_EQ(service->submit(JobKind::tension, tiny({{"seed", 4}}), false).status, JobStatus::queued);
+  // Again: nothing left to delete, still fine.
+  const PurgeResult again = service->purge_job(id);
+  EXPECT_EQ(again.outcome, PurgeOutcome::purged);
+  EXPECT_EQ(again.files_deleted, 0u);
+}
+
+TEST(JobService, AFailedFileDeleteMarksNothingAndARetryFinishesThePurge) {
+  const auto dir = testing::fresh_dir("svc");
+  auto service = make_service(dir);
+  service->start();
+  const auto id = service->submit(JobKind::tension, tiny(), false).id;
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
+  // A non-empty directory where the XDMF file was: remove() fails, as root too (a
+  // read-only folder would not stop root).
+  const auto xdmf = xdmf_path_for(service->job(id)->result_path);
+  fs::remove(xdmf);
+  fs::create_directories(fs::path(xdmf) / "in-the-way");
+  const PurgeResult p = service->purge_job(id);
+  EXPECT_EQ(p.outcome, PurgeOutcome::failed);
+  EXPECT_NE(p.error.find(xdmf), std::string::npos) << p.error;
+  EXPECT_TRUE(p.job_ids.empty());
+  EXPECT_FALSE(service->job(id)->purged()) << "the store changes only after every file is gone";
+  fs::remove_all(xdmf);
+  EXPECT_EQ(service->purge_job(id).outcome, PurgeOutcome::purged);
+  EXPECT_TRUE(service->job(id)->purged());
+}
+
+TEST(JobService, RetentionSweepPurgesOnlyJobsFinishedBeforeTheCutoff) {
+  const auto dir = testing::fresh_dir("svc");
+  ServiceOptions keep;
+  keep.retention_days = 2;
+  auto service = make_service(dir, 2, testing::fake_runner(), keep);
+  service->start();
+  const auto old_job = service->submit(JobKind::tension, tiny({{"seed", 1}}), false).id;
+  const auto new_job = service->submit(JobKind::tension, tiny({{"seed", 2}}), false).id;
+  for (auto id : {old_job, new_job})
+    ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
+  const auto now = std::chrono::system_clock::now();
+  set_finished_at(dir, old_job, now - std::chrono::hours(24 * 3));
+  EXPECT_EQ(service->sweep_retention(now), 1u);
+  EXPECT_TRUE(service->job(old_job)->purged());
+  EXPECT_FALSE(fs::exists(service->result_path(old_job)));
+  EXPECT_FALSE(service->job(new_job)->purged());
+  EXPECT_TRUE(fs::exists(service->result_path(new_job)));
+  // Three days on (the clock moved, not the rows), the newer one is past the limit too.
+  EXPECT_EQ(service->sweep_retention(now + std::chrono::hours(24 * 3)), 1u);
+  EXPECT_TRUE(service->job(new_job)->purged());
+  EXPECT_FALSE(fs::exists(service->result_path(new_job)));
+}
+
+TEST(JobService, RetentionRunsByItselfAtStartAndZeroKeepsForever) {
+  const auto dir = testing::fresh_dir("svc");
+  std::int64_t id = 0;
+  {
+    auto service = make_service(dir);
+    service->start();
+    id = service->submit(JobKind::tension, tiny(), false).id;
+    ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
+    // retention_days 0: not even a job finished a century ago is touched.
+    EXPECT_EQ(service->sweep_retention(std::chrono::system_clock::now() + std::chrono::hours(24 * 36500)), 0u);
+    EXPECT_FALSE(service->job(id)->purged());
+  }
+  set_finished_at(dir, id, std::chrono::system_clock::now() - std::chrono::hours(24 * 10));
+  ServiceOptions keep;
+  keep.retention_days = 7;
+  keep.watch_interval_s = 0.05;
+  auto service = make_service(dir, 1, testing::fake_runner(), keep);
+  service->start();
+  EXPECT_TRUE(wait_until([&] { return service->job(id)->purged(); }, 5))
+      << "the watchdog's first round sweeps";
+  EXPECT_FALSE(fs::exists(service->result_path(id)));
 }
 
 }  // namespace

@@ -111,7 +111,33 @@ TEST(JobStore, EveryEarlierSchemaIsMigratedWithItsData) {
     ASSERT_TRUE(store.mark_running(2, "results/2.h5"));
     ASSERT_TRUE(store.mark_failed(2, "boom", "time_limit"));
     EXPECT_EQ(store.job(2)->error_code, "time_limit");
+    EXPECT_FALSE(done.purged()) << "nothing was purged before purging existed";
+    EXPECT_EQ(store.mark_purged(1), std::vector<std::int64_t>{1});
+    EXPECT_TRUE(store.job(1)->purged());
   }
+}
+
+TEST(JobStore, PurgeMarksOnlyFinishedJobsAndTheirSharersAndHidesThemFromReuse) {
+  JobStore store(testing::fresh_dir("store") + "/jobs.db");
+  const auto queued = store.insert_job(new_job(0.3));
+  EXPECT_TRUE(store.mark_purged(queued).empty()) << "a queued job is never purged";
+  EXPECT_TRUE(store.mark_purged(999).empty());
+  const auto done = store.insert_job(new_job(0.4));
+  ASSERT_TRUE(store.mark_running(done, "r/done.h5"));
+  ASSERT_TRUE(store.mark_succeeded(done, {{"x", 1}}));
+  const auto src = store.job(done).value();
+  const auto reused = store.insert_reused_job(new_job(0.4), src);
+  ASSERT_TRUE(store.find_reusable(src.reuse_key, src.params, src.kind, ""));
+  // Nothing finished before the cutoff yet; then both are.
+  EXPECT_TRUE(store.purgeable_before("2000-01-01T00:00:00.000Z", 10).empty());
+  EXPECT_EQ(store.purgeable_before("9999-01-01T00:00:00.000Z", 10),
+            (std::vector<std::int64_t>{done, reused}));
+  EXPECT_EQ(store.mark_purged(done), (std::vector<std::int64_t>{done, reused}));
+  EXPECT_TRUE(store.job(reused)->purged());
+  EXPECT_FALSE(store.job(queued)->purged());
+  EXPECT_FALSE(store.find_reusable(src.reuse_key, src.params, src.kind, ""));
+  EXPECT_TRUE(store.purgeable_before("9999-01-01T00:00:00.000Z", 10).empty());
+  EXPECT_TRUE(store.mark_purged(done).empty()) << "already purged: nothing new marked";
 }
 
 TEST(JobStore, CommittedJobSurvivesReopening) {
