@@ -298,6 +298,55 @@ TEST(ServeEndToEnd, BackupWhileServingCopiesEveryJobAndRestores) {
   EXPECT_EQ(client_of(restored).request("GET", "/api/v1/jobs").json()["total"], 3);
 }
 
+TEST(ServeEndToEnd, PurgeOnTheWireAndRetentionDaysPurgesOnlyOldResults) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  std::string out;
+  EXPECT_EQ(porodem::testing::run_porodem({"serve", "--port", "0", "--data", dir + "/bad", "--retention-days", "-1"}, out), 2);
+  EXPECT_NE(out.find("--retention-days must be a whole number in [0, 36500]"), std::string::npos) << out;
+  const auto job = json({{"width_mm", 8}, {"height_mm", 8}, {"strain_rate_per_s", 1.0}});
+  std::vector<std::int64_t> ids;
+  {
+    ServeProcess serve(dir + "/data", 1);
+    const auto c = client_of(serve);
+    for (int seed = 1; seed <= 3; ++seed) {
+      json j = job;
+      j["seed"] = seed;
+      const auto r = c.request("POST", "/api/v1/jobs", j.dump());
+      ASSERT_EQ(r.status, 201) << r.body;
+      ids.push_back(r.json()["id"].get<std::int64_t>());
+    }
+    for (auto id : ids)
+      ASSERT_TRUE(porodem::testing::wait_until([&] {
+        return c.request("GET", "/api/v1/jobs/" + std::to_string(id)).json()["status"] == "succeeded";
+      }, 120));
+    const std::string base = "/api/v1/jobs/" + std::to_string(ids[2]);
+    const auto purged = c.request("DELETE", base + "?purge=true");
+    ASSERT_EQ(purged.status, 200) << purged.body;
+    EXPECT_EQ(purged.json()["purged"], true);
+    const auto gone = c.request("GET", base + "/curve");
+    EXPECT_EQ(gone.status, 410);
+    EXPECT_EQ(gone.json()["error"]["code"], "result_purged");
+    serve.terminate();
+  }
+  {
+    // Job 1 finished ten days ago, as far as the store knows.
+    porodem::Database db(dir + "/data/porodem.db");
+    db.prepare("UPDATE jobs SET finished_at = ?2 WHERE id = ?1")
+        .bind(1, ids[0])
+        .bind(2, porodem::utc_iso(std::chrono::system_clock::now() - std::chrono::hours(24 * 10)))
+        .run();
+  }
+  ServeProcess serve(dir + "/data", 1, {"--retention-days", "7"});
+  const auto c = client_of(serve);
+  EXPECT_TRUE(porodem::testing::wait_until([&] {
+    return c.request("GET", "/api/v1/jobs/" + std::to_string(ids[0])).json()["purged"] == true;
+  }, 20)) << "the sweep at start purges a job finished 10 days ago";
+  EXPECT_EQ(c.request("GET", "/api/v1/jobs/" + std::to_string(ids[0]) + "/curve").status, 410);
+  EXPECT_FALSE(fs::exists(dir + "/data/results/" + std::to_string(ids[0]) + ".h5"));
+  EXPECT_EQ(c.request("GET", "/api/v1/jobs/" + std::to_string(ids[1])).json()["purged"], false);
+  EXPECT_EQ(c.request("GET", "/api/v1/jobs/" + std::to_string(ids[1]) + "/curve").status, 200);
+}
+
 TEST(ServeEndToEnd, CliClientSubmitsWaitsFetchesAndCancels) {
   const auto dir = porodem::testing::fresh_dir("e2e");
   ServeProcess serve(dir + "/data", 2);
