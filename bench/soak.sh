@@ -5,7 +5,7 @@
 # memory and open files stayed flat. Exits 1 when a check fails (the data folder is kept).
 #   SOAK_MINUTES=20 bench/soak.sh [BUILD_DIR]
 # Settings (environment): SOAK_MINUTES (20), SOAK_CLIENTS (4), SOAK_MAX_SUBMITS (bounded
-# total, default 30 per minute), SOAK_KILL_EVERY_S (180), SOAK_MAX_QUEUED (8: a client
+# total, default 60 per minute), SOAK_KILL_EVERY_S (180), SOAK_MAX_QUEUED (8: a client
 # submits only while fewer jobs wait, so the queue stays short and the run measures the
 # service, not a backlog), SOAK_DRAIN_S (300: how long the end waits for the queue).
 # Needs curl, python3 and sqlite3.
@@ -15,7 +15,7 @@ build="${1:-$root/build}"
 porodem="$build/porodem"
 minutes="${SOAK_MINUTES:-20}"
 clients="${SOAK_CLIENTS:-4}"
-max_submits="${SOAK_MAX_SUBMITS:-$((minutes * 30))}"
+max_submits="${SOAK_MAX_SUBMITS:-$((minutes * 60))}"
 kill_every="${SOAK_KILL_EVERY_S:-180}"
 max_queued="${SOAK_MAX_QUEUED:-8}"
 drain_s="${SOAK_DRAIN_S:-300}"
@@ -77,7 +77,7 @@ client() {
         body="{\"width_mm\": 8, \"height_mm\": 8, \"strain_rate_per_s\": 1.0, \"seed\": $seed}"
         resp="$(curl -s -m 10 -w '\n%{http_code}' -X POST "$url/api/v1/jobs" -H 'Content-Type: application/json' -d "$body")"
         code="${resp##*$'\n'}"
-        id="$(python3 -c 'import json,sys; print(json.loads(sys.stdin.read().rsplit("\n",1)[0])["id"])' <<<"$resp" 2>/dev/null)"
+        id="$(python3 -c 'import json,sys; print(json.loads(sys.stdin.read().strip().rsplit("\n",1)[0])["id"])' <<<"$resp" 2>/dev/null)"
         if [[ "$code" == 201 && -n "$id" ]]; then
           echo "$id" >>"$dir/ids"
           if ((RANDOM % 5 == 0)); then
@@ -121,8 +121,17 @@ sampler_pid=$!
 # The killer: SIGKILL mid-run, every kill_every seconds, noting what was unfinished then.
 kills=0
 next_kill=$((t0 + kill_every))
+crashes=0
 while (($(date +%s) < deadline)); do
   sleep 1
+  if ! kill -0 "$pid" 2>/dev/null; then
+    # Died without being killed: a failure of the run, reported at the end; restart it so
+    # that the other checks still mean something.
+    crashes=$((crashes + 1))
+    wait "$pid" 2>/dev/null
+    echo "soak: the server (life $lives) died by itself; restarting" >&2
+    start_server || exit 1
+  fi
   if (($(date +%s) >= next_kill && $(date +%s) < deadline - 30)); then
     kills=$((kills + 1))
     kill -9 "$pid"
@@ -147,16 +156,17 @@ done
 sleep 6  # one more sample of the idle server
 kill "$sampler_pid" 2>/dev/null
 
-python3 - "$work" "$url" "$kills" "$lives" "$(($(date +%s) - t0))" <<'EOF'
+python3 - "$work" "$url" "$kills" "$lives" "$(($(date +%s) - t0))" "$crashes" <<'EOF'
 import glob, json, os, sys, urllib.request, urllib.error
 work, url, kills, lives, elapsed = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+crashes = int(sys.argv[6])
 def get(path):
     try:
         with urllib.request.urlopen(url + path, timeout=30) as r:
             return r.status, r.read()
     except urllib.error.HTTPError as e:
         return e.code, e.read()
-failures = []
+failures = [f"the server died by itself {crashes} times"] if crashes else []
 ids, cancelled = [], set()
 for d in glob.glob(work + "/clients/*"):
     ids += [int(x) for x in open(d + "/ids").read().split()]
