@@ -519,7 +519,13 @@ void JobService::on_success(std::int64_t id, const nlohmann::json& summary) {
     if (auto it = live_.find(id); it != live_.end()) last = it->second.progress;
   }
   if (last) store_->update_progress(id, *last);  // the final strain and stress, not the throttled ones
-  store_->mark_succeeded(id, summary);
+  if (!store_->mark_succeeded(id, summary)) {
+    // A cancel landed while the run was finishing: the job is cancelled, so the result file
+    // written in the meantime belongs to nobody (found by bench/soak.sh).
+    std::error_code ec;
+    const std::string h5 = result_path(id);
+    for (const auto& path : {h5, xdmf_path_for(h5)}) fs::remove(path, ec);
+  }
   finished(id);
 }
 

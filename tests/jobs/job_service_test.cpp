@@ -361,6 +361,28 @@ void set_finished_at(const std::string& dir, std::int64_t id, std::chrono::syste
   db.prepare("UPDATE jobs SET finished_at = ?2 WHERE id = ?1").bind(1, id).bind(2, utc_iso(t)).run();
 }
 
+TEST(JobService, ACancelThatLandsAsTheRunFinishesLeavesNoResultFile) {
+  // The cancel arrives after the solver's last step, before the result is recorded (found
+  // by bench/soak.sh): the job stays cancelled and the file written meanwhile is removed.
+  JobService* self = nullptr;
+  JobRunner base = testing::fake_runner();
+  JobRunner late_cancel = [&](const JobSpec& job, ResultSink& sink, const RunControl& control) {
+    nlohmann::json summary = base(job, sink, control);
+    EXPECT_EQ(self->cancel_job(job.id), CancelOutcome::cancelled);
+    return summary;
+  };
+  auto service = make_service(testing::fresh_dir("svc"), 1, late_cancel);
+  self = service.get();
+  service->start();
+  const auto id = service->submit(JobKind::tension, tiny({{"seed", 12}}), false).id;
+  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::cancelled); }));
+  service->stop();
+  const std::string h5 = service->result_path(id);
+  EXPECT_FALSE(fs::exists(h5)) << h5;
+  EXPECT_FALSE(fs::exists(xdmf_path_for(h5)));
+  EXPECT_EQ(service->job(id)->status, JobStatus::cancelled);
+}
+
 TEST(JobService, PurgeDeletesTheResultFilesOfAFinishedJobAndKeepsItsRow) {
   auto service = make_service(testing::fresh_dir("svc"), 1, testing::fake_runner(3000, 5));
   service->start();
