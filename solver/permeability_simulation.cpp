@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 
 #include "dem/dem_model.hpp"
-#include "dem/time_step.hpp"
 #include "flow/darcy_permeability.hpp"
 #include "model_parameters.hpp"
 #include "parameters.hpp"
@@ -20,8 +19,7 @@ nlohmann::json run_permeability_test(const Parameters& params, const RunControl&
   Specimen s = generate_specimen(m.specimen, &report);
   // The specimen's initial state reaches B1 through its contact forces (rigid: the
   // particles stay where the initial state left them).
-  const double dt = dem_time_step(make_particle_state(s, m.contact.density), m.contact.modulus,
-                                  m.loading.time_step_safety, m.loading.dt_cap);
+  const double dt = specimen_time_step(s, m);
   InitialStateReport initial =
       bond_specimen(s, m.initial_state, m.contact, dt, m.loading.threads, control);
   DemModel dem(s, s.bonds, m.contact, m.loading.threads);

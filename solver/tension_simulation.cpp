@@ -30,7 +30,6 @@
 #include <optional>
 
 #include "dem/dem_model.hpp"
-#include "dem/time_step.hpp"
 #include "flow/pore_fluid.hpp"
 #include "model_parameters.hpp"
 #include "parameters.hpp"
@@ -121,8 +120,7 @@ LoadedSpecimen prepare_specimen(const ModelParameters& m, const Specimen* given,
     spec = generate_specimen(m.specimen, &out.report);
     out.porosity = out.report.void_fraction;
   }
-  out.dt = dem_time_step(make_particle_state(spec, m.contact.density), m.contact.modulus,
-                         m.loading.time_step_safety, m.loading.dt_cap);
+  out.dt = specimen_time_step(spec, m);
   out.initial = bond_specimen(spec, m.initial_state, m.contact, out.dt, m.loading.threads, control);
   return out;
 }

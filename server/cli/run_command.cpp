@@ -13,8 +13,6 @@
 #include "model_parameters.hpp"
 #include "parameters.hpp"
 #include "simulation.hpp"
-#include "dem/particle_state.hpp"
-#include "dem/time_step.hpp"
 #include "specimen/initial_state.hpp"
 #include "specimen/specimen_csv.hpp"
 
@@ -128,8 +126,7 @@ int specimen_command(const Args& args) {
     SpecimenReport report;
     Specimen s = generate_specimen(m.specimen, &report);
     // The specimen as a run would load it: with a residual state, relaxed and with its bonds.
-    const double dt = dem_time_step(make_particle_state(s, m.contact.density), m.contact.modulus,
-                                    m.loading.time_step_safety, m.loading.dt_cap);
+    const double dt = specimen_time_step(s, m);
     const InitialStateReport initial = bond_specimen(s, m.initial_state, m.contact, dt, m.loading.threads);
     {
       const std::string part = *out + ".part";

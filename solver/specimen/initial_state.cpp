@@ -8,6 +8,7 @@
 
 #include "dem/cohesive_contact.hpp"
 #include "dem/dem_model.hpp"
+#include "dem/time_step.hpp"
 
 namespace porodem {
 namespace {
@@ -80,6 +81,11 @@ void relax(Specimen& s, const InitialStateParameters& state, const ContactParame
 }
 
 }  // namespace
+
+double specimen_time_step(const Specimen& s, const ModelParameters& m) {
+  return dem_time_step(make_particle_state(s, m.contact.density), m.contact.modulus,
+                       m.loading.time_step_safety, m.loading.dt_cap);
+}
 
 void describe_initial_state(const DemModel& dem, const Specimen& s, double thickness,
                             InitialStateReport& r) {

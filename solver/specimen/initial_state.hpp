@@ -39,6 +39,10 @@ struct InitialStateReport {
   double mean_stress = 0;                // specimen mean stress (sigma_xx + sigma_yy) / 2 [Pa]
 };
 
+// The DEM step a run with `m` takes on `specimen` (dem/time_step.hpp): the relaxation and
+// the run that follows it use the same one.
+double specimen_time_step(const Specimen& specimen, const ModelParameters& m);
+
 // Bonds the specimen (fills specimen.bonds) unless it already carries bonds (a CSV with a
 // bond section). dt is the DEM step; threads as for the run. Throws std::runtime_error
 // naming the bound when the relaxation does not finish within max_steps, RunCancelled on
