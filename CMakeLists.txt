@@ -16,7 +16,8 @@ include(ProjectOptions)
 # Before find_package(CGAL): CGAL's config declares BUILD_TESTING with default OFF.
 include(CTest)
 
-# Eigen: the damped least-squares step of the calibrations (jobs/calibration.cpp).
+# Eigen: the sparse Cholesky of the implicit fluid step (solver/flow/implicit_pressure.cpp)
+# and the damped least-squares step of the calibrations (jobs/calibration.cpp).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -1,9 +1,12 @@
 // Cost of the pore fluid on the default specimen (50 x 50 mm, about 1600 particles):
 // construction, a fluid sub-step, an advance() without and with an exact geometry
-// evaluation, and a remesh. Usage: fluid_step_bench [saturation=1] [min_cell_volume_fraction=0.1]
+// evaluation, and a remesh. Usage:
+//   fluid_step_bench [saturation=1] [min_cell_volume_fraction=0.1] [threads=1] [scheme=explicit]
+// (scheme: explicit | implicit; the sub-step figure is the explicit one either way).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "flow/pore_fluid.hpp"
@@ -21,6 +24,9 @@ int main(int argc, char** argv) {
   fp.enabled = true;
   fp.saturation = argc > 1 ? std::atof(argv[1]) : 1.0;
   fp.min_cell_volume_fraction = argc > 2 ? std::atof(argv[2]) : 0.1;
+  const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
+  const std::string scheme = argc > 4 ? argv[4] : "explicit";
+  fp.scheme = scheme == "implicit" ? FluidScheme::implicit_euler : FluidScheme::explicit_euler;
   const SpecimenParameters sp;
   const Specimen s = generate_specimen(sp);
   const BondTable bonds = find_bonds(s);
@@ -33,6 +39,8 @@ int main(int argc, char** argv) {
   auto t0 = Clock::now();
   PoreFluid fluid(fp, sp.width, sp.height, sp.thickness, pv, iv);
   const double construct = since(t0);
+  fluid.set_threads(threads);
+  std::printf("threads %d  scheme %s\n", threads, scheme.c_str());
   const auto s0 = fluid.statistics();
   const double dt = fluid.stable_time_step();
   std::printf("particles %zu  pores %lld  cells %lld  channels %lld  construct %.1f ms\n", s.size(),
@@ -52,12 +60,13 @@ int main(int argc, char** argv) {
   auto b = fluid.statistics();
   std::printf("fluid sub-step: %.1f us\n", 1e6 * span / static_cast<double>(b.fluid_steps - a.fluid_steps));
 
-  // Deform by 1e-7 per call: every advance re-evaluates the exact geometry.
+  // Stretch by 2e-4 per call (0.2 um between neighbours 1 mm apart, above the 0.1 um of
+  // geometry_update_distance): every advance re-evaluates the exact geometry.
   a = fluid.statistics();
   n = 50;
   t0 = Clock::now();
   for (int i = 0; i < n; ++i) {
-    for (std::size_t k = 0; k < s.size(); ++k) y[k] = s.y[k] * (1 + 1e-7 * (i + 1));
+    for (std::size_t k = 0; k < s.size(); ++k) y[k] = s.y[k] * (1 + 2e-4 * (i + 1));
     fluid.advance(dt, pv, iv);
   }
   b = fluid.statistics();

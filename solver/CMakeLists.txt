@@ -7,4 +7,4 @@ target_include_directories(porodem_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PORODEM_GENERATED_DIR})
 target_link_libraries(porodem_solver
   PUBLIC nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-  PRIVATE CGAL::CGAL porodem_warnings)
+  PRIVATE CGAL::CGAL Eigen3::Eigen porodem_warnings)

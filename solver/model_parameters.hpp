@@ -59,6 +59,11 @@ struct LoadingParameters {
 
 enum class FluidBoundary { sealed, drained };
 
+// How the mass balance advances (flow/pore_fluid.cpp): explicit sub-steps below the
+// stability limit (the paper's scheme), or one linearly implicit pressure step per advance
+// (flow/implicit_pressure.hpp).
+enum class FluidScheme { explicit_euler, implicit_euler };
+
 struct FluidParameters {
   bool enabled = false;               // saturation > 0
   double saturation = 0.0;            // alpha_q initial [-]
@@ -89,6 +94,10 @@ struct FluidParameters {
   // Bound on the fluid sub-steps of one advance (one or more DEM steps): a run whose
   // explicit fluid step collapses fails with the reason instead of hanging [-].
   std::int64_t max_sub_steps = 10000;
+  FluidScheme scheme = FluidScheme::implicit_euler;
+  // Implicit scheme: the longest fluid step as a multiple of the explicit stability limit
+  // (the accuracy bound beside the deformation limit; pore_fluid.cpp) [-].
+  double implicit_step_ratio = 1000;
 };
 
 struct ModelParameters {

@@ -132,6 +132,13 @@ std::vector<FieldSpec> build_fields() {
   integer("max_fluid_sub_steps", &P::max_fluid_sub_steps, 10, 1e7, "", "fluid",
           "most explicit fluid sub-steps in one fluid advance (one or more DEM steps); a run "
           "that needs more fails with the reason instead of hanging");
+  choice("fluid_scheme", &P::fluid_scheme, {"implicit", "explicit"}, "fluid",
+         "fluid mass balance: implicit (one linearly implicit pressure step per fluid advance, "
+         "which may span many DEM steps) or explicit (sub-steps below the stability limit, "
+         "the paper's scheme)");
+  real("implicit_step_ratio", &P::implicit_step_ratio, 1, 1e6, "-", "fluid",
+       "implicit scheme: the longest fluid step as a multiple of the explicit stability limit "
+       "(beside the limit on each pore's pressure change by deformation)");
   real("pressure_difference_mpa", &P::pressure_difference_mpa, 1e-6, 10, "MPa", "permeability",
        "pressure difference across the permeability specimen");
   return f;
@@ -411,6 +418,8 @@ ModelParameters to_model(const Parameters& p) {
   fl.max_sub_steps = p.max_fluid_sub_steps;
   fl.liquid_eos = p.liquid_eos == "tait" ? LiquidEosKind::tait : LiquidEosKind::peng_robinson;
   fl.cavitation = p.cavitation == "on";
+  fl.scheme = p.fluid_scheme == "explicit" ? FluidScheme::explicit_euler : FluidScheme::implicit_euler;
+  fl.implicit_step_ratio = p.implicit_step_ratio;
   fl.cavitation_pressure = p.cavitation_pressure_mpa * 1e6;  // NaN stays NaN
   return m;
 }

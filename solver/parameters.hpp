@@ -80,6 +80,8 @@ struct Parameters {
   // of water at temperature_k. Below it (even negative): a tensile limit.
   double cavitation_pressure_mpa = std::numeric_limits<double>::quiet_NaN();
   std::int64_t max_fluid_sub_steps = 10000;    // per fluid advance; beyond it the run fails
+  std::string fluid_scheme = "implicit";       // implicit | explicit (the paper's scheme)
+  double implicit_step_ratio = 1000;           // implicit: longest fluid step / explicit limit
 
   // Permeability test (section 3)
   double pressure_difference_mpa = 0.01;

@@ -162,6 +162,7 @@ class FluidCoupling {
     fluid_.emplace(params, spec.width, spec.height, thickness, particle_view(dem.particles()),
                    interaction_view(dem.interactions()));
     fluid_->set_threads(threads);
+    fluid_->set_coupling_step(dt);
     choose_interval();
     dt_fluid_initial_ = dt_fluid_;
     initial_ = fluid_->totals();
@@ -190,7 +191,10 @@ class FluidCoupling {
  private:
   void choose_interval() {
     const double stable = fluid_->statistics().stable_time_step;
-    every_ = stable > dt_ ? static_cast<std::int64_t>(std::floor(stable / dt_)) : 1;
+    // A fluid that nothing moves (no deformation, no flow) allows any interval: bounded so
+    // that the count stays an integer and the forces are refreshed now and then.
+    constexpr double kMaxEvery = 100000;
+    every_ = stable > dt_ ? static_cast<std::int64_t>(std::min(std::floor(stable / dt_), kMaxEvery)) : 1;
     dt_fluid_ = stable > dt_ ? static_cast<double>(every_) * dt_ : stable;
   }
 
@@ -392,6 +396,9 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
     s.time_fluid = st.time_fluid;
     s.time_remesh = st.time_remesh;
     s.extra["fluid_steps"] = st.fluid_steps;
+    s.extra["fluid_geometry_evaluations"] = st.geometry_evaluations;
+    s.extra["implicit_iterations"] = st.implicit_iterations;
+    s.extra["implicit_direct_solves"] = st.implicit_direct_solves;
     s.extra["min_pore_pressure_mpa"] = st.min_pressure * 1e-6;
     s.extra["remesh_pooled_cavities"] = st.pooled_cavities;
     s.extra["fluid_advance_every_dem_steps"] = coupling.every();

@@ -26,6 +26,9 @@ PermeabilityResult darcy_permeability(std::span<const double> x, std::span<const
   const double p0 = fp.initial_pressure, dp = fp.pressure_difference;
   pf.hold_side(BoundarySide::left, p0 + dp);
   pf.hold_side(BoundarySide::right, p0);
+  // A rigid specimen has no DEM step: the implicit scheme goes in steps of
+  // implicit_step_ratio explicit limits (the explicit one in its stable steps).
+  if (fp.scheme == FluidScheme::implicit_euler) pf.set_coupling_step(fp.implicit_step_ratio * pf.stable_time_step());
 
   PermeabilityResult r;
   r.pressure_difference = dp;

@@ -36,6 +36,7 @@
 
 #include "flow/channel_aperture.hpp"
 #include "flow/fluid_forces.hpp"
+#include "flow/implicit_pressure.hpp"
 #include "flow/pore_geometry.hpp"
 #include "flow/pore_mass_balance.hpp"
 #include "flow/remesh.hpp"
@@ -89,6 +90,8 @@ struct PoreFluid::State {
   std::vector<std::int32_t> channel_net;  // fluid channel -> network channel
   std::vector<double> volume_start, volume_end;  // cell volumes at the ends of an advance
   MassBalanceScratch scratch;
+  ImplicitPressureStep implicit_step;
+  std::vector<double> implicit_pressure;
   int threads = 1;
 
   // Boundary: per pore a bit mask of the sides its outer edges face; held pressure per side.
@@ -283,6 +286,7 @@ struct PoreFluid::State {
       channels.aperture[c] = aperture.empty() ? 0.0 : aperture[k];
       channels.length[c] = geom.length[k];
     }
+    channels.index_cells(cells.size());
     stats.cells = ncells;
     stats.channels = static_cast<std::int64_t>(channel_net.size());
   }
@@ -402,12 +406,32 @@ struct PoreFluid::State {
     for (std::size_t p = 0; p < net.pores(); ++p) v[pore_cell[p]] += geom.volume[p];
   }
 
+  bool implicit() const { return params.scheme == FluidScheme::implicit_euler; }
+
+  // The longest fluid step of the scheme for an explicit stability limit: a fraction of it
+  // (explicit), or a multiple of it (implicit: an accuracy bound, not a stability one).
+  double scheme_step(double explicit_limit) const {
+    return implicit() ? params.implicit_step_ratio * explicit_limit : params.time_step_safety * explicit_limit;
+  }
+
+  // The interval between two advances the caller may take [s]. Explicit: the stable step
+  // and the deformation limit. Implicit: the same interval wherever that is at least the
+  // coupling step (the fluid is then advanced as often as in the reference, only each
+  // advance is computed differently), and never below the coupling step otherwise: a
+  // saturated fluid is advanced once per DEM step instead of in sub-steps of 2e-8 s. The
+  // deformation limit still bounds both.
+  double advance_interval(double explicit_limit) const {
+    const double stable = params.time_step_safety * explicit_limit;
+    const double wanted = implicit() ? std::max(stable, coupling_step) : stable;
+    return std::min(wanted, deformation_limit);
+  }
+  double coupling_step = 0;
+
   double current_stability_limit() const {
     FluidChannels ch = channels;
     channel_flows(mu, cells, ch);
     MassBalanceScratch scratch_copy;
-    return std::min(params.time_step_safety * stability_limit(cells, ch, scratch_copy),
-                    deformation_limit);
+    return advance_interval(stability_limit(cells, ch, scratch_copy));
   }
 
   // The flow limit bounds what the channels do within a step, not what the particles do to
@@ -464,6 +488,78 @@ struct PoreFluid::State {
     throw std::runtime_error(m.str());
   }
 
+  void set_volumes(double w) {
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      cells.volume[c] = volume_start[c] + (volume_end[c] - volume_start[c]) * w;
+  }
+
+  void update_states_and_holds() {
+    update_states(eos, cells, threads);
+    double l = 0, g = 0;
+    hold_pressures(eos, cells, l, g);
+    stats.held_liquid_added += l;
+    stats.held_gas_added += g;
+  }
+
+  // Explicit sub-steps below the stability limit (pore_mass_balance.hpp); returns the last.
+  double advance_explicit(double dt) {
+    double t = 0;
+    double last_h = 0;
+    std::int64_t sub_steps = 0;
+    while (t < dt) {
+      channel_flows(mu, cells, channels, threads);
+      const double limit = scheme_step(stability_limit(cells, channels, scratch));
+      stats.stable_time_step = limit;
+      double h = std::min(dt - t, limit);
+      if (dt - t - h < 1e-6 * h) h = dt - t;
+      if (!(h > 0) || ++sub_steps > params.max_sub_steps) throw_stalled(dt, limit, sub_steps);
+      update_masses(h, cells, channels, scratch, threads);
+      t += h;
+      set_volumes(std::min(t / dt, 1.0));
+      update_states_and_holds();
+      ++stats.fluid_steps;
+      last_h = h;
+    }
+    return last_h;
+  }
+
+  // The implicit scheme steps only where the explicit one would need sub-steps: an advance
+  // within the explicit stable step is one explicit step either way (so a partly saturated
+  // run, whose gas allows advances hundreds of DEM steps apart, is the reference's bit for
+  // bit). Leaves the flows of the current state in `channels`.
+  double explicit_limit = 0;
+  bool implicit_needed(double dt) {
+    if (!implicit()) return false;
+    channel_flows(mu, cells, channels, threads);
+    explicit_limit = stability_limit(cells, channels, scratch);
+    return dt > params.time_step_safety * explicit_limit;
+  }
+
+  // Linearly implicit steps (implicit_pressure.hpp), as few as the accuracy bound
+  // implicit_step_ratio x the explicit limit allows (usually one); returns their length.
+  // Uses the explicit limit of implicit_needed().
+  double advance_implicit(double dt) {
+    const double limit = scheme_step(explicit_limit);
+    const double wanted = limit > 0 ? std::ceil(dt / limit) : kInfinity;
+    if (!(wanted <= static_cast<double>(params.max_sub_steps)))
+      throw_stalled(dt, limit, params.max_sub_steps + 1);
+    const auto steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(wanted));
+    const double h = dt / static_cast<double>(steps);
+    for (std::int64_t k = 1; k <= steps; ++k) {
+      // P*: this step's compression with no flow yet; then the flow of the solved pressures.
+      set_volumes(static_cast<double>(k) / static_cast<double>(steps));
+      update_states_and_holds();
+      channel_flows(mu, cells, channels, threads);
+      implicit_step.solve(h, cells, channels, implicit_pressure);
+      cells.pressure.swap(implicit_pressure);
+      channel_flows(mu, cells, channels, threads);
+      update_masses(h, cells, channels, scratch, threads);
+      update_states_and_holds();
+      ++stats.fluid_steps;
+    }
+    return h;
+  }
+
   void advance(double dt, const ParticleView& particles_view, const InteractionView& iv) {
     const auto pc = coordinates(particles_view);
     if (needs_remesh(pc, x_ref, y_ref, params.remesh_distance)) {
@@ -476,38 +572,21 @@ struct PoreFluid::State {
     const auto t0 = Clock::now();
     volume_start.assign(cells.volume.begin(), cells.volume.end());
     cell_volumes(volume_end);
-    double t = 0;
-    double last_h = 0;
-    std::int64_t sub_steps = 0;
-    while (t < dt) {
-      channel_flows(mu, cells, channels);
-      const double limit = params.time_step_safety * stability_limit(cells, channels, scratch);
-      stats.stable_time_step = limit;
-      double h = std::min(dt - t, limit);
-      if (dt - t - h < 1e-6 * h) h = dt - t;
-      if (!(h > 0) || ++sub_steps > params.max_sub_steps) throw_stalled(dt, limit, sub_steps);
-      update_masses(h, cells, channels, scratch);
-      t += h;
-      const double w = std::min(t / dt, 1.0);
-      for (std::size_t c = 0; c < cells.size(); ++c)
-        cells.volume[c] = volume_start[c] + (volume_end[c] - volume_start[c]) * w;
-      update_states(eos, cells);
-      double l = 0, g = 0;
-      hold_pressures(eos, cells, l, g);
-      stats.held_liquid_added += l;
-      stats.held_gas_added += g;
-      ++stats.fluid_steps;
-      last_h = h;
-    }
+    const bool implicit_steps = implicit_needed(dt);
+    stats.last_sub_step = implicit_steps ? advance_implicit(dt) : advance_explicit(dt);
     for (std::size_t c = 0; c < cells.size(); ++c)
       if (!std::isfinite(cells.pressure[c]))
         throw std::runtime_error(
             "PoreFluid: a pore's fluid was compressed past the equation of state's limit "
             "(its volume shrank faster than the fluid could flow out); advance the fluid more "
             "often or reduce remesh_distance");
-    stats.last_sub_step = last_h;
     update_deformation_limit(dt, particles_view);
-    stats.stable_time_step = std::min(stats.stable_time_step, deformation_limit);
+    // The explicit sub-steps set stable_time_step (their last limit); after implicit steps
+    // it is the limit with the conductances of their last flows.
+    if (implicit_steps)
+      stats.stable_time_step = params.time_step_safety * stability_limit(cells, channels, scratch);
+    const double wanted = implicit() ? std::max(stats.stable_time_step, coupling_step) : stats.stable_time_step;
+    stats.stable_time_step = std::min(wanted, deformation_limit);
     track_extremes();
     compute_forces(pc);
     stats.time_fluid += seconds_since(t0);
@@ -537,6 +616,8 @@ PoreFluid::PoreFluid(const FluidParameters& params, double box_width, double box
   s.build_cells(liquid, gas);
   s.update_apertures(pc, interactions);
   channel_flows(s.mu, s.cells, s.channels);
+  // The first advance is one DEM step (explicit limit), whatever the scheme: the deformation
+  // limit that bounds the implicit advance needs one advance's volume rates.
   s.stats.stable_time_step = params.time_step_safety * stability_limit(s.cells, s.channels, s.scratch);
   s.track_extremes();
   s.compute_forces(pc);
@@ -548,6 +629,8 @@ PoreFluid::PoreFluid(PoreFluid&&) noexcept = default;
 PoreFluid& PoreFluid::operator=(PoreFluid&&) noexcept = default;
 
 void PoreFluid::set_threads(int threads) { state_->threads = std::max(1, threads); }
+
+void PoreFluid::set_coupling_step(double dt) { state_->coupling_step = std::max(0.0, dt); }
 
 double PoreFluid::stable_time_step() const { return state_->current_stability_limit(); }
 
@@ -671,6 +754,8 @@ FluidSnapshot PoreFluid::snapshot() const {
 FluidStatistics PoreFluid::statistics() const {
   const auto& s = *state_;
   FluidStatistics st = s.stats;
+  st.implicit_iterations = s.implicit_step.iterations();
+  st.implicit_direct_solves = s.implicit_step.direct_solves();
   st.min_phase_mass = std::numeric_limits<double>::infinity();
   st.min_liquid_fraction = std::numeric_limits<double>::infinity();
   st.max_liquid_fraction = -std::numeric_limits<double>::infinity();

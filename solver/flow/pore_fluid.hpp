@@ -57,6 +57,8 @@ struct FluidStatistics {
   std::int64_t pooled_cavities = 0; // remesh cavities pooled with their neighbours (remesh.hpp)
   std::int64_t geometry_evaluations = 0;  // exact void-area and force-geometry evaluations
   std::int64_t fluid_steps = 0;
+  // Implicit scheme: conjugate-gradient iterations and direct (Cholesky) solves.
+  std::int64_t implicit_iterations = 0, implicit_direct_solves = 0;
   double time_fluid = 0;   // wall seconds in the flow update
   double time_remesh = 0;  // wall seconds in re-triangulation and state transfer
   // Network and step figures (the latest triangulation / advance).
@@ -98,7 +100,14 @@ class PoreFluid {
   // so the results do not depend on the count).
   void set_threads(int threads);
 
-  // Largest stable explicit fluid step for the current state [s].
+  // The step of the DEM loop that advances this fluid [s]. With fluid_scheme = implicit
+  // the fluid may then be advanced at this interval even where its explicit limit is
+  // shorter (stable_time_step()); 0 (the default): no such floor.
+  void set_coupling_step(double dt);
+
+  // Longest interval between two advances for the current state [s]: the stable explicit
+  // step (explicit scheme), at least the coupling step (implicit scheme), and in both
+  // never longer than the deformation limit.
   double stable_time_step() const;
   // Advance the fluid by dt (sub-steps internally if dt exceeds the stable step).
   void advance(double dt, const ParticleView& particles, const InteractionView& interactions);

@@ -63,6 +63,21 @@ void FluidChannels::resize(std::size_t n) {
   conductance_alpha.resize(n, std::numeric_limits<double>::quiet_NaN());
 }
 
+void FluidChannels::index_cells(std::size_t cells) {
+  cell_channel_start.assign(cells + 1, 0);
+  for (std::size_t k = 0; k < size(); ++k) {
+    ++cell_channel_start[static_cast<std::size_t>(cell_a[k]) + 1];
+    ++cell_channel_start[static_cast<std::size_t>(cell_b[k]) + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) cell_channel_start[c + 1] += cell_channel_start[c];
+  cell_channel.assign(static_cast<std::size_t>(cell_channel_start[cells]), 0);
+  std::vector<std::int32_t> next(cell_channel_start.begin(), cell_channel_start.end() - 1);
+  for (std::size_t k = 0; k < size(); ++k) {
+    cell_channel[static_cast<std::size_t>(next[static_cast<std::size_t>(cell_a[k])]++)] = static_cast<std::int32_t>(k);
+    cell_channel[static_cast<std::size_t>(next[static_cast<std::size_t>(cell_b[k])]++)] = static_cast<std::int32_t>(k);
+  }
+}
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -252,9 +267,10 @@ CellEquilibrium cell_state(const PhaseEos& eos, double water, double air, double
   return g;
 }
 
-void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch) {
-  const std::size_t n = ch.size();
-  for (std::size_t k = 0; k < n; ++k) {
+void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads) {
+  const auto n = static_cast<std::int64_t>(ch.size());
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::int64_t k = 0; k < n; ++k) {
     const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
     const double alpha_f = 0.5 * (cells.liquid_fraction[a] + cells.liquid_fraction[b]);
     if (!(ch.conductance_aperture[k] == ch.aperture[k] && ch.conductance_alpha[k] == alpha_f)) {
@@ -298,53 +314,97 @@ inline void fold_carry(double& m, double& c, std::uint8_t held) {
 }
 }  // namespace
 
-void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s) {
+namespace {
+// Scale factors of step 2 (stored in place of the outflows): 1, or m / outflow shaved by a
+// few ulps so that the sender cannot dip below zero through round-off.
+inline double outflow_factor(double held, double out) {
+  if (out <= held) return 1.0;
+  return held > 0 ? (held / out) * (1.0 - 8 * std::numeric_limits<double>::epsilon()) : 0.0;
+}
+// Two-sum: hi + x = s + err exactly; err goes to the carry.
+inline void add_compensated(double& hi, double& carry, double x) {
+  const double sum = hi + x;
+  const double bp = sum - hi;
+  carry += (hi - (sum - bp)) + (x - bp);
+  hi = sum;
+}
+}  // namespace
+
+void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s,
+                   int threads) {
   const std::size_t nc = cells.size(), n = ch.size();
   s.out_liquid.assign(nc, 0.0);
   s.out_gas.assign(nc, 0.0);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
-    s.out_liquid[mq >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mq);
-    s.out_gas[mp >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mp);
+  const bool indexed = ch.cell_channel_start.size() == nc + 1;
+  if (!indexed) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
+      s.out_liquid[mq >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mq);
+      s.out_gas[mp >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mp);
+    }
+    // Held cells are reservoirs (reset right after): not limited.
+    for (std::size_t i = 0; i < nc; ++i) {
+      s.out_liquid[i] = cells.held[i] ? 1.0 : outflow_factor(cells.water_mass[i], s.out_liquid[i]);
+      s.out_gas[i] = cells.held[i] ? 1.0 : outflow_factor(cells.air_mass[i], s.out_gas[i]);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
+      double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
+      mq *= s.out_liquid[mq >= 0 ? a : b];
+      mp *= s.out_gas[mp >= 0 ? a : b];
+      add_compensated(cells.water_mass[a], cells.water_mass_carry[a], -mq);
+      add_compensated(cells.water_mass[b], cells.water_mass_carry[b], mq);
+      add_compensated(cells.air_mass[a], cells.air_mass_carry[a], -mp);
+      add_compensated(cells.air_mass[b], cells.air_mass_carry[b], mp);
+    }
+    for (std::size_t i = 0; i < nc; ++i) {
+      // Fold the carry back in (fast two-sum keeps what does not fit).
+      fold_carry(cells.water_mass[i], cells.water_mass_carry[i], cells.held[i]);
+      fold_carry(cells.air_mass[i], cells.air_mass_carry[i], cells.held[i]);
+    }
+    return;
   }
-  // Scale factors (stored in place of the outflows): 1, or m / outflow shaved by a few
-  // ulps so that the sender cannot dip below zero through round-off.
-  auto factor = [](double held, double out) {
-    if (out <= held) return 1.0;
-    return held > 0 ? (held / out) * (1.0 - 8 * std::numeric_limits<double>::epsilon()) : 0.0;
-  };
-  // Held cells are reservoirs (reset right after): not limited.
-  for (std::size_t i = 0; i < nc; ++i) {
-    s.out_liquid[i] = cells.held[i] ? 1.0 : factor(cells.water_mass[i], s.out_liquid[i]);
-    s.out_gas[i] = cells.held[i] ? 1.0 : factor(cells.air_mass[i], s.out_gas[i]);
-  }
-  // Two-sum: hi + x = s + err exactly; err goes to the carry.
-  auto add = [](double& hi, double& carry, double x) {
-    const double sum = hi + x;
-    const double bp = sum - hi;
-    carry += (hi - (sum - bp)) + (x - bp);
-    hi = sum;
-  };
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
-    double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
-    mq *= s.out_liquid[mq >= 0 ? a : b];
-    mp *= s.out_gas[mp >= 0 ? a : b];
-    add(cells.water_mass[a], cells.water_mass_carry[a], -mq);
-    add(cells.water_mass[b], cells.water_mass_carry[b], mq);
-    add(cells.air_mass[a], cells.air_mass_carry[a], -mp);
-    add(cells.air_mass[b], cells.air_mass_carry[b], mp);
-  }
-  for (std::size_t i = 0; i < nc; ++i) {
-    // Fold the carry back in (fast two-sum keeps what does not fit).
-    fold_carry(cells.water_mass[i], cells.water_mass_carry[i], cells.held[i]);
-    fold_carry(cells.air_mass[i], cells.air_mass_carry[i], cells.held[i]);
+  // The same sums gathered per cell over its channels in ascending order: every cell sees
+  // the additions of the serial sweep above in the same order, so the result is identical.
+  const auto cells_n = static_cast<std::int64_t>(nc);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+#pragma omp for schedule(static)
+    for (std::int64_t ci = 0; ci < cells_n; ++ci) {
+      const auto i = static_cast<std::size_t>(ci);
+      double out_q = 0, out_p = 0;
+      for (auto j = ch.cell_channel_start[i]; j < ch.cell_channel_start[i + 1]; ++j) {
+        const auto k = static_cast<std::size_t>(ch.cell_channel[static_cast<std::size_t>(j)]);
+        const double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
+        if (static_cast<std::size_t>(mq >= 0 ? ch.cell_a[k] : ch.cell_b[k]) == i) out_q += std::fabs(mq);
+        if (static_cast<std::size_t>(mp >= 0 ? ch.cell_a[k] : ch.cell_b[k]) == i) out_p += std::fabs(mp);
+      }
+      s.out_liquid[i] = cells.held[i] ? 1.0 : outflow_factor(cells.water_mass[i], out_q);
+      s.out_gas[i] = cells.held[i] ? 1.0 : outflow_factor(cells.air_mass[i], out_p);
+    }
+#pragma omp for schedule(static)
+    for (std::int64_t ci = 0; ci < cells_n; ++ci) {
+      const auto i = static_cast<std::size_t>(ci);
+      for (auto j = ch.cell_channel_start[i]; j < ch.cell_channel_start[i + 1]; ++j) {
+        const auto k = static_cast<std::size_t>(ch.cell_channel[static_cast<std::size_t>(j)]);
+        const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
+        double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
+        mq *= s.out_liquid[mq >= 0 ? a : b];
+        mp *= s.out_gas[mp >= 0 ? a : b];
+        const double sign = static_cast<std::size_t>(a) == i ? -1.0 : 1.0;
+        add_compensated(cells.water_mass[i], cells.water_mass_carry[i], sign * mq);
+        add_compensated(cells.air_mass[i], cells.air_mass_carry[i], sign * mp);
+      }
+      fold_carry(cells.water_mass[i], cells.water_mass_carry[i], cells.held[i]);
+      fold_carry(cells.air_mass[i], cells.air_mass_carry[i], cells.held[i]);
+    }
   }
 }
 
-void update_states(const PhaseEos& eos, FluidCells& cells) {
-  const std::size_t n = cells.size();
-  for (std::size_t i = 0; i < n; ++i) {
+void update_states(const PhaseEos& eos, FluidCells& cells, int threads) {
+  const auto n = static_cast<std::int64_t>(cells.size());
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::int64_t i = 0; i < n; ++i) {
     // A held cell is reset to its pressure right after (hold_pressures) at this liquid
     // fraction: it must not cavitate, or the reservoir would turn the cavity into air.
     const double w = cells.water_mass[i], a = cells.air_mass[i], v = cells.volume[i];

@@ -110,9 +110,15 @@ struct FluidChannels {
   // computed for: within an advance apertures are fixed and a saturated cell's alpha stays
   // 1, so most sub-steps reuse them (bit-identical to recomputing).
   std::vector<double> liquid_conductance, gas_conductance, conductance_aperture, conductance_alpha;
+  // Each cell's channels in ascending order (cell c: cell_channel[cell_channel_start[c] ..
+  // cell_channel_start[c + 1]]), from index_cells(): lets update_masses sum per cell in
+  // parallel, in the order a serial sweep over the channels would. Empty: a serial sweep.
+  std::vector<std::int32_t> cell_channel_start, cell_channel;
 
   std::size_t size() const { return cell_a.size(); }
   void resize(std::size_t n);
+  // Builds cell_channel_start / cell_channel for `cells` cells from cell_a / cell_b.
+  void index_cells(std::size_t cells);
 };
 
 struct CellEquilibrium {
@@ -139,16 +145,20 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double liquid_mass, do
 CellEquilibrium cell_state(const PhaseEos& eos, double water_mass, double air_mass, double volume,
                            double alpha_guess);
 
+// The loops below take a thread count: each writes only its own cell's or channel's entries
+// in a fixed order, so the results are bit-identical for any count.
+
 // Step 1.
-void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch);
+void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads = 1);
 
 struct MassBalanceScratch {
   std::vector<double> out_liquid, out_gas, conductance_sum;
 };
 // Steps 2 and 3.
-void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s);
+void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s,
+                   int threads = 1);
 // Step 5 for every cell (cell_state; uses cells.volume as V^{n+1}).
-void update_states(const PhaseEos& eos, FluidCells& cells);
+void update_states(const PhaseEos& eos, FluidCells& cells, int threads = 1);
 // Step 6. Adds the mass put in (negative: taken out) to the two totals.
 void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added, double& gas_added);
 

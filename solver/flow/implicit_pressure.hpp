@@ -1,0 +1,67 @@
+// Linearly implicit (backward Euler) pressure step of the two-phase mass balance
+// (B18-B20 with B3-B7), the `fluid_scheme = implicit` alternative to the explicit update of
+// pore_mass_balance.hpp. It removes the explicit stability limit V / (K_mix sum C) (about
+// 2e-8 s in saturated pores) so one step can span many DEM steps.
+//
+// For a step of length h [s] with the cell volumes already at V^{n+1}:
+//   V_i C_i (P_i - P*_i) / h = sum_f G_f (P_j - P_i)      free cell i (f: its channels)
+//   P_i = P_held,i                                         held cell
+// P*_i [Pa] is the cell's EOS pressure with its masses of step n in V^{n+1} (the
+// compression of the step, no flow yet: update_states), C_i = 1 / K_mix [1/Pa] its Wood
+// compliance and G_f = (c_q + c_p) / L [m3/(Pa s)] the channel's two-layer conductance
+// (channel_flows). The matrix is diag(V C / h) plus the network's graph Laplacian:
+// symmetric positive definite and an M-matrix, so every P_i lies between the P* and held
+// pressures around it (no overshoot, for any h). The caller then sends the channel mass
+// flows of these pressures through update_masses (the same conservative, limited transfer
+// as the explicit scheme, so each phase's mass is conserved exactly) and takes the cell
+// pressures from the EOS of the new masses (update_states): the linear system only chooses
+// how much mass moves, the equation of state (B10, B23, cavitation) still sets P.
+//
+// Solved by Jacobi-preconditioned conjugate gradients from P* (a step of a few explicit
+// limits converges in tens of iterations); a step that does not converge within
+// kMaxIterations falls back to a sparse Cholesky (LDL^T) factorisation, whose pattern is
+// analysed again only when the cells or channels differ from the last one's. Both are
+// serial, so the result does not depend on the thread count.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "flow/pore_mass_balance.hpp"
+
+namespace porodem {
+
+class ImplicitPressureStep {
+ public:
+  ImplicitPressureStep();
+  ~ImplicitPressureStep();
+  ImplicitPressureStep(ImplicitPressureStep&&) noexcept;
+  ImplicitPressureStep& operator=(ImplicitPressureStep&&) noexcept;
+
+  // Solves the system above for the step h; `cells.pressure` holds P*, `ch.conductance` the
+  // G_f of the current state. Writes P^{n+1} into `pressure`. Throws std::runtime_error
+  // naming the reason when the direct solve fails or a pressure is not finite.
+  void solve(double h, const FluidCells& cells, const FluidChannels& ch, std::vector<double>& pressure);
+
+  // Conjugate-gradient iterations and direct (Cholesky) solves so far.
+  std::int64_t iterations() const { return iterations_; }
+  std::int64_t direct_solves() const { return direct_solves_; }
+
+  // Conjugate gradients stop at a residual of kTolerance x |b| (Jacobi norm); after
+  // kMaxIterations without it the step is solved directly.
+  static constexpr int kMaxIterations = 200;
+  static constexpr double kTolerance = 1e-12;
+
+ private:
+  void solve_directly(const FluidCells& cells, const FluidChannels& ch, std::vector<double>& pressure);
+
+  struct Factor;
+  std::unique_ptr<Factor> factor_;
+  std::vector<std::uint8_t> fixed_;
+  std::vector<double> diagonal_, rhs_;
+  std::int64_t iterations_ = 0, direct_solves_ = 0;
+};
+
+}  // namespace porodem
