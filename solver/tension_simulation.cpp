@@ -191,9 +191,9 @@ class FluidCoupling {
  private:
   void choose_interval() {
     const double stable = fluid_->statistics().stable_time_step;
-    // A fluid that nothing moves (no deformation, no flow) allows any interval: bounded so
-    // that the count stays an integer and the forces are refreshed now and then.
-    constexpr double kMaxEvery = 100000;
+    // A fluid that nothing moves (no deformation, no flow) allows any interval, even an
+    // infinite one: bounded so that the count stays an integer.
+    constexpr double kMaxEvery = 1e15;
     every_ = stable > dt_ ? static_cast<std::int64_t>(std::min(std::floor(stable / dt_), kMaxEvery)) : 1;
     dt_fluid_ = stable > dt_ ? static_cast<double>(every_) * dt_ : stable;
   }

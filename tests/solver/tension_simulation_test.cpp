@@ -44,6 +44,7 @@ void expect_identical(const test::MemorySink& a, const test::MemorySink& b) {
   for (std::size_t k = 0; k < a.curve.size(); ++k) {
     ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
     ASSERT_EQ(a.curve[k].kinetic_energy, b.curve[k].kinetic_energy) << k;
+    ASSERT_EQ(std::memcmp(&a.curve[k].mean_pressure, &b.curve[k].mean_pressure, sizeof(double)), 0) << k;
   }
   ASSERT_EQ(a.breaks.size(), b.breaks.size());
   for (std::size_t k = 0; k < a.breaks.size(); ++k) {
@@ -279,13 +280,15 @@ TEST(TensionTest, WetRunCouplesThePoreFluid) {
 
 TEST(TensionTest, CavitationOffReproducesTheModelWithoutPhaseChange) {
   // Curves recorded with the coupled model as it was before cavitation (the data file names
-  // the commit); cavitation off must give every value bit for bit, through 45 remeshes.
+  // the commit), with the explicit fluid scheme it had then; cavitation off must give every
+  // value bit for bit, through 45 remeshes.
   std::ifstream in(std::string(PORODEM_TEST_DATA) + "/solver/cavitation_off_reference.json");
   const auto ref = nlohmann::json::parse(in);
   for (const auto& r : ref["runs"]) {
     nlohmann::json j = ref["params"];
     j["saturation"] = r["saturation"];
     j["cavitation"] = "off";
+    j["fluid_scheme"] = "explicit";
     const test::MemorySink s = run(parameters_from_json(j));
     ASSERT_EQ(s.curve.size(), r["stress"].size()) << "saturation " << r["saturation"];
     EXPECT_EQ(s.summary.remeshes, r["remeshes"].get<std::int64_t>());
@@ -295,6 +298,28 @@ TEST(TensionTest, CavitationOffReproducesTheModelWithoutPhaseChange) {
       ASSERT_EQ(s.curve[k].liquid_mass, r["liquid_mass"][k].get<double>()) << k;
     }
   }
+}
+
+TEST(TensionTest, ImplicitFluidAgreesWithTheExplicitReferenceAndIgnoresTheThreadCount) {
+  // The saturated specimen of the cavitation reference: the implicit scheme (one step per
+  // DEM step) against the explicit one (sub-steps of 2e-8 s); bench/fluid_scheme_guard.sh
+  // does this on the default specimen.
+  const double tol = test::reference()["tension"]["implicit_fluid_rel_tolerance"].get<double>();
+  std::ifstream in(std::string(PORODEM_TEST_DATA) + "/solver/cavitation_off_reference.json");
+  nlohmann::json j = nlohmann::json::parse(in)["params"];
+  j["saturation"] = 1.0;
+  j["fluid_scheme"] = "explicit";
+  const test::MemorySink reference = run(parameters_from_json(j));
+  j["fluid_scheme"] = "implicit";
+  const test::MemorySink one = run(parameters_from_json(j));
+  j["threads"] = 2;
+  const test::MemorySink two = run(parameters_from_json(j));
+  expect_identical(one, two);
+  EXPECT_LT(one.summary.extra.at("fluid_steps").get<double>(),
+            0.5 * reference.summary.extra.at("fluid_steps").get<double>());
+  EXPECT_NEAR(one.summary.tensile_strength / reference.summary.tensile_strength, 1.0, tol);
+  EXPECT_LT(std::fabs(one.summary.water_mass_drift_rel), 1e-12);
+  EXPECT_GT(one.summary.vapour_mass_max_rel, 0.0);
 }
 
 TEST(TensionTest, SaturatedRunCavitatesAndHoldsAtTheVapourPressure) {

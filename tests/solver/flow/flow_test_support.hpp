@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "flow/pore_mass_balance.hpp"
+
 namespace porodem::test {
 
 // "key value" lines (and "# comments") -> map. Rows with more columns: see read_rows.
@@ -44,6 +46,38 @@ inline std::vector<std::vector<std::string>> read_rows(const std::string& file) 
   }
   return rows;
 }
+
+// Water and air at 20 C (Peng-Robinson, cavitation off).
+inline const PhaseEos& eos() {
+  static const PhaseEos e(293.15);
+  return e;
+}
+
+// Two fluid cells of volumes v1, v2 at pressures p1, p2 and liquid fractions alpha1,
+// alpha2, joined by one channel of aperture h and length l.
+struct TwoPores {
+  FluidCells cells;
+  FluidChannels ch;
+  TwoPores(double v1, double v2, double p1, double p2, double alpha1, double alpha2, double h,
+           double l) {
+    cells.resize(2);
+    ch.resize(1);
+    const double ps[2] = {p1, p2}, vs[2] = {v1, v2}, as[2] = {alpha1, alpha2};
+    for (int i = 0; i < 2; ++i) {
+      cells.volume[i] = vs[i];
+      cells.water_mass[i] = as[i] * eos().liquid.density(ps[i]) * vs[i];
+      cells.air_mass[i] = (1 - as[i]) * eos().gas.density(ps[i]) * vs[i];
+      cells.liquid_fraction[i] = as[i];
+      cells.liquid_density[i] = eos().liquid.density(ps[i]);
+      cells.gas_density[i] = eos().gas.density(ps[i]);
+    }
+    update_states(eos(), cells);
+    ch.cell_a[0] = 0;
+    ch.cell_b[0] = 1;
+    ch.aperture[0] = h;
+    ch.length[0] = l;
+  }
+};
 
 // splitmix64: a portable deterministic stream of uniform doubles in [0, 1).
 struct Random {

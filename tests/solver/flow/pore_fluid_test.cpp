@@ -146,12 +146,14 @@ TEST(FluidForces, SpecimenAtP0FeelsNothing) {
 // Sealed specimen on a square lattice (cocircular corners), particles jiggled about their
 // lattice sites so that every advance re-triangulates and lattice squares flip diagonals
 // back and forth: pores vanish and appear all the time while the pressures stay moderate.
-void sealed_jiggle_run(double saturation, double jiggle, int advances, std::uint64_t seed) {
+void sealed_jiggle_run(double saturation, double jiggle, int advances, std::uint64_t seed,
+                       FluidScheme scheme = FluidScheme::implicit_euler) {
   auto p = test::square_packing(7, 7, 1.2e-3, 0.66e-3);
   const auto x0 = p.x, y0 = p.y;
   Views v(p);
   FluidParameters fp;
   fp.saturation = saturation;
+  fp.scheme = scheme;
   fp.remesh_distance = 0.5 * jiggle;
   test::Random rng(seed);
   auto jiggle_all = [&] {
@@ -192,6 +194,11 @@ TEST(PoreFluid, SealedTwoPhaseMassIsConservedThroughRemeshes) {
 
 TEST(PoreFluid, SealedLiquidMassIsConservedThroughRemeshes) {
   sealed_jiggle_run(1.0, 2e-8, static_cast<int>(ref().at("remeshes")), 2);
+}
+
+TEST(PoreFluid, SealedMassIsConservedThroughRemeshesWithTheExplicitScheme) {
+  sealed_jiggle_run(0.5, 2e-7, static_cast<int>(ref().at("remeshes")), 3, FluidScheme::explicit_euler);
+  sealed_jiggle_run(1.0, 2e-8, static_cast<int>(ref().at("remeshes")), 4, FluidScheme::explicit_euler);
 }
 
 TEST(Remesh, UnchangedFacesKeepTheirMasses) {
@@ -353,8 +360,10 @@ TEST(Remesh, CavityThatLostVoidPoolsUntilItHoldsWhatItReceivedAtTheOldDensity) {
   }
 }
 
-double permeability(const test::Packing& p, double dp, double remesh_distance) {
+double permeability(const test::Packing& p, double dp, double remesh_distance,
+                    FluidScheme scheme = FluidScheme::implicit_euler) {
   FluidParameters fp;
+  fp.scheme = scheme;
   fp.pressure_difference = dp;
   fp.remesh_distance = remesh_distance;
   const auto r = darcy_permeability(p.x, p.y, p.radius, p.width, p.height, 1.4e-3, fp);
@@ -374,6 +383,15 @@ TEST(Permeability, IndependentOfPressureDifferenceAndRemeshDistance) {
   EXPECT_NEAR(permeability(p, 1e5, 5e-5), k0, tol * k0);
   EXPECT_NEAR(permeability(p, 1e4, 1e-7), k0, tol * k0);
   EXPECT_NEAR(permeability(p, 1e4, 1e-2), k0, tol * k0);
+}
+
+TEST(Permeability, ImplicitSchemeGivesTheExplicitOne) {
+  // Steady Darcy flow: both schemes reach the same steady state (the implicit one in steps
+  // of implicit_step_ratio explicit limits).
+  const auto p = packing(8e-3, 6);
+  const double explicit_k = permeability(p, 1e4, 5e-5, FluidScheme::explicit_euler);
+  EXPECT_NEAR(permeability(p, 1e4, 5e-5, FluidScheme::implicit_euler), explicit_k,
+              ref().at("permeability_relative_tolerance") * explicit_k);
 }
 
 }  // namespace

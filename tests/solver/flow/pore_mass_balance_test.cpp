@@ -10,10 +10,8 @@
 namespace porodem {
 namespace {
 
-const PhaseEos& eos() {
-  static const PhaseEos e(293.15);
-  return e;
-}
+using test::eos;
+using test::TwoPores;
 
 TEST(EqualPressureState, SolvesB23AtRandomStates) {
   const double tol = test::read_values("pore_fluid_reference.txt").at("equal_pressure_tolerance");
@@ -54,31 +52,6 @@ TEST(EqualPressureState, SinglePhaseAndTinyGas) {
   EXPECT_NEAR(eos().liquid.pressure(trace.liquid_density), eos().gas.pressure(trace.gas_density),
               1e-6 + 1e-6 * trace.pressure);
 }
-
-// Two cells and one channel.
-struct TwoPores {
-  FluidCells cells;
-  FluidChannels ch;
-  TwoPores(double v1, double v2, double p1, double p2, double alpha1, double alpha2, double h,
-           double l) {
-    cells.resize(2);
-    ch.resize(1);
-    const double ps[2] = {p1, p2}, vs[2] = {v1, v2}, as[2] = {alpha1, alpha2};
-    for (int i = 0; i < 2; ++i) {
-      cells.volume[i] = vs[i];
-      cells.water_mass[i] = as[i] * eos().liquid.density(ps[i]) * vs[i];
-      cells.air_mass[i] = (1 - as[i]) * eos().gas.density(ps[i]) * vs[i];
-      cells.liquid_fraction[i] = as[i];
-      cells.liquid_density[i] = eos().liquid.density(ps[i]);
-      cells.gas_density[i] = eos().gas.density(ps[i]);
-    }
-    update_states(eos(), cells);
-    ch.cell_a[0] = 0;
-    ch.cell_b[0] = 1;
-    ch.aperture[0] = h;
-    ch.length[0] = l;
-  }
-};
 
 TEST(PoreMassBalance, StretchedPastTheSpinodalSetsNoZeroStep) {
   // Regression: a saturated cell stretched below the liquid spinodal keeps the spinodal
