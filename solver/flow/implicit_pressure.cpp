@@ -64,36 +64,38 @@ ImplicitPressureStep& ImplicitPressureStep::operator=(ImplicitPressureStep&&) no
 
 namespace {
 
-// Jacobi-preconditioned conjugate gradients on the free cells, matrix-free over the
-// channels, warm-started from P*: with a step of a few explicit limits the system is
-// strongly diagonally dominant and converges in tens of iterations. Serial, fixed order.
-// Returns false when `max_iterations` did not reach the tolerance.
-bool conjugate_gradients(const FluidChannels& ch, const std::vector<std::uint8_t>& fixed,
-                         const std::vector<double>& diagonal, const std::vector<double>& rhs,
+// Jacobi-preconditioned conjugate gradients over the free cells only (compact indices; a
+// saturated specimen under tension is mostly cavities, which are fixed), matrix-free over
+// the free-free couplings, warm-started from x (P*): with a step of a few explicit limits
+// the system is strongly diagonally dominant and converges in a few iterations. Serial,
+// fixed order. Returns false when `max_iterations` did not reach the tolerance.
+bool conjugate_gradients(const ImplicitPressureStep::System& sys, ImplicitPressureStep::Workspace& w,
                          std::vector<double>& x, int max_iterations, double tolerance, int& iterations) {
-  const std::size_t n = diagonal.size();
-  std::vector<double> r(n), z(n), p(n), q(n);
+  const std::size_t n = sys.diagonal.size();
+  auto& r = w.r;
+  auto& z = w.z;
+  auto& p = w.p;
+  auto& q = w.q;
+  r.resize(n);
+  z.resize(n);
+  p.resize(n);
+  q.resize(n);
   auto multiply = [&](const std::vector<double>& v, std::vector<double>& out) {
-    for (std::size_t i = 0; i < n; ++i) out[i] = fixed[i] ? 0.0 : diagonal[i] * v[i];
-    for (std::size_t k = 0; k < ch.size(); ++k) {
-      const auto a = static_cast<std::size_t>(ch.cell_a[k]), b = static_cast<std::size_t>(ch.cell_b[k]);
-      if (fixed[a] || fixed[b] || !(ch.conductance[k] > 0)) continue;
-      out[a] -= ch.conductance[k] * v[b];
-      out[b] -= ch.conductance[k] * v[a];
+    for (std::size_t i = 0; i < n; ++i) out[i] = sys.diagonal[i] * v[i];
+    for (std::size_t k = 0; k < sys.coupling.size(); ++k) {
+      const auto a = static_cast<std::size_t>(sys.coupling_a[k]), b = static_cast<std::size_t>(sys.coupling_b[k]);
+      out[a] -= sys.coupling[k] * v[b];
+      out[b] -= sys.coupling[k] * v[a];
     }
   };
   multiply(x, q);
   double rz = 0, bb = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (fixed[i]) {
-      r[i] = z[i] = p[i] = 0;
-      continue;
-    }
-    r[i] = rhs[i] - q[i];
-    z[i] = r[i] / diagonal[i];
+    r[i] = sys.rhs[i] - q[i];
+    z[i] = r[i] / sys.diagonal[i];
     p[i] = z[i];
     rz += r[i] * z[i];
-    bb += rhs[i] * rhs[i] / diagonal[i];
+    bb += sys.rhs[i] * sys.rhs[i] / sys.diagonal[i];
   }
   const double stop = tolerance * tolerance * bb;
   for (iterations = 0; iterations < max_iterations; ++iterations) {
@@ -105,16 +107,14 @@ bool conjugate_gradients(const FluidChannels& ch, const std::vector<std::uint8_t
     const double step = rz / pq;
     double rz_next = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (fixed[i]) continue;
       x[i] += step * p[i];
       r[i] -= step * q[i];
-      z[i] = r[i] / diagonal[i];
+      z[i] = r[i] / sys.diagonal[i];
       rz_next += r[i] * z[i];
     }
     const double beta = rz_next / rz;
     rz = rz_next;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!fixed[i]) p[i] = z[i] + beta * p[i];
+    for (std::size_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
   }
   return !(rz > stop);
 }
@@ -138,6 +138,7 @@ void ImplicitPressureStep::solve(double h, const FluidCells& cells, const FluidC
                cells.vapour_mass[i] > 0;
   }
   auto fixed_pressure = [&](std::size_t i) { return cells.held[i] ? cells.held_pressure[i] : cells.pressure[i]; };
+  // Conductance sums and the fixed neighbours' share of the right-hand side, per cell.
   auto& diagonal = diagonal_;
   auto& rhs = rhs_;
   diagonal.assign(n, 0.0);
@@ -170,11 +171,38 @@ void ImplicitPressureStep::solve(double h, const FluidCells& cells, const FluidC
     diagonal[i] += storage;
     rhs[i] += storage * cells.pressure[i];
   }
+  // The free cells' system in compact indices.
+  auto& sys = system_;
+  auto& index = compact_;
+  index.assign(n, -1);
+  sys.diagonal.clear();
+  sys.rhs.clear();
+  sys.start.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fixed[i]) continue;
+    index[i] = static_cast<std::int32_t>(sys.diagonal.size());
+    sys.diagonal.push_back(diagonal[i]);
+    sys.rhs.push_back(rhs[i]);
+    sys.start.push_back(pressure[i]);
+  }
+  sys.coupling_a.clear();
+  sys.coupling_b.clear();
+  sys.coupling.clear();
+  for (std::size_t k = 0; k < ch.size(); ++k) {
+    const auto a = static_cast<std::size_t>(ch.cell_a[k]), b = static_cast<std::size_t>(ch.cell_b[k]);
+    if (fixed[a] || fixed[b] || !(ch.conductance[k] > 0)) continue;
+    sys.coupling_a.push_back(index[a]);
+    sys.coupling_b.push_back(index[b]);
+    sys.coupling.push_back(ch.conductance[k]);
+  }
   int iterations = 0;
   const bool converged =
-      conjugate_gradients(ch, fixed, diagonal, rhs, pressure, kMaxIterations, kTolerance, iterations);
+      conjugate_gradients(sys, workspace_, sys.start, kMaxIterations, kTolerance, iterations);
   iterations_ += iterations;
-  if (!converged) {
+  if (converged) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (index[i] >= 0) pressure[i] = sys.start[static_cast<std::size_t>(index[i])];
+  } else {
     ++direct_solves_;
     solve_directly(cells, ch, pressure);
   }

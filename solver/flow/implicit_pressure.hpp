@@ -54,6 +54,16 @@ class ImplicitPressureStep {
   static constexpr int kMaxIterations = 200;
   static constexpr double kTolerance = 1e-12;
 
+  // The free cells' system in compact indices, and the conjugate-gradient vectors.
+  struct System {
+    std::vector<double> diagonal, rhs, start;  // start: P* in, the solution out
+    std::vector<std::int32_t> coupling_a, coupling_b;
+    std::vector<double> coupling;  // G of each free-free channel
+  };
+  struct Workspace {
+    std::vector<double> r, z, p, q;
+  };
+
  private:
   void solve_directly(const FluidCells& cells, const FluidChannels& ch, std::vector<double>& pressure);
 
@@ -61,6 +71,9 @@ class ImplicitPressureStep {
   std::unique_ptr<Factor> factor_;
   std::vector<std::uint8_t> fixed_;
   std::vector<double> diagonal_, rhs_;
+  std::vector<std::int32_t> compact_;
+  System system_;
+  Workspace workspace_;
   std::int64_t iterations_ = 0, direct_solves_ = 0;
 };
 

@@ -530,7 +530,7 @@ struct PoreFluid::State {
   double explicit_limit = 0;
   bool implicit_needed(double dt) {
     if (!implicit()) return false;
-    channel_flows(mu, cells, channels, threads);
+    channel_conductances(mu, cells, channels, threads);
     explicit_limit = stability_limit(cells, channels, scratch);
     return dt > params.time_step_safety * explicit_limit;
   }
@@ -549,7 +549,7 @@ struct PoreFluid::State {
       // P*: this step's compression with no flow yet; then the flow of the solved pressures.
       set_volumes(static_cast<double>(k) / static_cast<double>(steps));
       update_states_and_holds();
-      channel_flows(mu, cells, channels, threads);
+      channel_conductances(mu, cells, channels, threads);
       implicit_step.solve(h, cells, channels, implicit_pressure);
       cells.pressure.swap(implicit_pressure);
       channel_flows(mu, cells, channels, threads);

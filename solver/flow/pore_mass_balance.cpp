@@ -267,19 +267,36 @@ CellEquilibrium cell_state(const PhaseEos& eos, double water, double air, double
   return g;
 }
 
+namespace {
+// The two-layer conductances of channel k, recomputed only when its aperture or alpha_f
+// has changed since they were last computed.
+inline void refresh_conductance(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch,
+                                std::size_t k) {
+  const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
+  const double alpha_f = 0.5 * (cells.liquid_fraction[a] + cells.liquid_fraction[b]);
+  if (!(ch.conductance_aperture[k] == ch.aperture[k] && ch.conductance_alpha[k] == alpha_f)) {
+    const auto c = two_layer_conductance(ch.aperture[k], alpha_f, mu.liquid, mu.gas);
+    ch.liquid_conductance[k] = c.liquid;
+    ch.gas_conductance[k] = c.gas;
+    ch.conductance_aperture[k] = ch.aperture[k];
+    ch.conductance_alpha[k] = alpha_f;
+  }
+  ch.conductance[k] = (ch.liquid_conductance[k] + ch.gas_conductance[k]) / ch.length[k];
+}
+}  // namespace
+
+void channel_conductances(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads) {
+  const auto n = static_cast<std::int64_t>(ch.size());
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::int64_t k = 0; k < n; ++k) refresh_conductance(mu, cells, ch, static_cast<std::size_t>(k));
+}
+
 void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads) {
   const auto n = static_cast<std::int64_t>(ch.size());
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::int64_t k = 0; k < n; ++k) {
+    refresh_conductance(mu, cells, ch, static_cast<std::size_t>(k));
     const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
-    const double alpha_f = 0.5 * (cells.liquid_fraction[a] + cells.liquid_fraction[b]);
-    if (!(ch.conductance_aperture[k] == ch.aperture[k] && ch.conductance_alpha[k] == alpha_f)) {
-      const auto c = two_layer_conductance(ch.aperture[k], alpha_f, mu.liquid, mu.gas);
-      ch.liquid_conductance[k] = c.liquid;
-      ch.gas_conductance[k] = c.gas;
-      ch.conductance_aperture[k] = ch.aperture[k];
-      ch.conductance_alpha[k] = alpha_f;
-    }
     const double cq = ch.liquid_conductance[k], cp = ch.gas_conductance[k];
     const double grad = (cells.pressure[a] - cells.pressure[b]) / ch.length[k];
     const double qq = cq * grad, qp = cp * grad;  // unit depth
@@ -297,7 +314,6 @@ void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels
       ch.water_mass_flow[k] = liquid;
       ch.air_mass_flow[k] = gas;
     }
-    ch.conductance[k] = (cq + cp) / ch.length[k];
   }
 }
 
@@ -335,8 +351,9 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
   const std::size_t nc = cells.size(), n = ch.size();
   s.out_liquid.assign(nc, 0.0);
   s.out_gas.assign(nc, 0.0);
-  const bool indexed = ch.cell_channel_start.size() == nc + 1;
-  if (!indexed) {
+  // One thread: the sweep over the channels (faster alone; the same result).
+  const bool gather = threads > 1 && ch.cell_channel_start.size() == nc + 1;
+  if (!gather) {
     for (std::size_t k = 0; k < n; ++k) {
       const double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
       s.out_liquid[mq >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mq);

@@ -150,6 +150,8 @@ CellEquilibrium cell_state(const PhaseEos& eos, double water_mass, double air_ma
 
 // Step 1.
 void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads = 1);
+// Only the conductances of step 1 (ch.conductance and the cached c_q, c_p), no flows.
+void channel_conductances(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads = 1);
 
 struct MassBalanceScratch {
   std::vector<double> out_liquid, out_gas, conductance_sum;
