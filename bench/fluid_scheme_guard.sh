@@ -16,7 +16,10 @@
 #   larger (the first cracks just before the peak; after the peak the difference is printed, not checked: the fracture is
 #   chaotic, as the explicit run at half its step shows); water mass drift within 1e-12;
 #   1 and 2 threads bit-identical.
-# Exits 1 when a check fails. JOBS (default 2) runs at a time; finished runs are kept.
+# Exits 1 when a check fails. JOBS (default 2) one-thread runs at a time, then the
+# two-thread runs one by one (two of them, or one beside a one-thread run, on two cores
+# would oversubscribe them: every OpenMP barrier then waits for a descheduled thread and a
+# run slows down tens of times). Finished runs are kept, so it resumes.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build}"
@@ -40,6 +43,7 @@ run() {  # name, flags...
 }
 export -f run; export bin out
 jobs_list=()
+threaded=()
 cases=()
 for rate in $RATES; do
   seeds="$SEEDS"
@@ -50,7 +54,7 @@ for rate in $RATES; do
       common="--seed $seed --strain_rate_per_s $rate --saturation $sat"
       jobs_list+=("run ${base}_explicit $common --fluid_scheme explicit --threads 1")
       jobs_list+=("run ${base}_implicit $common --fluid_scheme implicit --threads 1")
-      jobs_list+=("run ${base}_implicit_t2 $common --fluid_scheme implicit --threads 2")
+      threaded+=("run ${base}_implicit_t2 $common --fluid_scheme implicit --threads 2")
       [[ " $HALF_RATES " == *" $rate "* ]] &&
         jobs_list+=("run ${base}_explicit_half $common --fluid_scheme explicit --fluid_time_step_safety 0.25 --threads 1")
     done
@@ -58,4 +62,5 @@ for rate in $RATES; do
   done
 done
 printf '%s\n' "${jobs_list[@]}" | xargs -P "$JOBS" -I{} bash -c '{}'
+printf '%s\n' "${threaded[@]}" | xargs -P 1 -I{} bash -c '{}'
 python3 "$root/bench/compare_fluid_schemes.py" "$out" "${cases[@]}"

@@ -5,7 +5,8 @@
 # ended (stop reason, or the error), f_t, the lowest pore pressure, the largest cavitated
 # share of the pore volume and the wall time. Exits non-zero if any run failed.
 #   bench/saturated_robustness.sh [BUILD_DIR] [OUT_DIR]
-#   env: SEEDS="20 21 ... 29", SATS="0.9 0.95 0.99 1.0", RATE=1.0, JOBS=1
+#   env: SEEDS="20 21 ... 29", SATS="0.9 0.95 0.99 1.0", RATE=1.0, JOBS=1,
+#        FLUID_SCHEME (default: the solver's default, implicit)
 set -euo pipefail
 build="${1:-build}"
 out="${2:-bench/results/saturated_robustness}"
@@ -13,13 +14,14 @@ seeds="${SEEDS:-20 21 22 23 24 25 26 27 28 29}"
 sats="${SATS:-0.9 0.95 0.99 1.0}"
 rate="${RATE:-1.0}"
 jobs="${JOBS:-1}"
+fluid_scheme="${FLUID_SCHEME:-implicit}"
 mkdir -p "$out"
 porodem="$(cd "$build" && pwd)/porodem"
 
 run_case() {
   local seed=$1 sat=$2 name="seed${1}_sat${2}"
   [[ -s "$out/$name.json" || -s "$out/$name.err" ]] && return 0
-  if "$porodem" run --seed "$seed" --saturation "$sat" --strain_rate_per_s "$rate" \
+  if "$porodem" run --seed "$seed" --saturation "$sat" --strain_rate_per_s "$rate" --fluid_scheme "$fluid_scheme" \
        --out "$out/$name.h5" --json >"$out/$name.json.part" 2>"$out/$name.log"; then
     mv "$out/$name.json.part" "$out/$name.json"
   else
@@ -29,7 +31,7 @@ run_case() {
   rm -f "$out/$name.h5" "$out/$name.xdmf"
 }
 export -f run_case
-export porodem out rate
+export porodem out rate fluid_scheme
 for seed in $seeds; do for sat in $sats; do echo "$seed $sat"; done; done |
   xargs -P "$jobs" -L 1 bash -c 'run_case $0 $1'
 

@@ -4,7 +4,9 @@
 # tables of docs/VALIDATION.md (ours beside the paper's), made by tabulate_wet_study.py.
 #   bench/wet_study.sh [BUILD_DIR] [OUT_DIR]
 #   env: SEEDS="1 2 3", RATES="1.0 0.01", SATS="0 0.3 0.5 0.7 1.0", HALVED_VISCOSITY=1,
-#        BOUNDARIES="sealed drained", CAVITATION=on, JOBS=2
+#        BOUNDARIES="sealed drained", CAVITATION=on, JOBS=2, FLUID_SCHEME=explicit
+#        (the tables of docs/VALIDATION.md were made with the explicit fluid scheme, the
+#        builds before the implicit step; FLUID_SCHEME=implicit runs the current default)
 # The dry run (alpha_q = 0) has no fluid, so it is run once per seed and rate and serves
 # both boundaries.
 # Each run is `porodem run --json` on the default 50 x 50 mm specimen; runs already in
@@ -19,6 +21,7 @@ sats="${SATS:-0 0.3 0.5 0.7 1.0}"
 halved="${HALVED_VISCOSITY:-1}"
 boundaries="${BOUNDARIES:-sealed drained}"
 cavitation="${CAVITATION:-on}"
+fluid_scheme="${FLUID_SCHEME:-explicit}"
 mkdir -p "$out"
 porodem="$(cd "$build" && pwd)/porodem"
 
@@ -45,6 +48,7 @@ run_case() {
   # Only the summary is tabulated: the result file goes to a scratch path and is deleted.
   if "$porodem" run --seed "$seed" --strain_rate_per_s "$rate" --saturation "$sat" \
        --liquid_viscosity_pa_s "$mu" --boundary "$boundary" --cavitation "$cavitation" \
+       --fluid_scheme "$fluid_scheme" \
        --out "$out/$name.h5" --json >"$out/$name.json.part" 2>"$out/$name.log"; then
     rm -f "$out/$name.h5" "$out/$name.xdmf"
     mv "$out/$name.json.part" "$out/$name.json"
@@ -55,6 +59,6 @@ run_case() {
   fi
 }
 export -f run_case
-export porodem out cavitation
+export porodem out cavitation fluid_scheme
 printf '%s\n' "${cases[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_case $0 $1 $2 $3 $4'
 python3 "$(dirname "$0")/tabulate_wet_study.py" "$out"

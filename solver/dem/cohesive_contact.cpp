@@ -44,30 +44,34 @@ void add_bonds(Interactions& c, const Specimen& s, const BondTable& bonds,
 std::int64_t compute_contact_forces(const ParticleState& p, Interactions& c, double dt,
                                     double tan_mu, int threads) {
   const auto n = static_cast<std::int64_t>(c.size());
-  const double* x = p.x.data();
-  const double* y = p.y.data();
-  const double* r = p.radius.data();
-  const double* vx = p.vx.data();
-  const double* vy = p.vy.data();
-  const double* w = p.spin.data();
-  const std::int32_t* ia = c.a.data();
-  const std::int32_t* ib = c.b.data();
-  std::uint8_t* state = c.state.data();
-  const double* u0 = c.u0.data();
-  const double* kn = c.kn.data();
-  const double* ks = c.ks.data();
-  const double* tl = c.tensile_limit.data();
-  const double* sl = c.shear_limit.data();
-  double* fs = c.fs.data();
-  double* fn = c.fn.data();
-  double* fxa = c.fxa.data();
-  double* fya = c.fya.data();
-  double* ta = c.ta.data();
-  double* tb = c.tb.data();
-  std::uint8_t* broke = c.broke.data();
   std::int64_t breaks = 0;
 
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1) reduction(+ : breaks)
+#pragma omp parallel num_threads(threads) if (threads > 1) reduction(+ : breaks)
+  {
+  // The arrays as restrict pointers local to the (outlined) parallel region: shared ones
+  // would be reloaded after every store, since a store through a double* might change them.
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict r = p.radius.data();
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict w = p.spin.data();
+  const std::int32_t* __restrict ia = c.a.data();
+  const std::int32_t* __restrict ib = c.b.data();
+  std::uint8_t* __restrict state = c.state.data();
+  const double* __restrict u0 = c.u0.data();
+  const double* __restrict kn = c.kn.data();
+  const double* __restrict ks = c.ks.data();
+  const double* __restrict tl = c.tensile_limit.data();
+  const double* __restrict sl = c.shear_limit.data();
+  double* __restrict fs = c.fs.data();
+  double* __restrict fn = c.fn.data();
+  double* __restrict fxa = c.fxa.data();
+  double* __restrict fya = c.fya.data();
+  double* __restrict ta = c.ta.data();
+  double* __restrict tb = c.tb.data();
+  std::uint8_t* __restrict broke = c.broke.data();
+#pragma omp for schedule(static)
   for (std::int64_t k = 0; k < n; ++k) {
     const std::int32_t i = ia[k], j = ib[k];
     const double dx = x[j] - x[i], dy = y[j] - y[i];
@@ -117,6 +121,7 @@ std::int64_t compute_contact_forces(const ParticleState& p, Interactions& c, dou
     fya[k] = -f_n * ny + f_s * ty;
     ta[k] = la * f_s;
     tb[k] = lb * f_s;
+  }
   }
   return breaks;
 }

@@ -8,8 +8,12 @@
 namespace porodem {
 
 inline double cundall_damped(double force, double velocity, double alpha) {
+  // Written without branches (the sign of F v is random from particle to particle, and the
+  // mispredicted branches cost a third of the leapfrog step): 1 - alpha sign(F v) is exactly
+  // 1 - alpha, 1 + alpha or 1, so the result is bit for bit the branching form's.
   const double p = force * velocity;
-  return p > 0.0 ? force * (1.0 - alpha) : (p < 0.0 ? force * (1.0 + alpha) : force);
+  const double sign = static_cast<double>((p > 0.0) - (p < 0.0));
+  return force * (1.0 - alpha * sign);
 }
 
 }  // namespace porodem

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "flow/disk_geometry.hpp"
+#include "flow/loop_threads.hpp"
 
 namespace porodem {
 
@@ -87,6 +88,7 @@ namespace porodem {
 void extrapolate_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g,
                                int threads) {
   const std::size_t np = net.pores();
+  threads = loop_threads(threads, np);
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < np; ++i) {
     double v = g.volume_exact[i];

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "flow/loop_threads.hpp"
 #include "flow/monotone_root.hpp"
 #include "flow/water_vapour.hpp"
 #include "flow/two_layer_channel.hpp"
@@ -287,12 +288,14 @@ inline void refresh_conductance(const Viscosities& mu, const FluidCells& cells, 
 
 void channel_conductances(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads) {
   const auto n = static_cast<std::int64_t>(ch.size());
+  threads = loop_threads(threads, ch.size());
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::int64_t k = 0; k < n; ++k) refresh_conductance(mu, cells, ch, static_cast<std::size_t>(k));
 }
 
 void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads) {
   const auto n = static_cast<std::int64_t>(ch.size());
+  threads = loop_threads(threads, ch.size());
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::int64_t k = 0; k < n; ++k) {
     refresh_conductance(mu, cells, ch, static_cast<std::size_t>(k));
@@ -351,6 +354,7 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
   const std::size_t nc = cells.size(), n = ch.size();
   s.out_liquid.assign(nc, 0.0);
   s.out_gas.assign(nc, 0.0);
+  threads = loop_threads(threads, n);
   // One thread: the sweep over the channels (faster alone; the same result).
   const bool gather = threads > 1 && ch.cell_channel_start.size() == nc + 1;
   if (!gather) {
@@ -420,6 +424,7 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
 
 void update_states(const PhaseEos& eos, FluidCells& cells, int threads) {
   const auto n = static_cast<std::int64_t>(cells.size());
+  threads = loop_threads(threads, cells.size());
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::int64_t i = 0; i < n; ++i) {
     // A held cell is reset to its pressure right after (hold_pressures) at this liquid
