@@ -408,12 +408,6 @@ struct PoreFluid::State {
 
   bool implicit() const { return params.scheme == FluidScheme::implicit_euler; }
 
-  // The longest fluid step of the scheme for an explicit stability limit: a fraction of it
-  // (explicit), or a multiple of it (implicit: an accuracy bound, not a stability one).
-  double scheme_step(double explicit_limit) const {
-    return implicit() ? params.implicit_step_ratio * explicit_limit : params.time_step_safety * explicit_limit;
-  }
-
   // The interval between two advances the caller may take [s]. Explicit: the stable step
   // and the deformation limit. Implicit: the same interval wherever that is at least the
   // coupling step (the fluid is then advanced as often as in the reference, only each
@@ -508,7 +502,7 @@ struct PoreFluid::State {
     std::int64_t sub_steps = 0;
     while (t < dt) {
       channel_flows(mu, cells, channels, threads);
-      const double limit = scheme_step(stability_limit(cells, channels, scratch));
+      const double limit = params.time_step_safety * stability_limit(cells, channels, scratch);
       stats.stable_time_step = limit;
       double h = std::min(dt - t, limit);
       if (dt - t - h < 1e-6 * h) h = dt - t;
@@ -523,23 +517,27 @@ struct PoreFluid::State {
     return last_h;
   }
 
-  // The implicit scheme steps only where the explicit one would need sub-steps: an advance
-  // within the explicit stable step is one explicit step either way (so a partly saturated
-  // run, whose gas allows advances hundreds of DEM steps apart, is the reference's bit for
-  // bit). Leaves the flows of the current state in `channels`.
+  // The implicit scheme steps only where the explicit one would need sub-steps shorter than
+  // the coupling step: an advance within the explicit stable step, or one that the explicit
+  // scheme splits into sub-steps still longer than a DEM step, is computed explicitly in both
+  // schemes (so a partly saturated run, whose gas allows advances hundreds of DEM steps
+  // apart, is the reference's bit for bit). Without a coupling step (0): wherever the
+  // explicit scheme would sub-step.
   double explicit_limit = 0;
   bool implicit_needed(double dt) {
     if (!implicit()) return false;
     channel_conductances(mu, cells, channels, threads);
     explicit_limit = stability_limit(cells, channels, scratch);
-    return dt > params.time_step_safety * explicit_limit;
+    const double stable = params.time_step_safety * explicit_limit;
+    return dt > stable && (coupling_step == 0 || stable < coupling_step);
   }
 
   // Linearly implicit steps (implicit_pressure.hpp), as few as the accuracy bound
   // implicit_step_ratio x the explicit limit allows (usually one); returns their length.
   // Uses the explicit limit of implicit_needed().
   double advance_implicit(double dt) {
-    const double limit = scheme_step(explicit_limit);
+    // An accuracy bound, not a stability one.
+    const double limit = params.implicit_step_ratio * explicit_limit;
     const double wanted = limit > 0 ? std::ceil(dt / limit) : kInfinity;
     if (!(wanted <= static_cast<double>(params.max_sub_steps)))
       throw_stalled(dt, limit, params.max_sub_steps + 1);
