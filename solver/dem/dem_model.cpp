@@ -5,6 +5,7 @@
 
 #include "dem/cohesive_contact.hpp"
 #include "dem/leapfrog.hpp"
+#include "loop_threads.hpp"
 
 namespace porodem {
 namespace {
@@ -39,18 +40,18 @@ DemModel::DemModel(const Specimen& s, const BondTable& bonds, const ContactParam
 void DemModel::compute_forces(double dt) {
   for (std::int32_t k : broken_now_) c_.broke[k] = 0;
   broken_now_.clear();
-  const std::int64_t breaks = compute_contact_forces(p_, c_, dt, tan_mu_, threads_);
+  const std::int64_t breaks = compute_contact_forces(p_, c_, dt, tan_mu_, loop_threads(threads_, c_.size()));
   if (breaks > 0) {
     for (std::size_t k = 0; k < c_.bonds; ++k) {
       if (c_.broke[k]) broken_now_.push_back(static_cast<std::int32_t>(k));
     }
     broken_total_ += breaks;
   }
-  gather_forces(c_, p_, threads_);
+  gather_forces(c_, p_, loop_threads(threads_, p_.size()));
 }
 
 void DemModel::advance(double dt) {
-  const double max_d2 = leapfrog_step(p_, dt, params_.damping, threads_);
+  const double max_d2 = leapfrog_step(p_, dt, params_.damping, loop_threads(threads_, p_.size()));
   if (verlet_.needs_rebuild(max_d2)) verlet_.rebuild(p_, c_, params_);
 }
 

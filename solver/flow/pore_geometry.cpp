@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "flow/disk_geometry.hpp"
-#include "flow/loop_threads.hpp"
+#include "loop_threads.hpp"
 
 namespace porodem {
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "flow/loop_threads.hpp"
+#include "loop_threads.hpp"
 #include "flow/monotone_root.hpp"
 #include "flow/water_vapour.hpp"
 #include "flow/two_layer_channel.hpp"
