@@ -641,7 +641,12 @@ TEST_F(Dispatch, CalibrationsRoutesRefusalsAndEvents) {
   EXPECT_EQ(c["iterations"].size(), 1u);
   EXPECT_DOUBLE_EQ(c["iterations"][0]["targets"]["elastic_modulus_gpa"]["mean"].get<double>(), 30.0);
   EXPECT_EQ(c["parameters"]["contact_modulus_gpa"], 27.0);
-  EXPECT_NE(events.events->take().find("\"status\":\"succeeded\""), std::string::npos);
+  // The stored status can change just before its event is published: wait for the event.
+  std::string seen;
+  EXPECT_TRUE(wait_until([&] {
+    seen += events.events->take();
+    return seen.find("\"status\":\"succeeded\"") != std::string::npos;
+  })) << seen;
 
   const json list = call("GET", "/api/v1/calibrations").json_body();
   EXPECT_EQ(list["total"], 1);
