@@ -410,8 +410,8 @@ struct PoreFluid::State {
 
   // The interval between two advances the caller may take [s]. Explicit: the stable step
   // and the deformation limit. Implicit: the same interval wherever that is at least the
-  // coupling step (the fluid is then advanced as often as in the reference, only each
-  // advance is computed differently), and never below the coupling step otherwise: a
+  // coupling step (the fluid is then advanced as often as in the reference and each advance
+  // is computed as there, see implicit_needed), and never below the coupling step otherwise: a
   // saturated fluid is advanced once per DEM step instead of in sub-steps of 2e-8 s. The
   // deformation limit still bounds both.
   double advance_interval(double explicit_limit) const {
