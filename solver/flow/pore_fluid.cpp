@@ -414,8 +414,8 @@ struct PoreFluid::State {
   // is computed as there, see implicit_needed), and never below the coupling step otherwise: a
   // saturated fluid is advanced once per DEM step instead of in sub-steps of 2e-8 s. The
   // deformation limit still bounds both.
-  double advance_interval(double explicit_limit) const {
-    const double stable = params.time_step_safety * explicit_limit;
+  // `stable`: the stable explicit step (time_step_safety x the limit).
+  double advance_interval(double stable) const {
     const double wanted = implicit() ? std::max(stable, coupling_step) : stable;
     return std::min(wanted, deformation_limit);
   }
@@ -425,7 +425,7 @@ struct PoreFluid::State {
     FluidChannels ch = channels;
     channel_flows(mu, cells, ch);
     MassBalanceScratch scratch_copy;
-    return advance_interval(stability_limit(cells, ch, scratch_copy));
+    return advance_interval(params.time_step_safety * stability_limit(cells, ch, scratch_copy));
   }
 
   // The flow limit bounds what the channels do within a step, not what the particles do to
@@ -583,8 +583,7 @@ struct PoreFluid::State {
     // it is the limit with the conductances of their last flows.
     if (implicit_steps)
       stats.stable_time_step = params.time_step_safety * stability_limit(cells, channels, scratch);
-    const double wanted = implicit() ? std::max(stats.stable_time_step, coupling_step) : stats.stable_time_step;
-    stats.stable_time_step = std::min(wanted, deformation_limit);
+    stats.stable_time_step = advance_interval(stats.stable_time_step);
     track_extremes();
     compute_forces(pc);
     stats.time_fluid += seconds_since(t0);
