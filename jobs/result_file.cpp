@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "result_file.hpp"
 
 #include <cmath>
@@ -211,9 +212,15 @@ nlohmann::json ResultFile::breaks(double min_strain, double max_strain) const {
         x.size() != n || y.size() != n || mode.size() != n)
       throw ResultFileError(Reason::invalid, "result file " + impl_->path +
                                                  ": /breaks columns differ in length");
+    // The macro-crack's bonds (written at the end of a run; absent in older files).
+    const bool have_crack = hdf5::exists(f, "crack/macro_crack_bonds");
+    std::vector<std::int32_t> crack;
+    if (have_crack) crack = hdf5::read_array<std::int32_t>(f, "crack/macro_crack_bonds");
+    std::sort(crack.begin(), crack.end());
     std::vector<double> t_out, s_out, x_out, y_out;
     std::vector<std::int32_t> bond_out, a_out, b_out;
     nlohmann::json mode_out = nlohmann::json::array();
+    nlohmann::json crack_out = nlohmann::json::array();
     for (size_t i = 0; i < n; ++i) {
       if (!(strain[i] >= min_strain && strain[i] <= max_strain)) continue;
       t_out.push_back(time[i]);
@@ -224,6 +231,7 @@ nlohmann::json ResultFile::breaks(double min_strain, double max_strain) const {
       x_out.push_back(x[i]);
       y_out.push_back(y[i]);
       mode_out.push_back(mode[i] == static_cast<std::uint8_t>(2) ? "shear" : "tension");
+      if (have_crack) crack_out.push_back(std::binary_search(crack.begin(), crack.end(), bond[i]));
     }
     nlohmann::json j = {{"count", t_out.size()},
                         {"columns", nlohmann::json::array()},
@@ -239,6 +247,12 @@ nlohmann::json ResultFile::breaks(double min_strain, double max_strain) const {
                  {"bond", ints(bond_out)},  {"particle_a", ints(a_out)},
                  {"particle_b", ints(b_out)}, {"x", compact(x_out)},
                  {"y", compact(y_out)},     {"mode", std::move(mode_out)}};
+    if (have_crack) {
+      j["columns"].push_back("macro_crack");
+      j["units"].push_back("true|false");
+      j["data"]["macro_crack"] = std::move(crack_out);
+      j["macro_crack_bonds"] = crack.size();
+    }
     return j;
   });
 }

@@ -54,6 +54,7 @@ struct LoadingParameters {
   double dt_cap = 0.0;                // [s], 0 = none
   double curve_interval_strain = 2e-6;     // [-]
   double snapshot_interval_strain = 5e-5;  // [-]
+  double gauge_length = 0.0;               // extensometer length [m], 0 = H0 / 2
   int threads = 1;
 };
 

@@ -87,6 +87,9 @@ std::vector<FieldSpec> build_fields() {
        "output", "strain between two recorded points of the curve");
   real("snapshot_interval_strain_percent", &P::snapshot_interval_strain_percent, 1e-5, 10, "%",
        "output", "strain between two periodic particle snapshots");
+  real("gauge_length_mm", &P::gauge_length_mm, 0, 1000, "mm", "output",
+       "length of the virtual extensometer centred at mid-height, which gives E and the gauge "
+       "strain; 0 = half the specimen height");
   integer("threads", &P::threads, 1, 256, "", "loading", "worker threads of this one run");
 
   real("saturation", &P::saturation, 0, 1, "-", "fluid",
@@ -178,6 +181,10 @@ void set_number(Parameters& p, const FieldSpec& f, double v, const std::string& 
     if (std::floor(v) != v) fail(Code::out_of_range, f, shown, got);
     p.*(*mi) = static_cast<std::int64_t>(v);
   }
+  // A notch is given either by its depth or by its particle count: naming a depth asks for
+  // the depth notch, so scripts that set notch_depth_mm keep their notch whatever the
+  // default count (a notch_particles given beside it is applied after it and wins).
+  if (f.name == "notch_depth_mm") p.notch_particles = 0;
 }
 
 const FieldSpec& require_field(std::string_view name, const std::string& shown) {
@@ -262,7 +269,10 @@ void set_fields(Parameters& p, const nlohmann::json& fields, std::string_view fi
                          "parameters must be a JSON object, got " + fields.dump().substr(0, 60));
   }
   for (const auto& [key, value] : fields.items())
-    set_field(p, key, value, std::string(field_prefix) + key);
+    if (key != "notch_particles") set_field(p, key, value, std::string(field_prefix) + key);
+  // After notch_depth_mm, which resets it (set_number).
+  if (fields.contains("notch_particles"))
+    set_field(p, "notch_particles", fields["notch_particles"], std::string(field_prefix) + "notch_particles");
 }
 
 Parameters parameters_from_json(const nlohmann::json& fields, std::string_view field_prefix) {
@@ -305,6 +315,12 @@ void validate(const Parameters& p) {
     throw ParameterError(Code::invalid_value, "notch_depth_mm", "notch_depth_mm must be below half the width (" +
                                                format_number(p.width_mm / 2) + " mm), got " +
                                                format_number(p.notch_depth_mm));
+  if (p.gauge_length_mm > 0 && p.gauge_length_mm > p.height_mm - 2 * p.d_max_mm)
+    throw ParameterError(Code::invalid_value, "gauge_length_mm",
+                         "gauge_length_mm must leave a largest particle between each gauge line and "
+                         "the boundary row (at most height_mm - 2 d_max_mm = " +
+                             format_number(p.height_mm - 2 * p.d_max_mm) + " mm), got " +
+                             format_number(p.gauge_length_mm));
   if (p.initial_state == "stress_free" && p.bonding_stress_mpa > 0)
     throw ParameterError(Code::invalid_value, "bonding_stress_mpa",
                          "bonding_stress_mpa applies only with initial_state \"residual\", got " +
@@ -396,6 +412,7 @@ ModelParameters to_model(const Parameters& p) {
   l.dt_cap = p.dt_cap_s;
   l.curve_interval_strain = p.curve_interval_strain_percent * 1e-2;
   l.snapshot_interval_strain = p.snapshot_interval_strain_percent * 1e-2;
+  l.gauge_length = (p.gauge_length_mm > 0 ? p.gauge_length_mm : 0.5 * p.height_mm) * 1e-3;
   l.threads = static_cast<int>(p.threads);
 
   auto& fl = m.fluid;

@@ -57,6 +57,7 @@ struct Parameters {
   double dt_cap_s = 0.0;                 // 0: no cap (the paper capped at 1e-8 s)
   double curve_interval_strain_percent = 0.0002;
   double snapshot_interval_strain_percent = 0.005;
+  double gauge_length_mm = 0.0;          // virtual extensometer over mid-height; 0 = H0 / 2
   std::int64_t threads = 1;
 
   // Pore fluid (Appendix B). saturation = 0 switches the fluid off entirely (pure DEM).

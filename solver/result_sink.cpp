@@ -8,6 +8,7 @@ nlohmann::json summary_to_json(const Summary& s) {
       {"tensile_strength_mpa", s.tensile_strength * 1e-6},
       {"strain_at_peak_percent", s.strain_at_peak * 100.0},
       {"elastic_modulus_gpa", s.elastic_modulus * 1e-9},
+      {"elastic_modulus_boundary_gpa", s.elastic_modulus_boundary * 1e-9},
       {"broken_fraction_at_peak", s.broken_fraction_at_peak},
       {"particles", s.particles},
       {"bonds", s.bonds},

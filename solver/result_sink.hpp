@@ -34,6 +34,7 @@ struct RunHeader {
 struct CurvePoint {
   double time = 0;            // [s]
   double strain = 0;          // eps_y = top displacement / H0 [-]
+  double gauge_strain = 0;    // eps_g of the virtual extensometer (extensometer.hpp) [-]
   double stress = 0;          // sigma_y [Pa], tension positive
   std::int64_t broken_tension = 0;
   std::int64_t broken_shear = 0;
@@ -94,7 +95,8 @@ struct ForceNetwork {
 struct Summary {
   double tensile_strength = 0;      // f_t [Pa]
   double strain_at_peak = 0;        // [-]
-  double elastic_modulus = 0;       // E from the initial linear part [Pa]
+  double elastic_modulus = 0;       // E from the initial linear part, gauge strain [Pa]
+  double elastic_modulus_boundary = 0;  // the same fit against the boundary strain eps_y [Pa]
   double broken_fraction_at_peak = 0;
   std::int64_t particles = 0, bonds = 0, steps = 0;
   double dt = 0, dt_fluid = 0, wall_time = 0;  // [s]
@@ -112,6 +114,9 @@ struct Summary {
   std::int64_t remeshes = 0;
   double time_dem = 0, time_fluid = 0, time_remesh = 0;  // [s] wall split
   nlohmann::json extra = nlohmann::json::object();  // anything else worth keeping
+  // The macro-crack's broken bonds (indices into the header's bond table, ascending); in
+  // the result file, not in summary_to_json (its count is `macro_crack_bonds` there).
+  std::vector<std::int32_t> macro_crack_bonds;
 };
 
 class ResultSink {

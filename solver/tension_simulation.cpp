@@ -29,7 +29,9 @@
 #include <limits>
 #include <optional>
 
+#include "crack_pattern.hpp"
 #include "dem/dem_model.hpp"
+#include "extensometer.hpp"
 #include "flow/pore_fluid.hpp"
 #include "model_parameters.hpp"
 #include "parameters.hpp"
@@ -66,30 +68,35 @@ std::string strain_label(double strain) {
   return buf;
 }
 
-// Least-squares slope of stress over strain [Pa].
-double fitted_slope(const std::vector<CurvePoint>& pts) {
+// Least-squares slope of stress over the strain `strain_of` reads from a point [Pa].
+template <class Strain>
+double fitted_slope(const std::vector<CurvePoint>& pts, Strain strain_of) {
   const double n = static_cast<double>(pts.size());
   if (pts.size() < 2) return 0.0;
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (const auto& p : pts) {
-    sx += p.strain;
+    const double e = strain_of(p);
+    sx += e;
     sy += p.stress;
-    sxx += p.strain * p.strain;
-    sxy += p.strain * p.stress;
+    sxx += e * e;
+    sxy += e * p.stress;
   }
   const double den = n * sxx - sx * sx;
   return den > 0 ? (n * sxy - sx * sy) / den : 0.0;
 }
 
-// E from the initial linear part: the rising branch between 10 % and 40 % of f_t.
-double elastic_modulus(const std::vector<CurvePoint>& curve, double peak, double peak_time) {
+// E from the initial linear part: the rising branch between 10 % and 40 % of f_t, against
+// the strain `strain_of` reads (the gauge or the boundary strain).
+template <class Strain>
+double elastic_modulus(const std::vector<CurvePoint>& curve, double peak, double peak_time,
+                       Strain strain_of) {
   std::vector<CurvePoint> part;
   for (const auto& p : curve)
     if (p.time <= peak_time && p.stress >= 0.1 * peak && p.stress <= 0.4 * peak) part.push_back(p);
-  if (part.size() >= 3) return fitted_slope(part);
+  if (part.size() >= 3) return fitted_slope(part, strain_of);
   // Too few recorded points in that band: secant from the origin to 40 % of the peak.
   for (const auto& p : curve)
-    if (p.time <= peak_time && p.stress >= 0.4 * peak && p.strain > 0) return p.stress / p.strain;
+    if (p.time <= peak_time && p.stress >= 0.4 * peak && strain_of(p) > 0) return p.stress / strain_of(p);
   return 0.0;
 }
 
@@ -211,8 +218,8 @@ class FluidCoupling {
 // even when it falls between two recording strains, and the fluid's extremes over them.
 class CurveRecorder {
  public:
-  CurveRecorder(ResultSink& sink, const DemModel& dem, const PoreFluid* fluid)
-      : sink_(sink), dem_(dem), fluid_(fluid) {}
+  CurveRecorder(ResultSink& sink, const DemModel& dem, const PoreFluid* fluid, Extensometer gauge)
+      : sink_(sink), dem_(dem), fluid_(fluid), gauge_(std::move(gauge)) {}
 
   CurvePoint make_point(double time, double strain, double stress, std::int64_t broken_tension,
                         std::int64_t broken_shear) const {
@@ -220,6 +227,7 @@ class CurveRecorder {
     c.time = time;
     c.strain = strain;
     c.stress = stress;
+    c.gauge_strain = gauge_strain(gauge_, dem_.particles().y.data());
     c.broken_tension = broken_tension;
     c.broken_shear = broken_shear;
     c.kinetic_energy = dem_.kinetic_energy();
@@ -270,6 +278,7 @@ class CurveRecorder {
   ResultSink& sink_;
   const DemModel& dem_;
   const PoreFluid* fluid_;
+  Extensometer gauge_;
   std::vector<CurvePoint> curve_;
   std::optional<CurvePoint> pending_peak_;
   double last_time_ = -1;
@@ -306,6 +315,11 @@ class BreakTally {
       e.x = p.x[e.particle_a] + (d > 0 ? la * dx / d : 0.0);
       e.y = p.y[e.particle_a] + (d > 0 ? la * dy / d : 0.0);
       e.mode = static_cast<BreakMode>(it.broke[k]);
+      bond_.push_back(e.bond);
+      particle_a_.push_back(e.particle_a);
+      particle_b_.push_back(e.particle_b);
+      x_.push_back(e.x);
+      y_.push_back(e.y);
       (e.mode == BreakMode::tension ? tension : shear)++;
       if (strong_[k]) {
         if (strong_broken == 0) onset_strain = strain;
@@ -314,6 +328,31 @@ class BreakTally {
       }
       sink.bond_break(e);
     }
+  }
+
+  // The crack clusters over every break so far, with the particles where they are now.
+  CrackPattern crack_pattern(const ParticleState& p, const Specimen& spec) const {
+    CrackInput in;
+    in.width = spec.width;
+    in.x = p.x.data();
+    in.radius = p.radius.data();
+    in.weak = spec.weak.data();
+    in.particles = p.size();
+    in.bond = bond_.data();
+    in.particle_a = particle_a_.data();
+    in.particle_b = particle_b_.data();
+    in.break_x = x_.data();
+    in.break_y = y_.data();
+    in.breaks = bond_.size();
+    double d_max = 0, d_sum = 0;
+    for (double r : spec.radius) {
+      d_max = std::max(d_max, 2 * r);
+      d_sum += 2 * r;
+    }
+    in.edge_reach = d_max;
+    in.link_distance = d_max;
+    in.column_width = spec.size() ? 2 * d_sum / static_cast<double>(spec.size()) : 0.0;
+    return find_crack_pattern(in);
   }
 
   std::int64_t all() const { return tension + shear; }
@@ -327,6 +366,9 @@ class BreakTally {
   double mid_, band_;
   std::vector<std::uint8_t> strong_;
   std::size_t strong_count_ = 0;
+  // Every break, in order: the bond, its particles and its contact point [m].
+  std::vector<std::int32_t> bond_, particle_a_, particle_b_;
+  std::vector<double> x_, y_;
 };
 
 struct Peak {
@@ -344,7 +386,10 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
   Summary s;
   s.tensile_strength = std::max(0.0, peak.stress);
   s.strain_at_peak = peak.strain;
-  s.elastic_modulus = elastic_modulus(curve.curve(), peak.stress, peak.time);
+  s.elastic_modulus = elastic_modulus(curve.curve(), peak.stress, peak.time,
+                                      [](const CurvePoint& c) { return c.gauge_strain; });
+  s.elastic_modulus_boundary = elastic_modulus(curve.curve(), peak.stress, peak.time,
+                                               [](const CurvePoint& c) { return c.strain; });
   s.broken_fraction_at_peak = nb ? static_cast<double>(peak.broken) / static_cast<double>(nb) : 0.0;
   s.particles = static_cast<std::int64_t>(spec.size());
   s.bonds = static_cast<std::int64_t>(nb);
@@ -363,6 +408,19 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
   s.extra["breaks_near_mid_height_fraction"] =
       breaks.strong_broken ? static_cast<double>(breaks.strong_mid) / static_cast<double>(breaks.strong_broken) : 0.0;
   s.extra["mid_height_band_mm"] = breaks.band() * 1e3;
+  const CrackPattern crack = breaks.crack_pattern(dem.particles(), spec);
+  s.extra["single_macro_crack"] = crack.single_macro_crack;
+  s.extra["macro_crack_spans_width"] = crack.spans_width;
+  s.extra["macro_crack_joins_notches"] = crack.joins_notches;
+  s.extra["spanning_crack_clusters"] = static_cast<std::int64_t>(crack.spanning_clusters);
+  s.extra["crack_clusters"] = static_cast<std::int64_t>(crack.clusters);
+  s.extra["macro_crack_bonds"] = static_cast<std::int64_t>(crack.bonds.size());
+  s.extra["macro_crack_share"] =
+      breaks.all() ? static_cast<double>(crack.bonds.size()) / static_cast<double>(breaks.all()) : 0.0;
+  s.extra["macro_crack_mean_height_mm"] = crack.mean_height * 1e3;
+  s.extra["macro_crack_height_range_mm"] = crack.height_range * 1e3;
+  s.extra["macro_crack_tortuosity"] = crack.tortuosity;
+  s.macro_crack_bonds = crack.bonds;
   s.extra["radius_scale"] = given ? 1.0 : loaded.report.radius_scale;
   s.extra["contact_list_builds"] = dem.contact_list_builds();
   const NotchCount notch = count_notch_particles(spec);
@@ -436,7 +494,12 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   now.snapshot.label = "initial";
   sink.snapshot(now.snapshot);
 
-  CurveRecorder curve(sink, dem, fluid);
+  // About one row of particles on each gauge line: half the mean diameter either side.
+  double d_sum = 0;
+  for (double r : spec.radius) d_sum += 2 * r;
+  const double d_mean = d_sum / static_cast<double>(spec.size());
+  CurveRecorder curve(sink, dem, fluid,
+                      place_extensometer(spec.y.data(), spec.size(), height, m.loading.gauge_length, 0.5 * d_mean));
   PeakStates peaks;
   Peak peak;
   std::string stop_reason = "max_strain";

@@ -77,6 +77,9 @@ ParsedFlags parse_flags(const std::vector<std::string>& args,
       out.options[name] = value;
     }
   }
+  // notch_particles last: a --notch_depth_mm resets it (solver/parameters.cpp set_number).
+  std::stable_partition(overrides.begin(), overrides.end(),
+                        [](const auto& kv) { return kv.first != "notch_particles"; });
   for (const auto& [k, v] : overrides) set_field_from_string(out.params, k, v);
   validate(out.params);
   return out;
