@@ -10,7 +10,7 @@
 #   SEEDS             (default "111 112 113 114 115")
 #   RATES             (default "0.01 1.0")
 #   NOTCHES           notch sizes in particles for the notch series (default "1 4 8"; the
-#                     default notch, 2.5 mm deep, is the stress series itself)
+#                     depth notch, 2.5 mm deep, is the stress series itself)
 #   NOTCH_STRESS      bonding stress of the notch series (default: the shipped default)
 #   JOBS              runs at a time (default: nproc)
 # Finished runs (their JSON exists) are skipped, so an interrupted study resumes. The
@@ -39,7 +39,8 @@ jobs_file="$out/jobs.txt"
 for s in $stresses; do
   for seed in $seeds; do
     for rate in $rates; do
-      echo "tension_s${s}_seed${seed}_rate${rate}|run --seed $seed --strain_rate_per_s $rate $(state_flags "$s")" >> "$jobs_file"
+      # The study's stress series is on the depth notch (2.5 mm x 1.4 mm), the default when it ran.
+      echo "tension_s${s}_seed${seed}_rate${rate}|run --seed $seed --strain_rate_per_s $rate --notch_particles 0 $(state_flags "$s")" >> "$jobs_file"
     done
     for nd in 2.5 0; do
       echo "perm_s${s}_seed${seed}_notch${nd}|permeability --width_mm 10 --height_mm 10 --notch_depth_mm $nd --seed $seed $(state_flags "$s")" >> "$jobs_file"

@@ -143,7 +143,7 @@ struct Hdf5ResultWriter::State {
   size_t particles = 0, bonds = 0;
   std::vector<SnapshotEntry> snapshots;
 
-  std::optional<BufferedColumn<double>> c_time, c_strain, c_gauge_strain, c_stress;
+  std::optional<BufferedColumn<double>> c_time, c_strain, c_gauge_strain, c_stress, c_stress_bottom;
   std::optional<BufferedColumn<std::int64_t>> c_broken_tension, c_broken_shear;
   std::optional<BufferedColumn<double>> c_kinetic_energy, c_mean_pressure, c_mean_fluid_speed,
       c_max_fluid_speed, c_liquid_mass, c_gas_mass, c_mean_liquid_fraction, c_vapour_mass,
@@ -157,7 +157,7 @@ struct Hdf5ResultWriter::State {
   size_t break_rows = 0;
 
   void flush_curve() {
-    c_time->flush(); c_strain->flush(); c_gauge_strain->flush(); c_stress->flush();
+    c_time->flush(); c_strain->flush(); c_gauge_strain->flush(); c_stress->flush(); c_stress_bottom->flush();
     c_broken_tension->flush(); c_broken_shear->flush(); c_kinetic_energy->flush();
     c_mean_pressure->flush(); c_mean_fluid_speed->flush(); c_max_fluid_speed->flush();
     c_liquid_mass->flush(); c_gas_mass->flush(); c_mean_liquid_fraction->flush();
@@ -168,7 +168,7 @@ struct Hdf5ResultWriter::State {
     b_particle_b->flush(); b_x->flush(); b_y->flush(); b_mode->flush();
   }
   void close_tables() {
-    c_time->close(); c_strain->close(); c_gauge_strain->close(); c_stress->close();
+    c_time->close(); c_strain->close(); c_gauge_strain->close(); c_stress->close(); c_stress_bottom->close();
     c_broken_tension->close(); c_broken_shear->close(); c_kinetic_energy->close();
     c_mean_pressure->close(); c_mean_fluid_speed->close(); c_max_fluid_speed->close();
     c_liquid_mass->close(); c_gas_mass->close(); c_mean_liquid_fraction->close();
@@ -178,7 +178,7 @@ struct Hdf5ResultWriter::State {
   }
   // Closes the datasets before the file: their handles would otherwise keep it open.
   void release() {
-    c_time.reset(); c_strain.reset(); c_gauge_strain.reset(); c_stress.reset(); c_broken_tension.reset();
+    c_time.reset(); c_strain.reset(); c_gauge_strain.reset(); c_stress.reset(); c_stress_bottom.reset(); c_broken_tension.reset();
     c_broken_shear.reset(); c_kinetic_energy.reset(); c_mean_pressure.reset();
     c_mean_fluid_speed.reset(); c_max_fluid_speed.reset(); c_liquid_mass.reset();
     c_gas_mass.reset(); c_mean_liquid_fraction.reset(); c_vapour_mass.reset();
@@ -275,6 +275,7 @@ void Hdf5ResultWriter::begin(const RunHeader& h) {
   s.c_strain.emplace(c, "strain", "1");
   s.c_gauge_strain.emplace(c, "gauge_strain", "1");
   s.c_stress.emplace(c, "stress", "Pa");
+  s.c_stress_bottom.emplace(c, "stress_bottom", "Pa");
   s.c_broken_tension.emplace(c, "broken_tension", "1");
   s.c_broken_shear.emplace(c, "broken_shear", "1");
   s.c_kinetic_energy.emplace(c, "kinetic_energy", "J");
@@ -316,6 +317,7 @@ void Hdf5ResultWriter::curve_point(const CurvePoint& p) {
   s.c_strain->push(p.strain);
   s.c_gauge_strain->push(p.gauge_strain);
   s.c_stress->push(p.stress);
+  s.c_stress_bottom->push(p.stress_bottom);
   s.c_broken_tension->push(p.broken_tension);
   s.c_broken_shear->push(p.broken_shear);
   s.c_kinetic_energy->push(p.kinetic_energy);

@@ -21,7 +21,7 @@ struct SpecimenParameters {
   double notch_height = 1.4e-3; // [m]
   // > 0: each notch is the notch_particles particles of the mid-height band nearest its
   // edge (notch_depth then unused) [-].
-  int notch_particles = 0;
+  int notch_particles = 5;
   double thickness = 1.4e-3;    // t [m], stress and fluid forces
 };
 

@@ -37,14 +37,16 @@ std::vector<FieldSpec> build_fields() {
   real("porosity", &P::porosity, 0.01, 0.30, "-", "specimen",
        "target 2D void fraction of the specimen (0.05 = 5 %)");
   real("notch_depth_mm", &P::notch_depth_mm, 0, 500, "mm", "specimen",
-       "depth of each weak element (notch) from the side edge; 0 = no notches");
+       "depth of each weak element (notch) from the side edge, used when notch_particles "
+       "is 0 (setting it alone sets notch_particles to 0); 0 = no notches");
   real("notch_height_mm", &P::notch_height_mm, 0, 100, "mm", "specimen",
        "height of the weak elements, centred at mid-height");
   real("thickness_mm", &P::thickness_mm, 0, 100, "mm", "specimen",
        "specimen thickness t for stress and fluid forces; 0 = mean diameter");
   integer("notch_particles", &P::notch_particles, 0, 1000, "", "specimen",
           "weak particles in each notch: the ones of the mid-height band (notch_height_mm) "
-          "nearest the side edge; 0 = every particle within notch_depth_mm of the edge");
+          "nearest the side edge; 0 = every particle within notch_depth_mm of the edge "
+          "(setting notch_depth_mm alone selects that)");
   choice("initial_state", &P::initial_state, {"stress_free", "residual"}, "specimen",
          "bonds at t = 0: stress_free (U0 = the overlap at bonding) or residual (bonded under "
          "bonding_stress_mpa, then relaxed without walls to a self-equilibrated field)");

@@ -31,7 +31,9 @@ struct Parameters {
   double notch_depth_mm = 2.5;
   double notch_height_mm = 1.4;
   double thickness_mm = 0.0;       // 0: the mean diameter (d_min + d_max) / 2
-  std::int64_t notch_particles = 0; // > 0: weak particles per notch (replaces notch_depth_mm)
+  // Weak particles per notch (replaces notch_depth_mm; 0 = the depth notch). 5: chosen from
+  // the crack pattern by the rule in docs/MODEL.md section 2 ("The default notch").
+  std::int64_t notch_particles = 5;
 
   // Initial state (model-notes 1, docs/MODEL.md 3.3)
   std::string initial_state = "stress_free";   // stress_free | residual

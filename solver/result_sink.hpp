@@ -35,7 +35,8 @@ struct CurvePoint {
   double time = 0;            // [s]
   double strain = 0;          // eps_y = top displacement / H0 [-]
   double gauge_strain = 0;    // eps_g of the virtual extensometer (extensometer.hpp) [-]
-  double stress = 0;          // sigma_y [Pa], tension positive
+  double stress = 0;          // sigma_y [Pa], tension positive (the top row's force)
+  double stress_bottom = 0;   // the same from the force the bottom row receives [Pa]
   std::int64_t broken_tension = 0;
   std::int64_t broken_shear = 0;
   double kinetic_energy = 0;  // [J]

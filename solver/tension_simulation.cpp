@@ -68,35 +68,35 @@ std::string strain_label(double strain) {
   return buf;
 }
 
-// Least-squares slope of stress over the strain `strain_of` reads from a point [Pa].
-template <class Strain>
-double fitted_slope(const std::vector<CurvePoint>& pts, Strain strain_of) {
+// Least-squares slope of the stress `stress_of` over the strain `strain_of` reads [Pa].
+template <class Strain, class Stress>
+double fitted_slope(const std::vector<CurvePoint>& pts, Strain strain_of, Stress stress_of) {
   const double n = static_cast<double>(pts.size());
   if (pts.size() < 2) return 0.0;
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (const auto& p : pts) {
-    const double e = strain_of(p);
+    const double e = strain_of(p), t = stress_of(p);
     sx += e;
-    sy += p.stress;
+    sy += t;
     sxx += e * e;
-    sxy += e * p.stress;
+    sxy += e * t;
   }
   const double den = n * sxx - sx * sx;
   return den > 0 ? (n * sxy - sx * sy) / den : 0.0;
 }
 
-// E from the initial linear part: the rising branch between 10 % and 40 % of f_t, against
-// the strain `strain_of` reads (the gauge or the boundary strain).
-template <class Strain>
+// E from the initial linear part: the rising branch between 10 % and 40 % of f_t (by the
+// top-row stress), as the slope of `stress_of` over `strain_of`.
+template <class Strain, class Stress>
 double elastic_modulus(const std::vector<CurvePoint>& curve, double peak, double peak_time,
-                       Strain strain_of) {
+                       Strain strain_of, Stress stress_of) {
   std::vector<CurvePoint> part;
   for (const auto& p : curve)
     if (p.time <= peak_time && p.stress >= 0.1 * peak && p.stress <= 0.4 * peak) part.push_back(p);
-  if (part.size() >= 3) return fitted_slope(part, strain_of);
+  if (part.size() >= 3) return fitted_slope(part, strain_of, stress_of);
   // Too few recorded points in that band: secant from the origin to 40 % of the peak.
   for (const auto& p : curve)
-    if (p.time <= peak_time && p.stress >= 0.4 * peak && strain_of(p) > 0) return p.stress / strain_of(p);
+    if (p.time <= peak_time && p.stress >= 0.4 * peak && strain_of(p) > 0) return stress_of(p) / strain_of(p);
   return 0.0;
 }
 
@@ -221,12 +221,14 @@ class CurveRecorder {
   CurveRecorder(ResultSink& sink, const DemModel& dem, const PoreFluid* fluid, Extensometer gauge)
       : sink_(sink), dem_(dem), fluid_(fluid), gauge_(std::move(gauge)) {}
 
-  CurvePoint make_point(double time, double strain, double stress, std::int64_t broken_tension,
+  CurvePoint make_point(double time, double strain, double stress, double stress_bottom,
+                        std::int64_t broken_tension,
                         std::int64_t broken_shear) const {
     CurvePoint c;
     c.time = time;
     c.strain = strain;
     c.stress = stress;
+    c.stress_bottom = stress_bottom;
     c.gauge_strain = gauge_strain(gauge_, dem_.particles().y.data());
     c.broken_tension = broken_tension;
     c.broken_shear = broken_shear;
@@ -386,10 +388,14 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
   Summary s;
   s.tensile_strength = std::max(0.0, peak.stress);
   s.strain_at_peak = peak.strain;
-  s.elastic_modulus = elastic_modulus(curve.curve(), peak.stress, peak.time,
-                                      [](const CurvePoint& c) { return c.gauge_strain; });
-  s.elastic_modulus_boundary = elastic_modulus(curve.curve(), peak.stress, peak.time,
-                                               [](const CurvePoint& c) { return c.strain; });
+  // As a lab measures it: the gauge strain, against the mean of the stresses both ends carry
+  // (under a stress wave they differ; their mean is what the gauged middle carries).
+  s.elastic_modulus = elastic_modulus(
+      curve.curve(), peak.stress, peak.time, [](const CurvePoint& c) { return c.gauge_strain; },
+      [](const CurvePoint& c) { return 0.5 * (c.stress + c.stress_bottom); });
+  s.elastic_modulus_boundary = elastic_modulus(
+      curve.curve(), peak.stress, peak.time, [](const CurvePoint& c) { return c.strain; },
+      [](const CurvePoint& c) { return c.stress; });
   s.broken_fraction_at_peak = nb ? static_cast<double>(peak.broken) / static_cast<double>(nb) : 0.0;
   s.particles = static_cast<std::int64_t>(spec.size());
   s.bonds = static_cast<std::int64_t>(nb);
@@ -511,7 +517,13 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
 
   auto last_report = Clock::now();
   std::int64_t step = 0;
-  double time = 0, strain = 0, stress = 0;
+  double time = 0, strain = 0, stress = 0, stress_bottom = 0;
+  // The bottom row (and the fixed particle): the force it receives is the other end's stress.
+  std::vector<std::int32_t> bottom;
+  for (std::size_t i = 0; i < spec.size(); ++i)
+    if (spec.role[i] == static_cast<std::uint8_t>(ParticleRole::bottom) ||
+        spec.role[i] == static_cast<std::uint8_t>(ParticleRole::fixed))
+      bottom.push_back(static_cast<std::int32_t>(i));
   for (;; ++step) {
     time = static_cast<double>(step) * dt;
     strain = rate * time;
@@ -521,18 +533,21 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     double fy_top = 0;
     for (std::int32_t i : top) fy_top += p.fy[i];
     stress = -fy_top / (width * thickness);
+    double fy_bottom = 0;
+    for (std::int32_t i : bottom) fy_bottom += p.fy[i];
+    stress_bottom = fy_bottom / (width * thickness);
     breaks.record(dem, time, strain, sink);
 
     const bool new_peak = stress > peak.stress;
     if (new_peak) {
       peak = {stress, strain, time, breaks.all(), breaks.strong_broken};
-      curve.hold_peak(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
+      curve.hold_peak(curve.make_point(time, strain, stress, stress_bottom, breaks.tension, breaks.shear));
     }
     peaks.observe(new_peak, peak.stress, dem, fluid, spec, time, strain, stress);
 
     if (strain >= next_curve * curve_step) {
       curve.release_peak_before(time, stress);
-      curve.emit(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
+      curve.emit(curve.make_point(time, strain, stress, stress_bottom, breaks.tension, breaks.shear));
       while (next_curve * curve_step <= strain) next_curve += 1;
     }
     if (strain >= next_snap * snap_step) {
@@ -569,7 +584,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
 
   // The run is over: the peak is known.
   curve.flush_peak_before(time);
-  curve.emit(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
+  curve.emit(curve.make_point(time, strain, stress, stress_bottom, breaks.tension, breaks.shear));
   capture(now, dem, fluid, spec, time, strain, stress, false);
   peaks.emit(sink, peak.stress, now);
   now.snapshot.label = "final";

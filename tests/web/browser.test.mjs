@@ -2,7 +2,7 @@
 // driven by playwright-core (no browser download). Starts `porodem serve` on a free port
 // with a fresh data folder and 2 workers, then: a bad value shows the API's error at its
 // field; a tiny job submitted through the form reaches 100 %; the curve plot and the crack
-// viewer really drew (canvas pixels); a wet job shows the fluid figures; a small study
+// viewer really drew (canvas pixels), the macro-crack of the breaks over it; a wet job shows the fluid figures; a small study
 // shows its table and Fig. 10; a running job is cancelled from the dashboard; the first
 // paint of a finished job's page is timed; 100,000 particles are drawn and timed.
 //   node tests/web/browser.test.mjs <path to porodem> <output folder>
@@ -172,7 +172,7 @@ async function canvasPixels(selector, colors = {}) {
 }
 
 const STRESS_BLUE = '#1f4e9c';
-const ROLE = { weak: '#e377c2', top: '#2f6fdb', bottom: '#2ca02c', other: '#b8b8b8', broken: '#e00000' };
+const ROLE = { weak: '#e377c2', top: '#2f6fdb', bottom: '#2ca02c', other: '#b8b8b8', broken: '#e00000', macro: '#7a0000' };
 
 await step('dashboard renders with its empty state', async () => {
   await page.goto(`${base}/#/`);
@@ -247,14 +247,15 @@ await step('the crack viewer drew particles by role and redraws on magnification
   check(px.drawn > 1000, `the crack viewer drew only ${px.drawn} pixels`);
   check(px.other > 100 && px.top > 20 && px.bottom > 20, `roles not all drawn: ${JSON.stringify(px)}`);
   const label = await page.$eval('#snap-label', (o) => o.value);
-  // The last snapshot: broken bonds, if the run broke any, must show in red.
+  // The last snapshot: broken bonds, if the run broke any, must show in red (dark red where
+  // they belong to the macro-crack, drawn over the red).
   await page.$eval('#snap-slider', (s) => { s.value = s.max; s.dispatchEvent(new Event('input')); });
   await page.waitForFunction(() => !/loading/.test(document.querySelector('#snap-label').value), null, { timeout: 20000 });
   await page.waitForTimeout(200);
   const lastLabel = await page.$eval('#snap-label', (o) => o.value);
   const brokenCount = Number((/([\d,]+) broken of/.exec(lastLabel) || [0, '0'])[1].replace(/,/g, ''));
   const last = await canvasPixels(sel, ROLE);
-  if (brokenCount > 0) check(last.broken > 5, `${brokenCount} broken bonds but ${last.broken} red pixels`);
+  if (brokenCount > 0) check(last.broken + last.macro > 5, `${brokenCount} broken bonds but ${last.broken} red and ${last.macro} dark red pixels`);
   const before = await page.$eval(sel, (c) => Number(c.dataset.painted));
   await page.fill('#magnification', '0');
   await page.waitForFunction(([s, n]) => Number(document.querySelector(s).dataset.painted) > n, [sel, before], { timeout: 5000 });
@@ -273,6 +274,44 @@ await step('the crack viewer drew particles by role and redraws on magnification
   await page.locator(sel).screenshot({ path: join(out, 'crack-viewer-dry.png') });
   results.screenshots.push(join(out, 'crack-viewer-dry.png'));
   return { peak: label, last: lastLabel, pixels_peak: px, pixels_last: last };
+});
+
+await step('the crack viewer draws the macro-crack of the breaks, with its legend and toggle', async () => {
+  check(dryId, 'no job');
+  const sel = 'section[aria-labelledby="sec-crack-viewer"] canvas';
+  check(await page.$('#show-macro'), 'no macro-crack toggle (#show-macro)');
+  check(/macro-crack/.test(await page.textContent('#macro-legend') || ''), 'no macro-crack swatch in the legend');
+  await page.waitForFunction(() => document.querySelector('#show-macro')?.dataset.state !== 'loading', null, { timeout: 20000 });
+  const state = await page.$eval('#show-macro', (c) => c.dataset.state);
+  // What the viewer must draw on the last snapshot: the flagged bonds broken in it.
+  const breaks = (await api('GET', `/api/v1/jobs/${dryId}/breaks`)).json;
+  check(Array.isArray(breaks?.data?.macro_crack), 'the breaks of a new run carry no macro_crack');
+  const macro = new Set(breaks.data.bond.filter((_, k) => breaks.data.macro_crack[k]));
+  const list = (await api('GET', `/api/v1/jobs/${dryId}/snapshots`)).json.snapshots.sort((a, b) => a.strain - b.strain);
+  const snap = (await api('GET', `/api/v1/jobs/${dryId}/snapshots/${list[list.length - 1].name}`)).json;
+  const want = snap.bonds.intact.filter((v, k) => !v && macro.has(k)).length;
+  check(state === (macro.size ? 'shown' : 'none'), `toggle state ${state} for ${macro.size} macro-crack bonds`);
+  // The repaint after the breaks arrived may be a frame away.
+  await page.waitForFunction(([s, w]) => Number(document.querySelector(s).dataset.macroDrawn) === w, [sel, want], { timeout: 5000 }).catch(() => {});
+  const drawn = await page.$eval(sel, (c) => Number(c.dataset.macroDrawn));
+  check(drawn === want, `the viewer drew ${drawn} macro-crack bonds, the last snapshot has ${want} broken`);
+  const on = await canvasPixels(sel, ROLE);
+  if (want > 0) check(on.macro > 5, `${want} macro-crack bonds but ${on.macro} dark red pixels`);
+  const single = await page.textContent('#summary [data-key="single_macro_crack"] dd').catch(() => null);
+  check(single === 'yes' || single === 'no', `the summary card single_macro_crack reads "${single}"`);
+  if (!macro.size) return { state, macro_bonds: 0, single_macro_crack: single };
+  // Off: the macro-crack's bonds go back to red, nothing dark red is drawn.
+  const before = await page.$eval(sel, (c) => Number(c.dataset.painted));
+  await page.uncheck('#show-macro');
+  await page.waitForFunction(([s, n]) => Number(document.querySelector(s).dataset.painted) > n, [sel, before], { timeout: 5000 });
+  const off = await canvasPixels(sel, ROLE);
+  check(await page.$eval(sel, (c) => c.dataset.macroDrawn) === '0', 'macro-crack bonds drawn with #show-macro off');
+  if (want > 0) check(off.macro < on.macro / 4 && off.broken > on.broken, `toggle off: ${JSON.stringify({ on, off })}`);
+  await page.check('#show-macro');
+  await page.waitForTimeout(200);
+  await page.locator(sel).screenshot({ path: join(out, 'crack-viewer-dry-macro.png') });
+  results.screenshots.push(join(out, 'crack-viewer-dry-macro.png'));
+  return { state, macro_bonds: macro.size, drawn_last: drawn, pixels_on: on.macro, pixels_off: off.macro, single_macro_crack: single };
 });
 
 await step('the force network at the peak drew both kinds of force', async () => {

@@ -2,7 +2,7 @@
 // the real `porodem serve` and from tests/web/mock_server.mjs, checked against the schemas
 // of the served /api/v1/openapi.json, so neither the front end's idea of the API nor the
 // mock can drift from the service. One wet tiny job gives a curve, snapshots with pore
-// fluid and a force network.
+// fluid, a force network and its breaks with the macro-crack flags.
 //   PORODEM_BINARY=build/porodem node --test tests/web/contract.test.mjs
 import { spawn } from 'node:child_process';
 import { mkdtempSync, rmSync } from 'node:fs';
@@ -74,7 +74,8 @@ async function exchanges(base) {
   await sleep(300);
   const table = await call('GET', '/api/v1/parameters', '/api/v1/parameters');
   const job = await call('POST', '/api/v1/jobs', '/api/v1/jobs', TINY);
-  for (let t0 = Date.now(), j = job; j.status !== 'succeeded'; await sleep(300)) {
+  let j = job;
+  for (const t0 = Date.now(); j.status !== 'succeeded'; await sleep(300)) {
     assert.ok(!['failed', 'cancelled'].includes(j.status), `the job ${j.status}: ${j.error}`);
     assert.ok(Date.now() - t0 < 240000, 'the tiny job did not finish within 240 s');
     j = await call('GET', `/api/v1/jobs/${job.id}`, '/api/v1/jobs/{id}');
@@ -86,6 +87,7 @@ async function exchanges(base) {
     await call('GET', `/api/v1/jobs/${job.id}/snapshots/${s.name}`, '/api/v1/jobs/{id}/snapshots/{name}');
   }
   await call('GET', `/api/v1/jobs/${job.id}/force_network`, '/api/v1/jobs/{id}/force_network');
+  macroCrackFits(await call('GET', `/api/v1/jobs/${job.id}/breaks`, '/api/v1/jobs/{id}/breaks'), j.summary);
   const study = await call('POST', '/api/v1/studies', '/api/v1/studies', { base: TINY, sweep: { seed: [1] } });
   await call('GET', '/api/v1/studies', '/api/v1/studies');
   await call('GET', `/api/v1/studies/${study.id}`, '/api/v1/studies/{id}');
@@ -100,6 +102,24 @@ async function exchanges(base) {
   await sleep(500);
   live.stop();
   return { seen, events: live.events };
+}
+
+// The document gives the breaks no schema of their own: the shape adapt.macroCrackBonds()
+// reads is checked here. A new run flags every break (macro_crack, a column with its unit),
+// and the flagged bonds are the macro-crack the summary counts.
+function macroCrackFits(breaks, summary) {
+  const d = breaks.data;
+  assert.ok(Array.isArray(d.macro_crack), 'the breaks of a new run carry no data.macro_crack');
+  assert.equal(d.macro_crack.length, breaks.count, 'one macro_crack flag per break');
+  assert.equal(d.bond.length, breaks.count, 'one bond per break');
+  assert.ok(d.macro_crack.every((v) => typeof v === 'boolean'), 'macro_crack flags are booleans');
+  const i = breaks.columns.indexOf('macro_crack');
+  assert.ok(i >= 0, 'macro_crack is not among the columns');
+  assert.equal(breaks.units[i], 'true|false');
+  const flagged = new Set(d.bond.filter((_, k) => d.macro_crack[k])).size;
+  assert.equal(breaks.macro_crack_bonds, flagged, 'macro_crack_bonds is not the number of flagged bonds');
+  assert.equal(summary.macro_crack_bonds, flagged, 'the summary counts another macro-crack');
+  assert.equal(typeof summary.single_macro_crack, 'boolean');
 }
 
 const cleanups = [];

@@ -1,6 +1,8 @@
 // A stand-in for `porodem serve` while developing the front end: serves web/dist and the
 // REST routes with synthetic results in the shapes of api/api.cpp and jobs/result_file.hpp
 // (SI units, column arrays). Jobs "run" for a few seconds and report progress by SSE.
+// A job of seed 0 answers like a result written before the crack pattern was recorded: no
+// crack keys in its summary, no macro_crack in its breaks.
 //   node tests/web/mock_server.mjs [port] [dist]
 import http from 'node:http';
 import { readFile } from 'node:fs/promises';
@@ -40,6 +42,53 @@ function specimen(p) {
   return { nx, ny, x, y, radius, role, weak, a, b, W, H };
 }
 
+// The broken bonds: those crossing mid-height (the macro-crack, from the peak snapshot on)
+// and, after the peak, every fourth horizontal bond of the row at three quarters of the
+// height (isolated breaks, each its own cluster, not the macro-crack).
+function cracksOf(sp) {
+  const mid = sp.H / 2, row = Math.floor((3 * sp.ny) / 4), macro = [], stray = [];
+  sp.a.forEach((a, k) => {
+    const b = sp.b[k];
+    if ((sp.y[a] - mid) * (sp.y[b] - mid) < 0) macro.push(k);
+    else if (b === a + 1 && Math.floor(a / sp.nx) === row && (a % sp.nx) % 4 === 1) stray.push(k);
+  });
+  return { macro, stray };
+}
+
+// GET /jobs/{id}/breaks as jobs/result_file.cpp answers: the macro-crack's bonds break at the
+// peak, the stray ones after it; macro_crack flags each (left out for seed 0, an older result).
+function breaksOf(job) {
+  const p = job.params, sp = specimen(p), { macro, stray } = cracksOf(sp);
+  const rows = [...macro.map((k) => [k, 0.0002, true]), ...stray.map((k) => [k, 0.00023, false])];
+  const cols = ['time', 'strain', 'bond', 'particle_a', 'particle_b', 'x', 'y', 'mode'];
+  const data = Object.fromEntries(cols.map((c) => [c, []]));
+  for (const [k, strain] of rows) {
+    const a = sp.a[k], b = sp.b[k];
+    data.time.push(strain / p.strain_rate_per_s); data.strain.push(strain); data.bond.push(k);
+    data.particle_a.push(a); data.particle_b.push(b);
+    data.x.push(0.5 * (sp.x[a] + sp.x[b])); data.y.push(0.5 * (sp.y[a] + sp.y[b])); data.mode.push('tension');
+  }
+  const out = { count: rows.length, columns: cols, units: ['s', '1', '1', '1', '1', 'm', 'm', 'tension|shear'], min_strain: null, max_strain: null, data };
+  if (p.seed !== 0) {
+    out.columns = [...cols, 'macro_crack']; out.units = [...out.units, 'true|false'];
+    data.macro_crack = rows.map(([, , m]) => m);
+    out.macro_crack_bonds = macro.length;
+  }
+  return out;
+}
+
+// The crack-pattern keys of the summary (solver/tension_simulation.cpp), consistent with breaksOf().
+function crackSummary(p) {
+  if (p.seed === 0) return {};
+  const sp = specimen(p), { macro, stray } = cracksOf(sp);
+  const ys = macro.map((k) => 0.5 * (sp.y[sp.a[k]] + sp.y[sp.b[k]]));
+  return { single_macro_crack: true, macro_crack_spans_width: true, macro_crack_joins_notches: true,
+    spanning_crack_clusters: 1, crack_clusters: 1 + stray.length, macro_crack_bonds: macro.length,
+    macro_crack_share: macro.length / (macro.length + stray.length),
+    macro_crack_mean_height_mm: (ys.reduce((a, v) => a + v, 0) / ys.length) * 1e3,
+    macro_crack_height_range_mm: (Math.max(...ys) - Math.min(...ys)) * 1e3, macro_crack_tortuosity: 1.04 };
+}
+
 function curveOf(p) {
   const n = 120, peak = 0.0002, ft = 2.7e6 * (1 - 0.05 * p.saturation);
   const cols = { time: [], strain: [], stress: [], broken_tension: [], broken_shear: [], kinetic_energy: [], mean_pressure: [], mean_fluid_speed: [], max_fluid_speed: [], liquid_mass: [], gas_mass: [], mean_liquid_fraction: [], vapour_mass: [], vapour_fraction: [] };
@@ -65,7 +114,9 @@ function snapshotOf(job, index) {
   const p = job.params, sp = specimen(p), strain = [0, 0.00018, 0.0002, 0.00023][index];
   const mid = sp.H / 2, open = index >= 2 ? (strain - 0.00015) * sp.H * 3 : 0;
   const ux = sp.x.map(() => 0), uy = sp.y.map((yy) => strain * yy + (yy > mid ? open : 0));
-  const intact = sp.a.map((a, k) => { const b = sp.b[k]; const crossing = (sp.y[a] - mid) * (sp.y[b] - mid) < 0; return crossing && index >= 2 ? 0 : 1; });
+  const { macro, stray } = cracksOf(sp), intact = sp.a.map(() => 1);
+  if (index >= 2) for (const k of macro) intact[k] = 0;
+  if (index >= 3) for (const k of stray) intact[k] = 0;
   const names = ['000_initial', '001_strain_0.0180pct', '002_peak', '003_post_peak'];
   const out = {
     name: names[index], label: names[index].slice(4), time: strain / p.strain_rate_per_s, strain, stress: 2.7e6 * (index === 2 ? 1 : strain / 0.0002),
@@ -143,7 +194,7 @@ function submit(params, studyId = null) {
       j.summary = { tensile_strength_mpa: 2.7 * (1 - 0.05 * full.saturation) + 0.02 * full.seed, strain_at_peak_percent: 0.02, elastic_modulus_gpa: 16, broken_fraction_at_peak: 0.006, particles: sp.x.length, bonds: sp.a.length, steps: 20000, dt_s: 2e-8, dt_fluid_s: full.saturation > 0 ? 1e-8 : 0, wall_s: 1.0, stop_reason: 'softened', mean_pressure_max_mpa: full.saturation > 0 ? 0.104 : 0,
         liquid_mass_drift_rel: full.saturation > 0 ? 2e-9 : 0, gas_mass_drift_rel: full.saturation > 0 ? -1e-8 : 0,
         water_mass_drift_rel: full.saturation > 0 ? 2e-9 : 0, cavitated_fraction_max: full.saturation > 0 ? 0.002 : 0,
-        vapour_mass_max_rel: full.saturation > 0 ? 4e-7 : 0 };
+        vapour_mass_max_rel: full.saturation > 0 ? 4e-7 : 0, ...crackSummary(full) };
       send('status', statusEvent(j));
     } else send('progress', { id, study_id: studyId, status: 'running', progress: j.progress });
   }, 300);
@@ -224,7 +275,7 @@ http.createServer(async (req, res) => {
       const fn = sp.a.map((a, k) => { const vert = Math.abs(sp.y[a] - sp.y[sp.b[k]]) > Math.abs(sp.x[a] - sp.x[sp.b[k]]); return vert ? -0.5 * (1 + Math.sin(k)) : 0.3 * Math.cos(k * 0.7); });
       return json(res, 200, { time: 0, strain: 0.0002, count: sp.a.length, particle_a: sp.a, particle_b: sp.b, normal_force: fn, shear_force: fn.map(() => 0), bonded: fn.map(() => 1) });
     }
-    if (sub === 'breaks') return json(res, 200, { count: 0, data: { time: [], strain: [], bond: [], particle_a: [], particle_b: [], x: [], y: [], mode: [] } });
+    if (sub === 'breaks') return json(res, 200, breaksOf(j));
     if (sub === 'result.h5') { res.writeHead(200, { 'Content-Type': 'application/x-hdf5' }); return res.end('HDF'); }
   }
   if (what === 'studies' && !id) {

@@ -169,6 +169,22 @@ export function forceNetwork(s) {
   };
 }
 
+// GET /jobs/{id}/breaks: {count, columns, units, data: {time, strain, bond, particle_a,
+// particle_b, x, y, mode, macro_crack}, macro_crack_bonds}, one row per broken bond. Out:
+// the bonds of the macro-crack (data.macro_crack true; indices into the specimen's bonds,
+// as a snapshot's bondA/bondB), ascending, or null where the result records none (older
+// results have no macro_crack) or its column does not line up with the bonds.
+export function macroCrackBonds(json) {
+  const d = isObj(json) ? json.data : null;
+  if (!isObj(d) || !Array.isArray(d.macro_crack) || !Array.isArray(d.bond) || d.macro_crack.length !== d.bond.length) return null;
+  const set = new Set();
+  for (let i = 0; i < d.bond.length; i++) {
+    const k = d.bond[i];
+    if (d.macro_crack[i] === true && Number.isInteger(k) && k >= 0) set.add(k);
+  }
+  return Int32Array.from(set).sort();
+}
+
 // A calibration: {id, status, stop_reason, message, base, free, targets {name: value},
 // seeds, tolerance, max_iterations, parameters, result_parameters, best_iteration,
 // progress {iteration, max_iterations, jobs_done, jobs_total, fraction}, iterations (not

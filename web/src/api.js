@@ -51,6 +51,7 @@ export const api = {
   snapshot: async (id, name) =>
     adapt.snapshot(await request('GET', `/jobs/${id}/snapshots/${encodeURIComponent(name)}`)),
   forceNetwork: async (id) => adapt.forceNetwork(await request('GET', `/jobs/${id}/force_network`)),
+  macroCrackBonds: async (id) => adapt.macroCrackBonds(await request('GET', `/jobs/${id}/breaks`)),
   studies: async () => adapt.studyList(await request('GET', '/studies')),
   study: async (id) => adapt.study(await request('GET', `/studies/${id}`)),
   studySummary: async (id) => adapt.studySummary(await request('GET', `/studies/${id}/summary`)),

@@ -3,7 +3,8 @@
 // table. Pure: no DOM, tested by tests/web/unit/summary.test.mjs.
 import { num, int, duration, withUnit } from './format.js';
 
-// [key, label, unit, digits, factor]; unit 'text', 'duration' or 'count' format by kind.
+// [key, label, unit, digits, factor]; unit 'text', 'duration', 'count' or 'bool' (yes/no)
+// format by kind.
 const LABELLED = [
   ['tensile_strength_mpa', 'Tensile strength fₜ', 'MPa', 4],
   ['strain_at_peak_percent', 'Strain at peak', '%', 4],
@@ -12,6 +13,11 @@ const LABELLED = [
   ['broken_fraction_at_peak', 'Broken bonds at peak', '%', 3, 100],
   ['notch_particles_left', 'Notch particles, left', 'count'],
   ['notch_particles_right', 'Notch particles, right', 'count'],
+  // The crack pattern at the end of the run (docs/MODEL.md "Crack pattern"): the paper's
+  // outcome is a single macro-crack between the notches; its detail is in the table below.
+  ['single_macro_crack', 'Single macro-crack', 'bool'],
+  ['macro_crack_mean_height_mm', 'Macro-crack mean height', 'mm', 4],
+  ['macro_crack_tortuosity', 'Macro-crack tortuosity', '', 4],
   ['particles', 'Particles', 'count'],
   ['bonds', 'Bonds', 'count'],
   ['stop_reason', 'Stopped by', 'text'],
@@ -38,6 +44,14 @@ const LABELLED = [
   ['initial_relaxation_steps', 'Initial state: relaxation steps', 'count'],
   ['initial_broken_bonds', 'Initial state: broken bonds', 'count'],
   ['initial_broken_strong_bonds', 'Initial state: broken strong bonds', 'count'],
+  // The crack pattern's detail (the cards hold its outcome).
+  ['macro_crack_spans_width', 'Macro-crack spans the width', 'bool'],
+  ['macro_crack_joins_notches', 'Macro-crack joins the notches', 'bool'],
+  ['macro_crack_bonds', 'Macro-crack: broken bonds', 'count'],
+  ['macro_crack_share', 'Breaks in the macro-crack', '%', 3, 100],
+  ['macro_crack_height_range_mm', 'Macro-crack height range (max − min)', 'mm', 3],
+  ['spanning_crack_clusters', 'Crack clusters spanning the width', 'count'],
+  ['crack_clusters', 'Crack clusters', 'count'],
 ];
 const BY_KEY = new Map(LABELLED.map((f) => [f[0], f]));
 const CARDS = new Set(LABELLED.slice(0, LABELLED.findIndex(([k]) => k === 'steps')).map(([k]) => k));
@@ -47,6 +61,7 @@ const FLUID = new Set(['mean_pressure_max_mpa', 'mean_fluid_speed_max_m_s', 'max
 
 function text(key, v) {
   const [, , unit, digits, factor] = BY_KEY.get(key) || [];
+  if (unit === 'bool' && typeof v === 'boolean') return v ? 'yes' : 'no';
   if (unit === 'text' || typeof v !== 'number') return typeof v === 'string' ? v : JSON.stringify(v);
   if (unit === 'duration') return duration(v);
   if (unit === 'count') return int(v);

@@ -50,3 +50,17 @@ test('a study from the list has no job ids', () => {
   assert.deepEqual(s.job_ids, []);
   assert.equal(s.fraction, 0);
 });
+
+test('the macro-crack: the flagged bonds of the breaks, ascending, once each', () => {
+  const breaks = (bond, flags) => ({ count: bond.length, columns: [], units: [],
+    data: { time: bond.map(() => 0), strain: bond.map(() => 0), bond, particle_a: bond, particle_b: bond,
+      x: bond.map(() => 0), y: bond.map(() => 0), mode: bond.map(() => 'tension'), ...(flags ? { macro_crack: flags } : {}) } });
+  assert.deepEqual([...adapt.macroCrackBonds(breaks([9, 2, 5, 2, 7], [true, true, false, true, true]))], [2, 7, 9]);
+  // Only true counts: the service sends booleans, a truthy 1 or "true" is no flag.
+  assert.deepEqual([...adapt.macroCrackBonds(breaks([1, 2, 3], [1, 'true', false]))], []);
+  // An older result (no macro_crack) and flags that do not line up with the bonds: none.
+  assert.equal(adapt.macroCrackBonds(breaks([1, 2], null)), null);
+  assert.equal(adapt.macroCrackBonds(breaks([1, 2], [true])), null);
+  assert.equal(adapt.macroCrackBonds({ count: 0 }), null);
+  assert.equal(adapt.macroCrackBonds(null), null);
+});

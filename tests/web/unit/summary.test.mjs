@@ -17,3 +17,21 @@ test('all figures: every key, raw, with a label where there is one', () => {
   assert.equal(all.length, Object.keys(s).length);
   assert.deepEqual(all.find((f) => f.key === 'contact_list_builds'), { key: 'contact_list_builds', label: '', text: '120' });
 });
+
+test('crack pattern: the outcome as cards (yes/no, mm), the detail in the table only', () => {
+  const c = { single_macro_crack: false, macro_crack_spans_width: true, macro_crack_joins_notches: false,
+    spanning_crack_clusters: 2, crack_clusters: 14, macro_crack_bonds: 61, macro_crack_share: 0.625,
+    macro_crack_mean_height_mm: 25.1234, macro_crack_height_range_mm: 3.21, macro_crack_tortuosity: 1.0731 };
+  const cards = summaryCards(c, false);
+  assert.deepEqual(cards.map((x) => x.key), ['single_macro_crack', 'macro_crack_mean_height_mm', 'macro_crack_tortuosity']);
+  assert.deepEqual(cards.map((x) => x.text), ['no', '25.12 mm', '1.073']);
+  const all = Object.fromEntries(allFigures(c).map((f) => [f.key, f]));
+  assert.equal(all.macro_crack_spans_width.text, 'yes');
+  assert.equal(all.macro_crack_joins_notches.text, 'no');
+  assert.equal(all.macro_crack_share.text, '62.5 %');
+  assert.equal(all.macro_crack_height_range_mm.text, '3.21 mm');
+  assert.equal(all.crack_clusters.text, '14');
+  assert.ok(Object.values(all).every((f) => f.label), 'a crack key without a label');
+  // An unlabelled boolean keeps its raw text.
+  assert.equal(allFigures({ some_flag: true })[0].text, 'true');
+});

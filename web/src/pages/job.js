@@ -91,7 +91,7 @@ export function jobPage(root, id) {
     if (!store.list.length) { clear(boxes.crack, note('This job recorded no snapshots.', 'empty')); return; }
     let fluid = null;
     // The fluid view waits for the first snapshot drawn, so both do not fetch at once.
-    const crack = crackPanel(boxes.crack, store, () => {
+    const crack = crackPanel(boxes.crack, store, id, () => {
       if (boxes.fluid && !fluid && st.alive) { fluid = fluidPanel(boxes.fluid, store); cleanups.push(fluid.destroy); }
     });
     cleanups.push(crack.destroy);

@@ -1,13 +1,15 @@
 // The crack viewer (Figs. 3-6 and 11-14): particles coloured by role (weak pink, moved top
 // row blue, blocked bottom row green, others grey) at x0 + m u with a displacement
 // magnification m (the paper's 100; 0 shows the non-deformed specimen as in Figs. 5, 6),
-// the bond network and the broken bonds in red. Draws with one canvas path per colour, so
-// 100,000 particles repaint in a few tens of milliseconds.
+// the bond network and the broken bonds in red, those of the macro-crack (the cluster of
+// broken bonds found at the end of the run, docs/MODEL.md "Crack pattern") dark red and
+// wider, on top. Draws with one canvas path per colour, so 100,000 particles repaint in a
+// few tens of milliseconds.
 import { SpecimenCanvas } from './specimen_canvas.js';
 
 export const ROLE_COLORS = {
   weak: '#e377c2', top: '#2f6fdb', bottom: '#2ca02c', other: '#b8b8b8',
-  bond: '#d9b400', broken: '#e00000',
+  bond: '#d9b400', broken: '#e00000', macro: '#7a0000',
 };
 
 export class CrackViewer extends SpecimenCanvas {
@@ -15,14 +17,17 @@ export class CrackViewer extends SpecimenCanvas {
     super(label, 560);
     this.snap = null;
     this.magnification = 100;
-    this.show = { particles: true, bonds: false, broken: true };
+    this.show = { particles: true, bonds: false, broken: true, macro: true };
     this.groups = null;
+    this.macro = null;      // the macro-crack's bond indices, or null (none recorded)
+    this.macroMask = null;  // per bond of the snapshot: 1 in the macro-crack
   }
 
   // snap: adapt.snapshot() shape merged with the specimen (x0, y0, ux, uy, radius, role,
   // weak, bondA, bondB, intact).
   setSnapshot(snap) {
     const first = !this.snap || this.snap.n !== snap.n;
+    if (!this.snap || this.snap.bondA?.length !== snap.bondA?.length) this.macroMask = null;
     this.snap = snap;
     if (first) {
       this.groups = colorGroups(snap);
@@ -36,6 +41,20 @@ export class CrackViewer extends SpecimenCanvas {
       this.resize();
     }
     this.schedule();
+  }
+
+  // bonds: adapt.macroCrackBonds() (ascending bond indices) or null: drawn as other broken
+  // bonds then, as before the macro-crack was recorded.
+  setMacroCrack(bonds) { this.macro = bonds && bonds.length ? bonds : null; this.macroMask = null; this.schedule(); }
+
+  // The mask over the snapshot's nb bonds, built once (indices past nb are not this specimen's).
+  macroMaskFor(nb) {
+    if (!this.macro) return null;
+    if (!this.macroMask || this.macroMask.length !== nb) {
+      this.macroMask = new Uint8Array(nb);
+      for (const k of this.macro) if (k < nb) this.macroMask[k] = 1;
+    }
+    return this.macroMask;
   }
 
   setMagnification(m) { this.magnification = Number.isFinite(m) ? m : 0; this.schedule(); }
@@ -80,18 +99,37 @@ export class CrackViewer extends SpecimenCanvas {
       }
       ctx.stroke();
     }
+    // With the macro-crack shown, its bonds are left out of the red path and drawn after it,
+    // so they stay visible where the red of other breaks crowds around them.
+    const macro = this.show.macro && s.intact ? this.macroMaskFor(nb) : null;
     if (this.show.broken && s.intact) {
       ctx.strokeStyle = ROLE_COLORS.broken;
       ctx.lineWidth = Math.max(1.5 * v.dpr, lw * 2);
       ctx.lineCap = 'round';
       ctx.beginPath();
       for (let k = 0; k < nb; k++) {
-        if (s.intact[k]) continue;
+        if (s.intact[k] || (macro && macro[k])) continue;
         const a = s.bondA[k], b = s.bondB[k];
         ctx.moveTo(X[a], Y[a]); ctx.lineTo(X[b], Y[b]);
       }
       ctx.stroke();
     }
+    let drawn = 0;
+    if (macro) {
+      ctx.strokeStyle = ROLE_COLORS.macro;
+      ctx.lineWidth = Math.max(3 * v.dpr, lw * 3.5);
+      ctx.lineCap = 'round';
+      ctx.beginPath();
+      for (let k = 0; k < nb; k++) {
+        if (s.intact[k] || !macro[k]) continue;
+        const a = s.bondA[k], b = s.bondB[k];
+        ctx.moveTo(X[a], Y[a]); ctx.lineTo(X[b], Y[b]);
+        drawn++;
+      }
+      ctx.stroke();
+    }
+    // The macro-crack's bonds drawn (broken in this snapshot), for the page and the tests.
+    this.canvas.dataset.macroDrawn = String(drawn);
   }
 }
 
