@@ -41,6 +41,7 @@ columns = [
     ("damage onset %", lambda j: j["damage_onset_strain_percent"], ".4f", "damage_onset_strain_percent"),
     ("strain at peak %", lambda j: j["strain_at_peak_percent"], ".4f", "strain_at_peak_percent"),
     ("broken at peak %", lambda j: 100 * j["broken_fraction_at_peak"], ".2f", "broken_fraction_at_peak_percent"),
+    ("full-strength broken at peak %", lambda j: 100 * j["broken_fraction_at_peak_strong"], ".2f", None),
     ("macro-crack share %", lambda j: 100 * j["macro_crack_share"], ".0f", None),
     ("height range mm", lambda j: j["macro_crack_height_range_mm"], ".1f", None),
     ("tortuosity", lambda j: j["macro_crack_tortuosity"], ".3f", None),

@@ -6,7 +6,9 @@
 #   env: SEEDS="1 2 3", RATES="1.0 0.01", SATS="0 0.3 0.5 0.7 1.0", HALVED_VISCOSITY=1,
 #        BOUNDARIES="sealed drained", CAVITATION=on, JOBS=2, FLUID_SCHEME=explicit
 #        (the tables of docs/VALIDATION.md were made with the explicit fluid scheme, the
-#        builds before the implicit step; FLUID_SCHEME=implicit runs the current default)
+#        builds before the implicit step; FLUID_SCHEME=implicit runs the current default),
+#        NOTCH_PARTICLES=0 (the tables were made on the depth notch, 2.5 mm x 1.4 mm, the
+#        default before issue 19; NOTCH_PARTICLES=5 runs the current default notch)
 # The dry run (alpha_q = 0) has no fluid, so it is run once per seed and rate and serves
 # both boundaries.
 # Each run is `porodem run --json` on the default 50 x 50 mm specimen; runs already in
@@ -22,6 +24,7 @@ halved="${HALVED_VISCOSITY:-1}"
 boundaries="${BOUNDARIES:-sealed drained}"
 cavitation="${CAVITATION:-on}"
 fluid_scheme="${FLUID_SCHEME:-explicit}"
+notch_particles="${NOTCH_PARTICLES:-0}"
 mkdir -p "$out"
 porodem="$(cd "$build" && pwd)/porodem"
 
@@ -48,7 +51,7 @@ run_case() {
   # Only the summary is tabulated: the result file goes to a scratch path and is deleted.
   if "$porodem" run --seed "$seed" --strain_rate_per_s "$rate" --saturation "$sat" \
        --liquid_viscosity_pa_s "$mu" --boundary "$boundary" --cavitation "$cavitation" \
-       --fluid_scheme "$fluid_scheme" \
+       --fluid_scheme "$fluid_scheme" --notch_particles "$notch_particles" \
        --out "$out/$name.h5" --json >"$out/$name.json.part" 2>"$out/$name.log"; then
     rm -f "$out/$name.h5" "$out/$name.xdmf"
     mv "$out/$name.json.part" "$out/$name.json"

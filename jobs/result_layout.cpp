@@ -14,11 +14,12 @@ bool is_reserved_root_attribute(std::string_view name) {
 const std::vector<Column>& curve_columns() {
   static const std::vector<Column> columns = {
       {"time", "s"},           {"strain", "1"},           {"stress", "Pa"},
-      {"gauge_strain", "1", true}, {"stress_bottom", "Pa", true},
       {"broken_tension", "1"}, {"broken_shear", "1"},     {"kinetic_energy", "J"},
       {"mean_pressure", "Pa"}, {"mean_fluid_speed", "m/s"}, {"max_fluid_speed", "m/s"},
       {"liquid_mass", "kg"},   {"gas_mass", "kg"},        {"mean_liquid_fraction", "1"},
       {"vapour_mass", "kg", true}, {"vapour_fraction", "1", true},
+      // Appended, so that the columns scripts read by position keep their place.
+      {"gauge_strain", "1", true}, {"stress_bottom", "Pa", true},
   };
   return columns;
 }

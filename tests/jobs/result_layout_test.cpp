@@ -53,12 +53,17 @@ TEST(ResultLayout, ReservedRootAttributesAndColumns) {
   EXPECT_TRUE(result_layout::is_reserved_root_attribute("complete"));
   EXPECT_TRUE(result_layout::is_reserved_root_attribute("kind"));
   EXPECT_FALSE(result_layout::is_reserved_root_attribute("seed"));
-  EXPECT_EQ(result_layout::curve_columns().size(), 14u);
-  // The vapour columns came after format 1 was fixed; older files lack them.
+  EXPECT_EQ(result_layout::curve_columns().size(), 16u);
+  // The vapour columns came after format 1 was fixed, the gauge strain and the bottom stress
+  // after them (issue 19, appended); older files lack them.
   for (const auto& c : result_layout::curve_columns()) {
     const std::string name = c.name;
-    EXPECT_EQ(c.may_be_absent, name == "vapour_mass" || name == "vapour_fraction") << name;
+    EXPECT_EQ(c.may_be_absent, name == "vapour_mass" || name == "vapour_fraction" ||
+                                   name == "gauge_strain" || name == "stress_bottom")
+        << name;
   }
+  EXPECT_STREQ(result_layout::curve_columns()[14].name, "gauge_strain");
+  EXPECT_STREQ(result_layout::curve_columns()[15].name, "stress_bottom");
   EXPECT_EQ(result_layout::break_columns().size(), 8u);
 }
 

@@ -17,6 +17,7 @@ Parameters tiny_specimen() {
   p.width_mm = 8.0;
   p.height_mm = 8.0;
   p.notch_depth_mm = 1.0;
+  p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
   p.max_strain_percent = 0.03;
   p.snapshot_interval_strain_percent = 0.01;
   return p;

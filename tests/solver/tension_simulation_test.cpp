@@ -2,6 +2,7 @@
 // any thread count: the same bits), dt convergence, cancellation and CSV-given specimens.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -133,8 +134,25 @@ TEST(TensionTest, ReportsEverything) {
   EXPECT_GT(m.wall_time, 0.0);
   const auto j = summary_to_json(m);
   for (const char* key : {"tensile_strength_mpa", "strain_at_peak_percent", "elastic_modulus_gpa",
-                          "broken_fraction_at_peak", "particles", "bonds", "steps", "dt_s", "wall_s"})
+                          "broken_fraction_at_peak", "particles", "bonds", "steps", "dt_s", "wall_s",
+                          "elastic_modulus_boundary_gpa", "single_macro_crack", "macro_crack_tortuosity",
+                          "macro_crack_height_range_mm"})
     EXPECT_TRUE(j.contains(key)) << key;
+
+  // The gauge and the bottom row: both read the same elastic specimen as the boundary does,
+  // within what the notched middle and the stress wave allow.
+  EXPECT_GT(m.elastic_modulus_boundary, 1e9);
+  EXPECT_NEAR(m.elastic_modulus / m.elastic_modulus_boundary, 1.0, 0.35);
+  const CurvePoint& mid = s.curve[s.curve.size() / 4];
+  EXPECT_GT(mid.gauge_strain, 0.0);
+  EXPECT_GT(mid.stress_bottom, 0.0);
+  // The crack: its bonds are broken bonds of the header, listed once, ascending.
+  std::set<std::int32_t> broken;
+  for (const auto& e : s.breaks) broken.insert(e.bond);
+  EXPECT_EQ(j["macro_crack_bonds"].get<std::size_t>(), m.macro_crack_bonds.size());
+  EXPECT_TRUE(std::is_sorted(m.macro_crack_bonds.begin(), m.macro_crack_bonds.end()));
+  for (std::int32_t b : m.macro_crack_bonds) EXPECT_TRUE(broken.count(b)) << b;
+  EXPECT_LE(m.macro_crack_bonds.size(), s.breaks.size());
 }
 
 TEST(TensionTest, SameSeedSameBits) {
@@ -172,6 +190,7 @@ TEST(TensionTest, HalvedTimeStepGivesTheSameWetStrength) {
   p.width_mm = 10;
   p.height_mm = 10;
   p.notch_depth_mm = 2;
+  p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
   for (double saturation : {0.5, 1.0}) {
     p.saturation = saturation;
     p.time_step_safety = 0.2;
@@ -251,6 +270,7 @@ TEST(TensionTest, WetRunCouplesThePoreFluid) {
   p.width_mm = 10;
   p.height_mm = 10;
   p.notch_depth_mm = 2;
+  p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
   p.saturation = 1.0;
   p.max_strain_percent = 0.004;
   const test::MemorySink s = run(p);

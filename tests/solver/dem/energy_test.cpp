@@ -38,6 +38,7 @@ EnergyRun run(double damping, int steps) {
   prm.width_mm = 12;
   prm.height_mm = 12;
   prm.notch_depth_mm = 0;
+  prm.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
   prm.seed = 5;
   const ModelParameters m = to_model(prm);
   const Specimen s = generate_specimen(m.specimen);

@@ -202,6 +202,7 @@ TEST(InitialState, BondingStressNarrowsTheS2SChannels) {
     p.width_mm = 8;
     p.height_mm = 8;
     p.notch_depth_mm = 0;
+    p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
     return run_permeability_test(p, {});
   };
   const auto free = kappa(0), loaded = kappa(20);

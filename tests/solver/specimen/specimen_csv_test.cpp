@@ -15,6 +15,7 @@ Specimen sample() {
   p.width_mm = 12;
   p.height_mm = 12;
   p.notch_depth_mm = 2;
+  p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
   return generate_specimen(to_model(p).specimen);
 }
 

@@ -21,6 +21,7 @@ SpecimenParameters small(double size_mm, std::uint64_t seed) {
   p.height_mm = size_mm;
   p.seed = static_cast<std::int64_t>(seed);
   p.notch_depth_mm = std::min(2.5, 0.2 * size_mm);
+  p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
   return to_model(p).specimen;
 }
 
@@ -112,10 +113,24 @@ TEST(SpecimenGenerator, RolesAndNotches) {
     }
     if (s.weak[i]) {
       ++weak;
-      EXPECT_TRUE(s.x[i] <= sp.notch_depth || s.x[i] >= sp.width - sp.notch_depth);
       EXPECT_LE(std::fabs(s.y[i] - 0.5 * sp.height), 0.5 * sp.notch_height);
     }
   }
+  // The default notch: 5 particles of the mid-height band each side, the ones nearest the edge.
+  ASSERT_EQ(sp.notch_particles, 5);
+  const NotchCount notch = count_notch_particles(s);
+  EXPECT_EQ(notch.left, 5u);
+  EXPECT_EQ(notch.right, 5u);
+  double weak_reach[2] = {0, 0}, strong_reach[2] = {1e9, 1e9};  // distance from the own edge
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (std::fabs(s.y[i] - 0.5 * sp.height) > 0.5 * sp.notch_height) continue;
+    const int side = s.x[i] < 0.5 * sp.width ? 0 : 1;
+    const double d = side == 0 ? s.x[i] : sp.width - s.x[i];
+    if (s.weak[i]) weak_reach[side] = std::max(weak_reach[side], d);
+    else strong_reach[side] = std::min(strong_reach[side], d);
+  }
+  EXPECT_LE(weak_reach[0], strong_reach[0]);
+  EXPECT_LE(weak_reach[1], strong_reach[1]);
   EXPECT_EQ(fixed, 1u);
   EXPECT_DOUBLE_EQ(std::fabs(s.x[fixed_index] - 0.5 * sp.width), best);
   // One row along a 50 mm edge of 1.0-1.8 mm spheres.
@@ -123,8 +138,7 @@ TEST(SpecimenGenerator, RolesAndNotches) {
   EXPECT_LT(bottom, 55u);
   EXPECT_GT(top, 25u);
   EXPECT_LT(top, 55u);
-  EXPECT_GE(weak, 2u);
-  EXPECT_LE(weak, 16u);
+  EXPECT_EQ(weak, 10u);
 }
 
 }  // namespace

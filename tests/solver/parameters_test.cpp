@@ -1,0 +1,56 @@
+// The field table's rules that span two fields: a notch given by its depth or by its count,
+// and the extensometer's length.
+#include <gtest/gtest.h>
+
+#include "parameters.hpp"
+
+namespace porodem {
+namespace {
+
+TEST(Parameters, DefaultNotchIsFiveParticles) {
+  EXPECT_EQ(Parameters{}.notch_particles, 5);
+  EXPECT_EQ(parameters_from_json(nlohmann::json::object()).notch_particles, 5);
+}
+
+TEST(Parameters, NotchDepthAloneSelectsTheDepthNotch) {
+  const Parameters p = parameters_from_json({{"notch_depth_mm", 2.0}});
+  EXPECT_EQ(p.notch_particles, 0);
+  EXPECT_DOUBLE_EQ(p.notch_depth_mm, 2.0);
+  EXPECT_EQ(to_model(p).specimen.notch_particles, 0);
+}
+
+TEST(Parameters, NotchParticlesGivenBesideTheDepthWins) {
+  EXPECT_EQ(parameters_from_json({{"notch_depth_mm", 2.0}, {"notch_particles", 3}}).notch_particles, 3);
+  // In either order of setting, one field at a time (a study's sweep applies them so).
+  Parameters p;
+  set_field(p, "notch_particles", 3);
+  set_field(p, "notch_depth_mm", 2.0);
+  EXPECT_EQ(p.notch_particles, 0);  // the later depth asks for the depth notch
+  set_field(p, "notch_particles", 4);
+  EXPECT_EQ(p.notch_particles, 4);
+}
+
+TEST(Parameters, StoredParametersRoundTrip) {
+  // A stored job holds every field; parsing it back must give the same notch.
+  Parameters p;
+  p.notch_particles = 7;
+  EXPECT_EQ(parameters_from_json(to_json(p)).notch_particles, 7);
+  p.notch_particles = 0;
+  p.notch_depth_mm = 3.0;
+  EXPECT_EQ(parameters_from_json(to_json(p)).notch_particles, 0);
+}
+
+TEST(Parameters, GaugeLengthMustFitBetweenTheBoundaryRows) {
+  EXPECT_DOUBLE_EQ(to_model(Parameters{}).loading.gauge_length, 25e-3);  // 0 = H0 / 2
+  EXPECT_DOUBLE_EQ(to_model(parameters_from_json({{"gauge_length_mm", 30.0}})).loading.gauge_length, 30e-3);
+  try {
+    parameters_from_json({{"gauge_length_mm", 47.0}});  // above 50 - 2 x 1.8
+    FAIL() << "accepted a gauge longer than the specimen allows";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.field(), "gauge_length_mm");
+    EXPECT_NE(std::string(e.what()).find("46.4"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace porodem
