@@ -240,6 +240,7 @@ nlohmann::json parameter_table() {
       row["nullable"] = true;
       row["unset"] = std::string(f.unset);
     }
+    if (!f.keyword.empty()) row["keyword"] = std::string(f.keyword);
     if (!f.choices.empty()) {
       row["type"] = "string";
       for (auto c : f.choices) row["choices"].push_back(std::string(c));

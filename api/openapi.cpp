@@ -240,7 +240,8 @@ json openapi_document() {
                                     {"type", {{"type", "string"}, {"enum", {"number", "integer", "string"}}}},
                                     {"min", {{"type", "number"}}}, {"max", {{"type", "number"}}},
                                     {"choices", {{"type", "array"}, {"items", {{"type", "string"}}}}},
-                                    {"nullable", {{"type", "boolean"}}}, {"unset", {{"type", "string"}}}}}};
+                                    {"nullable", {{"type", "boolean"}}}, {"unset", {{"type", "string"}}},
+                                    {"keyword", {{"type", "string"}}}}}};
   schemas["ParameterTable"] = {
       {"type", "object"},
       {"required", {"fields", "calibration", "limits"}},

@@ -42,7 +42,8 @@ struct ContactParameters {
   double cohesion = 120e6;            // C [Pa] (A6)
   double tensile_strength = 24e6;     // T [Pa] (A6)
   double friction_angle = 0.3141592653589793;  // mu_c [rad] (A4, A5)
-  double density = 2600.0;            // rho [kg/m3]
+  double density = 2600.0;            // rho [kg/m3], times density_scaling
+  double density_scaling = 1.0;       // f [-] (dem/density_scaling.hpp), already in density
   double damping = 0.08;              // alpha_d [-] (A7)
 };
 

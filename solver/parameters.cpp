@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "dem/density_scaling.hpp"
 #include "flow/water_vapour.hpp"
 #include "model_parameters.hpp"
 
@@ -74,6 +75,11 @@ std::vector<FieldSpec> build_fields() {
   real("density_kg_m3", &P::density_kg_m3, 100, 50000, "kg/m3", "contact",
        "mass density of the spheres");
   real("damping", &P::damping, 0, 0.99, "-", "contact", "Cundall damping factor alpha_d (A7)");
+  f.push_back(FieldSpec{"density_scaling", "-",
+                        "factor on every particle's mass and inertia for slow loading (1 = real "
+                        "inertia); \"auto\": the largest whole factor that keeps at least 900 "
+                        "elastic wave transits over the loading to 0.02 % strain (1 at 1.0 1/s)",
+                        "contact", &P::density_scaling, 1, 10000, {}, false, {}, "auto"});
 
   real("strain_rate_per_s", &P::strain_rate_per_s, 1e-4, 100, "1/s", "loading",
        "vertical strain rate of the top row (0.01 quasi-static, 1.0 dynamic)");
@@ -164,7 +170,8 @@ std::string range_text(const FieldSpec& f) {
   std::string unit = (f.unit.empty() || f.unit == "-") ? "" : " " + std::string(f.unit);
   return "a " + std::string(std::holds_alternative<std::int64_t P::*>(f.member) ? "whole " : "") +
          "number in [" + format_number(f.min) + ", " + format_number(f.max) + "]" + unit +
-         (f.nullable ? " or null" : "");
+         (f.nullable ? " or null" : "") +
+         (f.keyword.empty() ? "" : " or \"" + std::string(f.keyword) + "\"");
 }
 
 using Code = ParameterError::Code;
@@ -215,7 +222,10 @@ const FieldSpec* find_field(std::string_view name) {
 nlohmann::json field_value(const Parameters& p, const FieldSpec& f) {
   nlohmann::json j;
   std::visit([&](auto m) { j = p.*m; }, f.member);
-  if (f.nullable && j.is_number() && std::isnan(j.get<double>())) return nullptr;
+  if (j.is_number() && std::isnan(j.get<double>())) {
+    if (!f.keyword.empty()) return std::string(f.keyword);
+    if (f.nullable) return nullptr;
+  }
   return j;
 }
 
@@ -223,7 +233,8 @@ void set_field(Parameters& p, std::string_view name, const nlohmann::json& value
                std::string_view shown_as) {
   const std::string shown(shown_as.empty() ? name : shown_as);
   const FieldSpec& f = require_field(name, shown);
-  if (f.nullable && value.is_null()) {
+  if ((f.nullable && value.is_null()) ||
+      (!f.keyword.empty() && value.is_string() && value.get<std::string>() == f.keyword)) {
     p.*std::get<double P::*>(f.member) = std::numeric_limits<double>::quiet_NaN();
     return;
   }
@@ -232,7 +243,10 @@ void set_field(Parameters& p, std::string_view name, const nlohmann::json& value
   if (!type_ok)
     throw ParameterError(Code::wrong_type, shown,
                          shown + " must be a " +
-                             (string_member ? "string" : f.nullable ? "number or null" : "number") +
+                             (string_member        ? std::string("string")
+                              : f.nullable         ? std::string("number or null")
+                              : !f.keyword.empty() ? "number or \"" + std::string(f.keyword) + "\""
+                                                   : std::string("number")) +
                              ", got " + value.dump());
   if (string_member) {
     const auto s = value.get<std::string>();
@@ -255,6 +269,10 @@ void set_field_from_string(Parameters& p, std::string_view name, std::string_vie
   }
   if (f.nullable && text == "null") {
     set_field(p, name, nullptr);
+    return;
+  }
+  if (!f.keyword.empty() && text == f.keyword) {
+    set_field(p, name, nlohmann::json(std::string(text)));
     return;
   }
   double v = 0;
@@ -368,6 +386,15 @@ nlohmann::json parameters_schema() {
       s["minimum"] = f.min;
       s["maximum"] = f.max;
     }
+    if (!f.keyword.empty()) {
+      // A number in range, or the keyword.
+      nlohmann::json number = {{"type", s["type"]}, {"minimum", f.min}, {"maximum", f.max}};
+      nlohmann::json word = {{"type", "string"}, {"enum", {std::string(f.keyword)}}};
+      s.erase("type");
+      s.erase("minimum");
+      s.erase("maximum");
+      s["anyOf"] = {number, word};
+    }
     s["x-unit"] = std::string(f.unit);
     s["x-group"] = std::string(f.group);
     props[std::string(f.name)] = s;
@@ -403,7 +430,13 @@ ModelParameters to_model(const Parameters& p) {
   c.cohesion = p.cohesion_mpa * 1e6;
   c.tensile_strength = p.contact_tensile_strength_mpa * 1e6;
   c.friction_angle = p.friction_angle_deg * std::numbers::pi / 180.0;
-  c.density = p.density_kg_m3;
+  // Mass scaling multiplies the density the DEM sees (mass, inertia and with them dt).
+  const double scaling =
+      std::isnan(p.density_scaling)
+          ? auto_density_scaling(p.strain_rate_per_s, p.height_mm * 1e-3, p.contact_modulus_gpa * 1e9, p.density_kg_m3)
+          : p.density_scaling;
+  c.density = p.density_kg_m3 * scaling;
+  c.density_scaling = scaling;
   c.damping = p.damping;
 
   auto& l = m.loading;

@@ -50,6 +50,9 @@ struct Parameters {
   double friction_angle_deg = 18.0;      // mu_c
   double density_kg_m3 = 2600.0;         // rho
   double damping = 0.08;                 // alpha_d (A7)
+  // Mass scaling of the particles for slow loading (dem/density_scaling.hpp): a factor >= 1,
+  // NaN = "auto" (the largest factor that keeps the loading quasi-static).
+  double density_scaling = 1.0;
 
   // Loading and run control
   double strain_rate_per_s = 0.01;
@@ -104,6 +107,9 @@ struct FieldSpec {
   // applies then.
   bool nullable = false;
   std::string_view unset;
+  // A word accepted in place of a number (density_scaling: "auto"), stored as NaN and shown
+  // as the word; empty: none.
+  std::string_view keyword = {};
 };
 
 // The field's value as JSON (null for an unset nullable number).

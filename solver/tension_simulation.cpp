@@ -381,7 +381,7 @@ struct Peak {
 Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const FluidCoupling& coupling,
                   const CurveRecorder& curve, const BreakTally& breaks, const Peak& peak,
                   const PeakStates& peaks, std::int64_t steps, double dt, bool given,
-                  const std::string& stop_reason) {
+                  const std::string& stop_reason, double density_scaling) {
   const Specimen& spec = loaded.specimen;
   const std::size_t nb = spec.bonds.size();
   const InitialStateReport& initial = loaded.initial;
@@ -429,6 +429,7 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
   s.macro_crack_bonds = crack.bonds;
   s.extra["radius_scale"] = given ? 1.0 : loaded.report.radius_scale;
   s.extra["contact_list_builds"] = dem.contact_list_builds();
+  s.extra["density_scaling"] = density_scaling;
   const NotchCount notch = count_notch_particles(spec);
   s.extra["notch_particles_left"] = static_cast<std::int64_t>(notch.left);
   s.extra["notch_particles_right"] = static_cast<std::int64_t>(notch.right);
@@ -591,7 +592,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   sink.snapshot(now.snapshot);
 
   Summary s = summarize(loaded, dem, coupling, curve, breaks, peak, peaks, step, dt, given != nullptr,
-                        stop_reason);
+                        stop_reason, m.contact.density_scaling);
   s.wall_time = seconds_since(wall0);
   s.time_dem = s.wall_time - coupling.time_in_calls();
   sink.finish(s);

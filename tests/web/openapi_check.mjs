@@ -1,10 +1,13 @@
 // Checks a JSON value against a schema of an OpenAPI 3.0 document: the subset the served
-// document uses ($ref, allOf, type with nullable, enum, properties, required, items,
+// document uses ($ref, allOf, anyOf, type with nullable, enum, properties, required, items,
 // additionalProperties). Returns a list of "path: problem" strings, empty when it fits.
 export function check(doc, schema, value, path = '$') {
   if (schema.$ref) return check(doc, resolveRef(doc, schema.$ref), value, path);
   const out = [];
   if (schema.allOf) for (const s of schema.allOf) out.push(...check(doc, s, value, path));
+  // anyOf (a number or a keyword such as density_scaling's "auto"): one branch must fit.
+  if (schema.anyOf && !schema.anyOf.some((s) => check(doc, s, value, path).length === 0))
+    out.push(`${path}: ${JSON.stringify(value)?.slice(0, 40)} fits none of anyOf`);
   if (value === null) return schema.nullable || !schema.type ? out : [...out, `${path}: null, want ${schema.type}`];
   if (schema.type && !isType(schema.type, value)) return [...out, `${path}: ${JSON.stringify(value)?.slice(0, 40)}, want ${schema.type}`];
   if (schema.enum && !schema.enum.includes(value)) out.push(`${path}: ${JSON.stringify(value)} not one of ${schema.enum.join(', ')}`);

@@ -16,12 +16,13 @@ export function apiError(json) {
 }
 
 // GET /parameters: {fields: [{name, unit, description, group, default, type, min, max,
-// choices, nullable, unset}], calibration, limits}.
+// choices, nullable, unset, keyword}], calibration, limits}. keyword: a word the field
+// takes in place of a number (density_scaling: "auto").
 export function parameterTable(json) {
   return (json?.fields || []).map((r) => ({
     name: r.name, unit: r.unit === '-' ? '' : r.unit, default: r.default, min: r.min, max: r.max,
     choices: r.choices || null, description: r.description, group: r.group, type: r.type,
-    unset: r.unset || '',
+    unset: r.unset || '', keyword: r.keyword || '',
   }));
 }
 

@@ -21,7 +21,7 @@ const OPEN_GROUPS = new Set(['specimen', 'loading', 'fluid']);
 export function rangeText(f) {
   if (f.choices) return `one of ${f.choices.join(', ')}`;
   if (f.min === undefined || f.max === undefined) return '';
-  return `${num(f.min, 4)} – ${num(f.max, 4)}${f.unit ? ' ' + unitText(f.unit) : ''}`;
+  return `${num(f.min, 4)} – ${num(f.max, 4)}${f.unit ? ' ' + unitText(f.unit) : ''}${f.keyword ? ` or "${f.keyword}"` : ''}`;
 }
 
 // Builds the fields of `table` into fieldsets. idPrefix keeps ids unique when two forms
@@ -94,7 +94,7 @@ export function parameterFields(table, idPrefix, { exclude = [], onInput } = {})
       for (const [name, { input, spec }] of inputs) {
         const raw = input.value.trim();
         if (spec.choices) { if (raw !== String(spec.default)) out[name] = raw; continue; }
-        if (raw === '') continue;
+        if (raw === '' || raw === String(spec.default)) continue;
         const v = Number(raw);
         if (!Number.isFinite(v)) { out[name] = raw; continue; }
         if (spec.default === null || v !== Number(spec.default)) out[name] = v;

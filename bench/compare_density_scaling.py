@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""The checks of bench/density_scaling_guard.sh: auto density scaling against unscaled runs.
+
+    bench/compare_density_scaling.py OUT_DIR
+
+Reads OUT_DIR/sat{S}_{boundary}_seed{N}_{unscaled,auto[,auto_t2]}.{json,h5} (curves through
+h5dump, from Debian's hdf5-tools). Prints Markdown tables and exits 1 when a check fails.
+The tolerances are issue 20's guard.
+"""
+import os
+import pathlib
+import re
+import statistics
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from compare_fluid_schemes import curves_identical, pressure_differences, summary  # noqa: E402
+
+F_T = 0.01          # mean f_t, relative
+MODULUS = 0.02      # mean E, relative
+PEAK_STRAIN = 0.03  # mean strain at peak, relative
+WET_MINUS_DRY = 1.0 # percentage points
+MID_SHARE = 0.1     # share of breaks near mid-height, absolute
+PRESSURE = 0.02     # of the unscaled run's mean-pressure range, up to the peak
+DRIFT = 1e-12
+
+out = pathlib.Path(sys.argv[1])
+runs = {}
+for f in out.glob("sat*_seed*_*.json"):
+    m = re.match(r"sat([\d.]+)_(\w+)_seed(\d+)_(unscaled|auto|auto_t2)\.json$", f.name)
+    if m:
+        runs[(m[1], m[2], int(m[3]), m[4])] = summary(f)
+failed = []
+mark = lambda ok: "" if ok else " **FAIL**"
+cases = sorted({(s, b) for s, b, _, k in runs if k == "unscaled"}, key=lambda c: (c[1], float(c[0])))
+means = {}
+print("| alpha_q | boundary | seed | factor | f_t unscaled / auto [MPa] | E [GPa] | strain at peak [%] | breaks mid | p diff to peak (of range) | water drift auto | steps unscaled / auto | wall unscaled / auto [s] |")
+print("|" + " --- |" * 12)
+for sat, boundary in cases:
+    seeds = sorted(n for s, b, n, k in runs if (s, b, k) == (sat, boundary, "unscaled") and (s, b, n, "auto") in runs)
+    acc = {k: [] for k in ("ft_u", "ft_a", "e_u", "e_a", "p_u", "p_a")}
+    for n in seeds:
+        u, a = runs[(sat, boundary, n, "unscaled")], runs[(sat, boundary, n, "auto")]
+        acc["ft_u"].append(u["tensile_strength_mpa"]); acc["ft_a"].append(a["tensile_strength_mpa"])
+        acc["e_u"].append(u["elastic_modulus_gpa"]); acc["e_a"].append(a["elastic_modulus_gpa"])
+        acc["p_u"].append(u["strain_at_peak_percent"]); acc["p_a"].append(a["strain_at_peak_percent"])
+        mid_ok = abs(u["breaks_near_mid_height_fraction"] - a["breaks_near_mid_height_fraction"]) <= MID_SHARE
+        if not mid_ok:
+            failed.append(f"breaks near mid-height, alpha_q {sat} {boundary} seed {n}")
+        pcell = "-"
+        drift = a.get("water_mass_drift_rel", 0.0)
+        if float(sat) > 0:
+            before, _ = pressure_differences(str(out / f"sat{sat}_{boundary}_seed{n}_unscaled.h5"),
+                                             str(out / f"sat{sat}_{boundary}_seed{n}_auto.h5"),
+                                             u["strain_at_peak_percent"] / 100)
+            pcell = f"{100 * before:.2f} %{mark(before <= PRESSURE)}"
+            if before > PRESSURE:
+                failed.append(f"mean pressure, alpha_q {sat} {boundary} seed {n}")
+            if abs(drift) >= DRIFT:
+                failed.append(f"water drift, alpha_q {sat} {boundary} seed {n}")
+        print(f"| {sat} | {boundary} | {n} | {a['density_scaling']:g} | {u['tensile_strength_mpa']:.4f} / {a['tensile_strength_mpa']:.4f} | "
+              f"{u['elastic_modulus_gpa']:.2f} / {a['elastic_modulus_gpa']:.2f} | "
+              f"{u['strain_at_peak_percent']:.4f} / {a['strain_at_peak_percent']:.4f} | "
+              f"{u['breaks_near_mid_height_fraction']:.2f} / {a['breaks_near_mid_height_fraction']:.2f}{mark(mid_ok)} | {pcell} | "
+              f"{drift:.1e}{mark(abs(drift) < DRIFT)} | {u['steps']} / {a['steps']} | {u['wall_s']:.1f} / {a['wall_s']:.1f} |")
+    means[(sat, boundary)] = {k: statistics.mean(v) for k, v in acc.items()}
+
+print("\n| alpha_q | boundary | mean f_t unscaled / auto | diff | mean E diff | mean strain at peak diff | wet - dry unscaled / auto [points] |")
+print("|" + " --- |" * 7)
+for (sat, boundary), m in means.items():
+    d_ft = m["ft_a"] / m["ft_u"] - 1
+    d_e = m["e_a"] / m["e_u"] - 1
+    d_p = m["p_a"] / m["p_u"] - 1
+    for name, d, tol in (("f_t", d_ft, F_T), ("E", d_e, MODULUS), ("strain at peak", d_p, PEAK_STRAIN)):
+        if abs(d) > tol:
+            failed.append(f"mean {name}, alpha_q {sat} {boundary}: {100 * d:+.2f} %")
+    wet = "-"
+    dry = means.get(("0", boundary)) or next((v for (s, _), v in means.items() if s == "0"), None)
+    if float(sat) > 0 and dry:
+        wu = 100 * (m["ft_u"] / dry["ft_u"] - 1)
+        wa = 100 * (m["ft_a"] / dry["ft_a"] - 1)
+        ok = abs(wa - wu) <= WET_MINUS_DRY
+        if not ok:
+            failed.append(f"wet minus dry, alpha_q {sat} {boundary}")
+        wet = f"{wu:+.2f} / {wa:+.2f}{mark(ok)}"
+    print(f"| {sat} | {boundary} | {m['ft_u']:.4f} / {m['ft_a']:.4f} | {100 * d_ft:+.2f} %{mark(abs(d_ft) <= F_T)} | "
+          f"{100 * d_e:+.2f} %{mark(abs(d_e) <= MODULUS)} | {100 * d_p:+.2f} %{mark(abs(d_p) <= PEAK_STRAIN)} | {wet} |")
+
+threaded = [k for k in runs if k[3] == "auto_t2"]
+for sat, boundary, n, _ in threaded:
+    a = str(out / f"sat{sat}_{boundary}_seed{n}_auto.h5")
+    b = str(out / f"sat{sat}_{boundary}_seed{n}_auto_t2.h5")
+    same = curves_identical(a, b) and runs[(sat, boundary, n, "auto")]["tensile_strength_mpa"] == runs[(sat, boundary, n, "auto_t2")]["tensile_strength_mpa"]
+    print(f"\n1 and 2 threads, alpha_q {sat} {boundary} seed {n}: {'bit-identical' if same else 'DIFFER **FAIL**'}")
+    if not same:
+        failed.append("threads")
+if not threaded:
+    print("\n1 and 2 threads: not run")
+print("\nguard: " + ("passed" if not failed else "FAILED: " + "; ".join(failed)))
+sys.exit(1 if failed else 0)

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Faster must give the same answer (issue 20, lever 1): quasi-static runs with the auto
+# density scaling against the unscaled runs of today's default (implicit fluid scheme).
+#
+#   bench/density_scaling_guard.sh [BUILD_DIR] [OUT_DIR]   # default build, BUILD_DIR/density_scaling_guard
+#
+# For each seed (SEEDS, default 1 2 3), saturation (SATS, default 0 0.5 1.0) and boundary
+# (BOUNDARIES, default sealed) at 0.01 1/s it runs `porodem run` with density_scaling 1 and
+# auto (1 thread), and the auto run of the first seed and the last saturation with 2 threads.
+# Then bench/compare_density_scaling.py checks issue 20's guard: mean f_t within 1 %, E
+# within 2 %, strain at peak within 3 %, the wet-minus-dry f_t difference within 1 point,
+# the share of breaks near mid-height within 0.1, the mean pore pressure within 2 % of its
+# range at every recorded strain up to the peak, water drift below 1e-12, 1 and 2 threads
+# bit-identical; and prints the step counts and wall times. Exits 1 when a check fails.
+# JOBS (default 2) one-thread runs at a time, the two-thread run alone afterwards. Finished
+# runs are kept, so it resumes.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${1:-$root/build}"
+out="${2:-$build/density_scaling_guard}"
+SEEDS="${SEEDS:-1 2 3}"
+SATS="${SATS:-0 0.5 1.0}"
+BOUNDARIES="${BOUNDARIES:-sealed}"
+JOBS="${JOBS:-2}"
+mkdir -p "$out"
+# A private copy of the binary, so that a rebuild during the runs changes nothing.
+bin="$out/porodem"
+[[ -x "$bin" ]] || cp "$build/porodem" "$bin"
+
+run() {  # name, flags...
+  local name="$1"; shift
+  [[ -s "$out/$name.json" ]] && return 0
+  "$bin" run "$@" --json --out "$out/$name.h5" >"$out/$name.json.part" 2>"$out/$name.log" &&
+    mv "$out/$name.json.part" "$out/$name.json"
+}
+export -f run; export bin out
+jobs_list=()
+last_sat="${SATS##* }"
+first_seed="${SEEDS%% *}"
+for boundary in $BOUNDARIES; do
+  for sat in $SATS; do
+    for seed in $SEEDS; do
+      base="sat${sat}_${boundary}_seed${seed}"
+      common="--seed $seed --strain_rate_per_s 0.01 --saturation $sat --boundary $boundary"
+      # The unscaled runs first: they are the long ones.
+      jobs_list=("run ${base}_unscaled $common --density_scaling 1 --threads 1" "${jobs_list[@]}")
+      jobs_list+=("run ${base}_auto $common --density_scaling auto --threads 1")
+    done
+  done
+done
+printf '%s\n' "${jobs_list[@]}" | xargs -P "$JOBS" -I{} bash -c '{}'
+base="sat${last_sat}_${BOUNDARIES%% *}_seed${first_seed}"
+run "${base}_auto_t2" --seed "$first_seed" --strain_rate_per_s 0.01 --saturation "$last_sat" \
+  --boundary "${BOUNDARIES%% *}" --density_scaling auto --threads 2
+python3 "$root/bench/compare_density_scaling.py" "$out"

@@ -1,0 +1,21 @@
+#include "dem/density_scaling.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace porodem {
+
+double loading_wave_transits(double strain_rate, double height, double contact_modulus,
+                             double density) {
+  const double wave_speed = std::sqrt(contact_modulus / density);
+  return (kDensityScalingStrain / strain_rate) / (height / wave_speed);
+}
+
+double auto_density_scaling(double strain_rate, double height, double contact_modulus,
+                            double density) {
+  const double ratio = loading_wave_transits(strain_rate, height, contact_modulus, density) /
+                       kDensityScalingTransits;
+  return std::clamp(std::floor(ratio * ratio), 1.0, kMaxDensityScaling);
+}
+
+}  // namespace porodem
