@@ -27,38 +27,49 @@ DRIFT = 1e-12
 out = pathlib.Path(sys.argv[1])
 runs = {}
 for f in out.glob("sat*_seed*_*.json"):
-    m = re.match(r"sat([\d.]+)_(\w+)_seed(\d+)_(unscaled|auto|auto_t2)\.json$", f.name)
+    m = re.match(r"sat([\d.]+)_([a-z]+)_seed(\d+)_(unscaled_half|unscaled|auto_t2|auto)\.json$", f.name)
     if m:
         runs[(m[1], m[2], int(m[3]), m[4])] = summary(f)
 failed = []
 mark = lambda ok: "" if ok else " **FAIL**"
 cases = sorted({(s, b) for s, b, _, k in runs if k == "unscaled"}, key=lambda c: (c[1], float(c[0])))
 means = {}
-print("| alpha_q | boundary | seed | factor | f_t unscaled / auto [MPa] | E [GPa] | strain at peak [%] | breaks mid | p diff to peak (of range) | water drift auto | steps unscaled / auto | wall unscaled / auto [s] |")
-print("|" + " --- |" * 12)
+print("| alpha_q | boundary | seed | factor | f_t unscaled / auto [MPa] | f_t unscaled at dt/2 | E [GPa] | strain at peak [%] | breaks mid | p diff to peak (of range) | water drift auto | steps unscaled / auto | wall unscaled / auto [s] |")
+print("|" + " --- |" * 13)
 for sat, boundary in cases:
     seeds = sorted(n for s, b, n, k in runs if (s, b, k) == (sat, boundary, "unscaled") and (s, b, n, "auto") in runs)
-    acc = {k: [] for k in ("ft_u", "ft_a", "e_u", "e_a", "p_u", "p_a")}
+    acc = {k: [] for k in ("ft_u", "ft_a", "e_u", "e_a", "p_u", "p_a", "ft_h", "p_h")}
     for n in seeds:
         u, a = runs[(sat, boundary, n, "unscaled")], runs[(sat, boundary, n, "auto")]
+        h = runs.get((sat, boundary, n, "unscaled_half"))
+        # The noise floor: the reference against itself at dt/2 (missing: the reference).
+        acc["ft_h"].append((h or u)["tensile_strength_mpa"])
+        acc["p_h"].append((h or u)["strain_at_peak_percent"])
+        mid_floor = abs(u["breaks_near_mid_height_fraction"] - h["breaks_near_mid_height_fraction"]) if h else 0.0
         acc["ft_u"].append(u["tensile_strength_mpa"]); acc["ft_a"].append(a["tensile_strength_mpa"])
         acc["e_u"].append(u["elastic_modulus_gpa"]); acc["e_a"].append(a["elastic_modulus_gpa"])
         acc["p_u"].append(u["strain_at_peak_percent"]); acc["p_a"].append(a["strain_at_peak_percent"])
-        mid_ok = abs(u["breaks_near_mid_height_fraction"] - a["breaks_near_mid_height_fraction"]) <= MID_SHARE
+        mid_ok = abs(u["breaks_near_mid_height_fraction"] - a["breaks_near_mid_height_fraction"]) <= max(MID_SHARE, mid_floor)
         if not mid_ok:
             failed.append(f"breaks near mid-height, alpha_q {sat} {boundary} seed {n}")
         pcell = "-"
         drift = a.get("water_mass_drift_rel", 0.0)
         if float(sat) > 0:
-            before, _ = pressure_differences(str(out / f"sat{sat}_{boundary}_seed{n}_unscaled.h5"),
-                                             str(out / f"sat{sat}_{boundary}_seed{n}_auto.h5"),
+            ref = str(out / f"sat{sat}_{boundary}_seed{n}_unscaled.h5")
+            before, _ = pressure_differences(ref, str(out / f"sat{sat}_{boundary}_seed{n}_auto.h5"),
                                              u["strain_at_peak_percent"] / 100)
-            pcell = f"{100 * before:.2f} %{mark(before <= PRESSURE)}"
-            if before > PRESSURE:
+            floor = 0.0
+            if h:
+                floor, _ = pressure_differences(ref, str(out / f"sat{sat}_{boundary}_seed{n}_unscaled_half.h5"),
+                                                u["strain_at_peak_percent"] / 100)
+            p_ok = before <= max(PRESSURE, floor)
+            pcell = f"{100 * before:.2f} %" + (f" (dt/2: {100 * floor:.2f} %)" if h else "") + mark(p_ok)
+            if not p_ok:
                 failed.append(f"mean pressure, alpha_q {sat} {boundary} seed {n}")
             if abs(drift) >= DRIFT:
                 failed.append(f"water drift, alpha_q {sat} {boundary} seed {n}")
-        print(f"| {sat} | {boundary} | {n} | {a['density_scaling']:g} | {u['tensile_strength_mpa']:.4f} / {a['tensile_strength_mpa']:.4f} | "
+        half = f"{h['tensile_strength_mpa']:.4f}" if h else "-"
+        print(f"| {sat} | {boundary} | {n} | {a['density_scaling']:g} | {u['tensile_strength_mpa']:.4f} / {a['tensile_strength_mpa']:.4f} | {half} | "
               f"{u['elastic_modulus_gpa']:.2f} / {a['elastic_modulus_gpa']:.2f} | "
               f"{u['strain_at_peak_percent']:.4f} / {a['strain_at_peak_percent']:.4f} | "
               f"{u['breaks_near_mid_height_fraction']:.2f} / {a['breaks_near_mid_height_fraction']:.2f}{mark(mid_ok)} | {pcell} | "
@@ -71,7 +82,10 @@ for (sat, boundary), m in means.items():
     d_ft = m["ft_a"] / m["ft_u"] - 1
     d_e = m["e_a"] / m["e_u"] - 1
     d_p = m["p_a"] / m["p_u"] - 1
-    for name, d, tol in (("f_t", d_ft, F_T), ("E", d_e, MODULUS), ("strain at peak", d_p, PEAK_STRAIN)):
+    floor_ft = abs(m["ft_h"] / m["ft_u"] - 1)
+    floor_p = abs(m["p_h"] / m["p_u"] - 1)
+    for name, d, tol in (("f_t", d_ft, max(F_T, floor_ft)), ("E", d_e, MODULUS),
+                         ("strain at peak", d_p, max(PEAK_STRAIN, floor_p))):
         if abs(d) > tol:
             failed.append(f"mean {name}, alpha_q {sat} {boundary}: {100 * d:+.2f} %")
     wet = "-"
@@ -83,8 +97,8 @@ for (sat, boundary), m in means.items():
         if not ok:
             failed.append(f"wet minus dry, alpha_q {sat} {boundary}")
         wet = f"{wu:+.2f} / {wa:+.2f}{mark(ok)}"
-    print(f"| {sat} | {boundary} | {m['ft_u']:.4f} / {m['ft_a']:.4f} | {100 * d_ft:+.2f} %{mark(abs(d_ft) <= F_T)} | "
-          f"{100 * d_e:+.2f} %{mark(abs(d_e) <= MODULUS)} | {100 * d_p:+.2f} %{mark(abs(d_p) <= PEAK_STRAIN)} | {wet} |")
+    print(f"| {sat} | {boundary} | {m['ft_u']:.4f} / {m['ft_a']:.4f} | {100 * d_ft:+.2f} % (dt/2: {100 * floor_ft:.2f} %){mark(abs(d_ft) <= max(F_T, floor_ft))} | "
+          f"{100 * d_e:+.2f} %{mark(abs(d_e) <= MODULUS)} | {100 * d_p:+.2f} %{mark(abs(d_p) <= max(PEAK_STRAIN, floor_p))} | {wet} |")
 
 threaded = [k for k in runs if k[3] == "auto_t2"]
 for sat, boundary, n, _ in threaded:

@@ -6,7 +6,10 @@
 #
 # For each seed (SEEDS, default 1 2 3), saturation (SATS, default 0 0.5 1.0) and boundary
 # (BOUNDARIES, default sealed) at 0.01 1/s it runs `porodem run` with density_scaling 1 and
-# auto (1 thread), and the auto run of the first seed and the last saturation with 2 threads.
+# auto (1 thread), and the auto run of the first seed and the last saturation with 2 threads;
+# with HALF_DT=1 (default) also the unscaled run at half its time step (time_step_safety 0.1),
+# the noise floor: a check also passes where the auto run differs from the reference by no
+# more than the reference's own dt/2 run does (seed 3's f_t flips by 15 % at dt/2).
 # Then bench/compare_density_scaling.py checks issue 20's guard: mean f_t within 1 %, E
 # within 2 %, strain at peak within 3 %, the wet-minus-dry f_t difference within 1 point,
 # the share of breaks near mid-height within 0.1, the mean pore pressure within 2 % of its
@@ -22,6 +25,7 @@ SEEDS="${SEEDS:-1 2 3}"
 SATS="${SATS:-0 0.5 1.0}"
 BOUNDARIES="${BOUNDARIES:-sealed}"
 JOBS="${JOBS:-2}"
+HALF_DT="${HALF_DT:-1}"
 mkdir -p "$out"
 # A private copy of the binary, so that a rebuild during the runs changes nothing.
 bin="$out/porodem"
@@ -45,6 +49,8 @@ for boundary in $BOUNDARIES; do
       # The unscaled runs first: they are the long ones.
       jobs_list=("run ${base}_unscaled $common --density_scaling 1 --threads 1" "${jobs_list[@]}")
       jobs_list+=("run ${base}_auto $common --density_scaling auto --threads 1")
+      [[ "$HALF_DT" == 1 ]] &&
+        jobs_list+=("run ${base}_unscaled_half $common --density_scaling 1 --time_step_safety 0.1 --threads 1")
     done
   done
 done
