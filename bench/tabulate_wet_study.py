@@ -12,21 +12,22 @@ import re
 import statistics
 import sys
 
-PAPER = {  # model-notes section 4 (the paper's Figs. 9-18, section 5)
-    ("0.01", "ft_change_pct"): "about -8 %",
-    ("1.0", "ft_change_pct"): "about +5 %",
-    ("0.01", "strain_change_pct"): "about -20 %",
-    ("1.0", "strain_change_pct"): "about +5 %",
-    ("0.01", "visc_change_pct"): "+4 %",
-    ("1.0", "visc_change_pct"): "-1 %",
-    ("0.01", "p_mean"): "rises to about 0.104 MPa",
-    ("1.0", "p_mean"): "0.098-0.103 MPa",
-    ("0.01", "v_mean_max"): "0.0018 m/s",
-    ("1.0", "v_mean_max"): "0.0003 m/s",
-    ("0.01", "v_peak"): "0.16 m/s",
-    ("1.0", "v_peak"): "0.003 m/s",
+# The paper's figures (the paper's Figs. 9-18, section 5; model-notes section 4), from the one
+# data file docs/paper_reference.json, as its `text` prints them.
+_REF = json.loads(open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs",
+                                    "paper_reference.json")).read())
+_WET = _REF["wet_vs_dry_saturated"]
+PAPER = {
+    (rate, key): _WET[name]["text"][rate]
+    for rate in ("0.01", "1.0")
+    for key, name in (("ft_change_pct", "tensile_strength_change_percent"),
+                      ("strain_change_pct", "strain_at_peak_change_percent"),
+                      ("visc_change_pct", "halved_viscosity_strength_change_percent"),
+                      ("p_mean", "mean_pore_pressure_mpa"),
+                      ("v_mean_max", "mean_fluid_speed_max_m_s"),
+                      ("v_peak", "max_fluid_speed_at_peak_m_s"))
 }
-PAPER_PMAX = {"0.7": "about 0.1002 MPa", "0.3": "about 0.10003 MPa"}
+PAPER_PMAX = dict(_REF["partly_saturated"]["mean_pore_pressure_peak_mpa"]["text"])
 
 
 def load(out, boundary):
