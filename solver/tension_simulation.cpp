@@ -9,7 +9,8 @@
 // nonzero strength broken) when sigma_y < stop_stress_fraction x f_t, or on cancel.
 //
 // Wet runs (saturation > 0): the pore fluid (flow/pore_fluid.hpp) is advanced every m DEM
-// steps by m dt, with m = floor(fluid stable step / dt) >= 1 re-chosen after every advance
+// steps over the steps since its previous advance (fluid_advance_schedule.hpp), with
+// m = floor(fluid stable step / dt) >= 1 re-chosen after every advance
 // (sub-steps inside the fluid when its stable step is below dt), and its pressure and shear
 // forces are added to the contact forces every step, before damping and before sigma_y is
 // measured (the top row receives them like any other force).
@@ -32,6 +33,7 @@
 #include "crack_pattern.hpp"
 #include "dem/dem_model.hpp"
 #include "extensometer.hpp"
+#include "fluid_advance_schedule.hpp"
 #include "flow/pore_fluid.hpp"
 #include "model_parameters.hpp"
 #include "parameters.hpp"
@@ -158,8 +160,8 @@ RunHeader make_header(const Parameters& params, const Specimen& spec, const Inte
   return h;
 }
 
-// The pore fluid as the DEM loop drives it: advanced every `every` DEM steps by every x dt,
-// its forces added every step.
+// The pore fluid as the DEM loop drives it: advanced every `every` DEM steps over the steps
+// since its previous advance (fluid_advance_schedule.hpp), its forces added every step.
 class FluidCoupling {
  public:
   FluidCoupling(const FluidParameters& params, const Specimen& spec, double thickness,
@@ -170,7 +172,7 @@ class FluidCoupling {
                    interaction_view(dem.interactions()));
     fluid_->set_threads(threads);
     fluid_->set_coupling_step(dt);
-    choose_interval();
+    schedule_ = FluidAdvanceSchedule(choose_interval());
     dt_fluid_initial_ = dt_fluid_;
     initial_ = fluid_->totals();
   }
@@ -178,7 +180,7 @@ class FluidCoupling {
   const PoreFluid* fluid() const { return fluid_ ? &*fluid_ : nullptr; }
   double dt_fluid_initial() const { return dt_fluid_initial_; }
   const FluidTotals& initial_totals() const { return initial_; }
-  std::int64_t every() const { return every_; }
+  std::int64_t every() const { return schedule_.every(); }
   double time_in_calls() const { return time_in_calls_; }
 
   // After the contact forces of `step`: advance when due, then add the fluid forces.
@@ -186,29 +188,30 @@ class FluidCoupling {
     if (!fluid_) return;
     const auto t0 = Clock::now();
     const ParticleView pv = particle_view(p);
-    if (step == next_advance_) {
-      fluid_->advance(static_cast<double>(every_) * dt_, pv, interaction_view(it));
-      next_advance_ = step + every_;
-      choose_interval();
+    if (schedule_.due(step)) {
+      fluid_->advance(static_cast<double>(schedule_.steps_to_integrate(step)) * dt_, pv, interaction_view(it));
+      schedule_.advanced(step, choose_interval());
     }
     fluid_->add_forces(pv, p.fx, p.fy, p.torque);
     time_in_calls_ += seconds_since(t0);
   }
 
  private:
-  void choose_interval() {
+  // DEM steps until the next advance, from the interval the fluid now allows.
+  std::int64_t choose_interval() {
     const double stable = fluid_->statistics().stable_time_step;
     // A fluid that nothing moves (no deformation, no flow) allows any interval, even an
     // infinite one: bounded so that the count stays an integer.
     constexpr double kMaxEvery = 1e15;
-    every_ = stable > dt_ ? static_cast<std::int64_t>(std::min(std::floor(stable / dt_), kMaxEvery)) : 1;
-    dt_fluid_ = stable > dt_ ? static_cast<double>(every_) * dt_ : stable;
+    const std::int64_t every =
+        stable > dt_ ? static_cast<std::int64_t>(std::min(std::floor(stable / dt_), kMaxEvery)) : 1;
+    dt_fluid_ = stable > dt_ ? static_cast<double>(every) * dt_ : stable;
+    return every;
   }
 
   double dt_;
   std::optional<PoreFluid> fluid_;
-  std::int64_t every_ = 1;  // m: DEM steps per fluid advance
-  std::int64_t next_advance_ = 0;
+  FluidAdvanceSchedule schedule_{1};  // m: DEM steps per fluid advance, and when
   double dt_fluid_ = 0, dt_fluid_initial_ = 0;
   double time_in_calls_ = 0;
   FluidTotals initial_;
