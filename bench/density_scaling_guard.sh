@@ -27,17 +27,8 @@ BOUNDARIES="${BOUNDARIES:-sealed}"
 JOBS="${JOBS:-2}"
 HALF_DT="${HALF_DT:-1}"
 mkdir -p "$out"
-# A private copy of the binary, so that a rebuild during the runs changes nothing.
-bin="$out/porodem"
-[[ -x "$bin" ]] || cp "$build/porodem" "$bin"
-
-run() {  # name, flags...
-  local name="$1"; shift
-  [[ -s "$out/$name.json" ]] && return 0
-  "$bin" run "$@" --json --out "$out/$name.h5" >"$out/$name.json.part" 2>"$out/$name.log" &&
-    mv "$out/$name.json.part" "$out/$name.json"
-}
-export -f run; export bin out
+# shellcheck source=bench/guard_runs.sh
+source "$root/bench/guard_runs.sh"
 jobs_list=()
 last_sat="${SATS##* }"
 first_seed="${SEEDS%% *}"

@@ -31,17 +31,8 @@ SEEDS="${SEEDS:-1 2 3}"
 QS_SEEDS="${QS_SEEDS:-1}"
 HALF_RATES="${HALF_RATES:-1.0}"
 mkdir -p "$out"
-# A private copy of the binary, so that a rebuild during the runs changes nothing.
-bin="$out/porodem"
-cp "$build/porodem" "$bin"
-
-run() {  # name, flags...
-  local name="$1"; shift
-  [[ -s "$out/$name.json" ]] && return 0
-  "$bin" run "$@" --json --out "$out/$name.h5" >"$out/$name.json.part" 2>"$out/$name.log" &&
-    mv "$out/$name.json.part" "$out/$name.json"
-}
-export -f run; export bin out
+# shellcheck source=bench/guard_runs.sh
+source "$root/bench/guard_runs.sh"
 jobs_list=()
 threaded=()
 cases=()

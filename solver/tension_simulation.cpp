@@ -59,6 +59,32 @@ ParticleView particle_view(const ParticleState& p) {
   return {p.size(), p.x.data(), p.y.data(), p.radius.data(), p.vx.data(), p.vy.data()};
 }
 
+// The largest and the mean particle diameter of a specimen [m]: the crack measure's reach
+// and link distance, its profile columns and the extensometer's band are scaled by them.
+struct Diameters {
+  double max = 0, mean = 0;
+};
+Diameters specimen_diameters(const Specimen& spec) {
+  Diameters d;
+  double sum = 0;
+  for (double r : spec.radius) {
+    d.max = std::max(d.max, 2 * r);
+    sum += 2 * r;
+  }
+  d.mean = spec.size() ? sum / static_cast<double>(spec.size()) : 0.0;
+  return d;
+}
+
+// The bottom row and the fixed particle (the rows held at vy = 0).
+std::vector<std::int32_t> bottom_row(const Specimen& spec) {
+  std::vector<std::int32_t> rows;
+  for (std::size_t i = 0; i < spec.size(); ++i)
+    if (spec.role[i] == static_cast<std::uint8_t>(ParticleRole::bottom) ||
+        spec.role[i] == static_cast<std::uint8_t>(ParticleRole::fixed))
+      rows.push_back(static_cast<std::int32_t>(i));
+  return rows;
+}
+
 // Rebuilt before each use: the contact list may have been reallocated.
 InteractionView interaction_view(const Interactions& c) {
   return {c.size(), c.a.data(), c.b.data(), c.fn.data(), c.state.data(), c.version};
@@ -221,17 +247,22 @@ class FluidCoupling {
 // even when it falls between two recording strains, and the fluid's extremes over them.
 class CurveRecorder {
  public:
-  CurveRecorder(ResultSink& sink, const DemModel& dem, const PoreFluid* fluid, Extensometer gauge)
-      : sink_(sink), dem_(dem), fluid_(fluid), gauge_(std::move(gauge)) {}
+  // bottom: the bottom row's particles; area: W0 t [m2].
+  CurveRecorder(ResultSink& sink, const DemModel& dem, const PoreFluid* fluid, Extensometer gauge,
+                std::vector<std::int32_t> bottom, double area)
+      : sink_(sink), dem_(dem), fluid_(fluid), gauge_(std::move(gauge)), bottom_(std::move(bottom)),
+        area_(area) {}
 
-  CurvePoint make_point(double time, double strain, double stress, double stress_bottom,
-                        std::int64_t broken_tension,
+  // With the forces of the current step computed.
+  CurvePoint make_point(double time, double strain, double stress, std::int64_t broken_tension,
                         std::int64_t broken_shear) const {
     CurvePoint c;
     c.time = time;
     c.strain = strain;
     c.stress = stress;
-    c.stress_bottom = stress_bottom;
+    double fy_bottom = 0;
+    for (std::int32_t i : bottom_) fy_bottom += dem_.particles().fy[i];
+    c.stress_bottom = fy_bottom / area_;
     c.gauge_strain = gauge_strain(gauge_, dem_.particles().y.data());
     c.broken_tension = broken_tension;
     c.broken_shear = broken_shear;
@@ -284,6 +315,8 @@ class CurveRecorder {
   const DemModel& dem_;
   const PoreFluid* fluid_;
   Extensometer gauge_;
+  std::vector<std::int32_t> bottom_;  // the force they receive is the other end's stress
+  double area_;
   std::vector<CurvePoint> curve_;
   std::optional<CurvePoint> pending_peak_;
   double last_time_ = -1;
@@ -349,14 +382,10 @@ class BreakTally {
     in.break_x = x_.data();
     in.break_y = y_.data();
     in.breaks = bond_.size();
-    double d_max = 0, d_sum = 0;
-    for (double r : spec.radius) {
-      d_max = std::max(d_max, 2 * r);
-      d_sum += 2 * r;
-    }
-    in.edge_reach = d_max;
-    in.link_distance = d_max;
-    in.column_width = spec.size() ? 2 * d_sum / static_cast<double>(spec.size()) : 0.0;
+    const Diameters d = specimen_diameters(spec);
+    in.edge_reach = d.max;
+    in.link_distance = d.max;
+    in.column_width = 2 * d.mean;
     return find_crack_pattern(in);
   }
 
@@ -505,11 +534,10 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   sink.snapshot(now.snapshot);
 
   // About one row of particles on each gauge line: half the mean diameter either side.
-  double d_sum = 0;
-  for (double r : spec.radius) d_sum += 2 * r;
-  const double d_mean = d_sum / static_cast<double>(spec.size());
   CurveRecorder curve(sink, dem, fluid,
-                      place_extensometer(spec.y.data(), spec.size(), height, m.loading.gauge_length, 0.5 * d_mean));
+                      place_extensometer(spec.y.data(), spec.size(), height, m.loading.gauge_length,
+                                         0.5 * specimen_diameters(spec).mean),
+                      bottom_row(spec), width * thickness);
   PeakStates peaks;
   Peak peak;
   std::string stop_reason = "max_strain";
@@ -521,13 +549,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
 
   auto last_report = Clock::now();
   std::int64_t step = 0;
-  double time = 0, strain = 0, stress = 0, stress_bottom = 0;
-  // The bottom row (and the fixed particle): the force it receives is the other end's stress.
-  std::vector<std::int32_t> bottom;
-  for (std::size_t i = 0; i < spec.size(); ++i)
-    if (spec.role[i] == static_cast<std::uint8_t>(ParticleRole::bottom) ||
-        spec.role[i] == static_cast<std::uint8_t>(ParticleRole::fixed))
-      bottom.push_back(static_cast<std::int32_t>(i));
+  double time = 0, strain = 0, stress = 0;
   for (;; ++step) {
     time = static_cast<double>(step) * dt;
     strain = rate * time;
@@ -537,21 +559,18 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     double fy_top = 0;
     for (std::int32_t i : top) fy_top += p.fy[i];
     stress = -fy_top / (width * thickness);
-    double fy_bottom = 0;
-    for (std::int32_t i : bottom) fy_bottom += p.fy[i];
-    stress_bottom = fy_bottom / (width * thickness);
     breaks.record(dem, time, strain, sink);
 
     const bool new_peak = stress > peak.stress;
     if (new_peak) {
       peak = {stress, strain, time, breaks.all(), breaks.strong_broken};
-      curve.hold_peak(curve.make_point(time, strain, stress, stress_bottom, breaks.tension, breaks.shear));
+      curve.hold_peak(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
     }
     peaks.observe(new_peak, peak.stress, dem, fluid, spec, time, strain, stress);
 
     if (strain >= next_curve * curve_step) {
       curve.release_peak_before(time, stress);
-      curve.emit(curve.make_point(time, strain, stress, stress_bottom, breaks.tension, breaks.shear));
+      curve.emit(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
       while (next_curve * curve_step <= strain) next_curve += 1;
     }
     if (strain >= next_snap * snap_step) {
@@ -588,7 +607,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
 
   // The run is over: the peak is known.
   curve.flush_peak_before(time);
-  curve.emit(curve.make_point(time, strain, stress, stress_bottom, breaks.tension, breaks.shear));
+  curve.emit(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
   capture(now, dem, fluid, spec, time, strain, stress, false);
   peaks.emit(sink, peak.stress, now);
   now.snapshot.label = "final";
