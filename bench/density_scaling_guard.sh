@@ -10,7 +10,7 @@
 # with HALF_DT=1 (default) also the unscaled run at half its time step (time_step_safety 0.1),
 # the noise floor: a check also passes where the auto run differs from the reference by no
 # more than the reference's own dt/2 run does (seed 3's f_t flips by 15 % at dt/2).
-# Then bench/compare_density_scaling.py checks issue 20's guard: mean f_t within 1 %, E
+# Then bench/compare_guard.py checks issue 20's guard: mean f_t within 1 %, E
 # within 2 %, strain at peak within 3 %, the wet-minus-dry f_t difference within 1 point,
 # the share of breaks near mid-height within 0.1, the mean pore pressure within 2 % of its
 # range at every recorded strain up to the peak, water drift below 1e-12, 1 and 2 threads
@@ -49,4 +49,4 @@ printf '%s\n' "${jobs_list[@]}" | xargs -P "$JOBS" -I{} bash -c '{}'
 base="sat${last_sat}_${BOUNDARIES%% *}_seed${first_seed}"
 run "${base}_auto_t2" --seed "$first_seed" --strain_rate_per_s 0.01 --saturation "$last_sat" \
   --boundary "${BOUNDARIES%% *}" --density_scaling auto --threads 2
-python3 "$root/bench/compare_density_scaling.py" "$out"
+python3 "$root/bench/compare_guard.py" "$out" auto density_scaling

@@ -100,6 +100,10 @@ struct FluidParameters {
   // Implicit scheme: the longest fluid step as a multiple of the explicit stability limit
   // (the accuracy bound beside the deformation limit; pore_fluid.cpp) [-].
   double implicit_step_ratio = 1000;
+  // Implicit scheme: DEM steps between two flow solves (multi-rate coupling,
+  // flow/undrained_pressure.hpp); between them gas-free liquid cells follow their own volume
+  // undrained. 1: a solve wherever the advance interval allows (every step when saturated) [-].
+  std::int64_t flow_solve_steps = 1;
 };
 
 struct ModelParameters {

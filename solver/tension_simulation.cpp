@@ -31,6 +31,7 @@
 #include <optional>
 
 #include "crack_pattern.hpp"
+#include "dem/cohesive_contact.hpp"
 #include "dem/dem_model.hpp"
 #include "extensometer.hpp"
 #include "fluid_advance_schedule.hpp"
@@ -191,9 +192,12 @@ RunHeader make_header(const Parameters& params, const Specimen& spec, const Inte
 class FluidCoupling {
  public:
   FluidCoupling(const FluidParameters& params, const Specimen& spec, double thickness,
-                const DemModel& dem, double dt, int threads)
-      : dt_(dt) {
+                const DemModel& dem, double dt, int threads, double contact_modulus)
+      : dt_(dt), flow_solve_steps_(params.flow_solve_steps) {
     if (!params.enabled) return;
+    const auto& radius = dem.particles().radius;
+    const double r_max = radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end());
+    largest_bond_stiffness_ = normal_stiffness(contact_modulus, r_max, r_max);
     fluid_.emplace(params, spec.width, spec.height, thickness, particle_view(dem.particles()),
                    interaction_view(dem.interactions()));
     fluid_->set_threads(threads);
@@ -208,13 +212,17 @@ class FluidCoupling {
   const FluidTotals& initial_totals() const { return initial_; }
   std::int64_t every() const { return schedule_.every(); }
   double time_in_calls() const { return time_in_calls_; }
+  std::int64_t flow_solve_steps() const { return flow_solve_steps_; }
+  double largest_bond_stiffness() const { return largest_bond_stiffness_; }  // Kn of A3 [N/m]
 
   // After the contact forces of `step`: advance when due, then add the fluid forces.
   void couple(std::int64_t step, ParticleState& p, const Interactions& it) {
     if (!fluid_) return;
     const auto t0 = Clock::now();
     const ParticleView pv = particle_view(p);
-    if (schedule_.due(step)) {
+    // Between two advances liquid cells may follow their volume undrained (multi-rate
+    // coupling), which can bring the next advance forward.
+    if (schedule_.due(step) || fluid_->follow_deformation(pv)) {
       fluid_->advance(static_cast<double>(schedule_.steps_to_integrate(step)) * dt_, pv, interaction_view(it));
       schedule_.advanced(step, choose_interval());
     }
@@ -225,17 +233,21 @@ class FluidCoupling {
  private:
   // DEM steps until the next advance, from the interval the fluid now allows.
   std::int64_t choose_interval() {
-    const double stable = fluid_->statistics().stable_time_step;
+    const double stable = fluid_->advance_interval();
     // A fluid that nothing moves (no deformation, no flow) allows any interval, even an
-    // infinite one: bounded so that the count stays an integer.
+    // infinite one: bounded so that the count stays an integer. The interval is often a
+    // whole number of DEM steps (flow_solve_steps x dt), which the quotient must not round
+    // below.
     constexpr double kMaxEvery = 1e15;
     const std::int64_t every =
-        stable > dt_ ? static_cast<std::int64_t>(std::min(std::floor(stable / dt_), kMaxEvery)) : 1;
+        stable > dt_ ? static_cast<std::int64_t>(std::min(std::floor(stable / dt_ * (1 + 1e-12)), kMaxEvery)) : 1;
     dt_fluid_ = stable > dt_ ? static_cast<double>(every) * dt_ : stable;
     return every;
   }
 
   double dt_;
+  std::int64_t flow_solve_steps_ = 1;
+  double largest_bond_stiffness_ = 0;
   std::optional<PoreFluid> fluid_;
   FluidAdvanceSchedule schedule_{1};  // m: DEM steps per fluid advance, and when
   double dt_fluid_ = 0, dt_fluid_initial_ = 0;
@@ -499,6 +511,12 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
     s.extra["min_pore_pressure_mpa"] = st.min_pressure * 1e-6;
     s.extra["remesh_pooled_cavities"] = st.pooled_cavities;
     s.extra["fluid_advance_every_dem_steps"] = coupling.every();
+    s.extra["flow_solve_steps"] = coupling.flow_solve_steps();
+    s.extra["fluid_undrained_steps"] = st.undrained_steps;
+    s.extra["fluid_early_solves"] = st.early_solves;
+    // The undrained stiffness against the stiffest bond the DEM step is chosen for
+    // (dem/time_step.hpp): the step's margin with the pore water included.
+    s.extra["fluid_undrained_stiffness_ratio"] = st.max_undrained_stiffness / coupling.largest_bond_stiffness();
     s.extra["pores"] = st.pores;
     s.extra["channels"] = st.channels;
   }
@@ -523,7 +541,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   if (top.empty()) throw ParameterError(ParameterError::Code::invalid_value, "specimen", "the specimen has no top-row particle (role 2)");
   const Interactions& it = dem.interactions();
 
-  FluidCoupling coupling(m.fluid, spec, thickness, dem, dt, m.loading.threads);
+  FluidCoupling coupling(m.fluid, spec, thickness, dem, dt, m.loading.threads, m.contact.modulus);
   const PoreFluid* fluid = coupling.fluid();
   BreakTally breaks(it, height);
   sink.begin(make_header(params, spec, it, thickness, dt, coupling.dt_fluid_initial()));

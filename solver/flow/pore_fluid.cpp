@@ -41,6 +41,7 @@
 #include "flow/pore_mass_balance.hpp"
 #include "flow/remesh.hpp"
 #include "flow/two_layer_channel.hpp"
+#include "flow/undrained_pressure.hpp"
 #include "flow/union_find.hpp"
 #include "flow/virtual_pore_network.hpp"
 
@@ -103,6 +104,10 @@ struct PoreFluid::State {
   std::vector<double> pore_gauge, shear;
 
   FluidStatistics stats;
+  // The totals change only where the cells do (an advance, a hold): kept from there, since
+  // the DEM loop reads them at every new peak.
+  FluidTotals totals;
+  FluidTotals compute_totals() const;
 
   State(const FluidParameters& p, double w, double h, double t)
       : params(p), eos(PhaseModel{p.temperature, p.liquid_eos, p.cavitation, p.cavitation_pressure}), mu{p.liquid_viscosity, p.gas_viscosity},
@@ -351,6 +356,7 @@ struct PoreFluid::State {
     update_apertures(pc, iv);
     build_cells(new_liquid, new_gas);
     update_apertures(pc, iv);
+    note_undrained_stiffness();
     ++stats.remeshes;
     stats.time_remesh += seconds_since(t0);
   }
@@ -415,10 +421,17 @@ struct PoreFluid::State {
   // saturated fluid is advanced once per DEM step instead of in sub-steps of 2e-8 s. The
   // deformation limit still bounds both.
   // `stable`: the stable explicit step (time_step_safety x the limit).
+  // Multi-rate coupling: while liquid cells follow their volume between solves, the floor is
+  // flow_solve_steps coupling steps.
   double advance_interval(double stable) const {
-    const double wanted = implicit() ? std::max(stable, coupling_step) : stable;
+    const double floor = multi_rate() && undrained.active()
+                             ? coupling_step * static_cast<double>(params.flow_solve_steps)
+                             : coupling_step;
+    const double wanted = implicit() ? std::max(stable, floor) : stable;
     return std::min(wanted, deformation_limit);
   }
+  bool multi_rate() const { return implicit() && params.flow_solve_steps > 1; }
+  UndrainedTracking undrained;
   double coupling_step = 0;
 
   double current_stability_limit() const {
@@ -441,6 +454,7 @@ struct PoreFluid::State {
   // particles' velocities (sum of dV/dx . v over the pore's disks): a cell whose particles
   // have just started to move fast must not wait for the next advance to show it.
   std::vector<double> volume_rate;
+  std::vector<std::uint8_t> tracked;  // per cell: followed undrained (multi-rate coupling)
   void update_deformation_limit(double dt, const ParticleView& pv) {
     deformation_limit = std::numeric_limits<double>::infinity();
     const double dp = kDeformationPressureChange * params.initial_pressure;
@@ -457,6 +471,8 @@ struct PoreFluid::State {
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const double rate = std::max(std::fabs(volume_end[c] - volume_start[c]) / dt, std::fabs(volume_rate[c]));
       if (cells.held[c] || !(rate > 0) || !(cells.compliance[c] < kInfinity)) continue;
+      // Followed cells bring the next solve forward themselves (undrained_pressure.hpp).
+      if (!tracked.empty() && tracked[c]) continue;
       deformation_limit = std::min(deformation_limit, dp * cells.volume[c] * cells.compliance[c] / rate);
     }
   }
@@ -480,6 +496,30 @@ struct PoreFluid::State {
         << (cells.compliance[c] > 0 ? 1.0 / cells.compliance[c] : kInfinity) << " Pa";
     m << ")";
     throw std::runtime_error(m.str());
+  }
+
+  void start_tracking(const ParticleCoordinates& pc) {
+    std::vector<double> vapour(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) vapour[c] = vapour_volume(c);
+    start_undrained_tracking(geom, cells, pore_cell, vapour, eos.cavitation, pc, undrained);
+    tracked.assign(cells.size(), 0);
+    for (auto c : undrained.cells) tracked[c] = 1;
+  }
+
+  bool follow_deformation(const ParticleView& pv) {
+    if (!multi_rate() || !undrained.active()) return false;
+    const auto t0 = Clock::now();
+    // The volumes follow the particles to first order, as between exact evaluations.
+    const bool linear = follow_undrained(cells, eos.cavitation, coordinates(pv), thickness, undrained);
+    stats.time_fluid += seconds_since(t0);
+    if (linear) ++stats.undrained_steps;
+    else ++stats.early_solves;
+    return !linear;
+  }
+
+  void note_undrained_stiffness() {
+    stats.max_undrained_stiffness = std::max(
+        stats.max_undrained_stiffness, undrained_particle_stiffness(geom, cells, pore_cell, particles, thickness));
   }
 
   void set_volumes(double w) {
@@ -578,6 +618,7 @@ struct PoreFluid::State {
             "PoreFluid: a pore's fluid was compressed past the equation of state's limit "
             "(its volume shrank faster than the fluid could flow out); advance the fluid more "
             "often or reduce remesh_distance");
+    if (multi_rate()) start_tracking(pc);
     update_deformation_limit(dt, particles_view);
     // The explicit sub-steps set stable_time_step (their last limit); after implicit steps
     // it is the limit with the conductances of their last flows.
@@ -586,6 +627,7 @@ struct PoreFluid::State {
     stats.stable_time_step = advance_interval(stats.stable_time_step);
     track_extremes();
     compute_forces(pc);
+    totals = compute_totals();
     stats.time_fluid += seconds_since(t0);
   }
 };
@@ -618,6 +660,9 @@ PoreFluid::PoreFluid(const FluidParameters& params, double box_width, double box
   s.stats.stable_time_step = params.time_step_safety * stability_limit(s.cells, s.channels, s.scratch);
   s.track_extremes();
   s.compute_forces(pc);
+  s.note_undrained_stiffness();
+  if (s.multi_rate()) s.start_tracking(pc);
+  s.totals = s.compute_totals();
   s.stats.time_remesh += seconds_since(t0);
 }
 
@@ -631,9 +676,15 @@ void PoreFluid::set_coupling_step(double dt) { state_->coupling_step = std::max(
 
 double PoreFluid::stable_time_step() const { return state_->current_stability_limit(); }
 
+double PoreFluid::advance_interval() const { return state_->stats.stable_time_step; }
+
 void PoreFluid::advance(double dt, const ParticleView& particles, const InteractionView& interactions) {
   if (!(dt > 0)) return;
   state_->advance(dt, particles, interactions);
+}
+
+bool PoreFluid::follow_deformation(const ParticleView& particles) {
+  return state_->follow_deformation(particles);
 }
 
 void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy,
@@ -652,10 +703,17 @@ void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, 
     fy[i] += s.force_y[i];
     torque[i] += s.force_t[i];
   }
+  if (s.multi_rate() && s.undrained.fx.size() == n)
+    for (std::size_t i = 0; i < n; ++i) {
+      fx[i] += s.undrained.fx[i];
+      fy[i] += s.undrained.fy[i];
+    }
 }
 
-FluidTotals PoreFluid::totals() const {
-  const auto& s = *state_;
+FluidTotals PoreFluid::totals() const { return state_->totals; }
+
+FluidTotals PoreFluid::State::compute_totals() const {
+  const auto& s = *this;
   FluidTotals t;
   double vsum = 0, water_carry = 0, air_carry = 0, vapour_volume = 0;
   for (std::size_t c = 0; c < s.cells.size(); ++c) {
@@ -769,6 +827,7 @@ void PoreFluid::hold_side(BoundarySide side, double pressure) {
   auto& s = *state_;
   s.side_pressure[static_cast<int>(side)] = pressure;
   s.apply_holds_to_cells();
+  s.totals = s.compute_totals();
 }
 
 SideFlow PoreFluid::side_flow(BoundarySide side) const {

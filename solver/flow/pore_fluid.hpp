@@ -5,6 +5,7 @@
 // Per DEM step the tension test calls:
 //   fluid.advance(dt_advance, particles, interactions)   // every m-th step (sub-cycling)
 //   fluid.add_forces(particles, fx, fy, torque)           // every step
+//   or fluid.follow_deformation(particles) on the steps in between (multi-rate coupling)
 // where m is chosen from stable_time_step(). advance() re-triangulates itself when a
 // particle has moved more than remesh_distance since the last triangulation.
 #pragma once
@@ -67,6 +68,13 @@ struct FluidStatistics {
   double last_sub_step = 0;     // sub-step used in the last advance [s]
   // Mass put in (negative: taken out) by held boundary pores: water, air [kg].
   double held_liquid_added = 0, held_gas_added = 0;
+  // Multi-rate coupling (flow_solve_steps > 1, undrained_pressure.hpp): DEM steps on which
+  // liquid cells followed their volume undrained, and flow solves brought forward by a
+  // volume change beyond the linear bound.
+  std::int64_t undrained_steps = 0, early_solves = 0;
+  // Largest undrained spring constant of the gas-free liquid cells on one particle, at the
+  // initial state and every remesh (Gershgorin's bound, undrained_pressure.hpp) [N/m].
+  double max_undrained_stiffness = 0;
   // Over the initial state and every advance so far: the lowest cell pressure [Pa], the largest share of the pore
   // volume holding vapour [-] and the largest vapour mass [kg].
   double min_pressure = 0, max_vapour_fraction = 0, max_vapour_mass = 0;
@@ -109,8 +117,16 @@ class PoreFluid {
   // step (explicit scheme), at least the coupling step (implicit scheme), and in both
   // never longer than the deformation limit.
   double stable_time_step() const;
+  // The interval to the next advance as the last advance left it (statistics().
+  // stable_time_step, without gathering the statistics) [s].
+  double advance_interval() const;
   // Advance the fluid by dt (sub-steps internally if dt exceeds the stable step).
   void advance(double dt, const ParticleView& particles, const InteractionView& interactions);
+  // The DEM step after the contact forces of a step without an advance (flow_solve_steps
+  // > 1): liquid cells follow their volume change undrained (undrained_pressure.hpp). Returns
+  // true when the fluid must be advanced now instead (a cell's volume changed beyond the
+  // linear bound); false when add_forces() holds this step's forces.
+  bool follow_deformation(const ParticleView& particles);
   // Add the pressure (B26, B27) and channel shear (B25, B28) forces, gauge pressure P - P0.
   void add_forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy,
                   std::span<double> torque) const;

@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
-"""The checks of bench/density_scaling_guard.sh: auto density scaling against unscaled runs.
+"""Issue 20's guard, "faster must give the same answer": candidate runs against today's.
 
-    bench/compare_density_scaling.py OUT_DIR
+    bench/compare_guard.py OUT_DIR [CANDIDATE [KEY]]
 
-Reads OUT_DIR/sat{S}_{boundary}_seed{N}_{unscaled,auto[,auto_t2]}.{json,h5} (curves through
-h5dump, from Debian's hdf5-tools). Prints Markdown tables and exits 1 when a check fails.
-The tolerances are issue 20's guard.
+Reads OUT_DIR/sat{S}_{boundary}_seed{N}_{unscaled,CANDIDATE[,CANDIDATE_t2]}.{json,h5} (curves
+through h5dump, from Debian's hdf5-tools) and, where present, the reference at dt/2
+(`unscaled_half`, the noise floor). CANDIDATE is `auto` (density_scaling_guard.sh, the
+default) or `multirate` (multirate_guard.sh); KEY the summary key printed as the
+candidate's setting (density_scaling, flow_solve_steps). Prints Markdown tables and exits 1
+when a check fails. The tolerances are issue 20's guard.
 """
 import os
 import pathlib
@@ -25,22 +28,24 @@ PRESSURE = 0.02     # of the unscaled run's mean-pressure range, up to the peak
 DRIFT = 1e-12
 
 out = pathlib.Path(sys.argv[1])
+cand = sys.argv[2] if len(sys.argv) > 2 else "auto"
+key = sys.argv[3] if len(sys.argv) > 3 else "density_scaling"
 runs = {}
 for f in out.glob("sat*_seed*_*.json"):
-    m = re.match(r"sat([\d.]+)_([a-z]+)_seed(\d+)_(unscaled_half|unscaled|auto_t2|auto)\.json$", f.name)
+    m = re.match(r"sat([\d.]+)_([a-z]+)_seed(\d+)_(unscaled_half|unscaled|" + cand + "_t2|" + cand + r")\.json$", f.name)
     if m:
         runs[(m[1], m[2], int(m[3]), m[4])] = summary(f)
 failed = []
 mark = lambda ok: "" if ok else " **FAIL**"
 cases = sorted({(s, b) for s, b, _, k in runs if k == "unscaled"}, key=lambda c: (c[1], float(c[0])))
 means = {}
-print("| alpha_q | boundary | seed | factor | f_t unscaled / auto [MPa] | f_t unscaled at dt/2 | E [GPa] | strain at peak [%] | breaks mid | p diff to peak (of range) | water drift auto | steps unscaled / auto | wall unscaled / auto [s] |")
+print(f"| alpha_q | boundary | seed | {key} | f_t unscaled / {cand} [MPa] | f_t unscaled at dt/2 | E [GPa] | strain at peak [%] | breaks mid | p diff to peak (of range) | water drift {cand} | steps unscaled / {cand} | wall unscaled / {cand} [s] |")
 print("|" + " --- |" * 13)
 for sat, boundary in cases:
-    seeds = sorted(n for s, b, n, k in runs if (s, b, k) == (sat, boundary, "unscaled") and (s, b, n, "auto") in runs)
+    seeds = sorted(n for s, b, n, k in runs if (s, b, k) == (sat, boundary, "unscaled") and (s, b, n, cand) in runs)
     acc = {k: [] for k in ("ft_u", "ft_a", "e_u", "e_a", "p_u", "p_a", "ft_h", "p_h")}
     for n in seeds:
-        u, a = runs[(sat, boundary, n, "unscaled")], runs[(sat, boundary, n, "auto")]
+        u, a = runs[(sat, boundary, n, "unscaled")], runs[(sat, boundary, n, cand)]
         h = runs.get((sat, boundary, n, "unscaled_half"))
         # The noise floor: the reference against itself at dt/2 (missing: the reference).
         acc["ft_h"].append((h or u)["tensile_strength_mpa"])
@@ -56,7 +61,7 @@ for sat, boundary in cases:
         drift = a.get("water_mass_drift_rel", 0.0)
         if float(sat) > 0:
             ref = str(out / f"sat{sat}_{boundary}_seed{n}_unscaled.h5")
-            before, _ = pressure_differences(ref, str(out / f"sat{sat}_{boundary}_seed{n}_auto.h5"),
+            before, _ = pressure_differences(ref, str(out / f"sat{sat}_{boundary}_seed{n}_{cand}.h5"),
                                              u["strain_at_peak_percent"] / 100)
             floor = 0.0
             if h:
@@ -69,14 +74,14 @@ for sat, boundary in cases:
             if abs(drift) >= DRIFT:
                 failed.append(f"water drift, alpha_q {sat} {boundary} seed {n}")
         half = f"{h['tensile_strength_mpa']:.4f}" if h else "-"
-        print(f"| {sat} | {boundary} | {n} | {a['density_scaling']:g} | {u['tensile_strength_mpa']:.4f} / {a['tensile_strength_mpa']:.4f} | {half} | "
+        print(f"| {sat} | {boundary} | {n} | {a.get(key, '-')} | {u['tensile_strength_mpa']:.4f} / {a['tensile_strength_mpa']:.4f} | {half} | "
               f"{u['elastic_modulus_gpa']:.2f} / {a['elastic_modulus_gpa']:.2f} | "
               f"{u['strain_at_peak_percent']:.4f} / {a['strain_at_peak_percent']:.4f} | "
               f"{u['breaks_near_mid_height_fraction']:.2f} / {a['breaks_near_mid_height_fraction']:.2f}{mark(mid_ok)} | {pcell} | "
               f"{drift:.1e}{mark(abs(drift) < DRIFT)} | {u['steps']} / {a['steps']} | {u['wall_s']:.1f} / {a['wall_s']:.1f} |")
     means[(sat, boundary)] = {k: statistics.mean(v) for k, v in acc.items()}
 
-print("\n| alpha_q | boundary | mean f_t unscaled / auto | diff | mean E diff | mean strain at peak diff | wet - dry unscaled / auto [points] |")
+print(f"\n| alpha_q | boundary | mean f_t unscaled / {cand} | diff | mean E diff | mean strain at peak diff | wet - dry unscaled / {cand} [points] |")
 print("|" + " --- |" * 7)
 for (sat, boundary), m in means.items():
     d_ft = m["ft_a"] / m["ft_u"] - 1
@@ -100,11 +105,11 @@ for (sat, boundary), m in means.items():
     print(f"| {sat} | {boundary} | {m['ft_u']:.4f} / {m['ft_a']:.4f} | {100 * d_ft:+.2f} % (dt/2: {100 * floor_ft:.2f} %){mark(abs(d_ft) <= max(F_T, floor_ft))} | "
           f"{100 * d_e:+.2f} %{mark(abs(d_e) <= MODULUS)} | {100 * d_p:+.2f} %{mark(abs(d_p) <= max(PEAK_STRAIN, floor_p))} | {wet} |")
 
-threaded = [k for k in runs if k[3] == "auto_t2"]
+threaded = [k for k in runs if k[3] == cand + "_t2"]
 for sat, boundary, n, _ in threaded:
-    a = str(out / f"sat{sat}_{boundary}_seed{n}_auto.h5")
-    b = str(out / f"sat{sat}_{boundary}_seed{n}_auto_t2.h5")
-    same = curves_identical(a, b) and runs[(sat, boundary, n, "auto")]["tensile_strength_mpa"] == runs[(sat, boundary, n, "auto_t2")]["tensile_strength_mpa"]
+    a = str(out / f"sat{sat}_{boundary}_seed{n}_{cand}.h5")
+    b = str(out / f"sat{sat}_{boundary}_seed{n}_{cand}_t2.h5")
+    same = curves_identical(a, b) and runs[(sat, boundary, n, cand)]["tensile_strength_mpa"] == runs[(sat, boundary, n, cand + "_t2")]["tensile_strength_mpa"]
     print(f"\n1 and 2 threads, alpha_q {sat} {boundary} seed {n}: {'bit-identical' if same else 'DIFFER **FAIL**'}")
     if not same:
         failed.append("threads")

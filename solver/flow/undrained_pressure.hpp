@@ -1,0 +1,83 @@
+// Undrained pore pressure between two flow solves: the multi-rate coupling (issue 20,
+// lever 2; docs/MODEL.md "Multi-rate coupling").
+//
+// The flow between cells (B3-B7, B18-B23) is solved every flow_solve_steps DEM steps. In
+// between, a cell that holds water and no air still acts on its particles at every step as
+// the stiff spring it is: its pressure follows its own volume V, undrained, on the water's
+// equation of state linearised about the last flow solve s, with its cavitation kink
+// (model-notes 3):
+//
+//   P(V) = p_cav + max(0, (V* - V) / (V_s C))        (cavitation on)
+//   P(V) = P_s - (V - V_s) / (V_s C)                  (cavitation off)
+//   V - V_s = sum_k grad_k . (x_k - x_k,s)            (B19 to first order)
+//
+// V_s the cell volume at the solve [m3], C = 1 / K the liquid's compliance [1/Pa]
+// (pore_mass_balance.hpp; at p_cav for a cavity), grad_k = dV/dx_k of each pore of the cell
+// (pore_geometry.hpp) [m3/m], x_k the particle positions [m]. V* is the volume at which the
+// water is at p_cav: V_s (1 + (P_s - p_cav) C) for a cell of liquid, its liquid volume
+// V_s - V_vapour for a cavity. So a liquid cell stretched below p_cav opens a cavity and a
+// cavity squeezed past its vapour volume closes, within the step, without a flow solve. The
+// pressure change dP = P - P_s acts through the same virtual work as the pressure itself
+// (B26, fluid_forces.hpp): F_k += t dP grad_k, t the thickness [m]. Nothing else changes
+// between solves: masses, liquid fractions and the shear forces stay those of the solve, so
+// the mass of each phase is conserved exactly as before, and the next solve recomputes
+// every pressure, and the vapour, from the masses and volumes through the full equation of
+// state.
+//
+// Cells with air are compliant and keep their solved pressure, as every cell does with
+// flow_solve_steps = 1. A followed cell whose volume changes by more than
+// kLinearVolumeChange x V_s leaves the linearisation's range: follow_undrained() then asks
+// for a flow solve at once instead of waiting for the next one.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "flow/fluid_forces.hpp"
+#include "flow/pore_geometry.hpp"
+#include "flow/pore_mass_balance.hpp"
+
+namespace porodem {
+
+inline constexpr double kLinearVolumeChange = 1e-3;  // [-]
+
+// The cells followed since the last flow solve (water and no air, not held).
+struct UndrainedTracking {
+  std::vector<std::int32_t> cells;         // followed cells
+  std::vector<double> kink_volume;         // per followed cell: V* [m3]
+  std::vector<double> compliance;          // per followed cell: C [1/Pa]
+  // Per followed cell i, its particles' gradients summed over its pores (dV/dx, dV/dy of the
+  // cell) [m3/m]: entries entry_start[i] .. entry_start[i + 1].
+  std::vector<std::int32_t> entry_start, entry_particle;
+  std::vector<double> entry_gx, entry_gy;
+  std::vector<double> x_solve, y_solve;    // particle positions at the solve [m]
+  std::vector<double> dx, dy;              // per particle, since the solve [m] (scratch)
+  std::vector<double> pressure_change;     // per followed cell, dP [Pa]
+  std::vector<double> fx, fy;              // per particle, the forces of dP [N]
+  bool active() const { return !cells.empty(); }
+};
+
+// Whether cell c follows its volume between solves: water and no air, not held.
+bool follows_undrained(const FluidCells& cells, std::size_t c);
+
+// At a flow solve: selects the followed cells, gathers their gradients (`g`, as the solve
+// left it) and keeps the particle positions. `vapour_volume`: per cell [m3].
+void start_undrained_tracking(const PoreGeometry& g, const FluidCells& cells,
+                              std::span<const std::int32_t> pore_cell,
+                              std::span<const double> vapour_volume, const Cavitation& cavitation,
+                              const ParticleCoordinates& p, UndrainedTracking& t);
+
+// One DEM step after the solve: dP of every followed cell and its forces into t.fx, t.fy.
+// Returns false when a cell left the linear range (a flow solve is needed now); true when
+// t.fx, t.fy hold this step's forces. `cavitation.enabled` selects the law.
+bool follow_undrained(const FluidCells& cells, const Cavitation& cavitation,
+                      const ParticleCoordinates& p, double thickness, UndrainedTracking& t);
+
+// Largest spring constant the gas-free liquid cells put on one particle [N/m], Gershgorin's
+// bound on their undrained stiffness: the stiffness the DEM step must also resolve.
+double undrained_particle_stiffness(const PoreGeometry& g, const FluidCells& cells,
+                                    std::span<const std::int32_t> pore_cell, std::size_t particles,
+                                    double thickness);
+
+}  // namespace porodem
