@@ -107,7 +107,8 @@ struct PoreFluid::State {
   // The totals change only where the cells do (an advance, a hold): kept from there, since
   // the DEM loop reads them at every new peak.
   FluidTotals totals;
-  FluidTotals compute_totals() const;
+  double totals_volume = 0;  // the cells' volume in `totals` [m3]
+  FluidTotals compute_totals();
 
   State(const FluidParameters& p, double w, double h, double t)
       : params(p), eos(PhaseModel{p.temperature, p.liquid_eos, p.cavitation, p.cavitation_pressure}), mu{p.liquid_viscosity, p.gas_viscosity},
@@ -710,10 +711,17 @@ void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, 
     }
 }
 
-FluidTotals PoreFluid::totals() const { return state_->totals; }
+FluidTotals PoreFluid::totals() const {
+  const auto& s = *state_;
+  FluidTotals t = s.totals;
+  // Between flow solves the followed cells' pressures have moved on (undrained_pressure.hpp).
+  if (s.multi_rate() && s.undrained.active() && s.totals_volume > 0)
+    t.mean_pressure += s.undrained.volume_weighted_pressure_change / s.totals_volume;
+  return t;
+}
 
-FluidTotals PoreFluid::State::compute_totals() const {
-  const auto& s = *this;
+FluidTotals PoreFluid::State::compute_totals() {
+  auto& s = *this;
   FluidTotals t;
   double vsum = 0, water_carry = 0, air_carry = 0, vapour_volume = 0;
   for (std::size_t c = 0; c < s.cells.size(); ++c) {
@@ -732,6 +740,7 @@ FluidTotals PoreFluid::State::compute_totals() const {
   t.water_mass += water_carry;
   t.gas_mass += air_carry;
   t.liquid_mass = t.water_mass - t.vapour_mass;
+  s.totals_volume = vsum;
   if (vsum > 0) {
     t.mean_pressure /= vsum;
     t.mean_liquid_fraction /= vsum;

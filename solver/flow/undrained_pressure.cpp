@@ -15,21 +15,19 @@ void start_undrained_tracking(const PoreGeometry& g, const FluidCells& cells,
                               std::span<const double> vapour_volume, const Cavitation& cavitation,
                               const ParticleCoordinates& p, UndrainedTracking& t) {
   t.cells.clear();
-  t.kink_volume.clear();
+  t.vapour_volume.clear();
   t.compliance.clear();
   const std::size_t n = cells.size();
   std::vector<std::int32_t> index(n, -1);  // cell -> followed index
   for (std::size_t c = 0; c < n; ++c) {
     if (!follows_undrained(cells, c)) continue;
-    const double v = cells.volume[c];
     const bool cavity = cells.vapour_mass[c] > 0;
     const double compliance = cavity ? cavitation.liquid_compliance : cells.compliance[c];
     if (!(compliance > 0)) continue;
     index[c] = static_cast<std::int32_t>(t.cells.size());
     t.cells.push_back(static_cast<std::int32_t>(c));
     t.compliance.push_back(compliance);
-    t.kink_volume.push_back(cavity ? v - vapour_volume[c]
-                                   : v * (1 + (cells.pressure[c] - cavitation.pressure) * compliance));
+    t.vapour_volume.push_back(cavity ? vapour_volume[c] : 0.0);
   }
   // The followed cells' pores, grouped by cell (in pore order within a cell).
   const std::size_t nf = t.cells.size();
@@ -70,6 +68,7 @@ void start_undrained_tracking(const PoreGeometry& g, const FluidCells& cells,
   t.dx.assign(p.x.size(), 0.0);
   t.dy.assign(p.x.size(), 0.0);
   t.pressure_change.assign(nf, 0.0);
+  t.volume_weighted_pressure_change = 0;
   t.fx.assign(p.x.size(), 0.0);
   t.fy.assign(p.x.size(), 0.0);
 }
@@ -82,6 +81,7 @@ bool follow_undrained(const FluidCells& cells, const Cavitation& cavitation,
     t.dy[j] = p.y[j] - t.y_solve[j];
   }
   const std::size_t nf = t.cells.size();
+  double weighted = 0;
   for (std::size_t i = 0; i < nf; ++i) {
     double dv = 0;
     for (auto e = t.entry_start[i]; e < t.entry_start[i + 1]; ++e) {
@@ -92,11 +92,18 @@ bool follow_undrained(const FluidCells& cells, const Cavitation& cavitation,
     const double vs = cells.volume[c];
     if (std::fabs(dv) > kLinearVolumeChange * vs) return false;
     const double stiffness = 1.0 / (vs * t.compliance[i]);  // [Pa/m3]
-    const double pressure = cavitation.enabled
-                                ? cavitation.pressure + std::max(0.0, (t.kink_volume[i] - vs - dv) * stiffness)
-                                : cells.pressure[c] - dv * stiffness;
-    t.pressure_change[i] = pressure - cells.pressure[c];
+    double dp = 0;
+    if (t.vapour_volume[i] > 0) {
+      // A cavity: at p_cav until the compression has taken its vapour volume.
+      dp = std::max(0.0, (-t.vapour_volume[i] - dv) * stiffness);
+    } else {
+      dp = -dv * stiffness;
+      if (cavitation.enabled) dp = std::max(dp, cavitation.pressure - cells.pressure[c]);
+    }
+    t.pressure_change[i] = dp;
+    weighted += vs * dp;
   }
+  t.volume_weighted_pressure_change = weighted;
   std::fill(t.fx.begin(), t.fx.end(), 0.0);
   std::fill(t.fy.begin(), t.fy.end(), 0.0);
   for (std::size_t i = 0; i < nf; ++i) {

@@ -15,7 +15,8 @@
 // (pore_mass_balance.hpp; at p_cav for a cavity), grad_k = dV/dx_k of each pore of the cell
 // (pore_geometry.hpp) [m3/m], x_k the particle positions [m]. V* is the volume at which the
 // water is at p_cav: V_s (1 + (P_s - p_cav) C) for a cell of liquid, its liquid volume
-// V_s - V_vapour for a cavity. So a liquid cell stretched below p_cav opens a cavity and a
+// V_s - V_vapour for a cavity (computed as the pressure change from P_s, so that no change
+// of volume is exactly no change of pressure). So a liquid cell stretched below p_cav opens a cavity and a
 // cavity squeezed past its vapour volume closes, within the step, without a flow solve. The
 // pressure change dP = P - P_s acts through the same virtual work as the pressure itself
 // (B26, fluid_forces.hpp): F_k += t dP grad_k, t the thickness [m]. Nothing else changes
@@ -45,7 +46,7 @@ inline constexpr double kLinearVolumeChange = 1e-3;  // [-]
 // The cells followed since the last flow solve (water and no air, not held).
 struct UndrainedTracking {
   std::vector<std::int32_t> cells;         // followed cells
-  std::vector<double> kink_volume;         // per followed cell: V* [m3]
+  std::vector<double> vapour_volume;       // per followed cell: its cavity at the solve [m3]
   std::vector<double> compliance;          // per followed cell: C [1/Pa]
   // Per followed cell i, its particles' gradients summed over its pores (dV/dx, dV/dy of the
   // cell) [m3/m]: entries entry_start[i] .. entry_start[i + 1].
@@ -54,6 +55,7 @@ struct UndrainedTracking {
   std::vector<double> x_solve, y_solve;    // particle positions at the solve [m]
   std::vector<double> dx, dy;              // per particle, since the solve [m] (scratch)
   std::vector<double> pressure_change;     // per followed cell, dP [Pa]
+  double volume_weighted_pressure_change = 0;  // sum of V_s dP [Pa m3] (the mean pressure's)
   std::vector<double> fx, fy;              // per particle, the forces of dP [N]
   bool active() const { return !cells.empty(); }
 };

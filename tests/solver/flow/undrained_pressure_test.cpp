@@ -1,0 +1,148 @@
+// The undrained pressure between flow solves (flow/undrained_pressure.hpp): the linearised
+// law, its cavitation kink both ways, the linear bound, which cells follow, the forces'
+// virtual work and the Gershgorin bound, on one pore whose gradients are set by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flow/undrained_pressure.hpp"
+
+namespace porodem {
+namespace {
+
+constexpr double kVolume = 1e-8;       // [m3]
+constexpr double kCompliance = 5e-10;  // 1 / (2 GPa) [1/Pa]
+constexpr double kP0 = 1e5, kPcav = 2339.0, kThickness = 1.4e-3;
+
+// One pore of three particles (0, 1, 2) with dV/dx = (gx, gy) per particle, one cell.
+struct OnePore {
+  PoreGeometry g;
+  FluidCells cells;
+  std::vector<std::int32_t> pore_cell{0};
+  std::vector<double> x{0, 1e-3, 0}, y{0, 0, 1e-3}, r{5e-4, 5e-4, 5e-4};
+  Cavitation cav;
+  const double gx[3] = {-2e-4, 3e-4, -1e-4}, gy[3] = {-1e-4, -1e-4, 2e-4};
+
+  OnePore() {
+    g.volume_particle = {0, 1, 2, -1, -1, -1};
+    g.volume_gradient.assign(12, 0.0);
+    for (int k = 0; k < 3; ++k) {
+      g.volume_gradient[2 * k] = gx[k];
+      g.volume_gradient[2 * k + 1] = gy[k];
+    }
+    cells.resize(1);
+    cells.volume[0] = kVolume;
+    cells.water_mass[0] = 998 * kVolume;
+    cells.liquid_fraction[0] = 1.0;
+    cells.pressure[0] = kP0;
+    cells.compliance[0] = kCompliance;
+    cav.enabled = true;
+    cav.pressure = kPcav;
+    cav.liquid_compliance = kCompliance;
+  }
+  ParticleCoordinates coordinates() const { return {x, y, r}; }
+  void start(UndrainedTracking& t, double vapour_volume = 0) {
+    const std::vector<double> vapour{vapour_volume};
+    start_undrained_tracking(g, cells, pore_cell, vapour, cav, coordinates(), t);
+  }
+};
+
+TEST(UndrainedPressure, LiquidCellFollowsItsVolumeAndPushesByVirtualWork) {
+  OnePore c;
+  UndrainedTracking t;
+  c.start(t);
+  ASSERT_EQ(t.cells.size(), 1u);
+  c.x[1] += 1e-12;  // dV = 3e-4 x 1e-12 = 3e-16 m3 (x: 1e-3 + 1e-12 is exact to ~1e-7)
+  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  const double dp = -3e-16 / (kVolume * kCompliance);  // -60 Pa
+  EXPECT_NEAR(t.pressure_change[0], dp, 1e-6 * std::fabs(dp));
+  EXPECT_NEAR(t.volume_weighted_pressure_change, kVolume * dp, 1e-6 * std::fabs(kVolume * dp));
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(t.fx[k], kThickness * dp * c.gx[k], 1e-6 * std::fabs(kThickness * dp * c.gx[k]));
+    EXPECT_NEAR(t.fy[k], kThickness * dp * c.gy[k], 1e-6 * std::fabs(kThickness * dp * c.gy[k]));
+  }
+  // Back where it was: no change (the law is about the solve's state, not incremental).
+  c.x[1] -= 1e-12;
+  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  EXPECT_EQ(t.pressure_change[0], 0.0);
+  // A rigid motion changes no volume when the gradients sum to zero (they do here), up to
+  // the positions' rounding (~1e-19 m, x 3e-4 m3/m x 2e17 Pa/m3).
+  for (auto& v : c.x) v += 1e-9;
+  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  EXPECT_NEAR(t.pressure_change[0], 0.0, 1e-4);
+}
+
+TEST(UndrainedPressure, StretchedPastTheCavitationPressureItStaysThere) {
+  OnePore c;
+  UndrainedTracking t;
+  c.start(t);
+  // -1e5 Pa would need dV = 5e-13 m3; twice that (still 1e-4 V) opens a cavity at p_cav.
+  c.x[1] += 2 * 5e-13 / 3e-4;
+  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  EXPECT_NEAR(kP0 + t.pressure_change[0], kPcav, 1e-6 * kP0);
+  // Without cavitation the water is stretched linearly (the paper's model).
+  c.cav.enabled = false;
+  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  EXPECT_NEAR(t.pressure_change[0], -2e5, 1e-6 * 2e5);
+}
+
+TEST(UndrainedPressure, CavitySqueezedPastItsVapourClosesWithinTheStep) {
+  OnePore c;
+  c.cells.pressure[0] = kPcav;
+  c.cells.vapour_mass[0] = 1e-15;
+  c.cells.liquid_fraction[0] = 0.9;
+  UndrainedTracking t;
+  const double vapour = 1e-12;  // [m3]
+  c.start(t, vapour);
+  ASSERT_EQ(t.cells.size(), 1u);
+  // Half the vapour volume squeezed out: still a cavity at p_cav.
+  c.x[1] -= 0.5 * vapour / 3e-4;
+  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  EXPECT_EQ(t.pressure_change[0], 0.0);
+  // Twice the vapour volume: the cavity has closed and the water is compressed by the rest.
+  c.x[1] -= 1.5 * vapour / 3e-4;
+  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  EXPECT_NEAR(t.pressure_change[0], vapour / (kVolume * kCompliance), 1e-6 * vapour / (kVolume * kCompliance));
+}
+
+TEST(UndrainedPressure, VolumeChangeBeyondTheLinearBoundAsksForASolve) {
+  OnePore c;
+  UndrainedTracking t;
+  c.start(t);
+  c.x[1] += 0.9 * kLinearVolumeChange * kVolume / 3e-4;
+  EXPECT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  c.x[1] += 0.2 * kLinearVolumeChange * kVolume / 3e-4;
+  EXPECT_FALSE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+}
+
+TEST(UndrainedPressure, CellsWithAirOrHeldKeepTheirSolvedPressure) {
+  OnePore c;
+  EXPECT_TRUE(follows_undrained(c.cells, 0));
+  c.cells.air_mass[0] = 1e-20;
+  EXPECT_FALSE(follows_undrained(c.cells, 0));
+  c.cells.air_mass[0] = 0;
+  c.cells.held[0] = 1;
+  EXPECT_FALSE(follows_undrained(c.cells, 0));
+  UndrainedTracking t;
+  c.start(t);
+  EXPECT_FALSE(t.active());
+  c.cells.held[0] = 0;
+  c.cells.liquid_fraction[0] = 0.99;  // liquid with gas, no vapour: compliant
+  EXPECT_FALSE(follows_undrained(c.cells, 0));
+}
+
+TEST(UndrainedPressure, StiffnessBoundIsGershgorinsRowSum) {
+  OnePore c;
+  double sum = 0;
+  for (int k = 0; k < 3; ++k) sum += std::fabs(c.gx[k]) + std::fabs(c.gy[k]);
+  // Particle 1 has the largest |g|_1 (4e-4).
+  const double expected = kThickness / (kVolume * kCompliance) * 4e-4 * sum;
+  EXPECT_NEAR(undrained_particle_stiffness(c.g, c.cells, c.pore_cell, 3, kThickness), expected, 1e-9 * expected);
+  // It bounds the true largest eigenvalue of (t / (V C)) g g^T, t |g|^2 / (V C).
+  double g2 = 0;
+  for (int k = 0; k < 3; ++k) g2 += c.gx[k] * c.gx[k] + c.gy[k] * c.gy[k];
+  EXPECT_GE(expected, kThickness * g2 / (kVolume * kCompliance));
+}
+
+}  // namespace
+}  // namespace porodem

@@ -1,0 +1,152 @@
+// The multi-rate coupling in a run (flow_solve_steps > 1, flow/undrained_pressure.hpp): the
+// same answer as a flow solve at every step, water conserved, stable where the undrained
+// cells are stiffest (cell merging off), one and two threads bit-identical, and the field's
+// rule against the explicit scheme.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "parameters.hpp"
+#include "simulation.hpp"
+#include "solver/test_support.hpp"
+
+namespace porodem {
+namespace {
+
+Parameters small_saturated() {
+  const auto& ref = test::reference()["tension"];
+  Parameters p;
+  p.width_mm = p.height_mm = ref["width_mm"].get<double>();
+  p.strain_rate_per_s = ref["strain_rate_per_s"].get<double>();
+  p.seed = 2;
+  p.saturation = 1.0;
+  return p;
+}
+
+// The reference's curve at `strain`, linear between its points (the two runs' peak points,
+// which sit between the recording strains, are not at the same strains).
+template <class F>
+double at_strain(const std::vector<CurvePoint>& curve, double strain, F value) {
+  for (std::size_t k = 1; k < curve.size(); ++k)
+    if (curve[k].strain >= strain) {
+      const auto& a = curve[k - 1];
+      const auto& b = curve[k];
+      const double w = b.strain > a.strain ? (strain - a.strain) / (b.strain - a.strain) : 1.0;
+      return value(a) + w * (value(b) - value(a));
+    }
+  return value(curve.back());
+}
+
+test::MemorySink run(const Parameters& p) {
+  test::MemorySink sink;
+  run_tension_test(p, nullptr, sink, RunControl{});
+  return sink;
+}
+
+TEST(MultiRateCoupling, GivesTheAnswerOfAFlowSolveAtEveryStep) {
+  Parameters p = small_saturated();
+  const test::MemorySink every = run(p);
+  p.flow_solve_steps = 10;
+  const test::MemorySink multi = run(p);
+  const Summary& a = every.summary;
+  const Summary& b = multi.summary;
+  // Issue 20's guard tolerances: f_t within 1 %, E within 2 %.
+  EXPECT_NEAR(b.tensile_strength / a.tensile_strength, 1.0, 0.01);
+  EXPECT_NEAR(b.elastic_modulus / a.elastic_modulus, 1.0, 0.02);
+  EXPECT_LT(std::fabs(b.water_mass_drift_rel), 1e-12);
+  EXPECT_GT(b.vapour_mass_max_rel, 0.0);  // it cavitates, as the reference does
+  // Fewer solves, and the steps between them followed undrained.
+  EXPECT_LT(b.extra["fluid_steps"].get<std::int64_t>(), a.extra["fluid_steps"].get<std::int64_t>() / 2);
+  EXPECT_GT(b.extra["fluid_undrained_steps"].get<std::int64_t>(), b.steps / 2);
+  EXPECT_EQ(a.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
+  // The mean pressure up to the peak within 2 % of its range, point for point.
+  double lo = 1e300, hi = -1e300;
+  for (const auto& c : every.curve) {
+    lo = std::min(lo, c.mean_pressure);
+    hi = std::max(hi, c.mean_pressure);
+  }
+  const auto pressure = [](const CurvePoint& c) { return c.mean_pressure; };
+  for (const auto& c : multi.curve)
+    if (c.strain <= a.strain_at_peak)
+      EXPECT_NEAR(c.mean_pressure, at_strain(every.curve, c.strain, pressure), 0.02 * (hi - lo))
+          << "strain " << c.strain;
+}
+
+TEST(MultiRateCoupling, StableWhereTheUndrainedCellsAreStiffest) {
+  // Without cell merging the smallest pores are separate undrained springs, the stiffest the
+  // network has; their forces act at every step, so the DEM step must still resolve them.
+  Parameters p = small_saturated();
+  p.min_cell_volume_fraction = 0;
+  p.max_strain_percent = 0.01;  // the elastic range
+  p.stop_stress_fraction = 0;
+  const test::MemorySink every = run(p);
+  p.flow_solve_steps = 20;
+  const test::MemorySink multi = run(p);
+  const double ratio = multi.summary.extra["fluid_undrained_stiffness_ratio"].get<double>();
+  EXPECT_GT(ratio, 1.0);  // stiffer than the stiffest bond: the case worth testing
+  // An instability grows without bound; here the stress and the kinetic energy stay those
+  // of the reference (the early wave, undrained pore by pore for 20 steps, within 5 % of the
+  // largest stress).
+  double largest = 0;
+  for (const auto& a : every.curve) largest = std::max(largest, std::fabs(a.stress));
+  const auto stress = [](const CurvePoint& c) { return c.stress; };
+  const auto kinetic = [](const CurvePoint& c) { return c.kinetic_energy; };
+  for (const auto& b : multi.curve) {
+    ASSERT_TRUE(std::isfinite(b.stress) && std::isfinite(b.kinetic_energy)) << "strain " << b.strain;
+    EXPECT_NEAR(b.stress, at_strain(every.curve, b.strain, stress), 0.05 * largest) << "strain " << b.strain;
+    EXPECT_LT(b.kinetic_energy, 2 * at_strain(every.curve, b.strain, kinetic) + 1e-12) << "strain " << b.strain;
+  }
+  EXPECT_GT(multi.curve.size(), 20u);
+}
+
+TEST(MultiRateCoupling, OneAndTwoThreadsAreBitIdentical) {
+  Parameters p = small_saturated();
+  p.flow_solve_steps = 10;
+  const test::MemorySink a = run(p);
+  p.threads = 2;
+  const test::MemorySink b = run(p);
+  ASSERT_EQ(a.curve.size(), b.curve.size());
+  for (std::size_t k = 0; k < a.curve.size(); ++k) {
+    ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
+    ASSERT_EQ(std::memcmp(&a.curve[k].mean_pressure, &b.curve[k].mean_pressure, sizeof(double)), 0) << k;
+  }
+  EXPECT_EQ(a.summary.tensile_strength, b.summary.tensile_strength);
+  EXPECT_EQ(a.summary.steps, b.summary.steps);
+}
+
+TEST(MultiRateCoupling, PartlySaturatedRunsAreUntouched) {
+  // Every cell holds air, so none follows undrained and the advances stay where they were.
+  Parameters p = small_saturated();
+  p.saturation = 0.5;
+  p.max_strain_percent = 0.01;
+  const test::MemorySink a = run(p);
+  p.flow_solve_steps = 20;
+  const test::MemorySink b = run(p);
+  ASSERT_EQ(a.curve.size(), b.curve.size());
+  for (std::size_t k = 0; k < a.curve.size(); ++k)
+    ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
+  EXPECT_EQ(b.summary.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
+}
+
+TEST(MultiRateCoupling, NeedsTheImplicitScheme) {
+  try {
+    parameters_from_json({{"flow_solve_steps", 10}, {"fluid_scheme", "explicit"}});
+    FAIL() << "accepted flow_solve_steps 10 with the explicit scheme";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.field(), "flow_solve_steps");
+    EXPECT_NE(std::string(e.what()).find("implicit"), std::string::npos) << e.what();
+  }
+  for (const nlohmann::json bad : {nlohmann::json(0), nlohmann::json(1001), nlohmann::json(2.5)}) {
+    try {
+      parameters_from_json({{"flow_solve_steps", bad}});
+      FAIL() << "accepted " << bad.dump();
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.field(), "flow_solve_steps");
+    }
+  }
+  EXPECT_EQ(to_model(parameters_from_json({{"flow_solve_steps", 10}})).fluid.flow_solve_steps, 10);
+}
+
+}  // namespace
+}  // namespace porodem
