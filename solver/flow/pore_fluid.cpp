@@ -499,10 +499,21 @@ struct PoreFluid::State {
     throw std::runtime_error(m.str());
   }
 
+  // Each cell's gradients, gathered again after every exact evaluation (which a remesh has).
+  CellGradients cell_gradients;
+  const CellGradients& current_cell_gradients() {
+    if (cell_gradients.evaluation != stats.geometry_evaluations || cell_gradients.start.size() != cells.size() + 1) {
+      gather_cell_gradients(geom, pore_cell, cells.size(), cell_gradients);
+      cell_gradients.evaluation = stats.geometry_evaluations;
+    }
+    return cell_gradients;
+  }
+
   void start_tracking(const ParticleCoordinates& pc) {
     std::vector<double> vapour(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c) vapour[c] = vapour_volume(c);
-    start_undrained_tracking(geom, cells, pore_cell, vapour, eos.cavitation, pc, undrained);
+    current_cell_gradients();
+    start_undrained_tracking(cells, vapour, eos.cavitation, stiff_cell_compliance(), pc, undrained);
     tracked.assign(cells.size(), 0);
     for (auto c : undrained.cells) tracked[c] = 1;
   }
@@ -511,16 +522,22 @@ struct PoreFluid::State {
     if (!multi_rate() || !undrained.active()) return false;
     const auto t0 = Clock::now();
     // The volumes follow the particles to first order, as between exact evaluations.
-    const bool linear = follow_undrained(cells, eos.cavitation, coordinates(pv), thickness, undrained);
+    const bool linear = follow_undrained(cells, cell_gradients, eos.cavitation, coordinates(pv), thickness, undrained);
     stats.time_fluid += seconds_since(t0);
     if (linear) ++stats.undrained_steps;
     else ++stats.early_solves;
     return !linear;
   }
 
+  // Cells at least 1 / kStiffCellRatio as stiff as the liquid at P0 follow undrained.
+  static constexpr double kStiffCellRatio = 100;
+  double stiff_cell_compliance() const {
+    return kStiffCellRatio / eos.liquid.bulk_modulus(eos.liquid.density(params.initial_pressure));
+  }
+
   void note_undrained_stiffness() {
     stats.max_undrained_stiffness = std::max(
-        stats.max_undrained_stiffness, undrained_particle_stiffness(geom, cells, pore_cell, particles, thickness));
+        stats.max_undrained_stiffness, undrained_particle_stiffness(cells, current_cell_gradients(), stiff_cell_compliance(), particles, thickness));
   }
 
   void set_volumes(double w) {
@@ -704,10 +721,10 @@ void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, 
     fy[i] += s.force_y[i];
     torque[i] += s.force_t[i];
   }
-  if (s.multi_rate() && s.undrained.fx.size() == n)
+  if (s.multi_rate() && s.undrained.force.size() == 2 * n)
     for (std::size_t i = 0; i < n; ++i) {
-      fx[i] += s.undrained.fx[i];
-      fy[i] += s.undrained.fy[i];
+      fx[i] += s.undrained.force[2 * i];
+      fy[i] += s.undrained.force[2 * i + 1];
     }
 }
 

@@ -5,97 +5,105 @@
 
 namespace porodem {
 
-bool follows_undrained(const FluidCells& cells, std::size_t c) {
-  return !cells.held[c] && cells.air_mass[c] + cells.air_mass_carry[c] == 0 && cells.volume[c] > 0 &&
-         cells.compliance[c] > 0 && (cells.vapour_mass[c] > 0 || cells.liquid_fraction[c] == 1.0);
-}
-
-void start_undrained_tracking(const PoreGeometry& g, const FluidCells& cells,
-                              std::span<const std::int32_t> pore_cell,
-                              std::span<const double> vapour_volume, const Cavitation& cavitation,
-                              const ParticleCoordinates& p, UndrainedTracking& t) {
-  t.cells.clear();
-  t.vapour_volume.clear();
-  t.compliance.clear();
-  const std::size_t n = cells.size();
-  std::vector<std::int32_t> index(n, -1);  // cell -> followed index
-  for (std::size_t c = 0; c < n; ++c) {
-    if (!follows_undrained(cells, c)) continue;
-    const bool cavity = cells.vapour_mass[c] > 0;
-    const double compliance = cavity ? cavitation.liquid_compliance : cells.compliance[c];
-    if (!(compliance > 0)) continue;
-    index[c] = static_cast<std::int32_t>(t.cells.size());
-    t.cells.push_back(static_cast<std::int32_t>(c));
-    t.compliance.push_back(compliance);
-    t.vapour_volume.push_back(cavity ? vapour_volume[c] : 0.0);
-  }
-  // The followed cells' pores, grouped by cell (in pore order within a cell).
-  const std::size_t nf = t.cells.size();
-  std::vector<std::int32_t> pore_start(nf + 1, 0);
-  for (auto c : pore_cell)
-    if (index[c] >= 0) ++pore_start[index[c] + 1];
-  for (std::size_t i = 0; i < nf; ++i) pore_start[i + 1] += pore_start[i];
-  std::vector<std::int32_t> pores(pore_start[nf]), fill(pore_start.begin(), pore_start.end() - 1);
-  for (std::size_t q = 0; q < pore_cell.size(); ++q)
-    if (index[pore_cell[q]] >= 0) pores[fill[index[pore_cell[q]]]++] = static_cast<std::int32_t>(q);
-  // Each cell's gradient per particle: its pores' entries summed where they share a particle.
-  t.entry_start.assign(1, 0);
-  t.entry_particle.clear();
-  t.entry_gx.clear();
-  t.entry_gy.clear();
-  for (std::size_t i = 0; i < nf; ++i) {
-    const std::size_t first = t.entry_particle.size();
-    for (auto k = pore_start[i]; k < pore_start[i + 1]; ++k) {
+void gather_cell_gradients(const PoreGeometry& g, std::span<const std::int32_t> pore_cell,
+                           std::size_t cells, CellGradients& out) {
+  // The pores grouped by cell (in pore order within a cell).
+  std::vector<std::int32_t> pore_start(cells + 1, 0);
+  for (auto c : pore_cell) ++pore_start[c + 1];
+  for (std::size_t c = 0; c < cells; ++c) pore_start[c + 1] += pore_start[c];
+  std::vector<std::int32_t> pores(pore_start[cells]), fill(pore_start.begin(), pore_start.end() - 1);
+  for (std::size_t q = 0; q < pore_cell.size(); ++q) pores[fill[pore_cell[q]]++] = static_cast<std::int32_t>(q);
+  out.start.assign(1, 0);
+  out.particle.clear();
+  out.gradient.clear();
+  for (std::size_t c = 0; c < cells; ++c) {
+    const std::size_t first = out.particle.size();
+    for (auto k = pore_start[c]; k < pore_start[c + 1]; ++k) {
       const auto q = pores[k];
       for (int e = 0; e < 6; ++e) {
         const std::int32_t j = g.volume_particle[6 * q + e];
         if (j < 0) continue;
         std::size_t slot = first;
-        while (slot < t.entry_particle.size() && t.entry_particle[slot] != j) ++slot;
-        if (slot == t.entry_particle.size()) {
-          t.entry_particle.push_back(j);
-          t.entry_gx.push_back(0.0);
-          t.entry_gy.push_back(0.0);
+        while (slot < out.particle.size() && out.particle[slot] != j) ++slot;
+        if (slot == out.particle.size()) {
+          out.particle.push_back(j);
+          out.gradient.push_back(0.0);
+          out.gradient.push_back(0.0);
         }
-        t.entry_gx[slot] += g.volume_gradient[12 * q + 2 * e];
-        t.entry_gy[slot] += g.volume_gradient[12 * q + 2 * e + 1];
+        out.gradient[2 * slot] += g.volume_gradient[12 * q + 2 * e];
+        out.gradient[2 * slot + 1] += g.volume_gradient[12 * q + 2 * e + 1];
       }
     }
-    t.entry_start.push_back(static_cast<std::int32_t>(t.entry_particle.size()));
+    out.start.push_back(static_cast<std::int32_t>(out.particle.size()));
   }
-  t.x_solve.assign(p.x.begin(), p.x.end());
-  t.y_solve.assign(p.y.begin(), p.y.end());
-  t.dx.assign(p.x.size(), 0.0);
-  t.dy.assign(p.x.size(), 0.0);
-  t.pressure_change.assign(nf, 0.0);
-  t.volume_weighted_pressure_change = 0;
-  t.fx.assign(p.x.size(), 0.0);
-  t.fy.assign(p.x.size(), 0.0);
 }
 
-bool follow_undrained(const FluidCells& cells, const Cavitation& cavitation,
-                      const ParticleCoordinates& p, double thickness, UndrainedTracking& t) {
-  const std::size_t np = t.x_solve.size();
-  for (std::size_t j = 0; j < np; ++j) {
-    t.dx[j] = p.x[j] - t.x_solve[j];
-    t.dy[j] = p.y[j] - t.y_solve[j];
+bool follows_undrained(const FluidCells& cells, std::size_t c, double max_compliance) {
+  if (cells.held[c] || !(cells.volume[c] > 0) || !(cells.compliance[c] > 0)) return false;
+  return cells.vapour_mass[c] > 0 || cells.compliance[c] <= max_compliance;
+}
+
+void start_undrained_tracking(const FluidCells& cells, std::span<const double> vapour_volume,
+                              const Cavitation& cavitation, double max_compliance,
+                              const ParticleCoordinates& p, UndrainedTracking& t) {
+  t.cells.clear();
+  t.vapour_volume.clear();
+  t.compliance.clear();
+  t.holds_air.clear();
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    if (!follows_undrained(cells, c, max_compliance)) continue;
+    const bool cavity = cells.vapour_mass[c] > 0;
+    const double compliance = cavity ? cavitation.liquid_compliance : cells.compliance[c];
+    if (!(compliance > 0)) continue;
+    t.cells.push_back(static_cast<std::int32_t>(c));
+    t.compliance.push_back(compliance);
+    t.vapour_volume.push_back(cavity ? vapour_volume[c] : 0.0);
+    t.holds_air.push_back(cells.air_mass[c] + cells.air_mass_carry[c] > 0 ? 1 : 0);
   }
+  const std::size_t n = p.x.size();
+  t.position_solve.resize(2 * n);
+  for (std::size_t j = 0; j < n; ++j) {
+    t.position_solve[2 * j] = p.x[j];
+    t.position_solve[2 * j + 1] = p.y[j];
+  }
+  t.displacement.assign(2 * n, 0.0);
+  t.pressure_change.assign(t.cells.size(), 0.0);
+  t.volume_weighted_pressure_change = 0;
+  t.force.assign(2 * n, 0.0);
+}
+
+bool follow_undrained(const FluidCells& cells, const CellGradients& gradients,
+                      const Cavitation& cavitation, const ParticleCoordinates& p, double thickness,
+                      UndrainedTracking& t) {
+  const std::size_t np = p.x.size();
+  double* const d = t.displacement.data();
+  const double* const x0 = t.position_solve.data();
+  for (std::size_t j = 0; j < np; ++j) {
+    d[2 * j] = p.x[j] - x0[2 * j];
+    d[2 * j + 1] = p.y[j] - x0[2 * j + 1];
+  }
+  const std::int32_t* const start = gradients.start.data();
+  const std::int32_t* const particle = gradients.particle.data();
+  const double* const grad = gradients.gradient.data();
   const std::size_t nf = t.cells.size();
   double weighted = 0;
   for (std::size_t i = 0; i < nf; ++i) {
-    double dv = 0;
-    for (auto e = t.entry_start[i]; e < t.entry_start[i + 1]; ++e) {
-      const auto j = t.entry_particle[e];
-      dv += t.entry_gx[e] * t.dx[j] + t.entry_gy[e] * t.dy[j];
-    }
     const auto c = t.cells[i];
+    double dv = 0;
+    for (auto e = start[c]; e < start[c + 1]; ++e) {
+      const auto j = particle[e];
+      dv += grad[2 * e] * d[2 * j] + grad[2 * e + 1] * d[2 * j + 1];
+    }
     const double vs = cells.volume[c];
     if (std::fabs(dv) > kLinearVolumeChange * vs) return false;
     const double stiffness = 1.0 / (vs * t.compliance[i]);  // [Pa/m3]
     double dp = 0;
     if (t.vapour_volume[i] > 0) {
-      // A cavity: at p_cav until the compression has taken its vapour volume.
-      dp = std::max(0.0, (-t.vapour_volume[i] - dv) * stiffness);
+      // A cavity: at p_cav until the compression has taken its vapour volume. Closed, one
+      // with air is as stiff as its air: the solve, not the liquid's law, says how stiff.
+      const double squeezed = -t.vapour_volume[i] - dv;
+      if (squeezed > 0 && t.holds_air[i]) return false;
+      dp = std::max(0.0, squeezed * stiffness);
     } else {
       dp = -dv * stiffness;
       if (cavitation.enabled) dp = std::max(dp, cavitation.pressure - cells.pressure[c]);
@@ -104,46 +112,35 @@ bool follow_undrained(const FluidCells& cells, const Cavitation& cavitation,
     weighted += vs * dp;
   }
   t.volume_weighted_pressure_change = weighted;
-  std::fill(t.fx.begin(), t.fx.end(), 0.0);
-  std::fill(t.fy.begin(), t.fy.end(), 0.0);
+  double* const f = t.force.data();
+  std::fill(t.force.begin(), t.force.end(), 0.0);
   for (std::size_t i = 0; i < nf; ++i) {
     const double w = t.pressure_change[i] * thickness;
     if (w == 0) continue;
-    for (auto e = t.entry_start[i]; e < t.entry_start[i + 1]; ++e) {
-      const auto j = t.entry_particle[e];
-      t.fx[j] += w * t.entry_gx[e];
-      t.fy[j] += w * t.entry_gy[e];
+    const auto c = t.cells[i];
+    for (auto e = start[c]; e < start[c + 1]; ++e) {
+      const auto j = particle[e];
+      f[2 * j] += w * grad[2 * e];
+      f[2 * j + 1] += w * grad[2 * e + 1];
     }
   }
   return true;
 }
 
-// Gershgorin's bound on the undrained stiffness: a followed cell c is the rank-one stiffness
-// (t / (V C)) g g^T over its particles' gradients g (summed over its pores); row k of it is
-// at most (t / (V C)) |g_k|_1 |g|_1, and |g|_1 at most the sum over the pores' gradients.
-double undrained_particle_stiffness(const PoreGeometry& g, const FluidCells& cells,
-                                    std::span<const std::int32_t> pore_cell, std::size_t particles,
-                                    double thickness) {
-  const std::size_t n = cells.size();
-  auto followed = [&](std::int32_t c) { return follows_undrained(cells, c) && cells.vapour_mass[c] == 0; };
-  auto l1 = [&](std::size_t q, int k) {
-    return std::fabs(g.volume_gradient[12 * q + 2 * k]) + std::fabs(g.volume_gradient[12 * q + 2 * k + 1]);
-  };
-  std::vector<double> cell_sum(n, 0.0);
-  for (std::size_t q = 0; q < pore_cell.size(); ++q) {
-    if (!followed(pore_cell[q])) continue;
-    for (int k = 0; k < 6; ++k)
-      if (g.volume_particle[6 * q + k] >= 0) cell_sum[pore_cell[q]] += l1(q, k);
-  }
+// Gershgorin's bound on the undrained stiffness: a followed cell c without vapour is the rank-one
+// stiffness (t / (V C)) g g^T over its particles' gradients g; row k of it is at most
+// (t / (V C)) |g_k|_1 |g|_1.
+double undrained_particle_stiffness(const FluidCells& cells, const CellGradients& gradients,
+                                    double max_compliance, std::size_t particles, double thickness) {
   std::vector<double> row(particles, 0.0);
-  for (std::size_t q = 0; q < pore_cell.size(); ++q) {
-    const auto c = pore_cell[q];
-    if (!followed(c)) continue;
-    const double s = thickness * cell_sum[c] / (cells.volume[c] * cells.compliance[c]);
-    for (int k = 0; k < 6; ++k) {
-      const std::int32_t j = g.volume_particle[6 * q + k];
-      if (j >= 0) row[j] += s * l1(q, k);
-    }
+  for (std::size_t c = 0; c + 1 < gradients.start.size(); ++c) {
+    if (!follows_undrained(cells, c, max_compliance) || cells.vapour_mass[c] > 0) continue;
+    const auto first = gradients.start[c], last = gradients.start[c + 1];
+    auto l1 = [&](std::int32_t e) { return std::fabs(gradients.gradient[2 * e]) + std::fabs(gradients.gradient[2 * e + 1]); };
+    double sum = 0;
+    for (auto e = first; e < last; ++e) sum += l1(e);
+    const double s = thickness * sum / (cells.volume[c] * cells.compliance[c]);
+    for (auto e = first; e < last; ++e) row[gradients.particle[e]] += s * l1(e);
   }
   return row.empty() ? 0.0 : *std::max_element(row.begin(), row.end());
 }

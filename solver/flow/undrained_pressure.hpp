@@ -25,10 +25,16 @@
 // every pressure, and the vapour, from the masses and volumes through the full equation of
 // state.
 //
-// Cells with air are compliant and keep their solved pressure, as every cell does with
-// flow_solve_steps = 1. A followed cell whose volume changes by more than
-// kLinearVolumeChange x V_s leaves the linearisation's range: follow_undrained() then asks
-// for a flow solve at once instead of waiting for the next one.
+// Cells with air follow the same linear law (floored at p_cav) where they are stiff, their
+// compliance at most max_compliance (pore_fluid.cpp: 100 / K of the liquid at P0, so a cell
+// holding a trace of air, as in the pores a drained boundary feeds, follows, and a partly
+// saturated one does not); every other cell keeps its solved pressure, as every cell does
+// with flow_solve_steps = 1 (its compliance lets the advances lie far apart anyway). Every
+// cavity follows: at p_cav until it closes. Two events end the linear picture, and
+// follow_undrained() then asks for a flow solve at once instead of waiting for the next one:
+// a followed cell's volume changes by more than kLinearVolumeChange x V_s (the
+// linearisation's range), or a cavity holding air closes (how stiff it then is, is the
+// air's: the solve's business).
 #pragma once
 
 #include <cstdint>
@@ -43,43 +49,51 @@ namespace porodem {
 
 inline constexpr double kLinearVolumeChange = 1e-3;  // [-]
 
-// The cells followed since the last flow solve (water and no air, not held).
+// Each cell's volume gradient per particle, its pores' gradients summed where they share a
+// particle (dV/dx, dV/dy of the cell) [m3/m]: cell c's entries are start[c] .. start[c + 1],
+// gradient interleaved (x, y). Fixed between exact geometry evaluations.
+struct CellGradients {
+  std::vector<std::int32_t> start, particle;
+  std::vector<double> gradient;
+  std::int64_t evaluation = -1;  // the exact evaluation it was gathered from
+};
+void gather_cell_gradients(const PoreGeometry& g, std::span<const std::int32_t> pore_cell,
+                           std::size_t cells, CellGradients& out);
+
+// The cells followed since the last flow solve (follows_undrained).
 struct UndrainedTracking {
   std::vector<std::int32_t> cells;         // followed cells
   std::vector<double> vapour_volume;       // per followed cell: its cavity at the solve [m3]
   std::vector<double> compliance;          // per followed cell: C [1/Pa]
-  // Per followed cell i, its particles' gradients summed over its pores (dV/dx, dV/dy of the
-  // cell) [m3/m]: entries entry_start[i] .. entry_start[i + 1].
-  std::vector<std::int32_t> entry_start, entry_particle;
-  std::vector<double> entry_gx, entry_gy;
-  std::vector<double> x_solve, y_solve;    // particle positions at the solve [m]
-  std::vector<double> dx, dy;              // per particle, since the solve [m] (scratch)
+  std::vector<std::uint8_t> holds_air;     // per followed cell
+  std::vector<double> position_solve;      // particle positions at the solve, (x, y) [m]
+  std::vector<double> displacement;        // per particle since the solve, (x, y) [m] (scratch)
   std::vector<double> pressure_change;     // per followed cell, dP [Pa]
   double volume_weighted_pressure_change = 0;  // sum of V_s dP [Pa m3] (the mean pressure's)
-  std::vector<double> fx, fy;              // per particle, the forces of dP [N]
+  std::vector<double> force;               // per particle, the forces of dP, (x, y) [N]
   bool active() const { return !cells.empty(); }
 };
 
-// Whether cell c follows its volume between solves: water and no air, not held.
-bool follows_undrained(const FluidCells& cells, std::size_t c);
+// Whether cell c follows its volume between solves (not held): a cavity, or a cell without
+// vapour whose compliance is at most `max_compliance` [1/Pa].
+bool follows_undrained(const FluidCells& cells, std::size_t c, double max_compliance);
 
-// At a flow solve: selects the followed cells, gathers their gradients (`g`, as the solve
-// left it) and keeps the particle positions. `vapour_volume`: per cell [m3].
-void start_undrained_tracking(const PoreGeometry& g, const FluidCells& cells,
-                              std::span<const std::int32_t> pore_cell,
-                              std::span<const double> vapour_volume, const Cavitation& cavitation,
+// At a flow solve: selects the followed cells and keeps the particle positions.
+// `vapour_volume`: per cell [m3].
+void start_undrained_tracking(const FluidCells& cells, std::span<const double> vapour_volume,
+                              const Cavitation& cavitation, double max_compliance,
                               const ParticleCoordinates& p, UndrainedTracking& t);
 
-// One DEM step after the solve: dP of every followed cell and its forces into t.fx, t.fy.
+// One DEM step after the solve: dP of every followed cell and its forces into t.force.
 // Returns false when a cell left the linear range (a flow solve is needed now); true when
-// t.fx, t.fy hold this step's forces. `cavitation.enabled` selects the law.
-bool follow_undrained(const FluidCells& cells, const Cavitation& cavitation,
-                      const ParticleCoordinates& p, double thickness, UndrainedTracking& t);
+// t.force holds this step's forces. `cavitation.enabled` selects the law.
+bool follow_undrained(const FluidCells& cells, const CellGradients& gradients,
+                      const Cavitation& cavitation, const ParticleCoordinates& p, double thickness,
+                      UndrainedTracking& t);
 
-// Largest spring constant the gas-free liquid cells put on one particle [N/m], Gershgorin's
+// Largest spring constant the followed cells without vapour put on one particle [N/m], Gershgorin's
 // bound on their undrained stiffness: the stiffness the DEM step must also resolve.
-double undrained_particle_stiffness(const PoreGeometry& g, const FluidCells& cells,
-                                    std::span<const std::int32_t> pore_cell, std::size_t particles,
-                                    double thickness);
+double undrained_particle_stiffness(const FluidCells& cells, const CellGradients& gradients,
+                                    double max_compliance, std::size_t particles, double thickness);
 
 }  // namespace porodem

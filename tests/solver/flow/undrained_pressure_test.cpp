@@ -13,6 +13,7 @@ namespace {
 constexpr double kVolume = 1e-8;       // [m3]
 constexpr double kCompliance = 5e-10;  // 1 / (2 GPa) [1/Pa]
 constexpr double kP0 = 1e5, kPcav = 2339.0, kThickness = 1.4e-3;
+constexpr double kStiff = 100 * kCompliance;  // follow cells at least 1/100 as stiff as water [1/Pa]
 
 // One pore of three particles (0, 1, 2) with dV/dx = (gx, gy) per particle, one cell.
 struct OnePore {
@@ -41,10 +42,13 @@ struct OnePore {
     cav.liquid_compliance = kCompliance;
   }
   ParticleCoordinates coordinates() const { return {x, y, r}; }
+  CellGradients gradients;
   void start(UndrainedTracking& t, double vapour_volume = 0) {
     const std::vector<double> vapour{vapour_volume};
-    start_undrained_tracking(g, cells, pore_cell, vapour, cav, coordinates(), t);
+    gather_cell_gradients(g, pore_cell, 1, gradients);
+    start_undrained_tracking(cells, vapour, cav, kStiff, coordinates(), t);
   }
+  bool follow(UndrainedTracking& t) { return follow_undrained(cells, gradients, cav, coordinates(), kThickness, t); }
 };
 
 TEST(UndrainedPressure, LiquidCellFollowsItsVolumeAndPushesByVirtualWork) {
@@ -53,22 +57,22 @@ TEST(UndrainedPressure, LiquidCellFollowsItsVolumeAndPushesByVirtualWork) {
   c.start(t);
   ASSERT_EQ(t.cells.size(), 1u);
   c.x[1] += 1e-12;  // dV = 3e-4 x 1e-12 = 3e-16 m3 (x: 1e-3 + 1e-12 is exact to ~1e-7)
-  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  ASSERT_TRUE(c.follow(t));
   const double dp = -3e-16 / (kVolume * kCompliance);  // -60 Pa
   EXPECT_NEAR(t.pressure_change[0], dp, 1e-6 * std::fabs(dp));
   EXPECT_NEAR(t.volume_weighted_pressure_change, kVolume * dp, 1e-6 * std::fabs(kVolume * dp));
   for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(t.fx[k], kThickness * dp * c.gx[k], 1e-6 * std::fabs(kThickness * dp * c.gx[k]));
-    EXPECT_NEAR(t.fy[k], kThickness * dp * c.gy[k], 1e-6 * std::fabs(kThickness * dp * c.gy[k]));
+    EXPECT_NEAR(t.force[2 * k], kThickness * dp * c.gx[k], 1e-6 * std::fabs(kThickness * dp * c.gx[k]));
+    EXPECT_NEAR(t.force[2 * k + 1], kThickness * dp * c.gy[k], 1e-6 * std::fabs(kThickness * dp * c.gy[k]));
   }
   // Back where it was: no change (the law is about the solve's state, not incremental).
   c.x[1] -= 1e-12;
-  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  ASSERT_TRUE(c.follow(t));
   EXPECT_EQ(t.pressure_change[0], 0.0);
   // A rigid motion changes no volume when the gradients sum to zero (they do here), up to
   // the positions' rounding (~1e-19 m, x 3e-4 m3/m x 2e17 Pa/m3).
   for (auto& v : c.x) v += 1e-9;
-  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  ASSERT_TRUE(c.follow(t));
   EXPECT_NEAR(t.pressure_change[0], 0.0, 1e-4);
 }
 
@@ -78,11 +82,11 @@ TEST(UndrainedPressure, StretchedPastTheCavitationPressureItStaysThere) {
   c.start(t);
   // -1e5 Pa would need dV = 5e-13 m3; twice that (still 1e-4 V) opens a cavity at p_cav.
   c.x[1] += 2 * 5e-13 / 3e-4;
-  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  ASSERT_TRUE(c.follow(t));
   EXPECT_NEAR(kP0 + t.pressure_change[0], kPcav, 1e-6 * kP0);
   // Without cavitation the water is stretched linearly (the paper's model).
   c.cav.enabled = false;
-  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  ASSERT_TRUE(c.follow(t));
   EXPECT_NEAR(t.pressure_change[0], -2e5, 1e-6 * 2e5);
 }
 
@@ -97,11 +101,11 @@ TEST(UndrainedPressure, CavitySqueezedPastItsVapourClosesWithinTheStep) {
   ASSERT_EQ(t.cells.size(), 1u);
   // Half the vapour volume squeezed out: still a cavity at p_cav.
   c.x[1] -= 0.5 * vapour / 3e-4;
-  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  ASSERT_TRUE(c.follow(t));
   EXPECT_EQ(t.pressure_change[0], 0.0);
   // Twice the vapour volume: the cavity has closed and the water is compressed by the rest.
   c.x[1] -= 1.5 * vapour / 3e-4;
-  ASSERT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  ASSERT_TRUE(c.follow(t));
   EXPECT_NEAR(t.pressure_change[0], vapour / (kVolume * kCompliance), 1e-6 * vapour / (kVolume * kCompliance));
 }
 
@@ -110,25 +114,46 @@ TEST(UndrainedPressure, VolumeChangeBeyondTheLinearBoundAsksForASolve) {
   UndrainedTracking t;
   c.start(t);
   c.x[1] += 0.9 * kLinearVolumeChange * kVolume / 3e-4;
-  EXPECT_TRUE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  EXPECT_TRUE(c.follow(t));
   c.x[1] += 0.2 * kLinearVolumeChange * kVolume / 3e-4;
-  EXPECT_FALSE(follow_undrained(c.cells, c.cav, c.coordinates(), kThickness, t));
+  EXPECT_FALSE(c.follow(t));
 }
 
-TEST(UndrainedPressure, CellsWithAirOrHeldKeepTheirSolvedPressure) {
+TEST(UndrainedPressure, CompliantOrHeldCellsKeepTheirSolvedPressure) {
   OnePore c;
-  EXPECT_TRUE(follows_undrained(c.cells, 0));
-  c.cells.air_mass[0] = 1e-20;
-  EXPECT_FALSE(follows_undrained(c.cells, 0));
-  c.cells.air_mass[0] = 0;
-  c.cells.held[0] = 1;
-  EXPECT_FALSE(follows_undrained(c.cells, 0));
+  EXPECT_TRUE(follows_undrained(c.cells, 0, kStiff));
+  c.cells.air_mass[0] = 1e-20;  // a trace of air: still nearly as stiff as water
+  c.cells.liquid_fraction[0] = 1 - 1e-9;
+  EXPECT_TRUE(follows_undrained(c.cells, 0, kStiff));
+  c.cells.compliance[0] = 1e-5;  // half air at 0.1 MPa: K ~ 0.1 MPa
+  EXPECT_FALSE(follows_undrained(c.cells, 0, kStiff));
   UndrainedTracking t;
   c.start(t);
   EXPECT_FALSE(t.active());
+  c.cells.compliance[0] = kCompliance;
+  c.cells.held[0] = 1;
+  EXPECT_FALSE(follows_undrained(c.cells, 0, kStiff));
   c.cells.held[0] = 0;
-  c.cells.liquid_fraction[0] = 0.99;  // liquid with gas, no vapour: compliant
-  EXPECT_FALSE(follows_undrained(c.cells, 0));
+  c.cells.vapour_mass[0] = 1e-15;  // every cavity follows: at p_cav until it closes
+  c.cells.compliance[0] = 1e-5;
+  EXPECT_TRUE(follows_undrained(c.cells, 0, kStiff));
+}
+
+TEST(UndrainedPressure, CavityWithAirThatClosesAsksForASolve) {
+  OnePore c;
+  c.cells.pressure[0] = kPcav;
+  c.cells.vapour_mass[0] = 1e-15;
+  c.cells.air_mass[0] = 1e-18;
+  c.cells.liquid_fraction[0] = 0.9;
+  UndrainedTracking t;
+  const double vapour = 1e-12;  // [m3]
+  c.start(t, vapour);
+  ASSERT_EQ(t.cells.size(), 1u);
+  c.x[1] -= 0.5 * vapour / 3e-4;
+  ASSERT_TRUE(c.follow(t));
+  EXPECT_EQ(t.pressure_change[0], 0.0);
+  c.x[1] -= 1.0 * vapour / 3e-4;
+  EXPECT_FALSE(c.follow(t));
 }
 
 TEST(UndrainedPressure, StiffnessBoundIsGershgorinsRowSum) {
@@ -137,7 +162,8 @@ TEST(UndrainedPressure, StiffnessBoundIsGershgorinsRowSum) {
   for (int k = 0; k < 3; ++k) sum += std::fabs(c.gx[k]) + std::fabs(c.gy[k]);
   // Particle 1 has the largest |g|_1 (4e-4).
   const double expected = kThickness / (kVolume * kCompliance) * 4e-4 * sum;
-  EXPECT_NEAR(undrained_particle_stiffness(c.g, c.cells, c.pore_cell, 3, kThickness), expected, 1e-9 * expected);
+  gather_cell_gradients(c.g, c.pore_cell, 1, c.gradients);
+  EXPECT_NEAR(undrained_particle_stiffness(c.cells, c.gradients, kStiff, 3, kThickness), expected, 1e-9 * expected);
   // It bounds the true largest eigenvalue of (t / (V C)) g g^T, t |g|^2 / (V C).
   double g2 = 0;
   for (int k = 0; k < 3; ++k) g2 += c.gx[k] * c.gx[k] + c.gy[k] * c.gy[k];
