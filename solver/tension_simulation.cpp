@@ -510,6 +510,8 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
     s.extra["implicit_direct_solves"] = st.implicit_direct_solves;
     s.extra["min_pore_pressure_mpa"] = st.min_pressure * 1e-6;
     s.extra["remesh_pooled_cavities"] = st.pooled_cavities;
+    s.extra["remesh_fallbacks"] = st.remesh_fallbacks;
+    s.extra["remesh_max_fallback_distance_mm"] = st.remesh_max_fallback_distance * 1e3;
     s.extra["fluid_advance_every_dem_steps"] = coupling.every();
     s.extra["flow_solve_steps"] = coupling.flow_solve_steps();
     s.extra["fluid_undrained_steps"] = st.undrained_steps;

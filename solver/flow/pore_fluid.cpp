@@ -352,6 +352,8 @@ struct PoreFluid::State {
                                              geom.volume, new_liquid, new_gas);
     stats.remeshed_pores += static_cast<std::int64_t>(report.vanished);
     stats.pooled_cavities += static_cast<std::int64_t>(report.refilled);
+    stats.remesh_fallbacks += static_cast<std::int64_t>(report.fallbacks);
+    stats.remesh_max_fallback_distance = std::max(stats.remesh_max_fallback_distance, report.max_fallback_distance);
     channels = FluidChannels{};
     channel_net.clear();
     update_apertures(pc, iv);

@@ -56,6 +56,9 @@ struct FluidStatistics {
   std::int64_t remeshes = 0;
   std::int64_t remeshed_pores = 0;  // pores that vanished in remeshes (state carried over)
   std::int64_t pooled_cavities = 0; // remesh cavities pooled with their neighbours (remesh.hpp)
+  // Vanished pores whose centroid lay in no new pore, and the farthest their masses went [m].
+  std::int64_t remesh_fallbacks = 0;
+  double remesh_max_fallback_distance = 0;
   std::int64_t geometry_evaluations = 0;  // exact void-area and force-geometry evaluations
   std::int64_t fluid_steps = 0;
   // Implicit scheme: conjugate-gradient iterations and direct (Cholesky) solves.

@@ -124,14 +124,22 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
     std::int32_t target = -1;
     for (std::size_t k = 0; k < fresh.size() && target < 0; ++k)
       if (contains(fresh[k], cx, cy)) target = fresh[k];
-    if (target < 0 && !fresh.empty()) {
-      double best = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < fresh.size(); ++k) {
-        const double d = std::hypot(fresh_x[k] - cx, fresh_y[k] - cy);
-        if (d < best) { best = d; target = fresh[k]; }
+    double distance = 0;
+    if (target < 0) {
+      // Outside every new pore (a face trimmed at the boundary, or a centroid on an edge):
+      // the nearest new pore of any kind, so the mass stays where it was. (Choosing among
+      // the new pores only could send it across the specimen.)
+      distance = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < nn; ++i) {
+        double x = 0, y = 0;
+        centroid(new_net, i, x, y);
+        const double d = std::hypot(x - cx, y - cy);
+        if (d < distance) { distance = d; target = static_cast<std::int32_t>(i); }
       }
+      ++rep.fallbacks;
+      rep.max_fallback_distance = std::max(rep.max_fallback_distance, distance);
     }
-    if (target >= 0) {
+    if (!kept[target]) {
       const auto root = uf.find(target);
       cavity_liquid[root] += old_liquid[o];
       cavity_gas[root] += old_gas[o];
@@ -141,18 +149,9 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
       // masses zero: P = 0 and zero compliance, a zero explicit step).
       if (old_liquid[o] > 0 || old_gas[o] > 0) received[root] = 1;
     } else {
-      // No cavity: the nearest new pore.
-      double best = std::numeric_limits<double>::infinity();
-      std::int32_t near = 0;
-      for (std::size_t i = 0; i < nn; ++i) {
-        double x = 0, y = 0;
-        centroid(new_net, i, x, y);
-        const double d = std::hypot(x - cx, y - cy);
-        if (d < best) { best = d; near = static_cast<std::int32_t>(i); }
-      }
-      new_liquid[near] += old_liquid[o];
-      new_gas[near] += old_gas[o];
-      need[near] += old_volume[o];
+      new_liquid[target] += old_liquid[o];
+      new_gas[target] += old_gas[o];
+      need[target] += old_volume[o];
     }
   }
 

@@ -6,9 +6,11 @@
 //  - a new pore with the same three particles as an old one keeps that pore's masses;
 //  - the new pores that have no old counterpart form cavities (connected groups of such
 //    pores); the mass of every vanished old pore goes to the cavity that contains its
-//    centroid (at the current positions), or to the nearest new pore of a cavity, and each
-//    cavity shares what it received among its pores in proportion to their volumes (equal
-//    density and liquid fraction across the cavity);
+//    centroid (at the current positions); a centroid in no new pore (a face trimmed at the
+//    boundary) goes to the nearest new pore of any kind, its cavity or the kept pore itself,
+//    so mass never leaves its neighbourhood (issue 20: the nearest cavity pore alone could
+//    lie across the specimen); each cavity shares what it received among its pores in
+//    proportion to their volumes (equal density and liquid fraction across the cavity);
 //  - a cavity that received no mass (a face that opens where the trimmed boundary layer
 //    changed, or whose vanished old pores had no void and hence no mass) is filled from its
 //    neighbouring pores: their masses and its own volume are
@@ -16,8 +18,7 @@
 //  - a cavity (or a pore that took vanished mass directly) whose void cannot hold what it
 //    received at the old densities (the old pores' void went to the trimmed boundary layer)
 //    is pooled the same way, the pool growing ring by ring over the channels until its
-//    volume holds the pooled masses within 1 % of the density they had;
-//  - if the new network has no cavity at all, vanished mass goes to the nearest new pore.
+//    volume holds the pooled masses within 1 % of the density they had.
 // The last pore of every share takes the remainder, so each phase's total is conserved to
 // round-off whatever happens.
 #pragma once
@@ -38,6 +39,10 @@ bool needs_remesh(const ParticleCoordinates& now, std::span<const double> x_ref,
 
 struct RemeshReport {
   std::size_t kept = 0, vanished = 0, created = 0, refilled = 0;
+  // Vanished pores whose centroid lay in no new pore, and the largest distance from such a
+  // centroid to the new pore that took its masses [m].
+  std::size_t fallbacks = 0;
+  double max_fallback_distance = 0;
 };
 
 // old_liquid, old_gas: masses per old pore [kg]; old_volume: the old pores' volumes [m3] just

@@ -186,6 +186,9 @@ void sealed_jiggle_run(double saturation, double jiggle, int advances, std::uint
   EXPECT_GE(st.remeshes, ref().at("remeshes"));
   EXPECT_GT(st.remeshed_pores, st.remeshes);  // faces did change, many times over
   EXPECT_GE(st.fluid_steps, st.remeshes);
+  // A vanished pore's masses stay in its neighbourhood: within one lattice spacing (the
+  // fallback of remesh.hpp is not reached on this lattice; the bound holds where it is).
+  EXPECT_LE(st.remesh_max_fallback_distance, 1.2e-3) << st.remesh_fallbacks << " fallbacks";
 }
 
 TEST(PoreFluid, SealedTwoPhaseMassIsConservedThroughRemeshes) {
