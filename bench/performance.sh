@@ -10,9 +10,11 @@
 #   1. dry DEM step, 50 x 50 mm (about 1,600 particles), 1 thread: median us/step (<= 45)
 #   2. bare DEM steps at about 25,000 particles: 1 thread / 2 threads (>= 1.8)
 #   3. dynamic coupled run (1.0 1/s, alpha_q = 1, sealed, cavitation on, fluid_scheme as
-#      set), 2 threads: median of REPEATS (3) wall times (<= 1.5 s)
-#   4. quasi-static coupled run (0.01 1/s, alpha_q = 1), 2 threads (<= 60 s) and 1 thread
-#      (stated); QS=0 skips both (they take minutes)
+#      set), 2 threads: median of REPEATS (3) wall times (<= 1.5 s), and over the median of
+#      REPEATS dry dynamic runs with the same settings (<= 2x)
+#   4. quasi-static coupled run (0.01 1/s, alpha_q = 1), 2 threads (<= 60 s, and <= 3x the
+#      dry quasi-static run with the same settings) and 1 thread (stated); QS=0 skips them
+#      (they take minutes)
 #   5. scale: the dynamic coupled run of 200 x 200 mm (about 25,000 particles) and
 #      500 x 500 mm (about 160,000) for SCALE_STEPS DEM steps (max_strain_percent chosen
 #      for it), cost per particle-step of DEM plus fluid within 1.5x of the default
@@ -48,12 +50,13 @@ specimen() {  # size_mm -> cached CSV path
   echo "$csv"
 }
 
-# One coupled run: name size threads flags... -> its summary JSON plus peak RSS in results.
+# One run: name size threads flags... (the saturation among them) -> its summary JSON plus
+# peak RSS in results.
 coupled() {
   local name="$1" size="$2" threads="$3"; shift 3
   local csv; csv="$(specimen "$size")"
   /usr/bin/time -f "%M" -o "$out/$name.rss" "$porodem" run --specimen "$csv" --width_mm "$size" \
-    --height_mm "$size" --saturation 1.0 --threads "$threads" $FLAGS "$@" --json \
+    --height_mm "$size" --threads "$threads" $FLAGS "$@" --json \
     --out "$out/$name.h5" >"$out/$name.json" 2>"$out/$name.log"
   rm -f "$out/$name.h5" "$out/$name.xdmf"
   python3 - "$out/$name.json" "$out/$name.rss" "$name" "$size" "$threads" >>"$results" <<'PY'
@@ -62,7 +65,8 @@ text = open(sys.argv[1]).read()
 s = json.loads(text[text.find("{"):text.rfind("}") + 1])
 rss_kb = float(open(sys.argv[2]).read().split()[-1])
 keep = ["wall_s", "wall_dem_s", "wall_fluid_s", "wall_remesh_s", "steps", "particles", "pores",
-        "fluid_steps", "tensile_strength_mpa", "stop_reason", "fluid_advance_every_dem_steps"]
+        "fluid_steps", "tensile_strength_mpa", "stop_reason", "fluid_advance_every_dem_steps",
+        "flow_solve_steps", "fluid_undrained_steps", "fluid_early_solves"]
 row = {"figure": "coupled_run", "name": sys.argv[3], "size_mm": int(sys.argv[4]),
        "threads": int(sys.argv[5]), "peak_rss_mb": rss_kb / 1024}
 row.update({k: s.get(k) for k in keep})
@@ -77,16 +81,20 @@ for t in 1 2; do
   "$bench" steps "$(specimen 200)" 200 200 "$t" 5 | sed 's/^{/{"figure": "dem_steps", /' >>"$results"
 done
 echo "3. dynamic coupled run, 50 mm, 2 threads, $REPEATS times" >&2
-for r in $(seq 1 "$REPEATS"); do coupled "dynamic_t2_$r" 50 2 --strain_rate_per_s 1.0; done
+for r in $(seq 1 "$REPEATS"); do
+  coupled "dynamic_t2_$r" 50 2 --saturation 1.0 --strain_rate_per_s 1.0
+  coupled "dry_dynamic_t2_$r" 50 2 --saturation 0 --strain_rate_per_s 1.0
+done
 if [[ "$QS" != 0 ]]; then
-  echo "4. quasi-static coupled run, 50 mm, 2 threads and 1 thread (minutes)" >&2
-  coupled quasi_static_t2 50 2 --strain_rate_per_s 0.01
-  coupled quasi_static_t1 50 1 --strain_rate_per_s 0.01
+  echo "4. quasi-static coupled run, 50 mm, 2 threads and 1 thread, and the dry run (minutes)" >&2
+  coupled quasi_static_t2 50 2 --saturation 1.0 --strain_rate_per_s 0.01
+  coupled dry_quasi_static_t2 50 2 --saturation 0 --strain_rate_per_s 0.01
+  coupled quasi_static_t1 50 1 --saturation 1.0 --strain_rate_per_s 0.01
 fi
 echo "5. scale: $SCALE_STEPS steps of the dynamic coupled run at 50 mm and at $SCALE_SIZES mm" >&2
 # strain per DEM step at 1.0 1/s is dt (about 4.7e-8): SCALE_STEPS steps reach this strain.
 scale_strain=$(python3 -c "print(100 * 4.73e-8 * $SCALE_STEPS)")
 for size in 50 $SCALE_SIZES; do
-  coupled "scale_${size}mm" "$size" 1 --strain_rate_per_s 1.0 --max_strain_percent "$scale_strain"
+  coupled "scale_${size}mm" "$size" 1 --saturation 1.0 --strain_rate_per_s 1.0 --max_strain_percent "$scale_strain"
 done
 python3 "$root/bench/performance_report.py" "$results"

@@ -33,21 +33,32 @@ def main():
         figure(f"DEM steps, {big[1]['particles']} particles, 1 / 2 threads", f"{ratio:.2f}x", ">= 1.8x", ratio >= 1.8,
                f"{big[1]['us_per_step']:.0f} / {big[2]['us_per_step']:.0f} us")
     dynamic = [r for n, r in runs.items() if n.startswith("dynamic_t2_")]
+    dry_dynamic = [r for n, r in runs.items() if n.startswith("dry_dynamic_t2_")]
     if dynamic:
         wall = statistics.median(r["wall_s"] for r in dynamic)
         r = dynamic[0]
         figure("dynamic coupled run, 2 threads (median)", f"{wall:.2f} s", "<= 1.5 s", wall <= 1.5,
                f"DEM {statistics.median(x['wall_dem_s'] for x in dynamic):.2f} s, fluid "
                f"{statistics.median(x['wall_fluid_s'] for x in dynamic):.2f} s, {r['steps']} steps, "
-               f"{r['fluid_steps']} fluid steps, of {len(dynamic)}")
+               f"{r['fluid_steps']} fluid steps, flow_solve_steps {r.get('flow_solve_steps')}, of {len(dynamic)}")
+        if dry_dynamic:
+            dry = statistics.median(r["wall_s"] for r in dry_dynamic)
+            figure("dynamic coupled run over the dry one (medians)", f"{wall / dry:.2f}x", "<= 2x", wall / dry <= 2,
+                   f"dry {dry:.2f} s, of {len(dry_dynamic)}")
     for threads in (2, 1):
         r = runs.get(f"quasi_static_t{threads}")
         if not r:
             continue
         note = (f"DEM {r['wall_dem_s']:.1f} s, fluid {r['wall_fluid_s']:.1f} s, remesh {r['wall_remesh_s']:.1f} s, "
                 f"{r['steps']} steps, {r['fluid_steps']} fluid steps, stop {r['stop_reason']}")
+        note += f", flow_solve_steps {r.get('flow_solve_steps')}"
         if threads == 2:
             figure("quasi-static coupled run, 2 threads", f"{r['wall_s']:.1f} s", "<= 60 s", r["wall_s"] <= 60, note)
+            dry = runs.get("dry_quasi_static_t2")
+            if dry:
+                ratio = r["wall_s"] / dry["wall_s"]
+                figure("quasi-static coupled run over the dry one, 2 threads", f"{ratio:.2f}x", "<= 3x", ratio <= 3,
+                       f"dry {dry['wall_s']:.1f} s, {dry['steps']} steps")
         else:
             stated("quasi-static coupled run, 1 thread", f"{r['wall_s']:.1f} s", note)
     base = runs.get("scale_50mm")
