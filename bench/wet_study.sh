@@ -8,7 +8,12 @@
 #        (the tables of docs/VALIDATION.md were made with the explicit fluid scheme, the
 #        builds before the implicit step; FLUID_SCHEME=implicit runs the current default),
 #        NOTCH_PARTICLES=0 (the tables were made on the depth notch, 2.5 mm x 1.4 mm, the
-#        default before issue 19; NOTCH_PARTICLES=5 runs the current default notch)
+#        default before issue 19; NOTCH_PARTICLES=5 runs the current default notch),
+#        FLOW_SOLVE_STEPS (unset: the field's default; docs/MODEL.md 5.12b),
+#        SERVE=1: through `porodem serve --workers JOBS` on a fresh data folder
+#        (OUT_DIR/serve-data, port SERVE_PORT, default 18123) instead of `porodem run`
+#        processes, printing the wall time from the first submission to the last job done
+#        (issue 20's target: the whole study within 20 minutes)
 # The dry run (alpha_q = 0) has no fluid, so it is run once per seed and rate and serves
 # both boundaries.
 # Each run is `porodem run --json` on the default 50 x 50 mm specimen; runs already in
@@ -25,6 +30,9 @@ boundaries="${BOUNDARIES:-sealed drained}"
 cavitation="${CAVITATION:-on}"
 fluid_scheme="${FLUID_SCHEME:-explicit}"
 notch_particles="${NOTCH_PARTICLES:-0}"
+flow_solve_steps="${FLOW_SOLVE_STEPS:-}"
+serve="${SERVE:-0}"
+serve_port="${SERVE_PORT:-18123}"
 mkdir -p "$out"
 porodem="$(cd "$build" && pwd)/porodem"
 
@@ -44,6 +52,26 @@ for seed in $seeds; do
   done
 done
 
+if [[ "$serve" == 1 ]]; then
+  # Every case as a job of the service: its fields as JSON, named as run_case names it.
+  data="$out/serve-data"
+  rm -rf "$data"
+  "$porodem" serve --port "$serve_port" --data "$data" --workers "$jobs" >"$out/serve.log" 2>&1 &
+  server=$!
+  trap 'kill $server 2>/dev/null || true' EXIT
+  for _ in $(seq 1 100); do
+    curl -sf "http://127.0.0.1:$serve_port/healthz" >/dev/null 2>&1 && break
+    sleep 0.2
+  done
+  for c in "${cases[@]}"; do
+    read -r seed rate sat mu boundary <<<"$c"
+    fields="{\"seed\": $seed, \"strain_rate_per_s\": $rate, \"saturation\": $sat, \"liquid_viscosity_pa_s\": $mu, \"boundary\": \"$boundary\", \"cavitation\": \"$cavitation\", \"fluid_scheme\": \"$fluid_scheme\", \"notch_particles\": $notch_particles${flow_solve_steps:+, \"flow_solve_steps\": $flow_solve_steps}}"
+    echo "seed${seed}_rate${rate}_sat${sat}_mu${mu}_${boundary} $fields"
+  done | python3 "$(dirname "$0")/serve_jobs.py" "http://127.0.0.1:$serve_port" "$out" | tee "$out/serve_wall.json"
+  python3 "$(dirname "$0")/tabulate_wet_study.py" "$out"
+  exit 0
+fi
+
 run_case() {
   local seed=$1 rate=$2 sat=$3 mu=$4 boundary=$5
   local name="seed${seed}_rate${rate}_sat${sat}_mu${mu}_${boundary}"
@@ -52,6 +80,7 @@ run_case() {
   if "$porodem" run --seed "$seed" --strain_rate_per_s "$rate" --saturation "$sat" \
        --liquid_viscosity_pa_s "$mu" --boundary "$boundary" --cavitation "$cavitation" \
        --fluid_scheme "$fluid_scheme" --notch_particles "$notch_particles" \
+       ${flow_solve_steps:+--flow_solve_steps "$flow_solve_steps"} \
        --out "$out/$name.h5" --json >"$out/$name.json.part" 2>"$out/$name.log"; then
     rm -f "$out/$name.h5" "$out/$name.xdmf"
     mv "$out/$name.json.part" "$out/$name.json"
@@ -62,6 +91,6 @@ run_case() {
   fi
 }
 export -f run_case
-export porodem out cavitation fluid_scheme
+export porodem out cavitation fluid_scheme notch_particles flow_solve_steps
 printf '%s\n' "${cases[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_case $0 $1 $2 $3 $4'
 python3 "$(dirname "$0")/tabulate_wet_study.py" "$out"
