@@ -3,7 +3,8 @@
 # changes nothing, and `run NAME FLAGS...`, which keeps OUT/NAME.{json,h5,log} and skips a
 # run whose JSON exists, so that a guard resumes.
 bin="$out/porodem"
-cp "$build/porodem" "$bin"
+# Copied beside and renamed over, so that a run still using the old copy keeps it.
+cp "$build/porodem" "$bin.new" && mv "$bin.new" "$bin"
 
 run() {  # name, flags...
   local name="$1"; shift
