@@ -153,7 +153,8 @@ std::vector<FieldSpec> build_fields() {
   integer("flow_solve_steps", &P::flow_solve_steps, 1, 1000, "", "fluid",
           "implicit scheme: DEM steps between two solves of the flow between pores (multi-rate "
           "coupling); in between, pores holding only liquid follow their own volume change "
-          "undrained at every step; 1 = a solve at every advance");
+          "undrained at every step; 1 = a solve at every advance (the explicit scheme always "
+          "solves at every advance)");
   real("pressure_difference_mpa", &P::pressure_difference_mpa, 1e-6, 10, "MPa", "permeability",
        "pressure difference across the permeability specimen");
   return f;
@@ -364,11 +365,6 @@ void validate(const Parameters& p) {
                                format_number(p_cav) + " MPa) when cavitation is on, got " +
                                format_number(p.initial_pressure_mpa));
   }
-  if (p.flow_solve_steps > 1 && p.fluid_scheme == "explicit")
-    throw ParameterError(Code::invalid_value, "flow_solve_steps",
-                         "flow_solve_steps above 1 needs fluid_scheme \"implicit\" (the explicit "
-                         "scheme is bound to its stability limit), got " +
-                             format_number(static_cast<double>(p.flow_solve_steps)) + " with \"explicit\"");
   if (p.aperture_h_inf_m > p.aperture_h0_m)
     throw ParameterError(Code::invalid_value, "aperture_h_inf_m", "aperture_h_inf_m must not exceed aperture_h0_m (" +
                                                  format_number(p.aperture_h0_m) + "), got " +

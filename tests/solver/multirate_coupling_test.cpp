@@ -1,7 +1,7 @@
 // The multi-rate coupling in a run (flow_solve_steps > 1, flow/undrained_pressure.hpp): the
 // same answer as a flow solve at every step, water conserved, stable where the undrained
-// cells are stiffest (cell merging off), one and two threads bit-identical, and the field's
-// rule against the explicit scheme.
+// cells are stiffest (cell merging off), one and two threads bit-identical, the field's
+// range, and no effect on the explicit scheme.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -129,14 +129,18 @@ TEST(MultiRateCoupling, PartlySaturatedRunsAreUntouched) {
   EXPECT_EQ(b.summary.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
 }
 
-TEST(MultiRateCoupling, NeedsTheImplicitScheme) {
-  try {
-    parameters_from_json({{"flow_solve_steps", 10}, {"fluid_scheme", "explicit"}});
-    FAIL() << "accepted flow_solve_steps 10 with the explicit scheme";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.field(), "flow_solve_steps");
-    EXPECT_NE(std::string(e.what()).find("implicit"), std::string::npos) << e.what();
-  }
+TEST(MultiRateCoupling, FieldRangeAndTheExplicitScheme) {
+  // The explicit scheme solves at every advance whatever the field says: bit-identical.
+  Parameters p = small_saturated();
+  p.fluid_scheme = "explicit";
+  p.max_strain_percent = 0.004;
+  const test::MemorySink a = run(p);
+  p.flow_solve_steps = 10;
+  const test::MemorySink b = run(p);
+  ASSERT_EQ(a.curve.size(), b.curve.size());
+  for (std::size_t k = 0; k < a.curve.size(); ++k)
+    ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
+  EXPECT_EQ(b.summary.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
   for (const nlohmann::json bad : {nlohmann::json(0), nlohmann::json(1001), nlohmann::json(2.5)}) {
     try {
       parameters_from_json({{"flow_solve_steps", bad}});
