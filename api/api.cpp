@@ -9,6 +9,8 @@
 #include "api/request_guard.hpp"
 #include "jobs/calibration.hpp"
 #include "jobs/calibration_service.hpp"
+#include "jobs/reproduction.hpp"
+#include "jobs/reproduction_report.hpp"
 #include "jobs/study.hpp"
 #include "solver/parameters.hpp"
 #include "solver/simulation.hpp"
@@ -402,6 +404,10 @@ Response Api::route(const Request& request) {
     if (seg.size() == 3) return calibrations_collection(request, target);
     return calibration_resource(request, target, seg);
   }
+  if (what == "reproductions") {
+    if (seg.size() == 3) return reproductions_collection(request, target);
+    return reproduction_resource(request, target, seg);
+  }
   if (seg.size() == 3 && what == "events") {
     allow(request, {"GET"});
     return events(target);
@@ -718,6 +724,50 @@ Response Api::calibration_resource(const Request& r, const Target& t, const std:
     case CancelOutcome::cancelled: break;
   }
   return Response::json(200, *service_.calibrations().get(id));
+}
+
+Response Api::reproductions_collection(const Request& r, const Target& t) {
+  allow(r, {"GET", "POST"});
+  if (is_get(r)) {
+    const auto limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
+    const auto offset = query_count(t, "offset", 0, INT64_MAX / 2);
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& rec : service_.store().reproductions(limit, offset))
+      list.push_back(reproduction_to_json(rec, reproduction_jobs(service_, rec), false));
+    return Response::json(200, {{"reproductions", list},
+                                {"total", service_.store().count_reproductions()},
+                                {"limit", limit},
+                                {"offset", offset}});
+  }
+  const ReproductionRecord rec = submit_reproduction(service_, parse_body(r));
+  Response out = Response::json(201, reproduction_to_json(rec, reproduction_jobs(service_, rec), true));
+  out.headers["Location"] = "/api/v1/reproductions/" + std::to_string(rec.id);
+  return out;
+}
+
+Response Api::reproduction_resource(const Request& r, const Target& t, const std::vector<std::string>& seg) {
+  const bool known = seg.size() == 4 || (seg.size() == 5 && seg[4] == "report.html");
+  if (!known) refuse(404, "not_found", "no route " + t.path);
+  const std::int64_t id = require_id(seg[3], "reproduction");
+  allow(r, {"GET"});
+  const auto rec = service_.store().reproduction(id);
+  if (!rec) refuse(404, "reproduction_not_found", "no reproduction " + std::to_string(id));
+  const auto jobs = reproduction_jobs(service_, *rec);
+  if (seg.size() == 4) return Response::json(200, reproduction_to_json(*rec, jobs, true));
+  // A finished reproduction's report changes only when a job does (a purge, say): cached
+  // under a key naming every job's state; one still running is built afresh each time.
+  std::string key = "reproduction|" + std::to_string(id);
+  bool running = false;
+  for (const auto& j : jobs) {
+    key += "|" + std::to_string(j.job.id) + ":" + std::string(to_string(j.job.status)) + (j.job.purged() ? "p" : "");
+    running = running || j.job.status == JobStatus::queued || j.job.status == JobStatus::running;
+  }
+  auto render = [&] {
+    return reproduction_report_html(reproduction_to_json(*rec, jobs, true), reproduction_figures(jobs));
+  };
+  Response out = Response::text(200, running ? render() : *cached(key, render), "text/html; charset=utf-8");
+  out.headers["Content-Disposition"] = "inline; filename=\"reproduction-" + std::to_string(id) + ".html\"";
+  return out;
 }
 
 Response Api::events(const Target& t) {

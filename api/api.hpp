@@ -46,6 +46,9 @@ class Api {
   Response study_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
   Response calibrations_collection(const Request& r, const Target& t);
   Response calibration_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
+  // The paper's cases as studies, with rows, verdicts and the HTML report (jobs/reproduction.hpp).
+  Response reproductions_collection(const Request& r, const Target& t);
+  Response reproduction_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
   Response events(const Target& t);
   Response metrics();
   Response health();

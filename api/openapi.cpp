@@ -2,6 +2,7 @@
 // the field table (parameters_schema()), so the document cannot drift from validation.
 #include "api/api.hpp"
 #include "jobs/calibration.hpp"
+#include "jobs/reproduction.hpp"
 #include "jobs/result_layout.hpp"
 #include "solver/simulation.hpp"
 
@@ -316,6 +317,72 @@ json openapi_document() {
                                         {"description", "each without its iterations"}}},
                       {"total", {{"type", "integer"}}}, {"limit", {{"type", "integer"}}},
                       {"offset", {{"type", "integer"}}}}}};
+  schemas["ReproductionRequest"] = {
+      {"type", "object"},
+      {"additionalProperties", false},
+      {"properties",
+       {{"quick", {{"type", "boolean"}, {"default", false},
+                   {"description", "true: the smoke check (25 x 25 mm, 1.0 1/s, alpha_q 0, 0.5, 1; well under two "
+                                   "minutes on two workers); false: the paper's cases on the 50 x 50 mm specimen"}}},
+        {"seeds", {{"type", "array"}, {"minItems", 1}, {"maxItems", kMaxReproductionSeeds}, {"uniqueItems", true},
+                   {"items", {{"type", "integer"}, {"minimum", 0}}},
+                   {"description", "default [1] quick, [1, 2, 3] full"}}},
+        {"recompute", {{"type", "boolean"}, {"default", false},
+                       {"description", "run every job again instead of sharing identical earlier results"}}}}}};
+  const json number_or_null = {{"type", "number"}, {"nullable", true}};
+  schemas["ReproductionRow"] = {
+      {"type", "object"},
+      {"required", {"id", "figure", "case", "paper", "rule", "ours", "verdict", "difference", "difference_text", "job_ids"}},
+      {"properties",
+       {{"id", {{"type", "string"}}},
+        {"figure", {{"type", "string"}, {"description", "the paper's figure or section and the quantity"}}},
+        {"case", any_object},
+        {"case_text", {{"type", "string"}}},
+        {"quantity", {{"type", "string"}}},
+        {"unit", {{"type", "string"}}},
+        {"paper", {{"type", "object"},
+                   {"description", "value, or min and max; text as the paper gives it; source (figure, section)"}}},
+        {"rule", {{"type", "string"}}},
+        {"ours", {{"type", "object"}, {"nullable", true},
+                  {"description", "mean, std (sample, over seeds), min, max, n, values [{seed, job_id, value}]"}}},
+        {"verdict", {{"type", "string"}, {"enum", {"agrees", "differs", "pending", "not_run", "no_result"}}}},
+        {"difference", number_or_null},
+        {"difference_text", {{"type", "string"}}},
+        {"job_ids", {{"type", "array"}, {"items", {{"type", "integer"}}}}}}}};
+  schemas["Reproduction"] = {
+      {"type", "object"},
+      {"required", {"id", "quick", "seeds", "status", "studies", "counts", "progress", "verdicts", "solver",
+                    "verdict_rule", "report_url", "created_at"}},
+      {"properties",
+       {{"id", {{"type", "integer"}}},
+        {"quick", {{"type", "boolean"}}},
+        {"seeds", {{"type", "array"}, {"items", {{"type", "integer"}}}}},
+        {"recompute", {{"type", "boolean"}}},
+        {"created_at", {{"type", "string"}}},
+        {"status", {{"type", "string"}, {"enum", {"queued", "running", "succeeded", "failed", "cancelled"}}}},
+        {"studies", {{"type", "object"}, {"additionalProperties", {{"type", "integer"}}},
+                     {"description", "plan name (tension, halved_viscosity, permeability) -> study id"}}},
+        {"counts", any_object},
+        {"progress", {{"type", "object"}, {"required", {"jobs_done", "jobs_total", "fraction"}},
+                      {"properties", {{"jobs_done", {{"type", "integer"}}}, {"jobs_total", {{"type", "integer"}}},
+                                      {"fraction", {{"type", "number"}}}}}}},
+        {"verdicts", {{"type", "object"}, {"additionalProperties", {{"type", "integer"}}},
+                      {"description", "rows per verdict"}}},
+        {"solver", {{"type", "object"},
+                    {"description", "code_version and solver_id of this build; job_solver_ids, job_code_versions of the jobs"}}},
+        {"verdict_rule", {{"type", "string"}}},
+        {"report_url", {{"type", "string"}}},
+        {"rows", {{"type", "array"}, {"items", ref("ReproductionRow")}, {"description", "one reproduction only"}}},
+        {"jobs", {{"type", "array"}, {"items", any_object},
+                  {"description", "one reproduction only: job_id, study, kind, status, seed, saturation, "
+                                  "strain_rate_per_s, liquid_viscosity_pa_s and the figures"}}}}}};
+  schemas["ReproductionList"] = {
+      {"type", "object"},
+      {"required", {"reproductions", "total", "limit", "offset"}},
+      {"properties", {{"reproductions", {{"type", "array"}, {"items", ref("Reproduction")},
+                                         {"description", "newest first, each without rows and jobs"}}},
+                      {"total", {{"type", "integer"}}}, {"limit", {{"type", "integer"}}},
+                      {"offset", {{"type", "integer"}}}}}};
   schemas["Error"] = {
       {"type", "object"},
       {"properties",
@@ -445,6 +512,30 @@ json openapi_document() {
         return r;
       }());
   paths["/api/v1/calibrations/{id}"]["delete"]["parameters"] = calibration_id;
+  paths["/api/v1/reproductions"]["get"] =
+      get_op("listReproductions", "reproductions", "List reproductions of the paper (newest first)",
+             ok_json(ref("ReproductionList")), {400},
+             json::array({query("limit", "integer", "at most this many (default 100)"),
+                          query("offset", "integer", "skip this many")}));
+  {
+    json op = write_op("submitReproduction", "reproductions",
+                       "Run the paper's cases (studies through the job queue) and compare them with the paper", [] {
+                         json r = error_responses({400, 401, 413, 422, 429});
+                         r["201"] = ok_json(ref("Reproduction"));
+                         return r;
+                       }());
+    op["requestBody"] = {{"required", true}, {"content", json_content(ref("ReproductionRequest"))}};
+    paths["/api/v1/reproductions"]["post"] = op;
+  }
+  const json reproduction_id = json::array({id_param("reproduction")});
+  paths["/api/v1/reproductions/{id}"]["get"] = get_op(
+      "getReproduction", "reproductions", "One reproduction: progress, rows with verdicts, every job",
+      ok_json(ref("Reproduction")), {404}, reproduction_id);
+  paths["/api/v1/reproductions/{id}/report.html"]["get"] = get_op(
+      "getReproductionReport", "reproductions",
+      "The report: one self-contained HTML file (inline CSS and SVG, no script, nothing loaded)",
+      {{"description", "OK"}, {"content", {{"text/html", {{"schema", {{"type", "string"}}}}}}}}, {404},
+      reproduction_id);
   paths["/api/v1/events"]["get"] = get_op(
       "followEvents", "service",
       "Live events (Server-Sent Events: event status | progress, data: JobEvent; event calibration, data: Calibration)",
@@ -467,6 +558,7 @@ json openapi_document() {
        {{"name", "results"}, {"description", "what a succeeded job computed: curve, breaks, snapshots, files"}},
        {{"name", "studies"}, {"description", "parameter studies: a base set and sweep axes"}},
        {{"name", "calibrations"}, {"description", "micro-parameters iterated until E, f_t, ... match targets"}},
+       {{"name", "reproductions"}, {"description", "the paper's cases run as studies, beside the paper's figures"}},
        {{"name", "service"}, {"description", "events, parameters, this document, health and metrics"}}});
   return {{"openapi", "3.0.3"},
           {"info", {{"title", "PoroDEM job service"},

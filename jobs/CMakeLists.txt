@@ -7,3 +7,12 @@ target_link_libraries(porodem_jobs PUBLIC porodem_solver SQLite::SQLite3 ${HDF5_
 # Eigen: the Levenberg-Marquardt step of calibration.cpp (its one user; no header shows it).
 # jobs/job_input.cpp reads porodem/solver_identity.hpp from the build stamp.
 add_dependencies(porodem_jobs porodem_build_stamp)
+
+# The paper's reference figures (docs/paper_reference.json) compiled in: configure runs again
+# when the file changes, so the binary never carries a stale copy.
+set(PORODEM_PAPER_REFERENCE ${PROJECT_SOURCE_DIR}/docs/paper_reference.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PORODEM_PAPER_REFERENCE})
+file(READ ${PORODEM_PAPER_REFERENCE} PORODEM_PAPER_REFERENCE_JSON)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/paper_reference.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/paper_reference.cpp @ONLY)
+target_sources(porodem_jobs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/paper_reference.cpp)

@@ -82,6 +82,15 @@ struct CalibrationRecord {
   std::string created_at, finished_at;
 };
 
+// A reproduction of the paper (jobs/reproduction.hpp): its request and the studies it
+// submitted, by name ("tension", "halved_viscosity", "permeability"); its state is theirs.
+struct ReproductionRecord {
+  std::int64_t id = 0;
+  nlohmann::json request;   // {"quick", "seeds", "recompute"} as validated
+  nlohmann::json studies;   // name -> study id
+  std::string created_at;
+};
+
 // Job counts by status (of one study, or of the whole store).
 struct StatusCounts {
   std::int64_t queued = 0, running = 0, succeeded = 0, failed = 0, cancelled = 0;

@@ -104,6 +104,16 @@ CREATE INDEX calibrations_by_status ON calibrations(status, id);
 ALTER TABLE jobs ADD COLUMN purged_at TEXT;
 CREATE INDEX jobs_by_finished ON jobs(purged_at, finished_at);
 )sql"},
+      // A reproduction is its studies: no state of its own beyond the request.
+      {6, "reproductions",
+       R"sql(
+CREATE TABLE reproductions (
+  id          INTEGER PRIMARY KEY AUTOINCREMENT,
+  request     TEXT NOT NULL,
+  studies     TEXT NOT NULL,
+  created_at  TEXT NOT NULL
+);
+)sql"},
   };
   return migrations;
 }

@@ -107,6 +107,13 @@ class JobStore {
 
   StoreMetrics metrics();
 
+  // Reproductions (reproduction_store.cpp): the request and the studies, inserted once.
+  std::int64_t insert_reproduction(const nlohmann::json& request, const nlohmann::json& studies);
+  std::optional<ReproductionRecord> reproduction(std::int64_t id);
+  // Newest first.
+  std::vector<ReproductionRecord> reproductions(std::int64_t limit, std::int64_t offset);
+  std::int64_t count_reproductions();
+
   // Calibrations (calibration_store.cpp). Inserted running; the state changes only while
   // running, and finish_calibration applies once: a cancel and a last iteration cannot
   // both win.

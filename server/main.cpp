@@ -24,6 +24,7 @@ Client of a running service (--server URL, default http://127.0.0.1:8080):
   submit        submit one job
   study         submit a parameter study (--wait prints its summary table)
   calibrate     calibrate free parameters to target figures (--wait prints the iterations)
+  reproduce     run the paper's cases and write the reproduction report (--quick: a smoke check)
   status        show a job, study or calibration
   cancel        cancel a job, study or calibration
   fetch         download a job's curve (CSV) or result (HDF5)
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
       {"serve", serve_command},       {"backup", backup_command},
       {"submit", submit_command},
       {"study", study_command},       {"calibrate", calibrate_command},
+      {"reproduce", reproduce_command},
       {"status", status_command},
       {"cancel", cancel_command},     {"fetch", fetch_command},
       {"openapi", openapi_command},

@@ -18,6 +18,7 @@ int backup_command(const Args& args);        // backup_command.cpp: online copy 
 int submit_command(const Args& args);        // client_commands.cpp: REST client
 int study_command(const Args& args);
 int calibrate_command(const Args& args);
+int reproduce_command(const Args& args);     // the paper's cases, then DIR/report.html
 int status_command(const Args& args);
 int cancel_command(const Args& args);
 int fetch_command(const Args& args);

@@ -478,6 +478,33 @@ await step('a running job is cancelled from the dashboard', async () => {
   return { job: id, strain_seen_percent: [first, second] };
 });
 
+await step('reproductions: a quick one started from the page, its rows, jobs and report', async () => {
+  await page.goto(`${base}/#/reproductions`);
+  await page.waitForSelector('#new-reproduction-quick');
+  check(await page.$('nav a[href="#/reproductions"]'), 'the header has no Reproductions link');
+  await page.click('#new-reproduction-quick');
+  await page.waitForURL(/#\/reproductions\/\d+$/, { timeout: 15000 });
+  const id = Number(page.url().split('/').pop());
+  await page.waitForSelector('#reproduction-table tbody tr', { timeout: 15000 });
+  // Its five real jobs are not needed here: cancel them (the report builder and a quick run
+  // end to end have their own tests).
+  const rep = await api('GET', `/api/v1/reproductions/${id}`);
+  for (const sid of Object.values(rep.json.studies)) await api('DELETE', `/api/v1/studies/${sid}`);
+  const rows = await page.$$eval('#reproduction-table tbody tr', (trs) => trs.length);
+  check(rows === rep.json.rows.length, `the page shows ${rows} rows, the service ${rep.json.rows.length}`);
+  const jobLink = await page.$eval('#reproduction-table tr[data-row="dry_tensile_strength_dyn"] a[href^="#/jobs/"]', (a) => a.getAttribute('href'));
+  check(/^#\/jobs\/\d+$/.test(jobLink), `the f_t row links to ${jobLink}`);
+  const href = await page.getAttribute('#reproduction-report', 'href');
+  check(href === `/api/v1/reproductions/${id}/report.html`, `the report link is ${href}`);
+  const report = await (await fetch(base + href)).text();
+  check(!/https?:\/\//.test(report), 'the report refers to http(s)://');
+  check((report.match(/<svg/g) || []).length === 5, 'the report does not hold five <svg>');
+  await shot('reproduction');
+  await page.goto(`${base}/#/reproductions`);
+  await page.waitForSelector(`#reproductions-table tr[data-reproduction="${id}"]`, { timeout: 10000 });
+  return { reproduction: id, rows, job_link: jobLink };
+});
+
 await step('100,000 particles: crack viewer repaint time', async () => {
   const timing = await page.evaluate(() => {
     const n = 100000, side = Math.ceil(Math.sqrt(n)), d = 1.4e-3;

@@ -92,6 +92,12 @@ async function exchanges(base) {
   await call('GET', '/api/v1/studies', '/api/v1/studies');
   await call('GET', `/api/v1/studies/${study.id}`, '/api/v1/studies/{id}');
   await call('GET', `/api/v1/studies/${study.id}/summary`, '/api/v1/studies/{id}/summary');
+  // A quick reproduction: created, listed and shown, then its studies cancelled (its rows are
+  // pending then; the report builder has its own tests).
+  const rep = await call('POST', '/api/v1/reproductions', '/api/v1/reproductions', { quick: true });
+  await call('GET', '/api/v1/reproductions', '/api/v1/reproductions');
+  await call('GET', `/api/v1/reproductions/${rep.id}`, '/api/v1/reproductions/{id}');
+  for (const sid of Object.values(rep.studies)) await fetch(`${base}/api/v1/studies/${sid}`, { method: 'DELETE' });
   const cal = await call('POST', '/api/v1/calibrations', '/api/v1/calibrations', {
     base: { width_mm: 8, height_mm: 8, strain_rate_per_s: 1.0 }, free: [table.calibration.free[0]],
     targets: { [table.calibration.targets[0].name]: 1 }, max_iterations: 1,

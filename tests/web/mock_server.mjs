@@ -228,6 +228,54 @@ function calibrationRoute(req, res, id, body) {
   return json(res, 200, c);
 }
 
+// Reproductions: the quick plan's tension study (alpha_q 0, 0.5, 1 at 1.0 1/s) run on the
+// mock jobs, one row per case from their f_t against 2.70 MPa, and a minimal report.
+const reproductions = new Map();
+function reproductionJson(r, detail = true) {
+  const js = r.job_ids.map((id) => jobs.get(id));
+  const counts = { queued: 0, running: 0, succeeded: 0, failed: 0, cancelled: 0 };
+  for (const j of js) counts[j.status]++;
+  const done = counts.succeeded + counts.failed + counts.cancelled;
+  const status = counts.queued + counts.running ? (counts.running || done ? 'running' : 'queued') : counts.failed ? 'failed' : counts.cancelled ? 'cancelled' : 'succeeded';
+  const rows = js.map((j) => {
+    const ft = j.summary ? j.summary.tensile_strength_mpa : null;
+    const diff = ft == null ? null : (ft / 2.7 - 1) * 100;
+    return { id: `mock_ft_${j.params.saturation}`, figure: 'Fig. 10: tensile strength f_t', case: { study: 'tension', saturation: j.params.saturation, strain_rate_per_s: 1.0 },
+      case_text: `alpha_q ${j.params.saturation}, 1 1/s`, quantity: 'f_t', unit: 'MPa', paper: { value: 2.7, text: '2.7 MPa', source: 'section 4, Fig. 2' },
+      rule: "within 10 % of the paper's value", ours: ft == null ? null : { mean: ft, std: 0, min: ft, max: ft, n: 1, values: [{ seed: 1, job_id: j.id, value: ft }] },
+      verdict: j.status !== 'succeeded' ? 'pending' : Math.abs(diff) <= 10 ? 'agrees' : 'differs', difference: diff, difference_text: diff == null ? 'jobs still running' : `${diff.toFixed(1)} %`, job_ids: [j.id] };
+  });
+  rows.push({ id: 'permeability', figure: 'Section 3: permeability', case: { study: 'permeability' }, case_text: 'pure fluid', quantity: 'permeability', unit: 'm2',
+    paper: { value: 4e-16, text: '4e-16 m2', source: 'section 3' }, rule: 'within a factor 2', ours: null, verdict: 'not_run', difference: null, difference_text: 'not in this mock', job_ids: [] });
+  const verdicts = { agrees: 0, differs: 0, pending: 0, not_run: 0, no_result: 0 };
+  for (const row of rows) verdicts[row.verdict]++;
+  const out = { id: r.id, quick: r.quick, seeds: [1], recompute: false, created_at: r.created_at, studies: { tension: r.study_id }, status, counts,
+    progress: { jobs_done: done, jobs_total: js.length, fraction: js.length ? done / js.length : 1 }, verdicts,
+    solver: { code_version: 'mock', solver_id: 'mock', job_solver_ids: ['mock'], job_code_versions: ['mock'] },
+    verdict_rule: 'A row agrees when within 10 % (mock).', report_url: `/api/v1/reproductions/${r.id}/report.html` };
+  if (detail) { out.rows = rows; out.jobs = js.map((j) => ({ job_id: j.id, study: 'tension', kind: 'tension', status: j.status, seed: 1, saturation: j.params.saturation, strain_rate_per_s: 1.0 })); }
+  return out;
+}
+function reproductionRoute(req, res, id, sub, body) {
+  if (!id && req.method === 'POST') {
+    const b = JSON.parse(body || '{}');
+    for (const k of Object.keys(b)) if (!['quick', 'seeds', 'recompute'].includes(k)) return refuse(res, 400, 'unknown_field', `unknown field "${k}"`, k);
+    if ('quick' in b && typeof b.quick !== 'boolean') return refuse(res, 400, 'wrong_type', 'quick must be true or false', 'quick');
+    const sid = nextStudy++;
+    const base = { width_mm: 25, height_mm: 25, strain_rate_per_s: 1.0 };
+    const s = { id: sid, kind: 'tension', base, sweep: { saturation: [0, 0.5, 1] }, created_at: now(), job_ids: [] };
+    studies.set(sid, s);
+    s.job_ids = [0, 0.5, 1].map((sat) => submit({ ...base, saturation: sat }, sid).id);
+    const r = { id: reproductions.size + 1, quick: b.quick !== false, created_at: now(), study_id: sid, job_ids: s.job_ids };
+    reproductions.set(r.id, r);
+    return json(res, 201, reproductionJson(r));
+  }
+  if (!id) return json(res, 200, { reproductions: [...reproductions.values()].reverse().map((r) => reproductionJson(r, false)), total: reproductions.size, limit: 100, offset: 0 });
+  const r = reproductions.get(Number(id)); if (!r) return refuse(res, 404, 'reproduction_not_found', `no reproduction ${id}`);
+  if (sub === 'report.html') { res.writeHead(200, { 'Content-Type': 'text/html; charset=utf-8' }); return res.end(`<!doctype html><title>mock reproduction ${r.id}</title><h1>Reproduction ${r.id}</h1><svg></svg>`); }
+  return json(res, 200, reproductionJson(r));
+}
+
 const TYPES = { '.html': 'text/html; charset=utf-8', '.js': 'text/javascript', '.css': 'text/css', '.map': 'application/json' };
 
 http.createServer(async (req, res) => {
@@ -244,6 +292,7 @@ http.createServer(async (req, res) => {
   const [, , what, id, sub, name] = seg;
   if (what === 'parameters') return json(res, 200, { fields, calibration: CALIBRATION, limits: { max_particles_per_job: 200000, max_jobs_per_study: 1000, max_queue: 1000, max_body_bytes: 1048576 } });
   if (what === 'calibrations') return calibrationRoute(req, res, id, body);
+  if (what === 'reproductions') return reproductionRoute(req, res, id, sub, body);
   if (what === 'events') {
     res.writeHead(200, { 'Content-Type': 'text/event-stream', 'Cache-Control': 'no-cache' });
     res.write('retry: 2000\n\n');

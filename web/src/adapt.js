@@ -210,6 +210,36 @@ export function calibration(c) {
 
 export const calibrationList = (json) => json.calibrations.map(calibration);
 
+// A reproduction (GET /reproductions/{id}; the list's items lack rows and jobs): {id, quick,
+// seeds, status, created_at, studies {name: id}, counts, progress {jobs_done, jobs_total,
+// fraction}, verdicts {agrees, differs, pending, not_run, no_result}, solver {code_version,
+// solver_id, job_solver_ids, job_code_versions}, verdict_rule, report_url, rows: [{id,
+// figure, case_text, quantity, unit, paper {value | min, max, text, source}, rule, ours
+// {mean, std, min, max, n, values [{seed, job_id, value}]} | null, verdict, difference,
+// difference_text, job_ids}], jobs: [{job_id, study, status, seed, saturation, ...}]}.
+export function reproduction(r) {
+  const p = r.progress || {};
+  return {
+    id: r.id, quick: r.quick === true, seeds: r.seeds || [], status: r.status,
+    created_at: r.created_at, studies: isObj(r.studies) ? r.studies : {},
+    progress: { jobs_done: p.jobs_done ?? 0, jobs_total: p.jobs_total ?? 0, fraction: Number(p.fraction ?? 0) },
+    verdicts: isObj(r.verdicts) ? r.verdicts : {},
+    solver: isObj(r.solver) ? r.solver : {},
+    verdict_rule: r.verdict_rule || '',
+    report_url: r.report_url || `/api/v1/reproductions/${r.id}/report.html`,
+    rows: (r.rows || []).map((row) => ({
+      id: row.id, figure: row.figure, case_text: row.case_text || '', quantity: row.quantity || '',
+      unit: row.unit || '', paper: isObj(row.paper) ? row.paper : {}, rule: row.rule || '',
+      ours: isObj(row.ours) ? row.ours : null, verdict: row.verdict,
+      difference: optNum(row.difference), difference_text: row.difference_text || '',
+      job_ids: row.job_ids || [],
+    })),
+    jobs: r.jobs || [],
+  };
+}
+
+export const reproductionList = (json) => json.reproductions.map(reproduction);
+
 // One Server-Sent Event of /events as {type: 'job'|'calibration', id, data}, or null for
 // text that is no JSON object. Events "status" and "progress" carry a job's {id,
 // study_id, status, progress, ...}; "calibration" carries the calibration.

@@ -61,6 +61,9 @@ export const api = {
   calibration: async (id) => adapt.calibration(await request('GET', `/calibrations/${id}`)),
   createCalibration: async (body) => adapt.calibration(await request('POST', '/calibrations', body)),
   cancelCalibration: (id) => request('DELETE', `/calibrations/${id}`),
+  reproductions: async () => adapt.reproductionList(await request('GET', '/reproductions')),
+  reproduction: async (id) => adapt.reproduction(await request('GET', `/reproductions/${id}`)),
+  createReproduction: async (body) => adapt.reproduction(await request('POST', '/reproductions', body)),
 };
 
 export const downloads = {
@@ -70,4 +73,5 @@ export const downloads = {
   resultH5: (id) => `${BASE}/jobs/${id}/result.h5`,
   studySummary: (id) => `${BASE}/studies/${id}/summary`,
   studySummaryCsv: (id) => `${BASE}/studies/${id}/summary?format=csv`,
+  reproductionReport: (id) => `${BASE}/reproductions/${id}/report.html`,
 };

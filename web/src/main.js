@@ -8,6 +8,7 @@ import { jobPage } from './pages/job.js';
 import { studyPage } from './pages/study.js';
 import { newCalibration } from './pages/new_calibration.js';
 import { calibrationPage } from './pages/calibration.js';
+import { reproductionsPage, reproductionPage } from './pages/reproduction.js';
 import { CrackViewer } from './views/crack_viewer.js';
 import * as live from './live.js';
 
@@ -19,6 +20,8 @@ const routes = [
   [/^#\/studies\/(\d+)\/?$/, studyPage, 'Study'],
   [/^#\/calibrations\/new\/?$/, newCalibration, 'New calibration'],
   [/^#\/calibrations\/(\d+)\/?$/, calibrationPage, 'Calibration'],
+  [/^#\/reproductions\/?$/, reproductionsPage, 'Reproductions'],
+  [/^#\/reproductions\/(\d+)\/?$/, reproductionPage, 'Reproduction'],
 ];
 
 let cleanup = null;
