@@ -513,9 +513,14 @@ ReproductionRecord submit_reproduction(JobService& service, const json& body) {
 std::vector<ReproductionJob> reproduction_jobs(JobService& service, const ReproductionRecord& record) {
   std::vector<ReproductionJob> out;
   if (!record.studies.is_object()) return out;
-  for (const auto& [name, id] : record.studies.items()) {
-    if (!id.is_number_integer()) continue;
-    for (auto& j : service.jobs(JobFilter{std::nullopt, id.get<std::int64_t>(), INT64_MAX, 0}))
+  // Plan order (the JSON object is sorted by name), then any other name.
+  std::vector<std::string> names = {"tension", "halved_viscosity", "permeability"};
+  for (const auto& [name, id] : record.studies.items())
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  for (const auto& name : names) {
+    const auto it = record.studies.find(name);
+    if (it == record.studies.end() || !it->is_number_integer()) continue;
+    for (auto& j : service.jobs(JobFilter{std::nullopt, it->get<std::int64_t>(), INT64_MAX, 0}))
       out.push_back({name, std::move(j)});
   }
   return out;

@@ -469,8 +469,9 @@ std::string spread_svg(const json& reproduction, const json& ref) {
   struct Key {
     std::string study;
     double rate, sat;
+    int rank() const { return study == "tension" ? 0 : 1; }  // the saturation series, then mu_q halved
     bool operator<(const Key& o) const {
-      return std::tie(rate, study, sat) < std::tie(o.rate, o.study, o.sat);
+      return std::make_tuple(rate, rank(), sat, study) < std::make_tuple(o.rate, o.rank(), o.sat, o.study);
     }
   };
   std::map<Key, std::vector<std::pair<double, std::string>>> cases;
@@ -611,18 +612,34 @@ std::string reproduction_report_html(const json& r, const json& figures, const j
        "<code>not_run</code>; one without a succeeded job <code>no_result</code>. The paper's values come from "
        "docs/paper_reference.json, each with the figure or section it is read from.</small></p>\n";
 
-  h += "<h2>Rows: the paper's numbers beside ours</h2>\n<table><thead><tr><th>figure</th><th>case</th><th>paper</th>"
-       "<th>ours (mean &plusmn; sd over seeds)</th><th>rule</th><th>difference</th><th>verdict</th><th>jobs</th>"
-       "</tr></thead><tbody>\n";
-  for (const auto& row : r.value("rows", json::array())) {
+  // The rows this reproduction ran, then (folded, no script needed) the ones it did not.
+  const std::string head = "<table><thead><tr><th>figure</th><th>case</th><th>paper</th>"
+                           "<th>ours (mean &plusmn; sd over seeds)</th><th>rule</th><th>difference</th><th>verdict</th>"
+                           "<th>jobs</th></tr></thead><tbody>\n";
+  auto row_html = [&](const json& row) {
     const std::string v = text_of(row, "verdict");
-    h += "<tr id=\"row-" + esc(text_of(row, "id")) + "\"><td>" + esc(text_of(row, "figure")) + "<br><small>" +
-         esc(text_of(row, "quantity")) + "</small></td><td>" + esc(text_of(row, "case_text")) + "</td><td>" +
-         paper_cell(row) + "</td><td>" + ours_cell(row) + "</td><td>" + esc(text_of(row, "rule")) + "</td><td>" +
-         esc(text_of(row, "difference_text")) + "</td><td class=\"" + verdict_class(v) + "\">" + esc(v) + "</td><td>" +
-         jobs_cell(row) + "</td></tr>\n";
+    return "<tr id=\"row-" + esc(text_of(row, "id")) + "\"><td>" + esc(text_of(row, "figure")) + "<br><small>" +
+           esc(text_of(row, "quantity")) + "</small></td><td>" + esc(text_of(row, "case_text")) + "</td><td>" +
+           paper_cell(row) + "</td><td>" + ours_cell(row) + "</td><td>" + esc(text_of(row, "rule")) + "</td><td>" +
+           esc(text_of(row, "difference_text")) + "</td><td class=\"" + verdict_class(v) + "\">" + esc(v) + "</td><td>" +
+           jobs_cell(row) + "</td></tr>\n";
+  };
+  std::string ran, not_ran;
+  std::size_t n_not_ran = 0;
+  for (const auto& row : r.value("rows", json::array())) {
+    if (text_of(row, "verdict") == "not_run") {
+      not_ran += row_html(row);
+      ++n_not_ran;
+    } else {
+      ran += row_html(row);
+    }
   }
-  h += "</tbody></table>\n";
+  h += "<h2>Rows: the paper's numbers beside ours</h2>\n";
+  h += ran.empty() ? "<p>No row of this reproduction has run.</p>\n" : head + ran + "</tbody></table>\n";
+  if (n_not_ran)
+    h += "<details><summary>" + std::to_string(n_not_ran) +
+         " rows whose cases this reproduction did not run (the paper's value shown)</summary>" + head + not_ran +
+         "</tbody></table></details>\n";
 
   h += "<h2>Figures</h2>\n<p>The paper's curves are not digitised: each plot draws the paper's stated numbers "
        "(dark red) over our curves, so a reader compares shapes with the paper's figures beside this page. Curves are "

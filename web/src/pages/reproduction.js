@@ -115,11 +115,13 @@ export function reproductionPage(root, id) {
     clear(facts, `${r.progress.jobs_done} of ${r.progress.jobs_total} jobs done `, verdictCounts(r));
   }
 
+  // The rows that ran first; those whose case this reproduction has not (not_run) last.
   function renderRows(r) {
+    const ordered = [...r.rows.filter((row) => row.verdict !== 'not_run'), ...r.rows.filter((row) => row.verdict === 'not_run')];
     clear(rows, h('table', { class: 'data', id: 'reproduction-table' },
       h('thead', null, h('tr', null, ['Figure', 'Case', 'Paper', 'Ours (mean ± sd over seeds)', 'Difference', 'Verdict', 'Jobs']
         .map((t) => h('th', { scope: 'col' }, t)))),
-      h('tbody', null, r.rows.map((row) => h('tr', { 'data-row': row.id, class: `row-${row.verdict}` },
+      h('tbody', null, ordered.map((row) => h('tr', { 'data-row': row.id, class: `row-${row.verdict}` },
         h('td', null, row.figure, h('br'), h('small', null, row.quantity)),
         h('td', null, row.case_text),
         h('td', null, row.paper.text || '–', h('br'), h('small', null, row.paper.source || '')),
