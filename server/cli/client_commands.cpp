@@ -431,7 +431,7 @@ int reproduce_command(const Args& args) {
   return guarded("reproduce", [&]() -> int {
     const auto a = parse_client_args(args, {"server", "token", "out", "seeds"}, {"quick", "recompute"});
     if (a.help) {
-      std::cout << "usage: porodem reproduce [--out DIR] [--quick] [--seeds 1,2,3] [--recompute] [--server URL]\n"
+      std::cout << "usage: porodem reproduce [--out DIR] [--quick] [--seeds 1,2,3] [--recompute] [--server URL] [--token T]\n"
                    "  runs the paper's cases through the service (POST /api/v1/reproductions), prints the\n"
                    "  progress, then writes DIR/report.html: the paper's figures and numbers beside ours,\n"
                    "  with a verdict per row (agrees / differs, by how much)\n"

@@ -64,3 +64,24 @@ test('the macro-crack: the flagged bonds of the breaks, ascending, once each', (
   assert.equal(adapt.macroCrackBonds({ count: 0 }), null);
   assert.equal(adapt.macroCrackBonds(null), null);
 });
+
+test('a reproduction keeps its rows, verdicts and links; the list lacks rows', () => {
+  const r = adapt.reproduction({ id: 3, quick: true, seeds: [1], status: 'running', created_at: 't',
+    studies: { tension: 4 }, progress: { jobs_done: 1, jobs_total: 5, fraction: 0.3 },
+    verdicts: { agrees: 1, pending: 2 }, solver: { solver_id: 'abc' }, verdict_rule: 'rule',
+    report_url: '/api/v1/reproductions/3/report.html',
+    rows: [{ id: 'dry_tensile_strength_dyn', figure: 'Fig. 2', case_text: 'dry, 1 1/s', paper: { text: '2.7 MPa' },
+      rule: 'within 10 %', ours: { mean: 2.6, std: 0, n: 1, values: [{ seed: 1, job_id: 9, value: 2.6 }] },
+      verdict: 'agrees', difference: -3.7, difference_text: '-3.7 %', job_ids: [9] },
+    { id: 'permeability', figure: 'Section 3', paper: {}, ours: null, verdict: 'not_run', difference: null, job_ids: [] }] });
+  assert.equal(r.rows.length, 2);
+  assert.deepEqual(r.rows[0].job_ids, [9]);
+  assert.equal(r.rows[0].difference, -3.7);
+  assert.equal(r.rows[1].ours, null);
+  assert.equal(r.rows[1].difference, null);
+  assert.equal(r.progress.jobs_total, 5);
+  assert.equal(r.report_url, '/api/v1/reproductions/3/report.html');
+  const list = adapt.reproductionList({ reproductions: [{ id: 1, progress: {}, studies: {} }], total: 1 });
+  assert.deepEqual(list[0].rows, []);
+  assert.equal(list[0].report_url, '/api/v1/reproductions/1/report.html');
+});
