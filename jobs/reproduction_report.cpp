@@ -558,7 +558,50 @@ svg text{font-family:system-ui,sans-serif}.ptitle{font-size:13px;font-weight:600
 .summary span{display:inline-block;margin-right:12px;padding:2px 8px;border-radius:3px}
 )css";
 
+// A Markdown table cell: no line breaks, pipes escaped.
+std::string md(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+
 }  // namespace
+
+std::string reproduction_rows_markdown(const json& r) {
+  const json& solver = r.value("solver", json::object());
+  std::string seeds;
+  for (const auto& s : r.value("seeds", json::array())) seeds += (seeds.empty() ? "" : ", ") + s.dump();
+  std::string out = "Reproduction " + text_of(r, "id") + (r.value("quick", false) ? " (quick)" : " (full)") +
+                    ", seeds " + seeds + ", " + text_of(r, "status") + "; version `" + text_of(solver, "code_version") +
+                    "`, solver `" + text_of(solver, "solver_id") + "`.\n\n";
+  out += "| figure | case | paper | ours (mean ± sd, n) | difference | verdict |\n";
+  out += "| --- | --- | --- | --- | --- | --- |\n";
+  std::size_t not_run = 0;
+  for (const auto& row : r.value("rows", json::array())) {
+    if (text_of(row, "verdict") == "not_run") {
+      ++not_run;
+      continue;
+    }
+    const json& o = row.value("ours", json());
+    std::string ours = "-";
+    if (o.is_object()) {
+      const bool share = row.value("quantity", "") == "single macro-crack";
+      ours = share ? num(o.value("mean", 0.0) * 100, 3) + " % of seeds"
+                   : num(o.value("mean", 0.0)) + (o.value("n", 0) > 1 ? " ± " + num(o.value("std", 0.0), 2) : "") +
+                         " " + row.value("unit", "");
+      ours += " (" + std::to_string(o.value("n", 0)) + ")";
+    }
+    out += "| " + md(text_of(row, "figure")) + " | " + md(text_of(row, "case_text")) + " | " +
+           md(text_of(row.value("paper", json::object()), "text")) + " | " + md(ours) + " | " +
+           md(text_of(row, "difference_text")) + " | " + md(text_of(row, "verdict")) + " |\n";
+  }
+  if (not_run) out += "\n" + std::to_string(not_run) + " rows not run (their cases are not in this reproduction).\n";
+  return out;
+}
 
 std::string reproduction_report_html(const json& r, const json& figures, const json& ref) {
   const std::string id = text_of(r, "id");

@@ -25,4 +25,10 @@ namespace porodem {
 std::string reproduction_report_html(const nlohmann::json& reproduction, const nlohmann::json& figures,
                                      const nlohmann::json& reference = paper_reference());
 
+// The rows as a Markdown table (figure, case, paper, ours with the seed spread, difference,
+// verdict) under a line naming the reproduction, its seeds, the version and the solver
+// identity; rows not run are counted, not listed. What docs/VALIDATION.md takes from a full
+// reproduction (`porodem reproduce` writes it as DIR/rows.md).
+std::string reproduction_rows_markdown(const nlohmann::json& reproduction);
+
 }  // namespace porodem

@@ -17,6 +17,7 @@
 #include "cli/parameter_flags.hpp"
 #include "http/http_client.hpp"
 #include "jobs/reproduction.hpp"
+#include "jobs/reproduction_report.hpp"
 
 namespace porodem::cli {
 namespace {
@@ -434,7 +435,8 @@ int reproduce_command(const Args& args) {
       std::cout << "usage: porodem reproduce [--out DIR] [--quick] [--seeds 1,2,3] [--recompute] [--server URL] [--token T]\n"
                    "  runs the paper's cases through the service (POST /api/v1/reproductions), prints the\n"
                    "  progress, then writes DIR/report.html: the paper's figures and numbers beside ours,\n"
-                   "  with a verdict per row (agrees / differs, by how much)\n"
+                   "  with a verdict per row (agrees / differs, by how much), and DIR/rows.md (the rows\n"
+                   "  as a Markdown table)\n"
                 << kClientFlags
                 << "  --out DIR     where report.html goes (default ./reproduction; created if missing)\n"
                    "  --quick       the smoke check: 25 x 25 mm specimens, 1.0 1/s, one seed\n"
@@ -514,6 +516,12 @@ int reproduce_command(const Args& args) {
       out << report.body;
       if (!out) throw std::runtime_error("cannot write " + file);
     }
+    const std::string md_file = (std::filesystem::path(out_dir) / "rows.md").string();
+    {
+      std::ofstream out(md_file, std::ios::binary);
+      out << reproduction_rows_markdown(rep);
+      if (!out) throw std::runtime_error("cannot write " + md_file);
+    }
     std::vector<std::vector<std::string>> rows;
     for (const auto& row : rep.value("rows", json::array())) {
       if (row.value("verdict", "") == "not_run") continue;
@@ -528,7 +536,8 @@ int reproduce_command(const Args& args) {
     std::cout << "\nreproduction " << id << ": " << rep.value("status", "") << " in " << fixed(wall, 1) << " s; "
               << v.value("agrees", 0) << " rows agree, " << v.value("differs", 0) << " differ, "
               << v.value("not_run", 0) << " not run, " << v.value("no_result", 0) << " without a result\n"
-              << "report: " << file << "\n";
+              << "report: " << file << "\n"
+              << "rows as Markdown (for docs/VALIDATION.md): " << md_file << "\n";
     const auto& c = rep.value("counts", json::object());
     return c.value("failed", 0) + c.value("cancelled", 0) > 0 ? 1 : 0;
   });

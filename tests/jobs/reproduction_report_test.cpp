@@ -117,5 +117,19 @@ TEST(ReproductionReport, WithoutResultsStillOneSvgPerFigure) {
   EXPECT_EQ(html.find("http"), std::string::npos);
 }
 
+TEST(ReproductionReport, RowsAsMarkdown) {
+  const json r = known_reproduction();
+  const std::string text = reproduction_rows_markdown(r);
+  EXPECT_EQ(text.rfind("Reproduction 7 (quick), seeds 1, succeeded; version `", 0), 0u) << text;
+  std::size_t ran = 0, not_run = 0;
+  for (const auto& row : r["rows"]) (row["verdict"] == "not_run" ? not_run : ran)++;
+  ASSERT_GT(ran, 0u);
+  ASSERT_GT(not_run, 0u);
+  EXPECT_EQ(count(text, "\n| "), ran + 2);  // header, rule, one line per row run
+  EXPECT_NE(text.find("| Fig. 2: tensile strength f_t | dry, 1 1/s | 2.7 MPa | 2.6 MPa (1) | -3.7 % | agrees |"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find(std::to_string(not_run) + " rows not run"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace porodem

@@ -64,6 +64,10 @@ TEST(ReproduceCli, QuickRunWritesTheReport) {
   EXPECT_EQ(h.find("https://"), std::string::npos);
   EXPECT_EQ(h.find("no result to draw yet"), std::string::npos);
   EXPECT_NE(h.find("id=\"row-permeability\""), std::string::npos);
+  std::ifstream rows_md(dir + "/out/rows.md");
+  std::stringstream md;
+  md << rows_md.rdbuf();
+  EXPECT_NE(md.str().find("| Section 3: permeability (Darcy), rigid 10 x 10 mm |"), std::string::npos) << md.str();
   // The quick run's budget (issue 19: under two minutes), with room for a shared machine.
   EXPECT_LT(wall, 180.0);
 }
