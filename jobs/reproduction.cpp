@@ -500,8 +500,17 @@ json reproduction_rows(const std::vector<ReproductionJob>& jobs, const json& ref
 ReproductionRecord submit_reproduction(JobService& service, const json& body) {
   const ReproductionRequest request = parse_reproduction_request(body);
   const auto plan = reproduction_plan(request);
-  // Every study is checked before the first is submitted: a refusal leaves nothing behind.
-  for (const auto& s : plan) expand_study(s.base, s.sweep, service.options().max_jobs_per_study);
+  // Every study is checked before the first is submitted, and the queue for room for all of
+  // them (counting jobs that will share a result as new: the check errs on the safe side).
+  std::size_t jobs = 0;
+  for (const auto& s : plan) jobs += expand_study(s.base, s.sweep, service.options().max_jobs_per_study).jobs.size();
+  const auto queued = static_cast<std::size_t>(
+      service.store().count_jobs(JobFilter{JobStatus::queued, std::nullopt, 0, 0}));
+  if (queued + jobs > service.options().max_queue)
+    throw InputError("queue_full", "",
+                     "the queue has no room for the reproduction's " + std::to_string(jobs) + " jobs (" +
+                         std::to_string(queued) + " queued, limit " + std::to_string(service.options().max_queue) +
+                         "); retry later");
   SubmitOptions how;
   how.recompute = request.recompute;
   json studies = json::object();

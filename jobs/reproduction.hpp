@@ -73,9 +73,11 @@ nlohmann::json reproduction_rows(const std::vector<ReproductionJob>& jobs,
 // The verdict rule in words (the reference file's `verdict_rule.text`).
 std::string reproduction_verdict_rule(const nlohmann::json& reference = paper_reference());
 
-// Validates, submits the plan's studies through the service (each checked before any is
-// submitted) and stores the reproduction. Throws InputError (400, or the service's 422,
-// 429, 507 codes).
+// Validates, submits the plan's studies through the service (each checked, and the queue
+// for room for all their jobs, before any is submitted) and stores the reproduction. Throws
+// InputError (400, or the service's 422, 429 queue_full, 507 codes). Only a refusal between
+// two studies (the disk filling up just then) leaves the studies submitted so far behind, as
+// ordinary studies without a reproduction.
 ReproductionRecord submit_reproduction(JobService& service, const nlohmann::json& body);
 
 // Every job of the reproduction's studies, in plan order.

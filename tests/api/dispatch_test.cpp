@@ -765,6 +765,15 @@ TEST_F(Dispatch, ReproductionRefusals) {
   EXPECT_EQ(refusal(call("DELETE", "/api/v1/reproductions/1")), "405 method_not_allowed");
   EXPECT_EQ(refusal(call("GET", "/api/v1/reproductions?limit=-1")), "400 invalid_query limit");
 
+  // No room in the queue for the quick plan's five jobs: 429, nothing stored.
+  ServiceOptions small_queue;
+  small_queue.max_queue = 4;
+  open(ApiOptions{}, small_queue);
+  const auto full = post("/api/v1/reproductions", {{"quick", true}});
+  EXPECT_EQ(refusal(full), "429 queue_full");
+  EXPECT_EQ(full.headers.at("Retry-After"), "10");
+  EXPECT_EQ(call("GET", "/api/v1/studies").json_body()["total"], 0);
+
   // With a token, creating needs it.
   ApiOptions secured;
   secured.token = "s3cret";
