@@ -742,6 +742,34 @@ TEST_F(Dispatch, ReproductionCreateGetListReport) {
   EXPECT_EQ(call("GET", "/api/v1/reproductions").json_body()["reproductions"][0]["id"], again.json_body()["id"]);
 }
 
+// The full plan (one seed here): every case of the paper, no row left not run. The fake
+// writes no permeability, damage onset or crack pattern: those rows have no result.
+TEST_F(Dispatch, ReproductionFullPlanRunsEveryCase) {
+  const auto created = post("/api/v1/reproductions", {{"seeds", {7}}});
+  ASSERT_EQ(created.status, 201) << created.body;
+  const json c = created.json_body();
+  EXPECT_EQ(c["quick"], false);
+  EXPECT_EQ(c["progress"]["jobs_total"], 5 * 2 + 2 + 1);
+  json r;
+  ASSERT_TRUE(wait_until([&] {
+    r = call("GET", "/api/v1/reproductions/" + c["id"].dump()).json_body();
+    return r["status"] == "succeeded";
+  }, 60));
+  EXPECT_EQ(r["verdicts"]["not_run"], 0);
+  EXPECT_EQ(r["verdicts"]["pending"], 0);
+  std::set<std::string> without;
+  for (const auto& row : r["rows"]) {
+    if (row["verdict"] == "no_result") without.insert(row["id"].get<std::string>());
+    else EXPECT_TRUE(row["ours"].is_object()) << row["id"];
+  }
+  EXPECT_EQ(without, (std::set<std::string>{"permeability", "dry_damage_onset_qs", "dry_damage_onset_dyn",
+                                            "dry_single_macro_crack_qs", "dry_single_macro_crack_dyn"}));
+  // f_t of the fake at alpha_q 0.3 and seed 7: 2.37 MPa, at both rates.
+  for (const auto& j : r["jobs"])
+    if (j["study"] == "tension" && j["saturation"] == 0.3) EXPECT_NEAR(j["tensile_strength_mpa"].get<double>(), 2.37, 1e-9);
+  EXPECT_EQ(call("GET", "/api/v1/studies/" + r["studies"]["tension"].dump()).json_body()["base"], json::object());
+}
+
 TEST_F(Dispatch, ReproductionRefusals) {
   EXPECT_EQ(refusal(post("/api/v1/reproductions", {{"quick", 1}})), "400 wrong_type quick");
   EXPECT_EQ(refusal(post("/api/v1/reproductions", {{"seeds", json::array()}})), "400 out_of_range seeds");
