@@ -29,8 +29,17 @@ std::string fmt(double v, int significant = 3) {
   return buf;
 }
 
-std::string signed_fmt(double v, int significant = 2) {
-  std::string s = fmt(v, significant);
+// A difference as a reader takes it: two significant digits, whole numbers from 100 up
+// (870, not 8.7e+02).
+std::string diff_fmt(double v) {
+  if (std::abs(v) < 100) return fmt(v, 2);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.0f", v);
+  return buf;
+}
+
+std::string signed_fmt(double v) {
+  std::string s = diff_fmt(v);
   return v > 0 ? "+" + s : s;
 }
 
@@ -206,7 +215,7 @@ json row_json(const Row& r) {
     case Compare::factor:
       diff = mean / r.value;
       agrees = diff <= r.tolerance && diff >= 1.0 / r.tolerance;
-      text = fmt(diff, 2) + "x the paper's";
+      text = diff_fmt(diff) + "x the paper's";
       break;
     case Compare::points:
       diff = mean - r.value;
@@ -405,7 +414,7 @@ json reproduction_rows(const std::vector<ReproductionJob>& jobs, const json& ref
     auto pressure_row = [&](const std::string& id, const char* summary_key, const std::string& quantity) {
       Row r;
       r.id = id;
-      r.figure = "Fig. 16: mean pore pressure";
+      r.figure = "Fig. 16: " + quantity;
       r.case_text = "alpha_q 1, " + rate_label(rate);
       r.case_json = case_of("tension", 1.0, rate);
       r.quantity = quantity;
@@ -436,7 +445,7 @@ json reproduction_rows(const std::vector<ReproductionJob>& jobs, const json& ref
       const json& f = wet.at(key);
       Row r;
       r.id = std::string("saturated_") + key + "_" + (rate < 0.1 ? "qs" : "dyn");
-      r.figure = "Figs. 17-18: fluid speed";
+      r.figure = std::string("Figs. 17-18: ") + label;
       r.case_text = "alpha_q 1, " + rate_label(rate);
       r.case_json = case_of("tension", 1.0, rate);
       r.quantity = label;

@@ -644,9 +644,14 @@ std::string reproduction_report_html(const json& r, const json& figures, const j
   h += "<tr><td>created</td><td>" + esc(text_of(r, "created_at")) + "</td></tr>";
   std::string studies;
   const json study_ids = r.value("studies", json::object());  // named: items() of a temporary dangles
+  std::vector<std::string> names = {"tension", "halved_viscosity", "permeability"};  // plan order
   for (const auto& [name, sid] : study_ids.items())
-    studies += (studies.empty() ? "" : ", ") + esc(name) + ": study <a href=\"/#/studies/" + sid.dump() + "\">" +
-               sid.dump() + "</a>";
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  for (const auto& name : names) {
+    if (!study_ids.contains(name)) continue;
+    const std::string sid = study_ids[name].dump();
+    studies += (studies.empty() ? "" : ", ") + esc(name) + ": study <a href=\"/#/studies/" + sid + "\">" + sid + "</a>";
+  }
   h += "<tr><td>studies</td><td>" + studies + "</td></tr></table>\n";
 
   h += "<h2>Verdict rule</h2>\n<p>" + esc(text_of(ref.value("verdict_rule", json::object()), "text")) + "</p><p><small>" +
