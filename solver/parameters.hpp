@@ -107,7 +107,7 @@ struct FieldSpec {
   // A number that may be left unset (JSON null, NaN in Parameters): `unset` says what
   // applies then.
   bool nullable = false;
-  std::string_view unset;
+  std::string_view unset = {};
   // A word accepted in place of a number (density_scaling: "auto"), stored as NaN and shown
   // as the word; empty: none.
   std::string_view keyword = {};

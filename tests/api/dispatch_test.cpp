@@ -765,8 +765,11 @@ TEST_F(Dispatch, ReproductionFullPlanRunsEveryCase) {
   EXPECT_EQ(without, (std::set<std::string>{"permeability", "dry_damage_onset_qs", "dry_damage_onset_dyn",
                                             "dry_single_macro_crack_qs", "dry_single_macro_crack_dyn"}));
   // f_t of the fake at alpha_q 0.3 and seed 7: 2.37 MPa, at both rates.
-  for (const auto& j : r["jobs"])
-    if (j["study"] == "tension" && j["saturation"] == 0.3) EXPECT_NEAR(j["tensile_strength_mpa"].get<double>(), 2.37, 1e-9);
+  for (const auto& j : r["jobs"]) {
+    if (j["study"] == "tension" && j["saturation"] == 0.3) {
+      EXPECT_NEAR(j["tensile_strength_mpa"].get<double>(), 2.37, 1e-9);
+    }
+  }
   EXPECT_EQ(call("GET", "/api/v1/studies/" + r["studies"]["tension"].dump()).json_body()["base"], json::object());
 }
 

@@ -67,10 +67,11 @@ TEST(MultiRateCoupling, GivesTheAnswerOfAFlowSolveAtEveryStep) {
     hi = std::max(hi, c.mean_pressure);
   }
   const auto pressure = [](const CurvePoint& c) { return c.mean_pressure; };
-  for (const auto& c : multi.curve)
-    if (c.strain <= a.strain_at_peak)
-      EXPECT_NEAR(c.mean_pressure, at_strain(every.curve, c.strain, pressure), 0.02 * (hi - lo))
-          << "strain " << c.strain;
+  for (const auto& c : multi.curve) {
+    if (c.strain > a.strain_at_peak) continue;
+    EXPECT_NEAR(c.mean_pressure, at_strain(every.curve, c.strain, pressure), 0.02 * (hi - lo))
+        << "strain " << c.strain;
+  }
 }
 
 TEST(MultiRateCoupling, StableWhereTheUndrainedCellsAreStiffest) {
@@ -141,7 +142,7 @@ TEST(MultiRateCoupling, FieldRangeAndTheExplicitScheme) {
   for (std::size_t k = 0; k < a.curve.size(); ++k)
     ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
   EXPECT_EQ(b.summary.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
-  for (const nlohmann::json bad : {nlohmann::json(0), nlohmann::json(1001), nlohmann::json(2.5)}) {
+  for (const auto& bad : {nlohmann::json(0), nlohmann::json(1001), nlohmann::json(2.5)}) {
     try {
       parameters_from_json({{"flow_solve_steps", bad}});
       FAIL() << "accepted " << bad.dump();

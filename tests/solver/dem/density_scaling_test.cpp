@@ -39,7 +39,7 @@ TEST(DensityScaling, FieldTakesAutoOrAFactor) {
   set_field_from_string(p, "density_scaling", "auto");
   EXPECT_TRUE(std::isnan(p.density_scaling));
   EXPECT_TRUE(std::isnan(parameters_from_json(to_json(p)).density_scaling));  // stored jobs round-trip
-  for (const nlohmann::json bad : {nlohmann::json(0.5), nlohmann::json("fast"), nlohmann::json(nullptr)}) {
+  for (const auto& bad : {nlohmann::json(0.5), nlohmann::json("fast"), nlohmann::json(nullptr)}) {
     try {
       parameters_from_json({{"density_scaling", bad}});
       FAIL() << "accepted " << bad.dump();

@@ -112,9 +112,11 @@ TEST(InitialState, ZeroStrengthNotchBondsInTensionBreakWhileRelaxing) {
   Bonded b = bonded(small(6));
   EXPECT_GT(b.report.broken_bonds, 0);
   EXPECT_EQ(b.report.broken_strong_bonds, 0);
-  for (std::size_t k = 0; k < b.specimen.bonds.size(); ++k)
-    if (b.specimen.bonds.broken[k])
+  for (std::size_t k = 0; k < b.specimen.bonds.size(); ++k) {
+    if (b.specimen.bonds.broken[k]) {
       EXPECT_TRUE(b.specimen.weak[b.specimen.bonds.a[k]] || b.specimen.weak[b.specimen.bonds.b[k]]);
+    }
+  }
 }
 
 TEST(InitialState, CsvCarriesTheStateAndReproducesTheRun) {
