@@ -71,14 +71,16 @@ for sat, boundary in cases:
             pcell = f"{100 * before:.2f} %" + (f" (dt/2: {100 * floor:.2f} %)" if h else "") + mark(p_ok)
             if not p_ok:
                 failed.append(f"mean pressure, alpha_q {sat} {boundary} seed {n}")
-            if abs(drift) >= DRIFT:
+            # A drained boundary exchanges water with its reservoir: conservation is a
+            # sealed run's check.
+            if abs(drift) >= DRIFT and boundary == "sealed":
                 failed.append(f"water drift, alpha_q {sat} {boundary} seed {n}")
         half = f"{h['tensile_strength_mpa']:.4f}" if h else "-"
         print(f"| {sat} | {boundary} | {n} | {a.get(key, '-')} | {u['tensile_strength_mpa']:.4f} / {a['tensile_strength_mpa']:.4f} | {half} | "
               f"{u['elastic_modulus_gpa']:.2f} / {a['elastic_modulus_gpa']:.2f} | "
               f"{u['strain_at_peak_percent']:.4f} / {a['strain_at_peak_percent']:.4f} | "
               f"{u['breaks_near_mid_height_fraction']:.2f} / {a['breaks_near_mid_height_fraction']:.2f}{mark(mid_ok)} | {pcell} | "
-              f"{drift:.1e}{mark(abs(drift) < DRIFT)} | {u['steps']} / {a['steps']} | {u['wall_s']:.1f} / {a['wall_s']:.1f} |")
+              f"{drift:.1e}{mark(abs(drift) < DRIFT or boundary != 'sealed')} | {u['steps']} / {a['steps']} | {u['wall_s']:.1f} / {a['wall_s']:.1f} |")
     means[(sat, boundary)] = {k: statistics.mean(v) for k, v in acc.items()}
 
 print(f"\n| alpha_q | boundary | mean f_t unscaled / {cand} | diff | mean E diff | mean strain at peak diff | wet - dry unscaled / {cand} [points] |")

@@ -150,11 +150,13 @@ std::vector<FieldSpec> build_fields() {
   real("implicit_step_ratio", &P::implicit_step_ratio, 1, 1e6, "-", "fluid",
        "implicit scheme: the longest fluid step as a multiple of the explicit stability limit "
        "(beside the limit on each pore's pressure change by deformation)");
-  integer("flow_solve_steps", &P::flow_solve_steps, 1, 1000, "", "fluid",
+  integer("flow_solve_steps", &P::flow_solve_steps, 0, 1000, "", "fluid",
           "implicit scheme: DEM steps between two solves of the flow between pores (multi-rate "
           "coupling); in between, pores holding only liquid follow their own volume change "
-          "undrained at every step; 1 = a solve at every advance (the explicit scheme always "
-          "solves at every advance)");
+          "undrained at every step; 1 = a solve at every advance; 0 = auto: 20 where the "
+          "loading is quasi-static (at least 900 elastic wave transits to 0.02 % strain, the "
+          "density scaling's criterion), else 1 (the explicit scheme always solves at every "
+          "advance)");
   real("pressure_difference_mpa", &P::pressure_difference_mpa, 1e-6, 10, "MPa", "permeability",
        "pressure difference across the permeability specimen");
   return f;
@@ -477,7 +479,10 @@ ModelParameters to_model(const Parameters& p) {
   fl.cavitation = p.cavitation == "on";
   fl.scheme = p.fluid_scheme == "explicit" ? FluidScheme::explicit_euler : FluidScheme::implicit_euler;
   fl.implicit_step_ratio = p.implicit_step_ratio;
-  fl.flow_solve_steps = p.flow_solve_steps;
+  fl.flow_solve_steps = p.flow_solve_steps > 0
+                            ? p.flow_solve_steps
+                            : auto_flow_solve_steps(p.strain_rate_per_s, p.height_mm * 1e-3,
+                                                    p.contact_modulus_gpa * 1e9, p.density_kg_m3);
   fl.cavitation_pressure = p.cavitation_pressure_mpa * 1e6;  // NaN stays NaN
   return m;
 }

@@ -88,7 +88,7 @@ struct Parameters {
   std::int64_t max_fluid_sub_steps = 10000;    // per fluid advance; beyond it the run fails
   std::string fluid_scheme = "implicit";       // implicit | explicit (the paper's scheme)
   double implicit_step_ratio = 1000;           // implicit: longest fluid step / explicit limit
-  std::int64_t flow_solve_steps = 1;           // implicit: DEM steps between two flow solves
+  std::int64_t flow_solve_steps = 0;           // implicit: DEM steps between two flow solves; 0 auto
 
   // Permeability test (section 3)
   double pressure_difference_mpa = 0.01;

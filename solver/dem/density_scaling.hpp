@@ -14,6 +14,8 @@
 // failed at its first crack instead of arresting it (f_t -15 %), as it did from f = 4 up.
 #pragma once
 
+#include <cstdint>
+
 namespace porodem {
 
 inline constexpr double kDensityScalingTransits = 900;  // N the auto factor keeps [-]
@@ -27,5 +29,12 @@ double loading_wave_transits(double strain_rate, double height, double contact_m
 // The auto factor f >= 1 (whole number).
 double auto_density_scaling(double strain_rate, double height, double contact_modulus,
                             double density);
+
+// flow_solve_steps = auto (0) by the same criterion (docs/MODEL.md 5.12b): the multi-rate
+// coupling's guarded M where the loading is quasi-static (N_1 >= 900, unscaled), else 1. At
+// 1.0 1/s the guard's pressure curve differed by up to 3.4 % of its range at M = 20.
+inline constexpr std::int64_t kQuasiStaticFlowSolveSteps = 20;
+std::int64_t auto_flow_solve_steps(double strain_rate, double height, double contact_modulus,
+                                   double density);
 
 }  // namespace porodem

@@ -142,7 +142,7 @@ TEST(MultiRateCoupling, FieldRangeAndTheExplicitScheme) {
   for (std::size_t k = 0; k < a.curve.size(); ++k)
     ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
   EXPECT_EQ(b.summary.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
-  for (const auto& bad : {nlohmann::json(0), nlohmann::json(1001), nlohmann::json(2.5)}) {
+  for (const auto& bad : {nlohmann::json(-1), nlohmann::json(1001), nlohmann::json(2.5)}) {
     try {
       parameters_from_json({{"flow_solve_steps", bad}});
       FAIL() << "accepted " << bad.dump();
@@ -151,6 +151,12 @@ TEST(MultiRateCoupling, FieldRangeAndTheExplicitScheme) {
     }
   }
   EXPECT_EQ(to_model(parameters_from_json({{"flow_solve_steps", 10}})).fluid.flow_solve_steps, 10);
+  // auto (0, the default): 20 where the loading is quasi-static by the density scaling's
+  // criterion (the default specimen at 0.01 1/s: 1289 transits), 1 at 1.0 1/s (13).
+  EXPECT_EQ(Parameters{}.flow_solve_steps, 0);
+  EXPECT_EQ(to_model(parameters_from_json({{"strain_rate_per_s", 0.01}})).fluid.flow_solve_steps, 20);
+  EXPECT_EQ(to_model(parameters_from_json({{"strain_rate_per_s", 1.0}})).fluid.flow_solve_steps, 1);
+  EXPECT_EQ(to_model(parameters_from_json({{"strain_rate_per_s", 0.05}})).fluid.flow_solve_steps, 1);  // 258
 }
 
 }  // namespace
