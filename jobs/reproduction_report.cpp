@@ -12,6 +12,8 @@
 #include <tuple>
 #include <vector>
 
+#include "jobs/text_utilities.hpp"
+
 namespace porodem {
 namespace {
 
@@ -19,21 +21,6 @@ using nlohmann::json;
 
 // ---- text ---------------------------------------------------------------------------------
 
-std::string esc(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string num(double v, int significant = 4) {
   if (!std::isfinite(v)) return "-";
@@ -168,7 +155,7 @@ std::string render_panel(const Panel& p, double ox, double oy) {
   auto clamp_y = [&](double v) { return std::clamp(v, y0, y1); };
 
   std::string s;
-  s += "<text class=\"ptitle\" x=\"" + px(ax) + "\" y=\"" + px(oy + 16) + "\">" + esc(p.title) + "</text>";
+  s += "<text class=\"ptitle\" x=\"" + px(ax) + "\" y=\"" + px(oy + 16) + "\">" + markup_escape(p.title) + "</text>";
   s += "<rect class=\"frame\" x=\"" + px(ax) + "\" y=\"" + px(ay) + "\" width=\"" + px(w) + "\" height=\"" + px(h) + "\"/>";
   for (const auto& b : p.bands) {
     if (b.vertical)
@@ -189,7 +176,7 @@ std::string render_panel(const Panel& p, double ox, double oy) {
     for (std::size_t i = 0; i < p.categories.size(); ++i) {
       const double x = X(static_cast<double>(i));
       s += "<text class=\"tick\" text-anchor=\"end\" transform=\"translate(" + px(x + 3) + "," + px(ay + h + 10) +
-           ") rotate(-35)\">" + esc(p.categories[i]) + "</text>";
+           ") rotate(-35)\">" + markup_escape(p.categories[i]) + "</text>";
     }
   }
   for (double t : ticks(y0, y1)) {
@@ -197,9 +184,9 @@ std::string render_panel(const Panel& p, double ox, double oy) {
     s += "<text class=\"tick\" text-anchor=\"end\" x=\"" + px(ax - 5) + "\" y=\"" + px(Y(t) + 4) + "\">" + num(t, 4) + "</text>";
   }
   const double below = ay + h + (p.categories.empty() ? 34 : 84);
-  s += "<text class=\"alabel\" text-anchor=\"middle\" x=\"" + px(ax + w / 2) + "\" y=\"" + px(below) + "\">" + esc(p.x_label) + "</text>";
+  s += "<text class=\"alabel\" text-anchor=\"middle\" x=\"" + px(ax + w / 2) + "\" y=\"" + px(below) + "\">" + markup_escape(p.x_label) + "</text>";
   s += "<text class=\"alabel\" text-anchor=\"middle\" transform=\"translate(" + px(ox + 14) + "," + px(ay + h / 2) +
-       ") rotate(-90)\">" + esc(p.y_label) + "</text>";
+       ") rotate(-90)\">" + markup_escape(p.y_label) + "</text>";
   s += "<clipPath id=\"clip" + px(ox) + "_" + px(oy) + "\"><rect x=\"" + px(ax) + "\" y=\"" + px(ay) + "\" width=\"" + px(w) +
        "\" height=\"" + px(h) + "\"/></clipPath><g clip-path=\"url(#clip" + px(ox) + "_" + px(oy) + ")\">";
   for (const auto& hl : p.hlines)
@@ -213,7 +200,7 @@ std::string render_panel(const Panel& p, double ox, double oy) {
     }
     if (!pts.empty()) pts.pop_back();
     s += "<polyline fill=\"none\" stroke=\"" + l.colour + "\" stroke-width=\"" + px(l.width) + "\"" +
-         (l.dashed ? " stroke-dasharray=\"6 4\"" : "") + " points=\"" + pts + "\"><title>" + esc(l.label) +
+         (l.dashed ? " stroke-dasharray=\"6 4\"" : "") + " points=\"" + pts + "\"><title>" + markup_escape(l.label) +
          "</title></polyline>";
   }
   s += "</g>";
@@ -224,7 +211,7 @@ std::string render_panel(const Panel& p, double ox, double oy) {
            "\" stroke=\"" + m.colour + "\" stroke-width=\"1.4\"/>";
     s += "<circle cx=\"" + px(X(m.x)) + "\" cy=\"" + px(Y(m.y)) + "\" r=\"" + px(m.r) + "\" fill=\"" +
          (m.hollow ? std::string("#fff") : m.colour) + "\" stroke=\"" + m.colour + "\" stroke-width=\"1.4\"><title>" +
-         esc(m.title) + "</title></circle>";
+         markup_escape(m.title) + "</title></circle>";
   }
   // Legend under the axes.
   double ly = below + 14;
@@ -238,7 +225,7 @@ std::string render_panel(const Panel& p, double ox, double oy) {
     else
       s += "<line x1=\"" + px(lx) + "\" x2=\"" + px(lx + 22) + "\" y1=\"" + px(ly - 4) + "\" y2=\"" + px(ly - 4) +
            "\" stroke=\"" + l.colour + "\" stroke-width=\"2\"" + (l.dashed ? " stroke-dasharray=\"5 3\"" : "") + "/>";
-    s += "<text class=\"legend\" x=\"" + px(lx + 28) + "\" y=\"" + px(ly) + "\">" + esc(l.label) + "</text>";
+    s += "<text class=\"legend\" x=\"" + px(lx + 28) + "\" y=\"" + px(ly) + "\">" + markup_escape(l.label) + "</text>";
     ly += kLegendRow;
   }
   return s;
@@ -257,7 +244,7 @@ std::string svg_of(const std::vector<Panel>& panels, const std::string& label) {
   for (double v : row_h) total_h += v;
   if (panels.empty()) total_h = 40;
   const double total_w = kPanelW * static_cast<double>(per_row);
-  std::string s = "<svg role=\"img\" aria-label=\"" + esc(label) + "\" viewBox=\"0 0 " + px(total_w) + " " +
+  std::string s = "<svg role=\"img\" aria-label=\"" + markup_escape(label) + "\" viewBox=\"0 0 " + px(total_w) + " " +
                   px(total_h) + "\" width=\"" + px(total_w) + "\" height=\"" + px(total_h) + "\">";
   if (panels.empty())
     s += "<text class=\"legend\" x=\"10\" y=\"24\">no result to draw yet</text>";
@@ -437,10 +424,10 @@ std::string cracks_svg(const json& figures) {
     const double bx = ox, by = oy + kHead;
     auto X = [&](double x) { return bx + x * scale; };
     auto Y = [&](double y) { return by + (hmm - y) * scale; };  // y up in the specimen
-    s += "<text class=\"ptitle\" x=\"" + px(ox) + "\" y=\"" + px(oy + 14) + "\">" + esc(text_of(c, "label")) + "</text>";
-    s += "<text class=\"legend\" x=\"" + px(ox) + "\" y=\"" + px(oy + 28) + "\">job " + esc(text_of(c, "job_id")) + ", " +
-         esc(text_of(c, "broken")) + " broken bonds" +
-         (number_of(c, "drawn", 0) < number_of(c, "broken", 0) ? " (first " + esc(text_of(c, "drawn")) + " drawn)" : "") +
+    s += "<text class=\"ptitle\" x=\"" + px(ox) + "\" y=\"" + px(oy + 14) + "\">" + markup_escape(text_of(c, "label")) + "</text>";
+    s += "<text class=\"legend\" x=\"" + px(ox) + "\" y=\"" + px(oy + 28) + "\">job " + markup_escape(text_of(c, "job_id")) + ", " +
+         markup_escape(text_of(c, "broken")) + " broken bonds" +
+         (number_of(c, "drawn", 0) < number_of(c, "broken", 0) ? " (first " + markup_escape(text_of(c, "drawn")) + " drawn)" : "") +
          "</text>";
     s += "<rect class=\"specimen\" x=\"" + px(bx) + "\" y=\"" + px(by) + "\" width=\"" + px(wmm * scale) + "\" height=\"" +
          px(hmm * scale) + "\"/>";
@@ -518,20 +505,20 @@ std::string ours_cell(const json& row) {
   } else {
     s = num(o.value("mean", 0.0));
     if (o.value("n", 0) > 1) s += " &plusmn; " + num(o.value("std", 0.0), 2);
-    s += " " + esc(row.value("unit", ""));
+    s += " " + markup_escape(row.value("unit", ""));
   }
   s += "<br><small>n = " + std::to_string(o.value("n", 0));
   std::string seeds;
   for (const auto& v : o.value("values", json::array()))
     seeds += (seeds.empty() ? "" : ", ") + std::string("seed ") + text_of(v, "seed") + ": " +
              (share ? std::string(v.value("value", 0.0) > 0.5 ? "yes" : "no") : num(v.value("value", 0.0)));
-  if (!seeds.empty()) s += "; " + esc(seeds);
+  if (!seeds.empty()) s += "; " + markup_escape(seeds);
   return s + "</small>";
 }
 
 std::string paper_cell(const json& row) {
   const json& p = row.value("paper", json::object());
-  return esc(text_of(p, "text")) + "<br><small>" + esc(text_of(p, "source")) + "</small>";
+  return markup_escape(text_of(p, "text")) + "<br><small>" + markup_escape(text_of(p, "source")) + "</small>";
 }
 
 std::string jobs_cell(const json& row) {
@@ -608,13 +595,13 @@ std::string reproduction_report_html(const json& r, const json& figures, const j
   const bool quick = r.value("quick", false);
   std::string h;
   h.reserve(200000);
-  h += "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>PoroDEM reproduction " + esc(id) +
+  h += "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>PoroDEM reproduction " + markup_escape(id) +
        "</title><style>" + std::string(kCss) + "</style></head><body>\n";
-  h += "<h1>Reproduction " + esc(id) + (quick ? " (quick)" : " (full)") +
+  h += "<h1>Reproduction " + markup_escape(id) + (quick ? " (quick)" : " (full)") +
        ": Krzaczek, Tejchman and Nitka, wet concrete in tension</h1>\n";
   const json& progress = r.value("progress", json::object());
   const json& verdicts = r.value("verdicts", json::object());
-  h += "<p class=\"summary\"><span>status: <b>" + esc(text_of(r, "status")) + "</b></span><span>jobs " +
+  h += "<p class=\"summary\"><span>status: <b>" + markup_escape(text_of(r, "status")) + "</b></span><span>jobs " +
        text_of(progress, "jobs_done") + " of " + text_of(progress, "jobs_total") + " done</span>";
   for (const char* v : {"agrees", "differs", "pending", "not_run", "no_result"})
     h += "<span class=\"" + verdict_class(v) + "\">" + std::string(v) + ": " + text_of(verdicts, v) + "</span>";
@@ -633,15 +620,15 @@ std::string reproduction_report_html(const json& r, const json& figures, const j
   h += "<h2>Model and solver</h2>\n<table class=\"facts\">";
   h += "<tr><td>model</td><td>coupled DEM/CFD of Krzaczek, Tejchman and Nitka as implemented in PoroDEM (docs/MODEL.md), "
        "paper constants (Table 1), nothing fitted to these figures</td></tr>";
-  h += "<tr><td>version of the service that built this report</td><td><code>" + esc(text_of(solver, "code_version")) +
+  h += "<tr><td>version of the service that built this report</td><td><code>" + markup_escape(text_of(solver, "code_version")) +
        "</code></td></tr>";
-  h += "<tr><td>solver identity of this build</td><td><code>" + esc(text_of(solver, "solver_id")) + "</code></td></tr>";
-  h += "<tr><td>solver identities of the jobs</td><td><code>" + esc(list_text(solver.value("job_solver_ids", json::array()))) +
+  h += "<tr><td>solver identity of this build</td><td><code>" + markup_escape(text_of(solver, "solver_id")) + "</code></td></tr>";
+  h += "<tr><td>solver identities of the jobs</td><td><code>" + markup_escape(list_text(solver.value("job_solver_ids", json::array()))) +
        "</code></td></tr>";
-  h += "<tr><td>versions of the jobs</td><td><code>" + esc(list_text(solver.value("job_code_versions", json::array()))) +
+  h += "<tr><td>versions of the jobs</td><td><code>" + markup_escape(list_text(solver.value("job_code_versions", json::array()))) +
        "</code></td></tr>";
-  h += "<tr><td>seeds</td><td>" + esc(list_text(r.value("seeds", json::array()))) + "</td></tr>";
-  h += "<tr><td>created</td><td>" + esc(text_of(r, "created_at")) + "</td></tr>";
+  h += "<tr><td>seeds</td><td>" + markup_escape(list_text(r.value("seeds", json::array()))) + "</td></tr>";
+  h += "<tr><td>created</td><td>" + markup_escape(text_of(r, "created_at")) + "</td></tr>";
   std::string studies;
   const json study_ids = r.value("studies", json::object());  // named: items() of a temporary dangles
   std::vector<std::string> names = {"tension", "halved_viscosity", "permeability"};  // plan order
@@ -650,12 +637,12 @@ std::string reproduction_report_html(const json& r, const json& figures, const j
   for (const auto& name : names) {
     if (!study_ids.contains(name)) continue;
     const std::string sid = study_ids[name].dump();
-    studies += (studies.empty() ? "" : ", ") + esc(name) + ": study <a href=\"/#/studies/" + sid + "\">" + sid + "</a>";
+    studies += (studies.empty() ? "" : ", ") + markup_escape(name) + ": study <a href=\"/#/studies/" + sid + "\">" + sid + "</a>";
   }
   h += "<tr><td>studies</td><td>" + studies + "</td></tr></table>\n";
 
-  h += "<h2>Verdict rule</h2>\n<p>" + esc(text_of(ref.value("verdict_rule", json::object()), "text")) + "</p><p><small>" +
-       esc(text_of(ref.value("verdict_rule", json::object()), "source")) +
+  h += "<h2>Verdict rule</h2>\n<p>" + markup_escape(text_of(ref.value("verdict_rule", json::object()), "text")) + "</p><p><small>" +
+       markup_escape(text_of(ref.value("verdict_rule", json::object()), "source")) +
        ". A row whose jobs have not all finished is <code>pending</code>; one not in this reproduction's cases "
        "<code>not_run</code>; one without a succeeded job <code>no_result</code>. The paper's values come from "
        "docs/paper_reference.json, each with the figure or section it is read from.</small></p>\n";
@@ -666,10 +653,10 @@ std::string reproduction_report_html(const json& r, const json& figures, const j
                            "<th>jobs</th></tr></thead><tbody>\n";
   auto row_html = [&](const json& row) {
     const std::string v = text_of(row, "verdict");
-    return "<tr id=\"row-" + esc(text_of(row, "id")) + "\"><td>" + esc(text_of(row, "figure")) + "<br><small>" +
-           esc(text_of(row, "quantity")) + "</small></td><td>" + esc(text_of(row, "case_text")) + "</td><td>" +
-           paper_cell(row) + "</td><td>" + ours_cell(row) + "</td><td>" + esc(text_of(row, "rule")) + "</td><td>" +
-           esc(text_of(row, "difference_text")) + "</td><td class=\"" + verdict_class(v) + "\">" + esc(v) + "</td><td>" +
+    return "<tr id=\"row-" + markup_escape(text_of(row, "id")) + "\"><td>" + markup_escape(text_of(row, "figure")) + "<br><small>" +
+           markup_escape(text_of(row, "quantity")) + "</small></td><td>" + markup_escape(text_of(row, "case_text")) + "</td><td>" +
+           paper_cell(row) + "</td><td>" + ours_cell(row) + "</td><td>" + markup_escape(text_of(row, "rule")) + "</td><td>" +
+           markup_escape(text_of(row, "difference_text")) + "</td><td class=\"" + verdict_class(v) + "\">" + markup_escape(v) + "</td><td>" +
            jobs_cell(row) + "</td></tr>\n";
   };
   std::string ran, not_ran;
@@ -712,7 +699,7 @@ std::string reproduction_report_html(const json& r, const json& figures, const j
   const json& missing = figures.value("missing", json::array());
   if (!missing.empty()) {
     h += "<h2>Results not drawn</h2><ul>";
-    for (const auto& m : missing) h += "<li>" + esc(m.is_string() ? m.get<std::string>() : m.dump()) + "</li>";
+    for (const auto& m : missing) h += "<li>" + markup_escape(m.is_string() ? m.get<std::string>() : m.dump()) + "</li>";
     h += "</ul>\n";
   }
 
@@ -723,13 +710,13 @@ std::string reproduction_report_html(const json& r, const json& figures, const j
     const bool perm = text_of(j, "study") == "permeability";
     auto cell = [&](const char* k) { return num(number_of(j, k)); };
     h += "<tr><td><a href=\"/#/jobs/" + text_of(j, "job_id") + "\">" + text_of(j, "job_id") + "</a></td><td>" +
-         esc(text_of(j, "study")) + "</td><td>" + esc(text_of(j, "status")) + "</td><td>" + esc(text_of(j, "seed")) +
+         markup_escape(text_of(j, "study")) + "</td><td>" + markup_escape(text_of(j, "status")) + "</td><td>" + markup_escape(text_of(j, "seed")) +
          "</td><td>" + (perm ? "-" : cell("saturation")) + "</td><td>" + (perm ? "-" : cell("strain_rate_per_s")) +
          "</td><td>" + (perm ? "-" : cell("liquid_viscosity_pa_s")) + "</td><td>" + cell("tensile_strength_mpa") +
          "</td><td>" + cell("strain_at_peak_percent") + "</td><td>" + cell("elastic_modulus_gpa") + "</td><td>" +
          cell("mean_pressure_max_mpa") + "</td><td>" + cell("permeability_m2") + "</td></tr>\n";
   }
-  h += "</tbody></table>\n<p><small>Built by PoroDEM from the stored results (GET /api/v1/reproductions/" + esc(id) +
+  h += "</tbody></table>\n<p><small>Built by PoroDEM from the stored results (GET /api/v1/reproductions/" + markup_escape(id) +
        "/report.html or <code>porodem reproduce</code>). Links to jobs open in the service's browser front end.</small>"
        "</p>\n</body></html>\n";
   return h;

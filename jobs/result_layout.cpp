@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "jobs/text_utilities.hpp"
+
 namespace porodem::result_layout {
 
 bool is_reserved_root_attribute(std::string_view name) {
@@ -34,21 +36,6 @@ const std::vector<Column>& break_columns() {
 
 namespace {
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string time_value(double t) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", t);
@@ -60,8 +47,8 @@ void data_item(std::ostream& out, const std::string& indent, const std::string& 
                const char* type, int precision, const std::string& file,
                const std::string& dataset) {
   out << indent << "<DataItem Dimensions=\"" << dims << "\" NumberType=\"" << type
-      << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << xml_escape(file) << ':'
-      << xml_escape(dataset) << "</DataItem>\n";
+      << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << markup_escape(file) << ':'
+      << markup_escape(dataset) << "</DataItem>\n";
 }
 
 void attribute(std::ostream& out, const char* name, const char* kind, const char* center,
@@ -95,7 +82,7 @@ std::string xdmf_document(const std::string& h5_name, std::size_t particles,
          "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const XdmfStep& s : steps) {
     const std::string g = "/snapshots/" + s.name;
-    out << "      <Grid Name=\"" << xml_escape(s.name) << "\" GridType=\"Uniform\">\n"
+    out << "      <Grid Name=\"" << markup_escape(s.name) << "\" GridType=\"Uniform\">\n"
         << "        <Time Value=\"" << time_value(s.time) << "\"/>\n"
         << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
         << "\" NodesPerElement=\"1\">\n";
@@ -123,7 +110,7 @@ std::string xdmf_document(const std::string& h5_name, std::size_t particles,
       if (s.pores == 0) continue;
       const std::string g = "/snapshots/" + s.name;
       const std::string m = std::to_string(s.pores);
-      out << "      <Grid Name=\"" << xml_escape(s.name) << "_pores\" GridType=\"Uniform\">\n"
+      out << "      <Grid Name=\"" << markup_escape(s.name) << "_pores\" GridType=\"Uniform\">\n"
           << "        <Time Value=\"" << time_value(s.time) << "\"/>\n"
           << "        <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << m << "\">\n";
       data_item(out, "          ", m + " 3", "Int", 4, h5_name, g + "/fluid/triangles");

@@ -1,5 +1,6 @@
-// Small text and file helpers of the Slurm code (slurm_cluster.cpp, slurm_task_report.cpp):
-// what it needs to read the files and the command output a cluster leaves behind.
+// Small text and file helpers: those of the Slurm code (slurm_cluster.cpp,
+// slurm_task_report.cpp), what it needs to read the files and the command output a cluster
+// leaves behind, and markup escaping (the XDMF of result_layout.cpp, the HTML report).
 #pragma once
 
 #include <cstddef>
@@ -24,6 +25,9 @@ std::string last_lines(const std::string& text, std::size_t count, std::size_t m
 // A log as a terminal shows it: of a line rewritten with carriage returns (the progress
 // line of `porodem run`), only the last version.
 std::string as_shown(const std::string& text);
+
+// & < > " ' as entities: text safe inside XML or HTML elements and quoted attributes.
+std::string markup_escape(const std::string& s);
 
 // The whole file; nullopt when it cannot be opened.
 std::optional<std::string> read_file(const std::filesystem::path& p);
