@@ -104,11 +104,12 @@ struct PoreFluid::State {
   std::vector<double> pore_gauge, shear;
 
   FluidStatistics stats;
-  // The totals change only where the cells do (an advance, a hold): kept from there, since
-  // the DEM loop reads them at every new peak.
-  FluidTotals totals;
-  double totals_volume = 0;  // the cells' volume in `totals` [m3]
-  FluidTotals compute_totals();
+  // The totals change only where the cells do (an advance, a hold): computed at the first
+  // read after that and kept, since the DEM loop reads them at every new peak.
+  mutable FluidTotals totals;
+  mutable double totals_volume = 0;  // the cells' volume in `totals` [m3]
+  mutable bool totals_stale = true;
+  FluidTotals compute_totals() const;
 
   State(const FluidParameters& p, double w, double h, double t)
       : params(p), eos(PhaseModel{p.temperature, p.liquid_eos, p.cavitation, p.cavitation_pressure}), mu{p.liquid_viscosity, p.gas_viscosity},
@@ -647,7 +648,7 @@ struct PoreFluid::State {
     stats.stable_time_step = advance_interval(stats.stable_time_step);
     track_extremes();
     compute_forces(pc);
-    totals = compute_totals();
+    totals_stale = true;
     stats.time_fluid += seconds_since(t0);
   }
 };
@@ -682,7 +683,6 @@ PoreFluid::PoreFluid(const FluidParameters& params, double box_width, double box
   s.compute_forces(pc);
   s.note_undrained_stiffness();
   if (s.multi_rate()) s.start_tracking(pc);
-  s.totals = s.compute_totals();
   s.stats.time_remesh += seconds_since(t0);
 }
 
@@ -732,6 +732,10 @@ void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, 
 
 FluidTotals PoreFluid::totals() const {
   const auto& s = *state_;
+  if (s.totals_stale) {
+    s.totals = s.compute_totals();
+    s.totals_stale = false;
+  }
   FluidTotals t = s.totals;
   // Between flow solves the followed cells' pressures have moved on (undrained_pressure.hpp).
   if (s.multi_rate() && s.undrained.active() && s.totals_volume > 0)
@@ -739,8 +743,8 @@ FluidTotals PoreFluid::totals() const {
   return t;
 }
 
-FluidTotals PoreFluid::State::compute_totals() {
-  auto& s = *this;
+FluidTotals PoreFluid::State::compute_totals() const {
+  const auto& s = *this;
   FluidTotals t;
   double vsum = 0, water_carry = 0, air_carry = 0, vapour_volume = 0;
   for (std::size_t c = 0; c < s.cells.size(); ++c) {
@@ -855,7 +859,7 @@ void PoreFluid::hold_side(BoundarySide side, double pressure) {
   auto& s = *state_;
   s.side_pressure[static_cast<int>(side)] = pressure;
   s.apply_holds_to_cells();
-  s.totals = s.compute_totals();
+  s.totals_stale = true;
 }
 
 SideFlow PoreFluid::side_flow(BoundarySide side) const {
