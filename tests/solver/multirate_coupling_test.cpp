@@ -38,6 +38,15 @@ double at_strain(const std::vector<CurvePoint>& curve, double strain, F value) {
   return value(curve.back());
 }
 
+// The two runs' curves to the bit: the stress and the mean pore pressure at every point.
+void expect_identical_curves(const test::MemorySink& a, const test::MemorySink& b) {
+  ASSERT_EQ(a.curve.size(), b.curve.size());
+  for (std::size_t k = 0; k < a.curve.size(); ++k) {
+    ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
+    ASSERT_EQ(std::memcmp(&a.curve[k].mean_pressure, &b.curve[k].mean_pressure, sizeof(double)), 0) << k;
+  }
+}
+
 test::MemorySink run(const Parameters& p) {
   test::MemorySink sink;
   run_tension_test(p, nullptr, sink, RunControl{});
@@ -107,11 +116,7 @@ TEST(MultiRateCoupling, OneAndTwoThreadsAreBitIdentical) {
   const test::MemorySink a = run(p);
   p.threads = 2;
   const test::MemorySink b = run(p);
-  ASSERT_EQ(a.curve.size(), b.curve.size());
-  for (std::size_t k = 0; k < a.curve.size(); ++k) {
-    ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
-    ASSERT_EQ(std::memcmp(&a.curve[k].mean_pressure, &b.curve[k].mean_pressure, sizeof(double)), 0) << k;
-  }
+  expect_identical_curves(a, b);
   EXPECT_EQ(a.summary.tensile_strength, b.summary.tensile_strength);
   EXPECT_EQ(a.summary.steps, b.summary.steps);
 }
@@ -124,9 +129,7 @@ TEST(MultiRateCoupling, PartlySaturatedRunsAreUntouched) {
   const test::MemorySink a = run(p);
   p.flow_solve_steps = 20;
   const test::MemorySink b = run(p);
-  ASSERT_EQ(a.curve.size(), b.curve.size());
-  for (std::size_t k = 0; k < a.curve.size(); ++k)
-    ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
+  expect_identical_curves(a, b);
   EXPECT_EQ(b.summary.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
 }
 
@@ -138,9 +141,7 @@ TEST(MultiRateCoupling, FieldRangeAndTheExplicitScheme) {
   const test::MemorySink a = run(p);
   p.flow_solve_steps = 10;
   const test::MemorySink b = run(p);
-  ASSERT_EQ(a.curve.size(), b.curve.size());
-  for (std::size_t k = 0; k < a.curve.size(); ++k)
-    ASSERT_EQ(std::memcmp(&a.curve[k].stress, &b.curve[k].stress, sizeof(double)), 0) << k;
+  expect_identical_curves(a, b);
   EXPECT_EQ(b.summary.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
   for (const auto& bad : {nlohmann::json(-1), nlohmann::json(1001), nlohmann::json(2.5)}) {
     try {

@@ -42,6 +42,13 @@ struct OnePore {
     cav.liquid_compliance = kCompliance;
   }
   ParticleCoordinates coordinates() const { return {x, y, r}; }
+  // The cell as a cavity at p_cav holding vapour (and `air` [kg] of air).
+  void make_cavity(double air = 0) {
+    cells.pressure[0] = kPcav;
+    cells.vapour_mass[0] = 1e-15;
+    cells.air_mass[0] = air;
+    cells.liquid_fraction[0] = 0.9;
+  }
   CellGradients gradients;
   void start(UndrainedTracking& t, double vapour_volume = 0) {
     const std::vector<double> vapour{vapour_volume};
@@ -92,9 +99,7 @@ TEST(UndrainedPressure, StretchedPastTheCavitationPressureItStaysThere) {
 
 TEST(UndrainedPressure, CavitySqueezedPastItsVapourClosesWithinTheStep) {
   OnePore c;
-  c.cells.pressure[0] = kPcav;
-  c.cells.vapour_mass[0] = 1e-15;
-  c.cells.liquid_fraction[0] = 0.9;
+  c.make_cavity();
   UndrainedTracking t;
   const double vapour = 1e-12;  // [m3]
   c.start(t, vapour);
@@ -141,10 +146,7 @@ TEST(UndrainedPressure, CompliantOrHeldCellsKeepTheirSolvedPressure) {
 
 TEST(UndrainedPressure, CavityWithAirThatClosesAsksForASolve) {
   OnePore c;
-  c.cells.pressure[0] = kPcav;
-  c.cells.vapour_mass[0] = 1e-15;
-  c.cells.air_mass[0] = 1e-18;
-  c.cells.liquid_fraction[0] = 0.9;
+  c.make_cavity(1e-18);
   UndrainedTracking t;
   const double vapour = 1e-12;  // [m3]
   c.start(t, vapour);
