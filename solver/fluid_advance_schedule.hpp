@@ -29,6 +29,11 @@ class FluidAdvanceSchedule {
   }
   std::int64_t every() const { return every_; }
 
+  template <class Archive>
+  void describe(Archive& a) {  // checkpoints (state_archive.hpp)
+    a("every", every_), a("last", last_), a("next", next_);
+  }
+
  private:
   std::int64_t every_;
   std::int64_t last_ = 0, next_ = 0;

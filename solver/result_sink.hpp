@@ -51,6 +51,16 @@ struct CurvePoint {
   double vapour_fraction = 0;      // share of the pore volume holding vapour [-]
 };
 
+template <class Archive>
+void describe(Archive& a, CurvePoint& c) {  // checkpoints (state_archive.hpp)
+  a("time", c.time), a("strain", c.strain), a("gauge_strain", c.gauge_strain), a("stress", c.stress);
+  a("stress_bottom", c.stress_bottom), a("broken_tension", c.broken_tension), a("broken_shear", c.broken_shear);
+  a("kinetic_energy", c.kinetic_energy), a("mean_pressure", c.mean_pressure);
+  a("mean_fluid_speed", c.mean_fluid_speed), a("max_fluid_speed", c.max_fluid_speed);
+  a("liquid_mass", c.liquid_mass), a("gas_mass", c.gas_mass), a("mean_liquid_fraction", c.mean_liquid_fraction);
+  a("vapour_mass", c.vapour_mass), a("vapour_fraction", c.vapour_fraction);
+}
+
 struct BondBreak {
   double time = 0, strain = 0;
   std::int32_t bond = 0;       // index into the header's bond table
@@ -58,6 +68,12 @@ struct BondBreak {
   double x = 0, y = 0;         // contact point [m]
   BreakMode mode = BreakMode::tension;
 };
+
+template <class Archive>
+void describe(Archive& a, BondBreak& e) {  // checkpoints (state_archive.hpp)
+  a("time", e.time), a("strain", e.strain), a("bond", e.bond), a("particle_a", e.particle_a);
+  a("particle_b", e.particle_b), a("x", e.x), a("y", e.y), a("mode", e.mode);
+}
 
 // The pore fluid at one instant (empty when dry).
 struct FluidSnapshot {
@@ -73,6 +89,15 @@ struct FluidSnapshot {
   std::vector<std::uint8_t> channel_type;            // 1 S2S, 2 T2T, 3 opened (broken bond)
 };
 
+template <class Archive>
+void describe(Archive& a, FluidSnapshot& f) {  // checkpoints (state_archive.hpp)
+  a("pore_a", f.pore_a), a("pore_b", f.pore_b), a("pore_c", f.pore_c), a("pore_x", f.pore_x);
+  a("pore_y", f.pore_y), a("pressure", f.pressure), a("liquid_fraction", f.liquid_fraction);
+  a("vapour_fraction", f.vapour_fraction), a("velocity_x", f.velocity_x), a("velocity_y", f.velocity_y);
+  a("volume", f.volume), a("channel_pore_a", f.channel_pore_a), a("channel_pore_b", f.channel_pore_b);
+  a("channel_aperture", f.channel_aperture), a("channel_type", f.channel_type);
+}
+
 struct Snapshot {
   std::string label;   // "initial", "pre_peak", "peak", "post_peak", "strain_0.0050pct", "final"
   double time = 0, strain = 0, stress = 0;
@@ -84,6 +109,13 @@ struct Snapshot {
   FluidSnapshot fluid;
 };
 
+template <class Archive>
+void describe(Archive& a, Snapshot& s) {  // checkpoints (state_archive.hpp)
+  a("label", s.label), a("time", s.time), a("strain", s.strain), a("stress", s.stress);
+  a("x", s.x), a("y", s.y), a("ux", s.ux), a("uy", s.uy), a("rotation", s.rotation);
+  a("vx", s.vx), a("vy", s.vy), a("bond_intact", s.bond_intact), a("fluid", s.fluid);
+}
+
 // Normal and shear forces of every interaction at an instant (Fig. 8).
 struct ForceNetwork {
   double time = 0, strain = 0;
@@ -92,6 +124,12 @@ struct ForceNetwork {
   std::vector<double> shear_force;   // [N]
   std::vector<std::uint8_t> bonded;  // 1 intact bond
 };
+
+template <class Archive>
+void describe(Archive& a, ForceNetwork& n) {  // checkpoints (state_archive.hpp)
+  a("time", n.time), a("strain", n.strain), a("particle_a", n.particle_a), a("particle_b", n.particle_b);
+  a("normal_force", n.normal_force), a("shear_force", n.shear_force), a("bonded", n.bonded);
+}
 
 struct Summary {
   double tensile_strength = 0;      // f_t [Pa]

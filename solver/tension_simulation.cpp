@@ -30,6 +30,7 @@
 #include <limits>
 #include <optional>
 
+#include "build_stamp.hpp"
 #include "crack_pattern.hpp"
 #include "dem/cohesive_contact.hpp"
 #include "dem/dem_model.hpp"
@@ -41,6 +42,7 @@
 #include "simulation.hpp"
 #include "specimen/initial_state.hpp"
 #include "specimen/specimen.hpp"
+#include "state_archive.hpp"
 #include "tension_boundary.hpp"
 #include "tension_states.hpp"
 
@@ -137,6 +139,11 @@ struct LoadedSpecimen {
   InitialStateReport initial;
   double porosity = 0;
   double dt = 0;
+
+  template <class Archive>
+  void describe(Archive& a) {  // checkpoints: a resumed run skips the bonding
+    a("specimen", specimen), a("report", report), a("initial", initial), a("porosity", porosity), a("dt", dt);
+  }
 };
 
 LoadedSpecimen prepare_specimen(const ModelParameters& m, const Specimen* given,
@@ -214,6 +221,15 @@ class FluidCoupling {
   double time_in_calls() const { return time_in_calls_; }
   std::int64_t flow_solve_steps() const { return flow_solve_steps_; }
   double largest_bond_stiffness() const { return largest_bond_stiffness_; }  // Kn of A3 [N/m]
+
+  template <class Archive>
+  void describe(Archive& a) {  // checkpoints
+    a("schedule", schedule_), a("dt_fluid", dt_fluid_), a("dt_fluid_initial", dt_fluid_initial_);
+    a("time_in_calls", time_in_calls_), a("initial_totals", initial_);
+    if (!fluid_) return;
+    if constexpr (Archive::reading) fluid_->read_state(a);
+    else fluid_->write_state(a);
+  }
 
   // After the contact forces of `step`: advance when due, then add the fluid forces.
   void couple(std::int64_t step, ParticleState& p, const Interactions& it) {
@@ -322,6 +338,13 @@ class CurveRecorder {
   double mean_pressure_min() const { return mean_pressure_min_; }
   double mean_speed_max() const { return mean_speed_max_; }
 
+  template <class Archive>
+  void describe(Archive& a) {  // checkpoints
+    a("curve", curve_), a("pending_peak", pending_peak_), a("last_time", last_time_);
+    a("mean_pressure_max", mean_pressure_max_), a("mean_pressure_min", mean_pressure_min_);
+    a("mean_speed_max", mean_speed_max_), a("have_fluid", have_fluid_);
+  }
+
  private:
   ResultSink& sink_;
   const DemModel& dem_;
@@ -365,11 +388,7 @@ class BreakTally {
       e.x = p.x[e.particle_a] + (d > 0 ? la * dx / d : 0.0);
       e.y = p.y[e.particle_a] + (d > 0 ? la * dy / d : 0.0);
       e.mode = static_cast<BreakMode>(it.broke[k]);
-      bond_.push_back(e.bond);
-      particle_a_.push_back(e.particle_a);
-      particle_b_.push_back(e.particle_b);
-      x_.push_back(e.x);
-      y_.push_back(e.y);
+      breaks_.push_back(e);
       (e.mode == BreakMode::tension ? tension : shear)++;
       if (strong_[k]) {
         if (strong_broken == 0) onset_strain = strain;
@@ -382,18 +401,27 @@ class BreakTally {
 
   // The crack clusters over every break so far, with the particles where they are now.
   CrackPattern crack_pattern(const ParticleState& p, const Specimen& spec) const {
+    std::vector<std::int32_t> bond, particle_a, particle_b;
+    std::vector<double> x, y;
+    for (const BondBreak& e : breaks_) {
+      bond.push_back(e.bond);
+      particle_a.push_back(e.particle_a);
+      particle_b.push_back(e.particle_b);
+      x.push_back(e.x);
+      y.push_back(e.y);
+    }
     CrackInput in;
     in.width = spec.width;
     in.x = p.x.data();
     in.radius = p.radius.data();
     in.weak = spec.weak.data();
     in.particles = p.size();
-    in.bond = bond_.data();
-    in.particle_a = particle_a_.data();
-    in.particle_b = particle_b_.data();
-    in.break_x = x_.data();
-    in.break_y = y_.data();
-    in.breaks = bond_.size();
+    in.bond = bond.data();
+    in.particle_a = particle_a.data();
+    in.particle_b = particle_b.data();
+    in.break_x = x.data();
+    in.break_y = y.data();
+    in.breaks = bond.size();
     const Diameters d = specimen_diameters(spec);
     in.edge_reach = d.max;
     in.link_distance = d.max;
@@ -404,6 +432,14 @@ class BreakTally {
   std::int64_t all() const { return tension + shear; }
   std::size_t strong_count() const { return strong_count_; }
   double band() const { return band_; }
+  const std::vector<BondBreak>& breaks() const { return breaks_; }
+
+  template <class Archive>
+  void describe(Archive& a) {  // checkpoints
+    a("strong", strong_), a("strong_count", strong_count_), a("breaks", breaks_);
+    a("tension", tension), a("shear", shear), a("strong_broken", strong_broken), a("strong_mid", strong_mid);
+    a("onset_strain", onset_strain);
+  }
 
   std::int64_t tension = 0, shear = 0, strong_broken = 0, strong_mid = 0;
   double onset_strain = 0;  // strain of the first full-strength bond break
@@ -412,15 +448,40 @@ class BreakTally {
   double mid_, band_;
   std::vector<std::uint8_t> strong_;
   std::size_t strong_count_ = 0;
-  // Every break, in order: the bond, its particles and its contact point [m].
-  std::vector<std::int32_t> bond_, particle_a_, particle_b_;
-  std::vector<double> x_, y_;
+  std::vector<BondBreak> breaks_;  // every break, in order
 };
 
 struct Peak {
   double stress = -std::numeric_limits<double>::infinity(), strain = 0, time = 0;
   std::int64_t broken = 0, strong_broken = 0;
+
+  template <class Archive>
+  void describe(Archive& a) {  // checkpoints
+    a("stress", stress), a("strain", strain), a("time", time), a("broken", broken), a("strong_broken", strong_broken);
+  }
 };
+
+// The loop's own state between two steps, and the snapshots emitted so far (kept only when
+// the run writes checkpoints: a resumed run's result holds them too).
+struct LoopState {
+  std::int64_t step = 0;  // the last step done
+  double next_curve = 0, next_snap = 1;  // multiples of the recording intervals
+  std::vector<Snapshot> snapshots;
+
+  template <class Archive>
+  void describe(Archive& a) {
+    a("step", step), a("next_curve", next_curve), a("next_snap", next_snap), a("snapshots", snapshots);
+  }
+};
+
+// The inputs a checkpoint must share with the run that continues it: every parameter but
+// the end condition, which a continued run moves.
+nlohmann::json resumable_inputs(const Parameters& params) {
+  nlohmann::json j = to_json(params);
+  j.erase("max_strain_percent");
+  j.erase("stop_stress_fraction");
+  return j;
+}
 
 Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const FluidCoupling& coupling,
                   const CurveRecorder& curve, const BreakTally& breaks, const Peak& peak,
@@ -525,13 +586,43 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
   return s;
 }
 
+// The checkpoint's header fields: the solver and the inputs it was written for.
+void describe_identity(StateWriter& a, const Parameters& params) {
+  a("solver", std::string(solver_identity()));
+  a("inputs", resumable_inputs(params));
+}
+void check_identity(StateReader& a, const Parameters& params) {
+  std::string solver;
+  nlohmann::json inputs;
+  a("solver", solver);
+  if (solver != solver_identity())
+    throw CheckpointError("checkpoint: written by solver " + solver + ", this is " + solver_identity());
+  a("inputs", inputs);
+  const nlohmann::json expected = resumable_inputs(params);
+  if (inputs != expected) {
+    std::string field = "?";
+    for (const auto& [k, v] : expected.items())
+      if (!inputs.contains(k) || inputs[k] != v) { field = k; break; }
+    throw CheckpointError("checkpoint: written for other inputs (" + field + " differs)");
+  }
+}
+
 }  // namespace
 
 Summary run_tension_test(const Parameters& params, const Specimen* given, ResultSink& sink,
                          const RunControl& control) {
   const auto wall0 = Clock::now();
   const ModelParameters m = to_model(params);
-  LoadedSpecimen loaded = prepare_specimen(m, given, control);
+  const RunCheckpoint* resume = control.resume;
+  std::optional<StateReader> saved;
+  LoadedSpecimen loaded;
+  if (resume) {
+    saved.emplace(resume->state);
+    check_identity(*saved, params);
+    (*saved)("loaded_specimen", loaded);
+  } else {
+    loaded = prepare_specimen(m, given, control);
+  }
   const Specimen& spec = loaded.specimen;
   const double dt = loaded.dt;
   const double width = spec.width, height = spec.height, thickness = m.specimen.thickness;
@@ -546,12 +637,8 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   FluidCoupling coupling(m.fluid, spec, thickness, dem, dt, m.loading.threads, m.contact.modulus);
   const PoreFluid* fluid = coupling.fluid();
   BreakTally breaks(it, height);
+  // A resumed run's header is the fresh run's: built before its state is restored.
   sink.begin(make_header(params, spec, it, thickness, dt, coupling.dt_fluid_initial()));
-
-  RunState now;
-  capture(now, dem, fluid, spec, 0.0, 0.0, 0.0, false);
-  now.snapshot.label = "initial";
-  sink.snapshot(now.snapshot);
 
   // About one row of particles on each gauge line: half the mean diameter either side.
   CurveRecorder curve(sink, dem, fluid,
@@ -560,15 +647,66 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
                       bottom_row(spec), width * thickness);
   PeakStates peaks;
   Peak peak;
+  LoopState loop;
+  const bool checkpoints = static_cast<bool>(control.checkpoint);
+  RunState now;
+  auto emit_snapshot = [&](const Snapshot& snap) {
+    sink.snapshot(snap);
+    if (checkpoints) loop.snapshots.push_back(snap);
+  };
+  double wall_before = 0;  // wall seconds of the segments before this one
+
   std::string stop_reason = "max_strain";
   const double curve_step = m.loading.curve_interval_strain;
   const double snap_step = m.loading.snapshot_interval_strain;
   const double max_strain = m.loading.max_strain;
   const double stop_fraction = m.loading.stop_stress_fraction;
-  double next_curve = 0, next_snap = 1;  // multiples of the intervals
+
+  // The whole state at the end of the step `loop.step`, before its integration.
+  auto state_of = [&](double time, double strain, bool final) {
+    StateWriter out;
+    describe_identity(out, params);
+    out("loaded_specimen", loaded);
+    out("dem", dem), out("coupling", coupling), out("breaks", breaks), out("curve", curve);
+    out("peaks", peaks), out("peak", peak), out("loop", loop);
+    RunCheckpoint c;
+    c.step = loop.step;
+    c.time = time;
+    c.strain = strain;
+    c.wall_time = wall_before + seconds_since(wall0);
+    c.final = final;
+    c.state = out.take();
+    return c;
+  };
+
+  std::int64_t step = 0;
+  if (resume) {
+    auto& in = *saved;
+    in("dem", dem), in("coupling", coupling), in("breaks", breaks), in("curve", curve);
+    in("peaks", peaks), in("peak", peak), in("loop", loop);
+    in.finish();
+    if (resume->final && rate * static_cast<double>(loop.step) * dt >= max_strain)
+      throw ParameterError(ParameterError::Code::out_of_range, "max_strain_percent",
+                           "a finished run continues only to a larger strain than the " +
+                               std::to_string(rate * static_cast<double>(loop.step) * dt * 100.0) +
+                               " % it ended at");
+    wall_before = resume->wall_time;
+    // What the run had reported before its checkpoint, so that the result is whole.
+    for (const Snapshot& snap : loop.snapshots) sink.snapshot(snap);
+    for (const CurvePoint& c : curve.curve()) sink.curve_point(c);
+    for (const BondBreak& e : breaks.breaks()) sink.bond_break(e);
+    if (!checkpoints) loop.snapshots.clear();
+    dem.advance(dt);
+    step = loop.step + 1;
+  } else {
+    capture(now, dem, fluid, spec, 0.0, 0.0, 0.0, false);
+    now.snapshot.label = "initial";
+    emit_snapshot(now.snapshot);
+  }
+  const std::int64_t first_step = step;
 
   auto last_report = Clock::now();
-  std::int64_t step = 0;
+  auto last_checkpoint = Clock::now();
   double time = 0, strain = 0, stress = 0;
   for (;; ++step) {
     time = static_cast<double>(step) * dt;
@@ -588,17 +726,18 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     }
     peaks.observe(new_peak, peak.stress, dem, fluid, spec, time, strain, stress);
 
-    if (strain >= next_curve * curve_step) {
+    if (strain >= loop.next_curve * curve_step) {
       curve.release_peak_before(time, stress);
       curve.emit(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
-      while (next_curve * curve_step <= strain) next_curve += 1;
+      while (loop.next_curve * curve_step <= strain) loop.next_curve += 1;
     }
-    if (strain >= next_snap * snap_step) {
+    if (strain >= loop.next_snap * snap_step) {
       capture(now, dem, fluid, spec, time, strain, stress, false);
-      now.snapshot.label = strain_label(next_snap * snap_step);
-      sink.snapshot(now.snapshot);
-      while (next_snap * snap_step <= strain) next_snap += 1;
+      now.snapshot.label = strain_label(loop.next_snap * snap_step);
+      emit_snapshot(now.snapshot);
+      while (loop.next_snap * snap_step <= strain) loop.next_snap += 1;
     }
+    loop.step = step;
 
     if (strain >= max_strain) break;
     if (stop_fraction > 0 && peak.stress > 0 && breaks.strong_broken > 0 &&
@@ -608,7 +747,15 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     }
 
     if ((step & 255) == 0) {
-      if (control.cancelled()) throw RunCancelled();
+      if (control.cancelled()) {
+        if (checkpoints) control.checkpoint(state_of(time, strain, false));
+        throw RunCancelled();
+      }
+      if (checkpoints && control.checkpoint_interval_s > 0 &&
+          seconds_since(last_checkpoint) >= control.checkpoint_interval_s) {
+        control.checkpoint(state_of(time, strain, false));
+        last_checkpoint = Clock::now();
+      }
       if (control.report && seconds_since(last_report) >= control.report_interval_s) {
         last_report = Clock::now();
         Progress pr;
@@ -617,13 +764,16 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
         pr.stress = stress;
         pr.steps = step;
         const double elapsed = seconds_since(wall0);
-        pr.steps_per_s = elapsed > 0 ? static_cast<double>(step) / elapsed : 0.0;
-        pr.eta_s = pr.fraction > 0 ? elapsed * (1.0 - pr.fraction) / pr.fraction : 0.0;
+        pr.steps_per_s = elapsed > 0 ? static_cast<double>(step - first_step) / elapsed : 0.0;
+        const double rate_of_strain = elapsed > 0 ? (strain - rate * static_cast<double>(first_step) * dt) / elapsed : 0.0;
+        pr.eta_s = rate_of_strain > 0 ? (max_strain - strain) / rate_of_strain : 0.0;
         control.report(pr);
       }
     }
     dem.advance(dt);
   }
+  // Kept for a continuation to a larger strain: the state before the end's outputs.
+  if (checkpoints && control.keep_final_state) control.checkpoint(state_of(time, strain, true));
 
   // The run is over: the peak is known.
   curve.flush_peak_before(time);
@@ -635,7 +785,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
 
   Summary s = summarize(loaded, dem, coupling, curve, breaks, peak, peaks, step, dt, given != nullptr,
                         stop_reason, m.contact.density_scaling);
-  s.wall_time = seconds_since(wall0);
+  s.wall_time = wall_before + seconds_since(wall0);
   s.time_dem = s.wall_time - coupling.time_in_calls();
   sink.finish(s);
   return s;

@@ -25,6 +25,11 @@ struct RunState {
   double time() const { return snapshot.time; }
 };
 
+template <class Archive>
+void describe(Archive& a, RunState& s) {  // checkpoints (state_archive.hpp)
+  a("valid", s.valid), a("snapshot", s.snapshot), a("network", s.network), a("fluid_totals", s.fluid_totals);
+}
+
 void capture(RunState& state, const DemModel& dem, const PoreFluid* fluid, const Specimen& specimen,
              double time, double strain, double stress, bool with_network);
 
@@ -42,6 +47,11 @@ class PeakStates {
   // never fell below 70 % of the peak).
   void emit(ResultSink& sink, double peak, const RunState& now) const;
   const RunState& peak_state() const { return peak_; }
+
+  template <class Archive>
+  void describe(Archive& a) {  // checkpoints (state_archive.hpp)
+    a("peak", peak_), a("post_peak", post_), a("ladder", ladder_), a("ladder_level", ladder_level_);
+  }
 
  private:
   RunState peak_, post_;

@@ -46,6 +46,14 @@ class DemModel {
   // Elastic energy of the last compute_forces(): sum Fn^2 / (2 Kn) + Fs^2 / (2 Ks) [J].
   double elastic_energy() const;
 
+  // Checkpoints (state_archive.hpp): everything a step reads that the specimen and the
+  // parameters do not give.
+  template <class Archive>
+  void describe(Archive& a) {
+    a("particles", p_), a("interactions", c_), a("contact_list", verlet_);
+    a("broken_now", broken_now_), a("broken_total", broken_total_);
+  }
+
  private:
   ContactParameters params_;
   double tan_mu_;

@@ -35,4 +35,13 @@ struct Interactions {
   std::size_t size() const { return a.size(); }
 };
 
+// Checkpoints (state_archive.hpp): the list, its shear state and this step's results.
+template <class Archive>
+void describe(Archive& a, Interactions& c) {
+  a("bonds", c.bonds), a("a", c.a), a("b", c.b), a("state", c.state), a("u0", c.u0);
+  a("kn", c.kn), a("ks", c.ks), a("tensile_limit", c.tensile_limit), a("shear_limit", c.shear_limit);
+  a("fs", c.fs), a("fn", c.fn), a("fxa", c.fxa), a("fya", c.fya), a("ta", c.ta), a("tb", c.tb);
+  a("broke", c.broke), a("adj_start", c.adj_start), a("adj", c.adj), a("version", c.version);
+}
+
 }  // namespace porodem

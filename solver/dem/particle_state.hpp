@@ -24,6 +24,18 @@ struct ParticleState {
   std::size_t size() const { return x.size(); }
 };
 
+// Checkpoints (state_archive.hpp): every array, the derived ones included.
+template <class Archive>
+void describe(Archive& a, ParticleState& p) {
+  a("x", p.x), a("y", p.y), a("rotation", p.rotation);
+  a("vx", p.vx), a("vy", p.vy), a("spin", p.spin);
+  a("fx", p.fx), a("fy", p.fy), a("torque", p.torque);
+  a("radius", p.radius), a("mass", p.mass), a("inertia", p.inertia);
+  a("inv_mass", p.inv_mass), a("inv_inertia", p.inv_inertia);
+  a("fix_x", p.fix_x), a("fix_y", p.fix_y);
+  a("x_built", p.x_built), a("y_built", p.y_built);
+}
+
 // Particles of a specimen at rest, with sphere mass and inertia for density rho [kg/m3].
 ParticleState make_particle_state(const Specimen& specimen, double density);
 

@@ -26,6 +26,12 @@ class VerletList {
   // Replace the contact entries of `c`, rebuild its adjacency, mark the build positions.
   void rebuild(ParticleState& p, Interactions& c, const ContactParameters& params);
   std::int64_t builds() const { return builds_; }
+  // Checkpoints (state_archive.hpp): the bond partners and the skin come from the specimen,
+  // the grid is rebuilt at each build.
+  template <class Archive>
+  void describe(Archive& a) {
+    a("builds", builds_);
+  }
 
  private:
   double skin_;

@@ -48,6 +48,12 @@ class ImplicitPressureStep {
   // Conjugate-gradient iterations and direct (Cholesky) solves so far.
   std::int64_t iterations() const { return iterations_; }
   std::int64_t direct_solves() const { return direct_solves_; }
+  // Checkpoints (state_archive.hpp): the counters only. The factorisation's pattern and
+  // ordering follow from the channels alone, so one analysed again after a resume is the same.
+  template <class Archive>
+  void describe(Archive& a) {
+    a("iterations", iterations_), a("direct_solves", direct_solves_);
+  }
 
   // Conjugate gradients stop at a residual of kTolerance x |b| (Jacobi norm); after
   // kMaxIterations without it the step is solved directly.

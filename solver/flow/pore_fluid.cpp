@@ -44,6 +44,7 @@
 #include "flow/undrained_pressure.hpp"
 #include "flow/union_find.hpp"
 #include "flow/virtual_pore_network.hpp"
+#include "state_archive.hpp"
 
 namespace porodem {
 namespace {
@@ -651,6 +652,26 @@ struct PoreFluid::State {
     totals_stale = true;
     stats.time_fluid += seconds_since(t0);
   }
+
+  // Checkpoints: every member above that an advance reads and the parameters do not give;
+  // the totals are a cache, computed again at their first read.
+  template <class Archive>
+  void describe(Archive& a) {
+    a("network", net), a("geometry", geom), a("x_ref", x_ref), a("y_ref", y_ref);
+    a("aperture", aperture), a("channel_type", channel_type), a("interaction", interaction);
+    a("fluid_channel", fluid_channel), a("interaction_version", interaction_version);
+    a("interaction_count", interaction_count), a("pore_cell", pore_cell);
+    a("cells", cells), a("channels", channels), a("channel_net", channel_net);
+    a("volume_start", volume_start), a("volume_end", volume_end), a("scratch", scratch);
+    a("implicit_step", implicit_step), a("implicit_pressure", implicit_pressure);
+    a("pore_sides", pore_sides), a("side_pressure", side_pressure);
+    a("force_x", force_x), a("force_y", force_y), a("force_t", force_t);
+    a("pore_gauge", pore_gauge), a("shear", shear), a("statistics", stats);
+    a("deformation_limit", deformation_limit), a("volume_rate", volume_rate), a("tracked", tracked);
+    a("undrained", undrained), a("coupling_step", coupling_step), a("cell_gradients", cell_gradients);
+    a("explicit_limit", explicit_limit);
+    if constexpr (Archive::reading) totals_stale = true;
+  }
 };
 
 PoreFluid::PoreFluid(const FluidParameters& params, double box_width, double box_height,
@@ -728,6 +749,19 @@ void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, 
       fx[i] += s.undrained.force[2 * i];
       fy[i] += s.undrained.force[2 * i + 1];
     }
+}
+
+void PoreFluid::write_state(StateWriter& out) const {
+  // describe() serves both directions; writing only reads the state.
+  const_cast<State&>(*state_).describe(out);
+}
+
+void PoreFluid::read_state(StateReader& in) {
+  state_->describe(in);
+  if (state_->force_x.size() != state_->particles)
+    throw CheckpointError("checkpoint: the fluid state is of another specimen (" +
+                          std::to_string(state_->force_x.size()) + " particles, not " +
+                          std::to_string(state_->particles) + ")");
 }
 
 FluidTotals PoreFluid::totals() const {

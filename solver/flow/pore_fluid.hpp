@@ -20,6 +20,9 @@
 
 namespace porodem {
 
+class StateWriter;
+class StateReader;
+
 struct ParticleView {
   std::size_t n = 0;
   const double* x = nullptr;       // current centre [m]
@@ -51,6 +54,14 @@ struct FluidTotals {
   double mean_liquid_fraction = 0;  // pore-volume-weighted [-]
   double vapour_fraction = 0;       // share of the pore volume holding vapour [-]
 };
+
+template <class Archive>
+void describe(Archive& a, FluidTotals& t) {  // checkpoints (state_archive.hpp)
+  a("mean_pressure", t.mean_pressure), a("mean_fluid_speed", t.mean_fluid_speed);
+  a("max_fluid_speed", t.max_fluid_speed), a("water_mass", t.water_mass), a("liquid_mass", t.liquid_mass);
+  a("vapour_mass", t.vapour_mass), a("gas_mass", t.gas_mass);
+  a("mean_liquid_fraction", t.mean_liquid_fraction), a("vapour_fraction", t.vapour_fraction);
+}
 
 struct FluidStatistics {
   std::int64_t remeshes = 0;
@@ -84,6 +95,24 @@ struct FluidStatistics {
   // Smallest mass of either phase in any cell, and the liquid fraction's range [kg], [-].
   double min_phase_mass = 0, min_liquid_fraction = 0, max_liquid_fraction = 0;
 };
+
+template <class Archive>
+void describe(Archive& a, FluidStatistics& s) {  // checkpoints (state_archive.hpp)
+  a("remeshes", s.remeshes), a("remeshed_pores", s.remeshed_pores), a("pooled_cavities", s.pooled_cavities);
+  a("remesh_fallbacks", s.remesh_fallbacks), a("remesh_max_fallback_distance", s.remesh_max_fallback_distance);
+  a("geometry_evaluations", s.geometry_evaluations), a("fluid_steps", s.fluid_steps);
+  a("implicit_iterations", s.implicit_iterations), a("implicit_direct_solves", s.implicit_direct_solves);
+  a("time_fluid", s.time_fluid), a("time_remesh", s.time_remesh);
+  a("pores", s.pores), a("cells", s.cells), a("channels", s.channels);
+  a("trimmed_faces", s.trimmed_faces), a("hidden_particles", s.hidden_particles);
+  a("stable_time_step", s.stable_time_step), a("last_sub_step", s.last_sub_step);
+  a("held_liquid_added", s.held_liquid_added), a("held_gas_added", s.held_gas_added);
+  a("undrained_steps", s.undrained_steps), a("early_solves", s.early_solves);
+  a("max_undrained_stiffness", s.max_undrained_stiffness);
+  a("min_pressure", s.min_pressure), a("max_vapour_fraction", s.max_vapour_fraction);
+  a("max_vapour_mass", s.max_vapour_mass), a("min_phase_mass", s.min_phase_mass);
+  a("min_liquid_fraction", s.min_liquid_fraction), a("max_liquid_fraction", s.max_liquid_fraction);
+}
 
 // Sides of the specimen box; a pore belongs to a side through its outer edges (by the
 // edge's outward normal).
@@ -142,6 +171,13 @@ class PoreFluid {
   // and outlet); the boundary parameter (sealed / drained) applies to the other sides.
   void hold_side(BoundarySide side, double pressure);
   SideFlow side_flow(BoundarySide side) const;
+
+  // Checkpoints (state_archive.hpp): the network with its opening hysteresis, the geometry
+  // of the last exact evaluation, every cell's masses and state, the undrained tracking and
+  // the counters. read_state() replaces the state of a fluid built with the same parameters
+  // on the same specimen.
+  void write_state(StateWriter& out) const;
+  void read_state(StateReader& in);
 
  private:
   struct State;

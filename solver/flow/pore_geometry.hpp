@@ -39,6 +39,15 @@ struct PoreGeometry {
   std::vector<double> x_exact, y_exact;       // particle positions of that evaluation
 };
 
+// Checkpoints (state_archive.hpp): the volumes between exact evaluations follow from these.
+template <class Archive>
+void describe(Archive& a, PoreGeometry& g) {
+  a("volume", g.volume), a("centroid_x", g.centroid_x), a("centroid_y", g.centroid_y);
+  a("length", g.length), a("centre_distance", g.centre_distance), a("sin_omega", g.sin_omega);
+  a("volume_exact", g.volume_exact), a("volume_particle", g.volume_particle);
+  a("volume_gradient", g.volume_gradient), a("x_exact", g.x_exact), a("y_exact", g.y_exact);
+}
+
 // Exact evaluation: fills `g` for every pore and channel of `net`.
 // `threads` > 1 splits the pores among threads; every pore writes only its own entries, so
 // the result does not depend on the thread count.

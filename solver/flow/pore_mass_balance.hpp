@@ -97,6 +97,15 @@ struct FluidCells {
   void resize(std::size_t n);
 };
 
+template <class Archive>
+void describe(Archive& a, FluidCells& c) {  // checkpoints (state_archive.hpp)
+  a("volume", c.volume), a("water_mass", c.water_mass), a("air_mass", c.air_mass);
+  a("water_mass_carry", c.water_mass_carry), a("air_mass_carry", c.air_mass_carry);
+  a("liquid_fraction", c.liquid_fraction), a("pressure", c.pressure);
+  a("liquid_density", c.liquid_density), a("gas_density", c.gas_density), a("vapour_mass", c.vapour_mass);
+  a("compliance", c.compliance), a("held", c.held), a("held_pressure", c.held_pressure);
+}
+
 // Channels between distinct cells. Structure of arrays.
 struct FluidChannels {
   std::vector<std::int32_t> cell_a, cell_b;
@@ -120,6 +129,17 @@ struct FluidChannels {
   // Builds cell_channel_start / cell_channel for `cells` cells from cell_a / cell_b.
   void index_cells(std::size_t cells);
 };
+
+template <class Archive>
+void describe(Archive& a, FluidChannels& c) {  // checkpoints (state_archive.hpp)
+  a("cell_a", c.cell_a), a("cell_b", c.cell_b), a("length", c.length), a("aperture", c.aperture);
+  a("liquid_flow", c.liquid_flow), a("gas_flow", c.gas_flow);
+  a("water_mass_flow", c.water_mass_flow), a("air_mass_flow", c.air_mass_flow);
+  a("conductance", c.conductance), a("liquid_conductance", c.liquid_conductance);
+  a("gas_conductance", c.gas_conductance), a("conductance_aperture", c.conductance_aperture);
+  a("conductance_alpha", c.conductance_alpha);
+  a("cell_channel_start", c.cell_channel_start), a("cell_channel", c.cell_channel);
+}
 
 struct CellEquilibrium {
   double liquid_fraction = 0, pressure = 0, liquid_density = 0, gas_density = 0;
@@ -156,6 +176,11 @@ void channel_conductances(const Viscosities& mu, const FluidCells& cells, FluidC
 struct MassBalanceScratch {
   std::vector<double> out_liquid, out_gas, conductance_sum;
 };
+
+template <class Archive>
+void describe(Archive& a, MassBalanceScratch& s) {  // checkpoints (state_archive.hpp)
+  a("out_liquid", s.out_liquid), a("out_gas", s.out_gas), a("conductance_sum", s.conductance_sum);
+}
 // Steps 2 and 3.
 void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s,
                    int threads = 1);

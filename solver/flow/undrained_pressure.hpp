@@ -57,6 +57,11 @@ struct CellGradients {
   std::vector<double> gradient;
   std::int64_t evaluation = -1;  // the exact evaluation it was gathered from
 };
+
+template <class Archive>
+void describe(Archive& a, CellGradients& g) {  // checkpoints (state_archive.hpp)
+  a("start", g.start), a("particle", g.particle), a("gradient", g.gradient), a("evaluation", g.evaluation);
+}
 void gather_cell_gradients(const PoreGeometry& g, std::span<const std::int32_t> pore_cell,
                            std::size_t cells, CellGradients& out);
 
@@ -73,6 +78,14 @@ struct UndrainedTracking {
   std::vector<double> force;               // per particle, the forces of dP, (x, y) [N]
   bool active() const { return !cells.empty(); }
 };
+
+template <class Archive>
+void describe(Archive& a, UndrainedTracking& t) {  // checkpoints (state_archive.hpp)
+  a("cells", t.cells), a("vapour_volume", t.vapour_volume), a("compliance", t.compliance);
+  a("holds_air", t.holds_air), a("position_solve", t.position_solve), a("displacement", t.displacement);
+  a("pressure_change", t.pressure_change);
+  a("volume_weighted_pressure_change", t.volume_weighted_pressure_change), a("force", t.force);
+}
 
 // Whether cell c follows its volume between solves (not held): a cavity, or a cell without
 // vapour whose compliance is at most `max_compliance` [1/Pa].

@@ -60,6 +60,19 @@ struct PoreNetwork {
   std::size_t edges() const { return edge_a.size(); }
 };
 
+// Checkpoints (state_archive.hpp): the triangulation, whose edge_open carries the
+// opening hysteresis into the next one.
+template <class Archive>
+void describe(Archive& a, PoreNetwork& n) {
+  a("face_a", n.face_a), a("face_b", n.face_b), a("face_c", n.face_c), a("face_apex", n.face_apex);
+  a("face_pore", n.face_pore), a("pore_face", n.pore_face);
+  a("edge_a", n.edge_a), a("edge_b", n.edge_b), a("edge_left", n.edge_left), a("edge_right", n.edge_right);
+  a("channel_edge", n.channel_edge), a("outer_edge", n.outer_edge), a("edge_open", n.edge_open);
+  a("neighbour_offset", n.neighbour_offset), a("neighbours", n.neighbours), a("neighbour_edge", n.neighbour_edge);
+  a("incident_offset", n.incident_offset), a("incident_face", n.incident_face);
+  a("hidden_particles", n.hidden_particles), a("trimmed_faces", n.trimmed_faces);
+}
+
 inline constexpr double kOpenEdgeHysteresis = 0.01;  // [-], of R_a + R_b
 
 // Triangulates the particles (x, y, radius: equal lengths, metres). `previous`: the network

@@ -39,6 +39,15 @@ struct InitialStateReport {
   double mean_stress = 0;                // specimen mean stress (sigma_xx + sigma_yy) / 2 [Pa]
 };
 
+template <class Archive>
+void describe(Archive& a, InitialStateReport& r) {  // checkpoints (state_archive.hpp)
+  a("relaxation_steps", r.relaxation_steps), a("bonding_scale", r.bonding_scale);
+  a("kinetic_ratio", r.kinetic_ratio), a("broken_bonds", r.broken_bonds);
+  a("broken_strong_bonds", r.broken_strong_bonds), a("mean_contact_stress", r.mean_contact_stress);
+  a("mean_compressive_stress", r.mean_compressive_stress), a("tension_fraction", r.tension_fraction);
+  a("max_tension_to_strength", r.max_tension_to_strength), a("mean_stress", r.mean_stress);
+}
+
 // The DEM step a run with `m` takes on `specimen` (dem/time_step.hpp): the relaxation and
 // the run that follows it use the same one.
 double specimen_time_step(const Specimen& specimen, const ModelParameters& m);

@@ -24,6 +24,11 @@ struct BondTable {
   bool has_state() const { return !shear_force.empty(); }
 };
 
+template <class Archive>
+void describe(Archive& a, BondTable& t) {  // checkpoints (state_archive.hpp)
+  a("a", t.a), a("b", t.b), a("u0", t.u0), a("shear_force", t.shear_force), a("broken", t.broken);
+}
+
 struct Specimen {
   double width = 0, height = 0;       // W0, H0 [m]; the box is [0, W0] x [0, H0]
   std::vector<double> x, y, radius;   // centres and radii [m]
@@ -35,6 +40,12 @@ struct Specimen {
   bool bonded() const { return bonds.size() > 0; }
 };
 
+template <class Archive>
+void describe(Archive& a, Specimen& s) {  // checkpoints (state_archive.hpp)
+  a("width", s.width), a("height", s.height), a("x", s.x), a("y", s.y), a("radius", s.radius);
+  a("weak", s.weak), a("role", s.role), a("bonds", s.bonds);
+}
+
 // What the generator achieved (reported by `porodem specimen` and stored in results).
 struct SpecimenReport {
   std::size_t particles = 0;
@@ -44,6 +55,13 @@ struct SpecimenReport {
   double radius_scale = 1;        // final factor applied to the sampled radii
   std::size_t notch_particles_left = 0, notch_particles_right = 0;  // weak particles per notch
 };
+
+template <class Archive>
+void describe(Archive& a, SpecimenReport& r) {  // checkpoints (state_archive.hpp)
+  a("particles", r.particles), a("bonds", r.bonds), a("void_fraction", r.void_fraction);
+  a("coordination_number", r.coordination_number), a("radius_scale", r.radius_scale);
+  a("notch_particles_left", r.notch_particles_left), a("notch_particles_right", r.notch_particles_right);
+}
 
 // Weak particles of each notch (left: centre in the left half) of a specimen.
 struct NotchCount {
