@@ -43,6 +43,8 @@ int status_of(const InputError& e) {
   if (c == "too_many_particles" || c == "too_many_jobs") return 422;
   if (c == "queue_full" || c == "too_many_calibrations") return 429;
   if (c == "insufficient_storage") return 507;
+  if (c == "not_found") return 404;
+  if (c == "not_continuable") return 409;
   return 400;
 }
 
@@ -184,27 +186,36 @@ bool take_flag(nlohmann::json& body, const char* name) {
 }
 
 constexpr double kMaxTimeLimitS = 30 * 24 * 3600.0;
+constexpr double kMaxCheckpointIntervalS = 24 * 3600.0;
 
-// The submission fields that are not parameters: recompute, reuse_any_solver, time_limit_s.
+// An optional number of seconds in [lo, hi] (null or absent: unset), taken out of the body.
+std::optional<double> take_seconds(nlohmann::json& body, const char* name, double lo, double hi,
+                                   const char* unset) {
+  if (!body.contains(name)) return std::nullopt;
+  const auto v = body[name];
+  body.erase(name);
+  if (v.is_null()) return std::nullopt;
+  if (!v.is_number() || v.is_boolean())
+    refuse(400, "wrong_type", std::string(name) + " must be a number of seconds or null", name);
+  const double t = v.get<double>();
+  if (!(t >= lo && t <= hi))
+    refuse(400, "out_of_range",
+           std::string(name) + " must be in [" + std::to_string(static_cast<long>(lo)) + ", " +
+               std::to_string(static_cast<long>(hi)) + "] seconds (null: " + unset + "), got " + v.dump(),
+           name);
+  return t;
+}
+
+// The submission fields that are not parameters: recompute, reuse_any_solver, time_limit_s,
+// checkpoint_interval_s, keep_final_state.
 SubmitOptions take_submit_options(nlohmann::json& body) {
   SubmitOptions how;
   how.recompute = take_flag(body, "recompute");
   how.reuse_any_solver = take_flag(body, "reuse_any_solver");
-  if (body.contains("time_limit_s")) {
-    const auto v = body["time_limit_s"];
-    body.erase("time_limit_s");
-    if (!v.is_null()) {
-      if (!v.is_number() || v.is_boolean())
-        refuse(400, "wrong_type", "time_limit_s must be a number of seconds or null", "time_limit_s");
-      const double t = v.get<double>();
-      if (!(t >= 1 && t <= kMaxTimeLimitS))
-        refuse(400, "out_of_range",
-               "time_limit_s must be in [1, " + std::to_string(static_cast<long>(kMaxTimeLimitS)) +
-                   "] seconds (null: the server's default), got " + v.dump(),
-               "time_limit_s");
-      how.time_limit_s = t;
-    }
-  }
+  how.keep_final_state = take_flag(body, "keep_final_state");
+  how.time_limit_s = take_seconds(body, "time_limit_s", 1, kMaxTimeLimitS, "the server's default");
+  how.checkpoint_interval_s = take_seconds(body, "checkpoint_interval_s", 0, kMaxCheckpointIntervalS,
+                                           "the server's default; 0: only when interrupted");
   return how;
 }
 
@@ -299,7 +310,12 @@ nlohmann::json job_to_json(const JobRecord& j, std::optional<double> time_limit_
           {"reused_from", or_null(j.reused_from)},
           {"attempts", j.attempts},
           {"purged", j.purged()},
-          {"purged_at", or_null(j.purged_at)}};
+          {"purged_at", or_null(j.purged_at)},
+          {"checkpoint_interval_s", j.checkpoint_interval_s ? nlohmann::json(*j.checkpoint_interval_s) : nlohmann::json()},
+          {"keep_final_state", j.keep_final_state},
+          {"continues_job", or_null(j.continues_job)},
+          {"resumed_from_step", or_null(j.resumed_from_step)},
+          {"resumes", j.resumes}};
 }
 
 nlohmann::json study_to_json(const StudyRecord& s, const StatusCounts& c,
@@ -539,6 +555,11 @@ Response Api::job_resource(const Request& r, const Target& t, const std::vector<
     return Response::json(200, job_json(*service_.job(id)));
   }
   const std::string& sub = seg[4];
+  if (seg.size() == 5 && sub == "continue") {
+    allow(r, {"POST"});
+    require_job();
+    return continue_job(id, r);
+  }
   const bool known = (seg.size() == 5 && (sub == "curve" || sub == "breaks" || sub == "snapshots" ||
                                           sub == "result.h5" || sub == "force_network" ||
                                           sub == "specimen")) ||
@@ -598,6 +619,34 @@ Response Api::job_resource(const Request& r, const Target& t, const std::vector<
   return out;
 }
 
+Response Api::continue_job(std::int64_t id, const Request& r) {
+  nlohmann::json body = parse_body(r);
+  ContinueRequest c;
+  auto number = [&](const char* name) -> std::optional<double> {
+    if (!body.contains(name)) return std::nullopt;
+    const auto v = body[name];
+    body.erase(name);
+    if (!v.is_number() || v.is_boolean()) refuse(400, "wrong_type", std::string(name) + " must be a number", name);
+    return v.get<double>();
+  };
+  c.max_strain_percent = number("max_strain_percent");
+  c.stop_stress_fraction = number("stop_stress_fraction");
+  // The end condition is range-checked as any submission's, by the field table.
+  Parameters check;
+  if (c.max_strain_percent) set_checked_field(check, "max_strain_percent", *c.max_strain_percent, "max_strain_percent");
+  if (c.stop_stress_fraction) set_checked_field(check, "stop_stress_fraction", *c.stop_stress_fraction, "stop_stress_fraction");
+  c.keep_final_state = take_flag(body, "keep_final_state");
+  c.time_limit_s = take_seconds(body, "time_limit_s", 1, kMaxTimeLimitS, "the server's default");
+  for (const auto& [k, v] : body.items())
+    refuse(400, "unknown_field",
+           "unknown field \"" + k + "\" in a continuation (max_strain_percent, stop_stress_fraction, "
+           "keep_final_state, time_limit_s)", k);
+  const JobRecord job = service_.continue_job(id, c);
+  Response out = Response::json(201, job_json(job));
+  out.headers["Location"] = "/api/v1/jobs/" + std::to_string(job.id);
+  return out;
+}
+
 Response Api::purge_job(std::int64_t id) {
   const PurgeResult p = service_.purge_job(id);
   switch (p.outcome) {
@@ -654,7 +703,7 @@ Response Api::studies_collection(const Request& r, const Target& t) {
     if (k != "base" && k != "sweep")
       refuse(400, "unknown_field",
              "unknown field \"" + k + "\" in a study (base, sweep, kind, recompute, "
-             "reuse_any_solver, time_limit_s)", k);
+             "reuse_any_solver, time_limit_s, checkpoint_interval_s, keep_final_state)", k);
   if (!body.contains("sweep")) refuse(400, "invalid_value", "a study needs a sweep", "sweep");
   const nlohmann::json base = body.value("base", nlohmann::json::object());
   const StudyCreated created = service_.submit_study(kind, base, body["sweep"], how);
@@ -852,6 +901,11 @@ Response Api::metrics() {
   s += "porodem_job_duration_seconds_bucket{le=\"+Inf\"} " + std::to_string(m.duration_count) + "\n";
   s += "porodem_job_duration_seconds_sum " + num(m.duration_sum_s) + "\n";
   s += "porodem_job_duration_seconds_count " + std::to_string(m.duration_count) + "\n";
+  metric("porodem_job_resumes_total", "counter",
+         "Runs that continued a checkpoint instead of starting from step 0 (all time).");
+  s += "porodem_job_resumes_total " + std::to_string(m.resumes) + "\n";
+  metric("porodem_jobs_resumed_total", "counter", "Jobs that resumed from a checkpoint at least once.");
+  s += "porodem_jobs_resumed_total " + std::to_string(m.resumed_jobs) + "\n";
   metric("porodem_jobs_stalled", "gauge",
          "Running jobs whose progress has not moved for the service's stall time.");
   s += "porodem_jobs_stalled " + std::to_string(service_.stalled_count()) + "\n";

@@ -42,6 +42,7 @@ class Api {
   Response job_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
   // DELETE /api/v1/jobs/{id}?purge=true: the stored result files, not the job.
   Response purge_job(std::int64_t id);
+  Response continue_job(std::int64_t id, const Request& r);
   Response studies_collection(const Request& r, const Target& t);
   Response study_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
   Response calibrations_collection(const Request& r, const Target& t);

@@ -81,7 +81,27 @@ json openapi_document() {
                                           {"default", "tension"}}},
                                 {"recompute", {{"type", "boolean"}, {"default", false},
                                                {"description", "run again even when an identical "
-                                                               "succeeded job exists"}}}}}}})}};
+                                                               "succeeded job exists"}}},
+                                {"checkpoint_interval_s",
+                                 {{"type", "number"}, {"nullable", true}, {"minimum", 0}, {"maximum", 86400},
+                                  {"description", "wall seconds between two checkpoints (null: the "
+                                                  "server's --checkpoint-interval; 0: only when "
+                                                  "interrupted); an interrupted job resumes from its latest"}}},
+                                {"keep_final_state",
+                                 {{"type", "boolean"}, {"default", false},
+                                  {"description", "keep the end state, so that POST "
+                                                  "/api/v1/jobs/{id}/continue can take the run further "
+                                                  "(such a job never shares another's result)"}}}}}}})}};
+  schemas["ContinueRequest"] = {
+      {"type", "object"},
+      {"additionalProperties", false},
+      {"description", "the new end condition (at least one of the two); the rest of the job's "
+                      "inputs are kept"},
+      {"properties",
+       {{"max_strain_percent", {{"type", "number"}, {"description", "larger than the strain the job ended at"}}},
+        {"stop_stress_fraction", {{"type", "number"}, {"description", "0: never stop on softening"}}},
+        {"keep_final_state", {{"type", "boolean"}, {"default", false}}},
+        {"time_limit_s", {{"type", "number"}, {"nullable", true}}}}}};
   schemas["Progress"] = {
       {"type", "object"},
       {"properties", {{"fraction", {{"type", "number"}}}, {"strain_percent", {{"type", "number"}}},
@@ -114,7 +134,16 @@ json openapi_document() {
         {"purged", {{"type", "boolean"},
                     {"description", "its result files were deleted (purge or retention); "
                                     "result routes answer 410 result_purged"}}},
-        {"purged_at", nullable_str}}},
+        {"purged_at", nullable_str},
+        {"checkpoint_interval_s", {{"type", "number"}, {"nullable", true},
+                                   {"description", "its own interval; null: the server's"}}},
+        {"keep_final_state", {{"type", "boolean"}}},
+        {"continues_job", {{"type", "integer"}, {"nullable", true},
+                           {"description", "the finished job whose final state it continues"}}},
+        {"resumed_from_step", {{"type", "integer"}, {"nullable", true},
+                               {"description", "the step its latest run continued from a "
+                                               "checkpoint; null: never resumed"}}},
+        {"resumes", {{"type", "integer"}, {"description", "runs of this job that resumed a checkpoint"}}}}},
       {"required", {"id", "kind", "status", "progress", "params", "summary", "error", "created_at",
                     "started_at", "finished_at", "study_id", "reused_from", "stalled"}}};
   schemas["JobList"] = {{"type", "object"},
@@ -427,6 +456,19 @@ json openapi_document() {
                            "mark it purged (409 job_not_finished while queued or running); "
                            "absent or false: cancel"));
     paths["/api/v1/jobs/{id}"]["delete"]["parameters"] = params;
+  }
+  {
+    json op = write_op("continueJob", "jobs",
+                       "Continue a finished job that kept its final state to a later end, as a new "
+                       "job (its result equals one run to that end)",
+                       [] {
+                         json r = error_responses({400, 401, 404, 409, 413, 429});
+                         r["201"] = ok_json(ref("Job"), "The continuation, queued");
+                         return r;
+                       }());
+    op["parameters"] = job_id;
+    op["requestBody"] = {{"required", true}, {"content", json_content(ref("ContinueRequest"))}};
+    paths["/api/v1/jobs/{id}/continue"]["post"] = op;
   }
   paths["/api/v1/jobs/{id}/curve"]["get"] = get_op(
       "getJobCurve", "results",

@@ -23,6 +23,12 @@ struct JobSpec {
   JobKind kind = JobKind::tension;
   Parameters params;
   std::string result_path;  // where the complete result must end up; empty: no file
+  // Checkpoints beside the result (jobs/checkpointed_run.hpp): every checkpoint_interval_s
+  // of wall time (0: only when interrupted), the final state kept for a continuation, and the
+  // finished run's final state this job continues (empty: none).
+  double checkpoint_interval_s = 0;
+  bool keep_final_state = false;
+  std::string continue_from;
 };
 
 // Runs one job to completion through `sink` and `control`; returns the summary JSON (the

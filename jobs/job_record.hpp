@@ -55,6 +55,14 @@ struct JobRecord {
   // When its result files were deleted (purge or retention); the row and summary stay.
   std::string purged_at;
   bool purged() const { return !purged_at.empty(); }
+  // Checkpoints (jobs/checkpoint_file.hpp): the job's own interval (else the service's), its
+  // final state kept for a continuation, the job it continues; the step its latest run
+  // resumed from and how many runs resumed.
+  std::optional<double> checkpoint_interval_s;
+  bool keep_final_state = false;
+  std::optional<std::int64_t> continues_job;
+  std::optional<std::int64_t> resumed_from_step;
+  std::int64_t resumes = 0;
   // Live state, not stored: a running job whose progress has not moved for the service's
   // stall_after_s, and for how long.
   bool stalled = false;

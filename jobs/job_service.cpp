@@ -7,6 +7,7 @@
 #include <sys/statvfs.h>
 
 #include "jobs/calibration_service.hpp"
+#include "jobs/checkpoint_file.hpp"
 #include "jobs/hdf5_result_writer.hpp"
 #include "jobs/study.hpp"
 #include "solver/simulation.hpp"
@@ -44,6 +45,9 @@ JobSpec JobService::spec_of(const JobRecord& r) const {
   s.kind = r.kind;
   s.params = parameters_from_json(r.params);
   s.result_path = r.kind == JobKind::tension ? result_path(r.id) : std::string();
+  s.checkpoint_interval_s = r.checkpoint_interval_s.value_or(options_.checkpoint_interval_s);
+  s.keep_final_state = r.keep_final_state;
+  if (r.continues_job) s.continue_from = final_state_path_of(result_path(*r.continues_job)).string();
   return s;
 }
 
@@ -232,8 +236,11 @@ NewJob JobService::new_job(JobKind kind, const Parameters& params, const SubmitO
   job.solver_id = options_.solver_id;
   job.reuse_key = reuse_key(kind, job.params);
   job.time_limit_s = how.time_limit_s;
+  job.checkpoint_interval_s = how.checkpoint_interval_s;
+  job.keep_final_state = how.keep_final_state;
   source.reset();
-  if (!how.recompute) {
+  // A shared result has no final state of its own to continue.
+  if (!how.recompute && !how.keep_final_state) {
     source = store_->find_reusable(job.reuse_key, job.params, kind,
                                    how.reuse_any_solver ? std::string() : job.solver_id);
     // A result file removed by hand cannot be shared: run the job again.
@@ -241,6 +248,53 @@ NewJob JobService::new_job(JobKind kind, const Parameters& params, const SubmitO
       source.reset();
   }
   return job;
+}
+
+JobRecord JobService::continue_job(std::int64_t id, const ContinueRequest& request) {
+  std::shared_lock purging(purge_mutex_);
+  const auto from = store_->job(id);
+  if (!from) throw InputError("not_found", "id", "no job " + std::to_string(id));
+  const std::string job_name = "job " + std::to_string(id);
+  if (from->kind != JobKind::tension || from->status != JobStatus::succeeded || from->reused_from)
+    throw InputError("not_continuable", "id", job_name + " is not a tension job that ran to its end itself (status " +
+                                                  std::string(to_string(from->status)) + ")");
+  if (!from->keep_final_state)
+    throw InputError("not_continuable", "id", job_name + " did not keep its final state (submit it with keep_final_state: true)");
+  if (from->purged() || !fs::exists(final_state_path_of(result_path(id))))
+    throw InputError("not_continuable", "id", job_name + "'s final state is gone (purged or deleted)");
+  nlohmann::json fields = from->params;
+  const CheckpointRead state = read_checkpoint_file(final_state_path_of(result_path(id)), parameters_from_json(fields));
+  if (!state.checkpoint)
+    throw InputError("not_continuable", "id", job_name + "'s final state cannot be continued: " + state.refused);
+  const double ended = state.checkpoint->strain * 100.0;
+  if (request.max_strain_percent) {
+    if (!(*request.max_strain_percent > ended))
+      throw InputError("invalid_value", "max_strain_percent",
+                       "max_strain_percent must exceed the " + std::to_string(ended) + " % that " + job_name + " ended at");
+    fields["max_strain_percent"] = *request.max_strain_percent;
+  }
+  if (request.stop_stress_fraction) fields["stop_stress_fraction"] = *request.stop_stress_fraction;
+  if (!request.max_strain_percent && !request.stop_stress_fraction)
+    throw InputError("invalid_value", "max_strain_percent", "a continuation needs a new end: max_strain_percent and/or stop_stress_fraction");
+  SubmitOptions how;
+  how.recompute = true;  // it is computed from the final state, not shared
+  how.keep_final_state = request.keep_final_state;
+  how.time_limit_s = request.time_limit_s;
+  how.checkpoint_interval_s = from->checkpoint_interval_s;
+  std::optional<JobRecord> none;
+  NewJob job = new_job(JobKind::tension, parse_parameters(fields), how, none);
+  job.continues_job = id;
+  check_storage();
+  std::int64_t new_id;
+  {
+    std::lock_guard lock(submit_mutex_);
+    check_queue_room(1);
+    new_id = store_->insert_job(job);
+  }
+  auto record = store_->job(new_id).value();
+  events_.publish(status_event(record));
+  executor_->submit(spec_of(record));
+  return record;
 }
 
 JobRecord JobService::submit(JobKind kind, const nlohmann::json& fields, bool recompute) {
@@ -362,7 +416,8 @@ PurgeResult JobService::purge_job(std::int64_t id) {
   if (!r->result_path.empty()) {
     const std::string h5 = r->result_path;
     const std::string xdmf = xdmf_path_for(h5);
-    for (const auto& path : {h5, xdmf, h5 + ".part", xdmf + ".part"}) {
+    const std::string checkpoint = checkpoint_path_of(h5).string(), final_state = final_state_path_of(h5).string();
+    for (const auto& path : {h5, xdmf, h5 + ".part", xdmf + ".part", checkpoint, final_state}) {
       std::error_code ec;
       const auto size = fs::file_size(path, ec);
       if (!fs::remove(path, ec) && !ec) continue;  // was not there
@@ -444,7 +499,9 @@ JobEvent JobService::status_event(const JobRecord& r) const {
             {"stalled", r.stalled},
             {"summary", r.summary},
             {"reused_from", r.reused_from ? nlohmann::json(*r.reused_from) : nlohmann::json()},
-            {"purged", r.purged()}};
+            {"purged", r.purged()},
+            {"resumed_from_step", r.resumed_from_step ? nlohmann::json(*r.resumed_from_step) : nlohmann::json()},
+            {"resumes", r.resumes}};
   return e;
 }
 
@@ -472,7 +529,7 @@ void JobService::on_progress(std::int64_t id, const Progress& p) {
   const JobProgress jp{p.fraction, p.strain * 100.0, p.stress * 1e-6,
                        static_cast<std::int64_t>(p.steps), p.steps_per_s, p.eta_s};
   const auto now = std::chrono::steady_clock::now();
-  bool store_it = false;
+  bool store_it = false, resumed = false;
   std::optional<std::int64_t> study;
   {
     std::lock_guard lock(live_mutex_);
@@ -484,6 +541,10 @@ void JobService::on_progress(std::int64_t id, const Progress& p) {
     }
     it->second.progress = jp;
     study = it->second.study_id;
+    if (p.resumed_from_step >= 0 && !it->second.resume_noted) {
+      it->second.resume_noted = true;
+      resumed = true;
+    }
     if (std::chrono::duration<double>(now - it->second.stored).count() >=
         options_.progress_store_interval_s) {
       it->second.stored = now;
@@ -491,6 +552,10 @@ void JobService::on_progress(std::int64_t id, const Progress& p) {
     }
   }
   if (store_it) store_->update_progress(id, jp);
+  if (resumed) {
+    store_->note_resumed(id, p.resumed_from_step);
+    publish_status(id);
+  }
   JobEvent e;
   e.type = "progress";
   e.job_id = id;
@@ -529,7 +594,16 @@ void JobService::on_success(std::int64_t id, const nlohmann::json& summary) {
   finished(id);
 }
 
+namespace {
+// A job that will not run again has nothing to resume.
+void remove_checkpoint(const std::string& result_path) {
+  std::error_code ignored;
+  fs::remove(checkpoint_path_of(result_path), ignored);
+}
+}  // namespace
+
 void JobService::on_failure(std::int64_t id, const std::string& error) {
+  remove_checkpoint(result_path(id));
   if (is_storage_failure(error)) {
     store_->mark_failed(id, "storage: the result could not be written (" + megabytes(storage().free_bytes) +
                                 " free on the data folder): " + error,
@@ -541,6 +615,7 @@ void JobService::on_failure(std::int64_t id, const std::string& error) {
 }
 
 void JobService::on_cancelled(std::int64_t id) {
+  remove_checkpoint(result_path(id));
   store_->mark_cancelled(id);
   finished(id);
 }

@@ -45,6 +45,9 @@ struct ServiceOptions {
   // forever.
   double retention_days = 0;
   double retention_sweep_interval_s = 3600;
+  // Wall seconds between two checkpoints of a running tension job that sets none (0: only
+  // when interrupted). The solver also keeps checkpoints under 2 % of the run's wall time.
+  double checkpoint_interval_s = 60;
 };
 
 // Free space and what the results take, for /metrics and /healthz.
@@ -59,6 +62,17 @@ struct StorageState {
 struct SubmitOptions {
   bool recompute = false;         // run again even when an identical result exists
   bool reuse_any_solver = false;  // share a result computed by another solver build too
+  std::optional<double> time_limit_s;
+  std::optional<double> checkpoint_interval_s;  // else the service's
+  bool keep_final_state = false;  // keep the end state for POST /jobs/{id}/continue (never reuses)
+};
+
+// A continuation of a finished job to a later end (jobs/checkpointed_run.hpp): the new end
+// condition, each unset one kept.
+struct ContinueRequest {
+  std::optional<double> max_strain_percent;
+  std::optional<double> stop_stress_fraction;
+  bool keep_final_state = false;
   std::optional<double> time_limit_s;
 };
 
@@ -101,6 +115,11 @@ class JobService final : public ExecutionListener {
                             bool recompute);
   StudyCreated submit_study(JobKind kind, const nlohmann::json& base, const nlohmann::json& sweep,
                             const SubmitOptions& how);
+
+  // A new job that continues the finished job `id` from its final state to a later end.
+  // Throws InputError: not_found, not_continuable (not a succeeded tension job that kept its
+  // final state, or the state is gone) or invalid_value (an end no later than the job's).
+  JobRecord continue_job(std::int64_t id, const ContinueRequest& request);
 
   // The wall-time limit that applies to the job: its own, the server's, or the default.
   double time_limit_of(const JobRecord& job) const;
@@ -151,6 +170,7 @@ class JobService final : public ExecutionListener {
     Clock::time_point started, moved;  // run start, last progress that changed anything
     double time_limit_s = 0;
     bool stall_published = false;
+    bool resume_noted = false;  // this run's resume is in the store
   };
   void check_queue_room(std::size_t adding);
   void check_storage();  // throws InputError insufficient_storage

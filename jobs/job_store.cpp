@@ -9,7 +9,8 @@ constexpr const char* kJobColumns =
     "id, kind, status, params, seed, code_version, reuse_key, study_id, reused_from, "
     "created_at, started_at, finished_at, error, summary, result_path, attempts, "
     "progress_fraction, progress_strain_percent, progress_stress_mpa, progress_steps, "
-    "progress_steps_per_s, progress_eta_s, time_limit_s, error_code, solver_id, purged_at";
+    "progress_steps_per_s, progress_eta_s, time_limit_s, error_code, solver_id, purged_at, "
+    "checkpoint_interval_s, keep_final_state, continues_job, resumed_from_step, resumes";
 
 // Upper bounds of the job duration histogram [s].
 constexpr std::array<double, 10> kDurationBuckets = {0.5, 1, 2, 5, 10, 30, 60, 300, 1800, 7200};
@@ -114,6 +115,15 @@ CREATE TABLE reproductions (
   created_at  TEXT NOT NULL
 );
 )sql"},
+      // Older rows: no checkpoint settings of their own (the service's apply), never resumed.
+      {7, "checkpoints and continuations",
+       R"sql(
+ALTER TABLE jobs ADD COLUMN checkpoint_interval_s REAL;
+ALTER TABLE jobs ADD COLUMN keep_final_state INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN continues_job INTEGER REFERENCES jobs(id);
+ALTER TABLE jobs ADD COLUMN resumed_from_step INTEGER;
+ALTER TABLE jobs ADD COLUMN resumes INTEGER NOT NULL DEFAULT 0;
+)sql"},
   };
   return migrations;
 }
@@ -176,6 +186,11 @@ JobRecord JobStore::read_job(Statement& s) {
   r.error_code = s.text(23);
   r.solver_id = s.text(24);
   r.purged_at = s.text(25);
+  if (!s.is_null(26)) r.checkpoint_interval_s = s.real(26);
+  r.keep_final_state = s.integer(27) != 0;
+  r.continues_job = s.optional_integer(28);
+  r.resumed_from_step = s.optional_integer(29);
+  r.resumes = s.integer(30);
   return r;
 }
 
@@ -191,11 +206,15 @@ void bind_new_job(Statement& s, const NewJob& job, std::string_view status,
       .bind(7, job.study_id)
       .bind(8, now)
       .bind(15, job.time_limit_s)
-      .bind(16, job.solver_id);
+      .bind(16, job.solver_id)
+      .bind(17, job.checkpoint_interval_s)
+      .bind(18, static_cast<std::int64_t>(job.keep_final_state))
+      .bind(19, job.continues_job);
 }
 constexpr const char* kInsertJob =
     "INSERT INTO jobs (kind, status, params, seed, code_version, reuse_key, study_id, "
-    "created_at, time_limit_s, solver_id) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?15, ?16)";
+    "created_at, time_limit_s, solver_id, checkpoint_interval_s, keep_final_state, continues_job) "
+    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?15, ?16, ?17, ?18, ?19)";
 }  // namespace
 
 std::int64_t JobStore::insert_locked(const NewJob& job, const JobRecord* source,
@@ -210,8 +229,8 @@ std::int64_t JobStore::insert_locked(const NewJob& job, const JobRecord* source,
       "INSERT INTO jobs (kind, status, params, seed, code_version, reuse_key, study_id, "
       "created_at, reused_from, started_at, finished_at, summary, result_path, "
       "progress_fraction, progress_strain_percent, progress_stress_mpa, progress_steps, "
-      "time_limit_s, solver_id) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?8, ?8, ?10, ?11, 1, ?12, ?13, ?14, ?15, ?16)");
+      "time_limit_s, solver_id, checkpoint_interval_s, keep_final_state, continues_job) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?8, ?8, ?10, ?11, 1, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)");
   bind_new_job(s, job, "succeeded", now);
   // A chain of reuses points at the job that computed the result.
   s.bind(9, source->reused_from.value_or(source->id))
@@ -453,6 +472,14 @@ bool JobStore::requeue(std::int64_t id) {
   return writer_.changes() == 1;
 }
 
+void JobStore::note_resumed(std::int64_t id, std::int64_t step) {
+  std::lock_guard lock(write_mutex_);
+  writer_.prepare("UPDATE jobs SET resumed_from_step = ?2, resumes = resumes + 1 WHERE id = ?1")
+      .bind(1, id)
+      .bind(2, step)
+      .run();
+}
+
 void JobStore::update_progress(std::int64_t id, const JobProgress& p) {
   std::lock_guard lock(write_mutex_);
   writer_.prepare("UPDATE jobs SET progress_fraction = ?2, progress_strain_percent = ?3, "
@@ -537,6 +564,10 @@ StoreMetrics JobStore::metrics() {
     m.duration_bucket_le.push_back(kDurationBuckets[i]);
     m.duration_bucket_count.push_back(s.integer(static_cast<int>(i + 2)));
   }
+  auto r = reader_.prepare("SELECT COALESCE(SUM(resumes), 0), COALESCE(SUM(resumes > 0), 0) FROM jobs");
+  r.step();
+  m.resumes = r.integer(0);
+  m.resumed_jobs = r.integer(1);
   return m;
 }
 

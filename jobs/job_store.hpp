@@ -32,6 +32,9 @@ struct NewJob {
   std::string reuse_key;
   std::optional<std::int64_t> study_id;
   std::optional<double> time_limit_s;  // the job's own wall-time limit, when it set one
+  std::optional<double> checkpoint_interval_s;  // its own checkpoint interval, when it set one
+  bool keep_final_state = false;
+  std::optional<std::int64_t> continues_job;    // the finished job whose final state it continues
 };
 
 struct JobFilter {
@@ -48,6 +51,8 @@ struct StoreMetrics {
   std::vector<std::int64_t> duration_bucket_count;  // cumulative, as Prometheus wants
   std::int64_t duration_count = 0;
   double duration_sum_s = 0;
+  std::int64_t resumes = 0;          // runs that continued a checkpoint (all time)
+  std::int64_t resumed_jobs = 0;     // jobs with at least one
 };
 
 class JobStore {
@@ -89,6 +94,8 @@ class JobStore {
   bool mark_cancelled(std::int64_t id);      // from queued or running
   bool requeue(std::int64_t id);             // running -> queued (shutdown interrupted it)
   void update_progress(std::int64_t id, const JobProgress& progress);
+  // The running job continued a checkpoint of `step` (once per run that resumed).
+  void note_resumed(std::int64_t id, std::int64_t step);
 
   // Marks a finished job purged (its result files are gone), with every unpurged finished
   // job that shares its result_path (reuses of it, or the one it reused), in one

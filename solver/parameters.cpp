@@ -322,6 +322,13 @@ nlohmann::json to_json(const Parameters& p) {
   return j;
 }
 
+nlohmann::json resumable_inputs(const Parameters& p) {
+  nlohmann::json j = to_json(p);
+  j.erase("max_strain_percent");
+  j.erase("stop_stress_fraction");
+  return j;
+}
+
 double estimated_particle_count(const Parameters& p) {
   const double d_mean = 0.5 * (p.d_min_mm + p.d_max_mm);
   // Overlapping packing at a few % void fraction holds about 1.2 disks' area per unit area.

@@ -139,6 +139,9 @@ void set_fields(Parameters& p, const nlohmann::json& fields, std::string_view fi
 // set_fields() over the defaults, then validate() (its errors' fields prefixed too).
 Parameters parameters_from_json(const nlohmann::json& fields, std::string_view field_prefix = {});
 nlohmann::json to_json(const Parameters& p);
+// The inputs a checkpoint must share with the run that continues it: every field but the
+// end condition (max_strain_percent, stop_stress_fraction), which a continued run moves.
+nlohmann::json resumable_inputs(const Parameters& p);
 
 // Cross-field checks (d_min <= d_max, notch fits, ...: invalid_value; particle count over
 // kMaxParticlesPerJob: too_many_particles). Throws ParameterError.

@@ -18,6 +18,7 @@ struct Progress {
   long long steps = 0;
   double steps_per_s = 0;
   double eta_s = 0;         // estimated seconds left
+  long long resumed_from_step = -1;  // this segment continued a checkpoint of that step; -1: none
 };
 
 class RunCancelled : public std::runtime_error {
@@ -48,6 +49,9 @@ struct RunControl {
   // failures (a full disk) and return.
   std::function<void(const RunCheckpoint&)> checkpoint;
   double checkpoint_interval_s = 0;
+  // Also at every multiple of this many steps (0: never), whatever the wall time: a cut at a
+  // chosen place (tests, reproducing an interruption). A multiple of 256.
+  std::int64_t checkpoint_every_steps = 0;
   bool keep_final_state = false;
   // Continue from this state instead of from step 0 (null: a fresh run). Its inputs must be
   // the run's, except the end condition (max_strain, stop_stress_fraction).

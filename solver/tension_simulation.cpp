@@ -474,14 +474,6 @@ struct LoopState {
   }
 };
 
-// The inputs a checkpoint must share with the run that continues it: every parameter but
-// the end condition, which a continued run moves.
-nlohmann::json resumable_inputs(const Parameters& params) {
-  nlohmann::json j = to_json(params);
-  j.erase("max_strain_percent");
-  j.erase("stop_stress_fraction");
-  return j;
-}
 
 Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const FluidCoupling& coupling,
                   const CurveRecorder& curve, const BreakTally& breaks, const Peak& peak,
@@ -637,8 +629,9 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   FluidCoupling coupling(m.fluid, spec, thickness, dem, dt, m.loading.threads, m.contact.modulus);
   const PoreFluid* fluid = coupling.fluid();
   BreakTally breaks(it, height);
-  // A resumed run's header is the fresh run's: built before its state is restored.
-  sink.begin(make_header(params, spec, it, thickness, dt, coupling.dt_fluid_initial()));
+  // A resumed run's header is the fresh run's: built before its state is restored. The sink
+  // begins once the state has been read whole, so that a refused state leaves it untouched.
+  const RunHeader header = make_header(params, spec, it, thickness, dt, coupling.dt_fluid_initial());
 
   // About one row of particles on each gauge line: half the mean diameter either side.
   CurveRecorder curve(sink, dem, fluid,
@@ -691,6 +684,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
                                std::to_string(rate * static_cast<double>(loop.step) * dt * 100.0) +
                                " % it ended at");
     wall_before = resume->wall_time;
+    sink.begin(header);
     // What the run had reported before its checkpoint, so that the result is whole.
     for (const Snapshot& snap : loop.snapshots) sink.snapshot(snap);
     for (const CurvePoint& c : curve.curve()) sink.curve_point(c);
@@ -699,6 +693,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     dem.advance(dt);
     step = loop.step + 1;
   } else {
+    sink.begin(header);
     capture(now, dem, fluid, spec, 0.0, 0.0, 0.0, false);
     now.snapshot.label = "initial";
     emit_snapshot(now.snapshot);
@@ -707,6 +702,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
 
   auto last_report = Clock::now();
   auto last_checkpoint = Clock::now();
+  double checkpoint_cost = 0;  // wall seconds the last checkpoint took
   double time = 0, strain = 0, stress = 0;
   for (;; ++step) {
     time = static_cast<double>(step) * dt;
@@ -751,9 +747,16 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
         if (checkpoints) control.checkpoint(state_of(time, strain, false));
         throw RunCancelled();
       }
-      if (checkpoints && control.checkpoint_interval_s > 0 &&
-          seconds_since(last_checkpoint) >= control.checkpoint_interval_s) {
+      // Never more than 1/kCheckpointCostRatio of the wall time in checkpoints, whatever the
+      // interval: a large specimen's state takes seconds to write.
+      constexpr double kCheckpointCostRatio = 50;
+      const bool at_step = control.checkpoint_every_steps > 0 && step > 0 && step % control.checkpoint_every_steps == 0;
+      if (checkpoints && (at_step || (control.checkpoint_interval_s > 0 &&
+                                      seconds_since(last_checkpoint) >=
+                                          std::max(control.checkpoint_interval_s, kCheckpointCostRatio * checkpoint_cost)))) {
+        const auto t0 = Clock::now();
         control.checkpoint(state_of(time, strain, false));
+        checkpoint_cost = seconds_since(t0);
         last_checkpoint = Clock::now();
       }
       if (control.report && seconds_since(last_report) >= control.report_interval_s) {
@@ -763,6 +766,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
         pr.strain = strain;
         pr.stress = stress;
         pr.steps = step;
+        pr.resumed_from_step = resume ? resume->step : -1;
         const double elapsed = seconds_since(wall0);
         pr.steps_per_s = elapsed > 0 ? static_cast<double>(step - first_step) / elapsed : 0.0;
         const double rate_of_strain = elapsed > 0 ? (strain - rate * static_cast<double>(first_step) * dt) / elapsed : 0.0;

@@ -9,6 +9,8 @@
 
 #include "cli/commands.hpp"
 #include "cli/parameter_flags.hpp"
+#include "jobs/checkpoint_file.hpp"
+#include "jobs/checkpointed_run.hpp"
 #include "jobs/hdf5_result_writer.hpp"
 #include "model_parameters.hpp"
 #include "parameters.hpp"
@@ -24,7 +26,8 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 
 const char* kRunUsage = R"(usage: porodem run [--params FILE.json] [--FIELD VALUE ...] --out FILE.h5
-                   [--specimen FILE.csv] [--json]
+                   [--specimen FILE.csv] [--json] [--checkpoint FILE [--checkpoint-interval S]]
+                   [--resume CHECKPOINT] [--keep-final-state FILE]
 
 Uniaxial tension test, dry or wet (saturation > 0 couples the pore fluid). Writes FILE.h5
 (atomically: FILE.h5.part until complete) and FILE.xdmf beside it for ParaView. A progress
@@ -34,6 +37,17 @@ line goes to stderr.
                        generating one; width_mm/height_mm give its box
   --json               print the summary as one JSON object on stdout
   --params FILE.json   parameter fields as a JSON object; --FIELD flags override it
+  --checkpoint FILE    write the run's whole state to FILE every --checkpoint-interval S
+                       of wall time (default 60; 0: only when interrupted) and on SIGINT,
+                       SIGTERM or SIGUSR1; when FILE holds a valid checkpoint of these inputs
+                       the run continues it (bit-identical to an uninterrupted run). FILE is
+                       deleted once the result is complete. An interrupted run with a
+                       checkpoint exits with 75
+  --resume CHECKPOINT  continue from this checkpoint or kept final state (an error when it
+                       was written by another build or for other inputs); a final state
+                       continues to a larger max_strain_percent. Checkpoints then go to
+                       --checkpoint, else to CHECKPOINT itself (a final state: FILE.h5.checkpoint)
+  --keep-final-state FILE  keep the state at the run's end in FILE, for a later --resume
 
 Parameter fields:)";
 
@@ -53,6 +67,14 @@ std::string format(const char* fmt, double a, double b = 0, double c = 0, double
   return buf;
 }
 
+double seconds_flag(const std::string& text, const char* flag) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= 0 && v <= 86400))
+    throw UsageError(std::string(flag) + " must be a number of seconds in [0, 86400], got \"" + text + "\"");
+  return v;
+}
+
 void print_progress(const Progress& p) {
   std::cerr << '\r'
             << format("strain %.5f %%  stress %.3f MPa  %.0f steps/s  ETA %.0f s   ", p.strain * 100,
@@ -64,7 +86,7 @@ void print_progress(const Progress& p) {
 
 int run_command(const Args& args) {
   return guarded("run", [&] {
-    const ParsedFlags f = parse_flags(args, {"out", "specimen"}, {"json"});
+    const ParsedFlags f = parse_flags(args, {"out", "specimen", "checkpoint", "checkpoint-interval", "resume", "keep-final-state"}, {"json"});
     if (f.help) {
       std::cout << kRunUsage << parameter_help();
       return 0;
@@ -83,23 +105,60 @@ int run_command(const Args& args) {
     }
     // Check every parameter before anything is created on disk.
     (void)to_model(f.params);
+    CheckpointPlan plan;
+    if (const auto c = f.option("checkpoint")) plan.checkpoint = *c;
+    plan.interval_s = f.option("checkpoint-interval")
+                          ? seconds_flag(*f.option("checkpoint-interval"), "--checkpoint-interval")
+                          : 60.0;
+    if (f.option("checkpoint-interval") && plan.checkpoint.empty() && !f.option("resume"))
+      throw UsageError("--checkpoint-interval needs --checkpoint FILE");
+    if (const auto r = f.option("resume")) {
+      const CheckpointRead read = read_checkpoint_file(*r, f.params);
+      if (!read.checkpoint)
+        throw UsageError("cannot resume \"" + *r + "\": " + (read.refused.empty() ? "no such file" : read.refused));
+      plan.continue_from = *r;
+      if (plan.checkpoint.empty()) plan.checkpoint = read.checkpoint->final ? checkpoint_path_of(*out) : std::filesystem::path(*r);
+    }
+    if (const auto k = f.option("keep-final-state")) plan.final_state = *k;
     Hdf5ResultWriter sink(*out);
     RunControl control;
     control.cancel = &g_interrupted;
     control.report = print_progress;
-    auto previous = std::signal(SIGINT, on_interrupt);
+    // Slurm signals a task near its time limit or preempted (sbatch --signal); all three stop
+    // the run after a checkpoint.
+    auto previous_int = std::signal(SIGINT, on_interrupt);
+    auto previous_term = std::signal(SIGTERM, on_interrupt);
+    auto previous_usr1 = std::signal(SIGUSR1, on_interrupt);
+    auto restore_signals = [&] {
+      std::signal(SIGINT, previous_int);
+      std::signal(SIGTERM, previous_term);
+      std::signal(SIGUSR1, previous_usr1);
+    };
     Summary s;
+    CheckpointedRun run;
     try {
-      s = run_tension_test(f.params, given ? &*given : nullptr, sink, control);
+      run = run_checkpointed(f.params, given ? &*given : nullptr, sink, control, plan,
+                             [](const std::string& line) { std::cerr << "\nporodem run: " << line << "\n"; });
+      s = run.summary;
     } catch (const RunCancelled&) {
-      std::signal(SIGINT, previous);
+      restore_signals();
+      if (!plan.checkpoint.empty() && std::filesystem::exists(plan.checkpoint)) {
+        std::cerr << "\nporodem run: interrupted; the state is in " << plan.checkpoint.string()
+                  << " (run the same command again, or --resume it, to continue)\n";
+        return 75;
+      }
       std::cerr << "\nporodem run: interrupted, no result written\n";
       return 130;
     }
-    std::signal(SIGINT, previous);
+    restore_signals();
+    if (run.resumed_from_step >= 0)
+      std::cerr << "\rporodem run: continued from step " << run.resumed_from_step << " (" << run.resumed_from << ")\n";
     std::cerr << "\r" << std::string(78, ' ') << "\r";
     if (f.has("json")) {
-      std::cout << summary_to_json(s).dump() << std::endl;
+      nlohmann::json j = summary_to_json(s);
+      if (run.resumed_from_step >= 0) j["resumed_from_step"] = run.resumed_from_step;
+      if (!run.refused.empty()) j["checkpoint_refused"] = run.refused;
+      std::cout << j.dump() << std::endl;
     } else {
       std::cout << format("f_t %.3f MPa at strain %.5f %%, E %.2f GPa, broken at peak %.3f %%\n",
                           s.tensile_strength * 1e-6, s.strain_at_peak * 100,

@@ -43,6 +43,11 @@ const char* kServeUsage = R"(usage: porodem serve [--host H] [--port N] [--data 
   --time-limit S  wall-time limit of a job that sets no time_limit_s, in seconds (env
                 PORODEM_TIME_LIMIT; default: from the job's estimated step count, at least
                 10 min); a run past it fails with error_code time_limit
+  --checkpoint-interval S  wall seconds between two checkpoints of a running tension job
+                that sets no checkpoint_interval_s (env PORODEM_CHECKPOINT_INTERVAL, default
+                60; 0: only when interrupted). A job interrupted by a kill, a crash or a stop
+                resumes from its latest checkpoint; checkpoints never take more than 2 % of
+                a run's wall time whatever the interval
   --stall-after S  a running job whose progress has not moved for S seconds is shown as
                 stalled (env PORODEM_STALL_AFTER, default 300)
   --min-free-mb N  below N MB free on the data folder new jobs are refused with 507 (env
@@ -55,7 +60,8 @@ const char* kServeUsage = R"(usage: porodem serve [--host H] [--port N] [--data 
 )";
 
 const char* kServeUsageEnd = R"(
-Stops on SIGINT or SIGTERM: running jobs are interrupted and run again on the next start.
+Stops on SIGINT or SIGTERM: running jobs are interrupted (each writes a checkpoint first)
+and resume on the next start.
 )";
 
 std::string setting(const std::map<std::string, std::string>& flags, const std::string& name,
@@ -108,7 +114,7 @@ int serve_command(const Args& args) {
         value = args[++i];
       }
       static const std::set<std::string> known = {
-          "host", "port", "data", "workers", "token", "web", "allowed-host", "time-limit", "stall-after", "min-free-mb", "retention-days", "executor"};
+          "host", "port", "data", "workers", "token", "web", "allowed-host", "time-limit", "checkpoint-interval", "stall-after", "min-free-mb", "retention-days", "executor"};
       if (!known.count(name) && !is_slurm_setting_flag(name)) throw UsageError("unknown flag --" + name + " (see porodem serve --help)");
       flags[name] = value;
     }
@@ -167,6 +173,8 @@ int serve_command(const Args& args) {
     service_options.data_dir = data;
     if (const auto t = setting(flags, "time-limit", "PORODEM_TIME_LIMIT", ""); !t.empty())
       service_options.time_limit_s = seconds(t, "--time-limit", 1, 30 * 24 * 3600.0);
+    service_options.checkpoint_interval_s = seconds(
+        setting(flags, "checkpoint-interval", "PORODEM_CHECKPOINT_INTERVAL", "60"), "--checkpoint-interval", 0, 24 * 3600.0);
     service_options.min_free_bytes =
         static_cast<std::uint64_t>(whole_number(setting(flags, "min-free-mb", "PORODEM_MIN_FREE_MB", "256"),
                                                 "--min-free-mb", 0, 1L << 30)) << 20;

@@ -50,10 +50,6 @@ Outputs outputs(const test::MemorySink& s) {
            {"networks", encoded(s.networks)}, {"summary", summary.dump()}}};
 }
 // Names the parts that differ (printing them whole would bury the message).
-std::ostream& operator<<(std::ostream& os, const Outputs& o) {
-  os << "outputs of " << o.parts.at("curve").size() << " curve bytes";
-  return os;
-}
 std::string differing(const Outputs& a, const Outputs& b) {
   std::string names;
   for (const auto& [k, v] : a.parts)
@@ -79,7 +75,7 @@ struct Checkpointed {
 Checkpointed run_keeping(const Parameters& p, std::int64_t at_step) {
   Checkpointed out;
   RunControl control;
-  control.checkpoint_interval_s = 1e-9;
+  control.checkpoint_every_steps = 256;
   control.checkpoint = [&](const RunCheckpoint& c) {
     ++out.offered;
     if (out.kept.state.empty() && c.step >= at_step) out.kept = c;
