@@ -7,7 +7,12 @@
 # Settings (environment): SOAK_MINUTES (20), SOAK_CLIENTS (4), SOAK_MAX_SUBMITS (bounded
 # total, default 60 per minute), SOAK_KILL_EVERY_S (180), SOAK_MAX_QUEUED (8: a client
 # submits only while fewer jobs wait, so the queue stays short and the run measures the
-# service, not a backlog), SOAK_DRAIN_S (300: how long the end waits for the queue).
+# service, not a backlog), SOAK_DRAIN_S (300: how long the end waits for the queue),
+# SOAK_LONG_EVERY (4: one submit in this many is a long wet quasi-static job, about 10 s of
+# run, so that kills land in long runs; 0: none), SOAK_CHECKPOINT_S (3: the server's
+# --checkpoint-interval). A long job caught running by a kill must resume from its
+# checkpoint, losing at most one checkpoint interval of work (plus the 1 s the stored
+# progress may lag).
 # Needs curl, python3 and sqlite3.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,11 +24,14 @@ max_submits="${SOAK_MAX_SUBMITS:-$((minutes * 60))}"
 kill_every="${SOAK_KILL_EVERY_S:-180}"
 max_queued="${SOAK_MAX_QUEUED:-8}"
 drain_s="${SOAK_DRAIN_S:-300}"
+long_every="${SOAK_LONG_EVERY:-4}"
+checkpoint_s="${SOAK_CHECKPOINT_S:-3}"
 [[ -x "$porodem" ]] || { echo "soak: no $porodem (build first)" >&2; exit 2; }
 for tool in curl python3 sqlite3 shuf; do
   command -v "$tool" >/dev/null || { echo "soak: needs $tool" >&2; exit 2; }
 done
-for v in "$minutes" "$clients" "$max_submits" "$kill_every" "$max_queued" "$drain_s"; do
+[[ "$long_every" =~ ^[0-9]+$ && "$long_every" -le 1000 ]] || { echo "soak: SOAK_LONG_EVERY must be a whole number in [0, 1000], got \"$long_every\"" >&2; exit 2; }
+for v in "$minutes" "$clients" "$max_submits" "$kill_every" "$max_queued" "$drain_s" "$checkpoint_s"; do
   [[ "$v" =~ ^[0-9]+$ && "$v" -ge 1 && "$v" -le 100000 ]] || { echo "soak: settings must be whole numbers in [1, 100000], got \"$v\"" >&2; exit 2; }
 done
 
@@ -37,7 +45,8 @@ pid=""
 lives=0
 start_server() {
   lives=$((lives + 1))
-  "$porodem" serve --port "$port" --data "$data" --workers 2 >"$work/serve.$lives.out" 2>"$work/serve.$lives.err" &
+  "$porodem" serve --port "$port" --data "$data" --workers 2 --checkpoint-interval "$checkpoint_s" \
+    >"$work/serve.$lives.out" 2>"$work/serve.$lives.err" &
   pid=$!
   echo "$pid" >"$work/server.pid"
   for _ in $(seq 300); do
@@ -75,6 +84,9 @@ client() {
       if (($(wc -l <"$work/submit.tickets") <= max_submits)); then
         seed=$((n * 1000000 + i))
         body="{\"width_mm\": 8, \"height_mm\": 8, \"strain_rate_per_s\": 1.0, \"seed\": $seed}"
+        if ((long_every > 0 && i % long_every == 0)); then
+          body="{\"width_mm\": 20, \"height_mm\": 20, \"strain_rate_per_s\": 0.1, \"saturation\": 1.0, \"seed\": $seed}"
+        fi
         resp="$(curl -s -m 10 -w '\n%{http_code}' -X POST "$url/api/v1/jobs" -H 'Content-Type: application/json' -d "$body")"
         code="${resp##*$'\n'}"
         id="$(python3 -c 'import json,sys; print(json.loads(sys.stdin.read().strip().rsplit("\n",1)[0])["id"])' <<<"$resp" 2>/dev/null)"
@@ -138,6 +150,8 @@ while (($(date +%s) < deadline)); do
     wait "$pid" 2>/dev/null
     # What the store held unfinished at the kill (committed state; the server is gone).
     sqlite3 "$data/porodem.db" "SELECT id FROM jobs WHERE status IN ('queued', 'running')" >"$work/kill.$kills.unfinished"
+    # And how far the running ones had got (the stored progress lags by at most 1 s).
+    sqlite3 -separator ' ' "$data/porodem.db" "SELECT id, progress_steps, progress_steps_per_s FROM jobs WHERE status = 'running'" >"$work/kill.$kills.running"
     echo "soak: kill -9 number $kills at $(($(date +%s) - t0)) s" >&2
     start_server || exit 1
     next_kill=$(($(date +%s) + kill_every))
@@ -213,6 +227,31 @@ for i in sorted(succeeded):
     if code != 200 or json.loads(body).get("count", 0) <= 0:
         unreadable += 1
         failures.append(f"job {i}: curve GET {code}")
+# Long runs caught by exactly one kill: resumed, and the work lost is at most one
+# checkpoint interval (plus the stored progress's lag).
+checkpoint_s = float(os.environ.get("SOAK_CHECKPOINT_S", "3"))
+at_kill = {}
+for f in glob.glob(work + "/kill.*.running"):
+    for line in open(f).read().splitlines():
+        i, steps, rate = line.split()
+        at_kill.setdefault(int(i), []).append((int(steps), float(rate)))
+lost_s, resumed_long, long_caught = [], 0, 0
+for i, seen in at_kill.items():
+    j = jobs.get(i)
+    if not j or len(seen) != 1 or j["status"] != "succeeded" or j["params"].get("saturation", 0) == 0:
+        continue
+    long_caught += 1
+    steps, rate = seen[0]
+    if rate <= 0:
+        continue  # caught before its first progress report
+    if j.get("resumes", 0) >= 1 and j.get("resumed_from_step") is not None:
+        resumed_long += 1
+        lost = (steps - j["resumed_from_step"]) / rate
+    else:
+        lost = steps / rate  # no checkpoint yet: it started again from step 0
+    lost_s.append(lost)
+    if lost > checkpoint_s + 1.5:
+        failures.append(f"job {i}: lost {lost:.1f} s of work at a kill (checkpoint interval {checkpoint_s} s)")
 samples = [l.split() for l in open(work + "/samples").read().splitlines()[1:]]
 samples = [(int(t), int(life), int(rss), int(fd)) for t, life, rss, fd in samples]
 def figures(col):
@@ -240,6 +279,8 @@ print(f"  submit attempts {tickets} (bound {os.environ.get('SOAK_MAX_SUBMITS', '
 print(f"  final states: {json.dumps(status_count, sort_keys=True)}; max attempts {max_attempts}; "
       f"jobs restarted after a kill {sum(1 for j in jobs.values() if j['attempts'] > 1)}")
 print(f"  result files {len(h5)} for {len(succeeded)} succeeded jobs; curves unreadable {unreadable}")
+print(f"  long wet runs caught by one kill {long_caught}, resumed from a checkpoint {resumed_long}; work lost per kill "
+      f"max {max(lost_s, default=0):.1f} s, mean {sum(lost_s) / len(lost_s) if lost_s else 0:.1f} s (checkpoint interval {checkpoint_s:g} s)")
 print(f"  RSS kB first/last/max {rss[0]}/{rss[1]}/{rss[2]}; open files first/last/max {fds[0]}/{fds[1]}/{fds[2]}")
 print("\n".join(life_lines))
 if failures:

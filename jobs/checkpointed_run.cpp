@@ -1,5 +1,6 @@
 #include "jobs/checkpointed_run.hpp"
 
+#include <chrono>
 #include <optional>
 
 #include "jobs/checkpoint_file.hpp"
@@ -54,9 +55,13 @@ CheckpointedRun run_checkpointed(const Parameters& params, const Specimen* given
     c.checkpoint = [&](const RunCheckpoint& state) {
       const fs::path& where = state.final ? plan.final_state : plan.checkpoint;
       if (where.empty()) return;
+      out.checkpoint_encode_s += state.encode_s;
+      const auto t0 = std::chrono::steady_clock::now();
       try {
         write_checkpoint_file(where, state, params);
         ++out.checkpoints_written;
+        out.last_checkpoint_bytes = state.state.size();
+        out.checkpoint_write_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       } catch (const std::exception& e) {
         ++out.checkpoint_write_failures;
         note(std::string(e.what()) + "; the run goes on" +

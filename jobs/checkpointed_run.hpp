@@ -34,6 +34,10 @@ struct CheckpointedRun {
   std::string resumed_from;             // "checkpoint", "final_state" or ""
   std::string refused;                  // why a checkpoint found was not resumed ("" none)
   std::int64_t checkpoints_written = 0, checkpoint_write_failures = 0;
+  // Their cost (bench/checkpoint.sh): the last one's size, and the wall seconds spent
+  // encoding the states and writing the files (with fsync), over the run.
+  std::uint64_t last_checkpoint_bytes = 0;
+  double checkpoint_encode_s = 0, checkpoint_write_s = 0;
 };
 
 // `log` receives one line per event worth a log (refused, resumed, write failed); may be empty.

@@ -34,6 +34,7 @@ struct RunCheckpoint {
   double time = 0, strain = 0;  // [s], [-] at that step
   double wall_time = 0;         // wall seconds of the run so far, all its segments [s]
   bool final = false;           // the run had ended: continued only to a later end
+  double encode_s = 0;          // wall seconds spent encoding `state` [s]
   std::string state;
 };
 

@@ -657,6 +657,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
 
   // The whole state at the end of the step `loop.step`, before its integration.
   auto state_of = [&](double time, double strain, bool final) {
+    const auto t0 = Clock::now();
     StateWriter out;
     describe_identity(out, params);
     out("loaded_specimen", loaded);
@@ -669,6 +670,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     c.wall_time = wall_before + seconds_since(wall0);
     c.final = final;
     c.state = out.take();
+    c.encode_s = seconds_since(t0);
     return c;
   };
 

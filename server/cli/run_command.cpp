@@ -158,6 +158,12 @@ int run_command(const Args& args) {
       nlohmann::json j = summary_to_json(s);
       if (run.resumed_from_step >= 0) j["resumed_from_step"] = run.resumed_from_step;
       if (!run.refused.empty()) j["checkpoint_refused"] = run.refused;
+      if (!plan.checkpoint.empty() || !plan.final_state.empty())
+        j["checkpoints"] = {{"written", run.checkpoints_written},
+                            {"write_failures", run.checkpoint_write_failures},
+                            {"last_state_bytes", run.last_checkpoint_bytes},
+                            {"encode_s", run.checkpoint_encode_s},
+                            {"write_s", run.checkpoint_write_s}};
       std::cout << j.dump() << std::endl;
     } else {
       std::cout << format("f_t %.3f MPa at strain %.5f %%, E %.2f GPa, broken at peak %.3f %%\n",

@@ -834,3 +834,52 @@ TEST_F(Dispatch, OpenApiDeclaresOperationIdsSecurityAndServers) {
 
 }  // namespace
 }  // namespace porodem::api
+
+// --- Checkpoints and continuations ----------------------------------------------------
+
+namespace porodem::api {
+namespace {
+
+json with(json fields, const json& extra) {
+  fields.update(extra);
+  return fields;
+}
+
+TEST_F(Dispatch, CheckpointFieldsAreCheckedStoredAndShown) {
+  EXPECT_EQ(refusal(post("/api/v1/jobs", with(kTiny, {{"checkpoint_interval_s", -1}}))),
+            "400 out_of_range checkpoint_interval_s");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", with(kTiny, {{"checkpoint_interval_s", "often"}}))),
+            "400 wrong_type checkpoint_interval_s");
+  EXPECT_EQ(refusal(post("/api/v1/jobs", with(kTiny, {{"keep_final_state", 1}}))),
+            "400 wrong_type keep_final_state");
+  const auto id = submit(with(kTiny, {{"checkpoint_interval_s", 30}, {"keep_final_state", true}}));
+  const json job = wait_finished(id);
+  EXPECT_EQ(job["checkpoint_interval_s"], 30);
+  EXPECT_EQ(job["keep_final_state"], true);
+  EXPECT_EQ(job["resumes"], 0);
+  EXPECT_TRUE(job["resumed_from_step"].is_null());
+  EXPECT_TRUE(job["continues_job"].is_null());
+  const std::string metrics = call("GET", "/metrics").body;
+  EXPECT_NE(metrics.find("porodem_job_resumes_total 0\n"), std::string::npos) << metrics;
+}
+
+TEST_F(Dispatch, ContinueRefusesWhatCannotBeContinuedNamingWhy) {
+  EXPECT_EQ(refusal(post("/api/v1/jobs/999/continue", {{"max_strain_percent", 0.1}})), "404 job_not_found");
+  const auto plain = submit();
+  wait_finished(plain);
+  const std::string route = "/api/v1/jobs/" + std::to_string(plain) + "/continue";
+  EXPECT_EQ(refusal(post(route, {{"max_strain_percent", 0.1}})), "409 not_continuable id");
+  EXPECT_EQ(refusal(post(route, {{"max_strain_percent", "more"}})), "400 wrong_type max_strain_percent");
+  EXPECT_EQ(refusal(post(route, {{"max_strain_percent", -1}})), "400 out_of_range max_strain_percent");
+  EXPECT_EQ(refusal(post(route, {{"seed", 2}})), "400 unknown_field seed");
+  EXPECT_EQ(call("GET", route).status, 405);
+  // The fake solver keeps no final state: a job that asked for one still has none to continue.
+  const auto kept = submit(with(kTiny, {{"keep_final_state", true}, {"seed", 3}}));
+  wait_finished(kept);
+  const Response gone = post("/api/v1/jobs/" + std::to_string(kept) + "/continue", {{"max_strain_percent", 0.1}});
+  EXPECT_EQ(refusal(gone), "409 not_continuable id");
+  EXPECT_NE(gone.body.find("final state is gone"), std::string::npos) << gone.body;
+}
+
+}  // namespace
+}  // namespace porodem::api

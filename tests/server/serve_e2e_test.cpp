@@ -249,6 +249,70 @@ TEST(ServeEndToEnd, SigtermStopsGracefullyAndTheJobRunsAgain) {
   EXPECT_EQ(c.request("GET", "/api/v1/jobs/" + std::to_string(id)).json()["attempts"], 2);
 }
 
+// A summary without what differs between two runs of the same inputs: wall times, and
+// what a checkpoint said.
+json comparable(json summary) {
+  for (const char* k : {"wall_s", "wall_dem_s", "wall_fluid_s", "wall_remesh_s", "checkpoint_refused"}) summary.erase(k);
+  return summary;
+}
+
+TEST(ServeEndToEnd, KillNineMidWetQuasiStaticJobResumesFromItsCheckpointBitIdentical) {
+  const auto dir = porodem::testing::fresh_dir("e2e");
+  const std::string data = dir + "/data";
+  // Saturated and slow: about 8 s of run, checkpoints every half second.
+  const json params = {{"width_mm", 20}, {"height_mm", 20}, {"strain_rate_per_s", 0.1}, {"saturation", 1.0}};
+  std::int64_t id = 0;
+  std::int64_t steps_at_kill = 0;
+  {
+    ServeProcess serve(data, 1, {"--checkpoint-interval", "0.5"});
+    const auto c = client_of(serve);
+    id = c.request("POST", "/api/v1/jobs", params.dump()).json()["id"].get<std::int64_t>();
+    ASSERT_TRUE(porodem::testing::wait_until([&] {
+      const json j = c.request("GET", "/api/v1/jobs/" + std::to_string(id)).json();
+      steps_at_kill = j["progress"]["steps"].get<std::int64_t>();
+      return j["progress"]["fraction"].get<double>() > 0.3;
+    }, 120));
+    ASSERT_TRUE(fs::exists(data + "/results/" + std::to_string(id) + ".h5.checkpoint"));
+    serve.kill9();
+  }
+  ServeProcess serve(data, 1, {"--checkpoint-interval", "0.5"});
+  const auto c = client_of(serve);
+  json job;
+  ASSERT_TRUE(porodem::testing::wait_until([&] {
+    job = c.request("GET", "/api/v1/jobs/" + std::to_string(id)).json();
+    return job["status"] == "succeeded" || job["status"] == "failed";
+  }, 120));
+  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  EXPECT_EQ(job["attempts"], 2);
+  EXPECT_EQ(job["resumes"], 1);
+  ASSERT_TRUE(job["resumed_from_step"].is_number()) << job.dump();
+  // Not from 0, and at most about one interval before the kill.
+  EXPECT_GT(job["resumed_from_step"].get<std::int64_t>(), 0);
+  EXPECT_LE(job["resumed_from_step"].get<std::int64_t>(), steps_at_kill + 256);
+  EXPECT_FALSE(fs::exists(data + "/results/" + std::to_string(id) + ".h5.checkpoint"));
+  const std::string metrics = c.request("GET", "/metrics").body;
+  EXPECT_NE(metrics.find("porodem_job_resumes_total 1\n"), std::string::npos);
+  // The same inputs computed without interruption.
+  json again = params;
+  again["recompute"] = true;
+  const auto id2 = c.request("POST", "/api/v1/jobs", again.dump()).json()["id"].get<std::int64_t>();
+  json whole;
+  ASSERT_TRUE(porodem::testing::wait_until([&] {
+    whole = c.request("GET", "/api/v1/jobs/" + std::to_string(id2)).json();
+    return whole["status"] == "succeeded" || whole["status"] == "failed";
+  }, 120));
+  EXPECT_EQ(whole["resumes"], 0);
+  EXPECT_EQ(comparable(job["summary"]), comparable(whole["summary"]));
+  const auto curve = [&](std::int64_t j) { return c.request("GET", "/api/v1/jobs/" + std::to_string(j) + "/curve?format=csv").body; };
+  EXPECT_EQ(curve(id), curve(id2));
+  const auto breaks = [&](std::int64_t j) {
+    json b = c.request("GET", "/api/v1/jobs/" + std::to_string(j) + "/breaks").json();
+    b.erase("job_id");
+    return b;
+  };
+  EXPECT_EQ(breaks(id), breaks(id2));
+}
+
 TEST(ServeEndToEnd, SecondServerOnTheDataFolderIsRefusedNamingFolderAndPid) {
   const auto dir = porodem::testing::fresh_dir("e2e");
   ServeProcess first(dir + "/data", 1);

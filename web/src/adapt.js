@@ -54,6 +54,11 @@ export function job(j) {
     study_id: j.study_id ?? null,
     reused_from: j.reused_from ?? null,
     seed: j.seed,
+    // Checkpoints: the step its latest run resumed from (null: never), how many runs did,
+    // and the finished job this one continues.
+    resumed_from_step: j.resumed_from_step ?? null,
+    resumes: Number(j.resumes ?? 0),
+    continues_job: j.continues_job ?? null,
   };
 }
 

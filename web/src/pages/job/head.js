@@ -25,7 +25,8 @@ export function jobHead(head, j, onCancel) {
     h('div', { class: 'status-line' }, status, ' ',
       h('span', { class: 'kind' }, `${j.kind}, ${isWet(j) ? `wet (saturation ${num(j.params.saturation)})` : 'dry'}, strain rate ${num(j.params.strain_rate_per_s)} 1/s, seed ${j.params.seed ?? '–'}`),
       j.study_id != null ? h('span', null, ' · part of ', h('a', { href: `#/studies/${j.study_id}` }, `study #${j.study_id}`)) : null,
-      j.reused_from != null ? h('span', null, ' · result reused from ', h('a', { href: `#/jobs/${j.reused_from}` }, `job #${j.reused_from}`)) : null),
+      j.reused_from != null ? h('span', null, ' · result reused from ', h('a', { href: `#/jobs/${j.reused_from}` }, `job #${j.reused_from}`)) : null,
+      j.continues_job != null ? h('span', null, ' · continues ', h('a', { href: `#/jobs/${j.continues_job}` }, `job #${j.continues_job}`)) : null),
     h('div', { class: 'progress-line' }, bar, facts, cancelBtn),
     errBox,
     summaryBox,
@@ -48,6 +49,8 @@ export function jobHead(head, j, onCancel) {
       showProgress && p.steps != null ? `${int(p.steps)} steps` : null,
       ACTIVE.has(job.status) && p.steps_per_s ? `${int(p.steps_per_s)} steps/s` : null,
       job.status === 'running' && p.eta_s ? `about ${duration(p.eta_s)} left` : null,
+      // An interrupted run continued its checkpoint instead of starting again.
+      job.resumed_from_step != null ? `resumed from step ${int(job.resumed_from_step)}${job.resumes > 1 ? ` (${job.resumes} times)` : ''}` : null,
       job.finished_at ? `finished ${time(job.finished_at)}` : job.started_at ? `started ${time(job.started_at)}` : `submitted ${time(job.created_at)}`,
     ].filter(Boolean).join(' · ');
     cancelBtn.hidden = !ACTIVE.has(job.status);
