@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <unordered_set>
 
 #include "jobs/job_input.hpp"
 
@@ -22,6 +23,36 @@ int field_order(const std::string& name) {
   return std::numeric_limits<int>::max();
 }
 
+InputError too_many_jobs(std::size_t max_jobs) {
+  return InputError("too_many_jobs", "sweep",
+                    "the sweep expands to more than " + std::to_string(max_jobs) +
+                        " jobs (the limit per study)");
+}
+
+// The limit is a count of the lists' lengths, applied before any value is checked: a 1 MiB
+// body holds 150,000 seeds, and checking those costs the server far more than counting them.
+// What is not a non-empty list is left to add_axis, which refuses it naming its field.
+void check_job_count(const nlohmann::json& base, const nlohmann::json& sweep,
+                     std::size_t max_jobs) {
+  std::size_t count = 1;
+  auto multiply = [&](const nlohmann::json& list) {
+    if (!list.is_array() || list.empty()) return;
+    if (list.size() > max_jobs / count) throw too_many_jobs(max_jobs);  // count * size > max
+    count *= list.size();
+  };
+  for (const auto& [k, v] : base.items()) multiply(v);
+  for (const auto& [k, v] : sweep.items()) multiply(v);
+}
+
+// Two values are the same job when the solver reads them alike: it reads every number as a
+// double (3 and 3.0 are one seed, 0 and -0.0 one saturation); a double's dump is its shortest
+// round trip, so equal keys mean equal doubles.
+std::string job_value_key(const nlohmann::json& v) {
+  if (!v.is_number()) return v.dump();
+  const double d = v.get<double>();
+  return nlohmann::json(d == 0 ? 0.0 : d).dump();
+}
+
 void add_axis(std::vector<StudyAxis>& axes, const std::string& name, const nlohmann::json& list,
               const std::string& shown) {
   if (!find_field(name))
@@ -36,10 +67,11 @@ void add_axis(std::vector<StudyAxis>& axes, const std::string& name, const nlohm
       throw InputError("invalid_value", shown, name + " is given both in base and in sweep");
   StudyAxis axis{name, {}};
   Parameters scratch;
+  std::unordered_set<std::string> seen;
   for (const auto& v : list) {
     set_checked_field(scratch, name, v, shown);
-    for (const auto& seen : axis.values)
-      if (seen == v) throw InputError("invalid_value", shown, shown + " lists " + v.dump() + " twice");
+    if (!seen.insert(job_value_key(v)).second)
+      throw InputError("invalid_value", shown, shown + " lists " + v.dump() + " twice");
     axis.values.push_back(v);
   }
   axes.push_back(std::move(axis));
@@ -84,6 +116,7 @@ ExpandedStudy expand_study(const nlohmann::json& base, const nlohmann::json& swe
     throw InputError("wrong_type", "base", "base must be a JSON object of parameter fields");
   if (!sweep.is_object())
     throw InputError("wrong_type", "sweep", "sweep must be a JSON object: field -> list of values");
+  check_job_count(base, sweep, max_jobs);
   ExpandedStudy out;
   out.base = nlohmann::json::object();
   Parameters scratch;
@@ -104,14 +137,8 @@ ExpandedStudy expand_study(const nlohmann::json& base, const nlohmann::json& swe
     return field_order(a.field) < field_order(b.field);
   });
 
-  std::size_t count = 1;
-  for (const auto& a : out.axes) {
-    if (a.values.size() > max_jobs / count + 1 || count * a.values.size() > max_jobs)
-      throw InputError("too_many_jobs", "sweep",
-                       "the sweep expands to more than " + std::to_string(max_jobs) +
-                           " jobs (the limit per study)");
-    count *= a.values.size();
-  }
+  std::size_t count = 1;  // at most max_jobs (check_job_count)
+  for (const auto& a : out.axes) count *= a.values.size();
 
   std::vector<std::size_t> index(out.axes.size(), 0);
   for (std::size_t n = 0; n < count; ++n) {

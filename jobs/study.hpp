@@ -28,7 +28,8 @@ struct ExpandedStudy {
 
 // `base`: parameter fields (a list value makes that field an axis too); `sweep`: field ->
 // non-empty list of distinct values. Throws InputError (fields named "base.x", "sweep.x";
-// too_many_jobs when the product exceeds `max_jobs`).
+// too_many_jobs when the product of the lists' lengths exceeds `max_jobs`, before any value
+// is checked).
 ExpandedStudy expand_study(const nlohmann::json& base, const nlohmann::json& sweep,
                            std::size_t max_jobs);
 

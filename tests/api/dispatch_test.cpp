@@ -2,6 +2,7 @@
 // code and field. Jobs run on the fake solver into real HDF5 result files.
 #include "api/api.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -340,6 +341,18 @@ TEST_F(Dispatch, QueueAndStudyLimits) {
   EXPECT_EQ(refusal(full), "429 queue_full");
   EXPECT_EQ(full.headers["Retry-After"], "10");
   EXPECT_EQ(refusal(post("/api/v1/studies", {{"base", kTiny}, {"sweep", {{"seed", {7}}}}})), "429 queue_full");
+}
+
+TEST_F(Dispatch, ASweepFillingTheBodyLimitIsRefusedAtOnce) {
+  // About 150,000 seeds in a body just under 1 MiB: refused by their count, before any value
+  // is checked (checking each against every earlier one took tens of seconds of server CPU).
+  json seeds = json::array();
+  for (int s = 1; s <= 150000; ++s) seeds.push_back(s);
+  const std::string body = json({{"base", kTiny}, {"sweep", {{"seed", seeds}}}}).dump();
+  ASSERT_LE(body.size(), api_->options().max_body_bytes);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(refusal(call("POST", "/api/v1/studies", body)), "422 too_many_jobs sweep");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
 }
 
 TEST_F(Dispatch, TokenGuardsEveryMutatingRequest) {

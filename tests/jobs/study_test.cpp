@@ -1,6 +1,8 @@
 // Study expansion: the cartesian product in table order, lists in base as axes, refusals.
 #include "jobs/study.hpp"
 
+#include <chrono>
+
 #include <gtest/gtest.h>
 
 #include "jobs/job_input.hpp"
@@ -15,6 +17,27 @@ std::string refusal(const nlohmann::json& base, const nlohmann::json& sweep, std
     return e.code() + ":" + e.field();
   }
   return "accepted";
+}
+
+std::string message_of_refusal(const nlohmann::json& sweep, std::size_t max) {
+  try {
+    expand_study(nlohmann::json::object(), sweep, max);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+// Seeds 1..n, then `tail` (what a client sends as {"sweep": {"seed": [...]}}).
+nlohmann::json seeds(int n, const nlohmann::json& tail = nlohmann::json::array()) {
+  nlohmann::json list = nlohmann::json::array();
+  for (int s = 1; s <= n; ++s) list.push_back(s);
+  for (const auto& v : tail) list.push_back(v);
+  return list;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 TEST(Study, ExpandsTheCartesianProductLastAxisFastest) {
@@ -50,6 +73,41 @@ TEST(Study, RefusesBadAxes) {
   EXPECT_EQ(refusal({}, {{"seed", {1, 2, 3}}, {"saturation", {0, 0.5}}}, 5), "too_many_jobs:sweep");
   EXPECT_EQ(refusal({}, "x"), "wrong_type:sweep");
   EXPECT_EQ(refusal({}, {{"d_min_mm", {1.0, 1.7}}, {"d_max_mm", {1.2}}}), "invalid_value:d_min_mm");
+}
+
+TEST(Study, RefusesAValueListedTwiceNamingIt) {
+  EXPECT_EQ(message_of_refusal({{"saturation", {0.5, 0.25, 0.5}}}, 500),
+            "sweep.saturation lists 0.5 twice");
+  // The solver reads every number as a double: 3 and 3.0 (0 and -0.0) would be the same job.
+  EXPECT_EQ(message_of_refusal({{"seed", {1, 3, 3.0}}}, 500), "sweep.seed lists 3.0 twice");
+  EXPECT_EQ(refusal({}, {{"saturation", {0, -0.0}}}), "invalid_value:sweep.saturation");
+  EXPECT_EQ(refusal({}, {{"boundary", {"sealed", "sealed"}}}), "invalid_value:sweep.boundary");
+  EXPECT_EQ(refusal({}, {{"saturation", {0.25, 0.5}}, {"seed", {1, 2}}}), "accepted");
+}
+
+TEST(Study, TheJobLimitComesBeforeAnyValueIsChecked) {
+  // An axis longer than the limit, and a product over it, whatever their values.
+  EXPECT_EQ(refusal({}, {{"seed", {1, 1, 2}}}, 2), "too_many_jobs:sweep");
+  EXPECT_EQ(refusal({}, {{"seed", {1, 2, 3}}, {"saturation", {0.5, 2.0}}}, 5), "too_many_jobs:sweep");
+  EXPECT_EQ(refusal({{"seed", {1, 2, 3}}}, {{"saturation", {"dry", 0.5}}}, 5), "too_many_jobs:sweep");
+  EXPECT_EQ(refusal({}, {{"seed", {1, 2, 3}}, {"saturation", {0.5, 0.75}}}, 6), "accepted");
+}
+
+TEST(Study, AOneMebibyteSweepIsRefusedAtOnce) {
+  // 150,000 seeds: about what a 1 MiB body holds. Each value checked against every earlier
+  // one took tens of seconds of server CPU before the refusal; the limit is a count.
+  const auto huge = seeds(150000);
+  ASSERT_GT(nlohmann::json({{"sweep", {{"seed", huge}}}}).dump().size(), 900000u);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(refusal({}, {{"seed", huge}}, 500), "too_many_jobs:sweep");
+  EXPECT_LT(seconds_since(start), 1.0);
+}
+
+TEST(Study, ADuplicateInALongAxisIsFoundAtOnce) {
+  // Within a (raised) limit, the duplicate check is one pass, not every pair.
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(message_of_refusal({{"seed", seeds(150000, {7})}}, 200000), "sweep.seed lists 7 twice");
+  EXPECT_LT(seconds_since(start), 1.0);
 }
 
 TEST(Study, SummaryHandlesUnfinishedJobs) {
