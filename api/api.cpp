@@ -414,7 +414,7 @@ Response Api::route(const Request& request) {
   }
   if (seg.size() == 3 && what == "openapi.json") {
     allow(request, {"GET"});
-    return Response::json(200, openapi_document());
+    return Response::json(200, openapi_document(!options_.token.empty()));
   }
   if (seg.size() == 3 && what == "parameters") {
     allow(request, {"GET"});

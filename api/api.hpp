@@ -74,7 +74,9 @@ class Api {
 nlohmann::json job_to_json(const JobRecord& job, std::optional<double> time_limit_s = std::nullopt);
 nlohmann::json study_to_json(const StudyRecord& study, const StatusCounts& counts,
                              const std::vector<JobRecord>* jobs);
-// The OpenAPI 3 document of this API (parameters from parameters_schema()).
-nlohmann::json openapi_document();
+// The OpenAPI 3 document of this API (parameters from parameters_schema()). `token_required`:
+// the service checks a bearer token on POST and DELETE (it was started with one); without,
+// those operations declare the token optional.
+nlohmann::json openapi_document(bool token_required);
 
 }  // namespace porodem::api

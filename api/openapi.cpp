@@ -51,7 +51,8 @@ json get_op(const std::string& operation_id, const std::string& tag, const std::
   return op;
 }
 
-// POST and DELETE: the bearer token when the service was started with one.
+// POST and DELETE: the bearer token, as a service started with one checks it (see
+// declare_token_optional for one started without).
 json write_op(const std::string& operation_id, const std::string& tag, const std::string& summary,
               json responses) {
   return {{"operationId", operation_id}, {"tags", {tag}}, {"summary", summary},
@@ -67,9 +68,24 @@ json query(const std::string& name, const std::string& type, const std::string& 
           {"schema", {{"type", type}}}};
 }
 
+// A service started without a token checks none on writes, and a validating proxy in front
+// of it must not demand one. OpenAPI 3 says "optional" with the empty requirement {} among
+// the alternatives; bearer stays beside it, rather than no security at all ([] as on reads),
+// because such a service accepts a token and ignores it: a client generated from this
+// document can still send one, and goes on working once the service is given a token. No
+// 401 either: that service never answers it.
+void declare_token_optional(json& paths) {
+  for (auto& [path, item] : paths.items())
+    for (auto& [method, op] : item.items())
+      if (method != "get") {
+        op["security"] = json::array({json::object(), {{"bearer", json::array()}}});
+        op["responses"].erase("401");
+      }
+}
+
 }  // namespace
 
-json openapi_document() {
+json openapi_document(bool token_required) {
   const json any_object = {{"type", "object"}};
   json schemas;
   schemas["Parameters"] = parameters_schema();
@@ -553,6 +569,8 @@ json openapi_document() {
       "getMetrics", "service", "Prometheus metrics",
       {{"description", "OK"}, {"content", {{"text/plain", {{"schema", {{"type", "string"}}}}}}}}, {});
 
+  if (!token_required) declare_token_optional(paths);
+
   const json tags = json::array(
       {{{"name", "jobs"}, {"description", "single tension or permeability tests"}},
        {{"name", "results"}, {"description", "what a succeeded job computed: curve, breaks, snapshots, files"}},
@@ -564,9 +582,12 @@ json openapi_document() {
           {"info", {{"title", "PoroDEM job service"},
                     {"version", code_version()},
                     {"license", {{"name", "MIT"}, {"url", "https://opensource.org/licenses/MIT"}}},
-                    {"description", "Tension and permeability tests of wet concrete (DEM/CFD). "
-                                    "Mutating requests need a bearer token when the service "
-                                    "was started with one."}}},
+                    {"description", std::string("Tension and permeability tests of wet concrete (DEM/CFD). ") +
+                                        (token_required
+                                             ? "Mutating requests (POST, DELETE) need the bearer "
+                                               "token the service was started with."
+                                             : "This service was started without a token: "
+                                               "mutating requests need none.")}}},
           // Relative: the service that served this document (it listens wherever it was told).
           {"servers", json::array({{{"url", "/"}, {"description", "the service that served this document"}}})},
           {"tags", tags},

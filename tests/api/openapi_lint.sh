@@ -1,6 +1,6 @@
 #!/bin/sh
-# Lints the OpenAPI document `porodem openapi` prints (what /api/v1/openapi.json serves)
-# with Redocly CLI's recommended rules; fails on any error.
+# Lints the OpenAPI documents `porodem openapi` prints (what /api/v1/openapi.json serves, with
+# a token and, --no-token, without) with Redocly CLI's recommended rules; fails on any error.
 #   openapi_lint.sh PORODEM REDOCLY CONFIG OUTDIR
 set -eu
 porodem=$1 redocly=$2 config=$3 out=$4
@@ -10,6 +10,9 @@ if [ ! -x "$redocly" ]; then
 fi
 mkdir -p "$out"
 "$porodem" openapi > "$out/openapi.json"
+"$porodem" openapi --no-token > "$out/openapi-no-token.json"
 # No telemetry and no update check: the test runs offline.
-REDOCLY_TELEMETRY=off REDOCLY_SUPPRESS_UPDATE_NOTICE=true \
-  "$redocly" lint --config "$config" --format stylish "$out/openapi.json"
+for document in "$out/openapi.json" "$out/openapi-no-token.json"; do
+  REDOCLY_TELEMETRY=off REDOCLY_SUPPRESS_UPDATE_NOTICE=true \
+    "$redocly" lint --config "$config" --format stylish "$document"
+done
