@@ -2,6 +2,7 @@
 // code and field. Jobs run on the fake solver into real HDF5 result files.
 #include "api/api.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -340,6 +341,18 @@ TEST_F(Dispatch, QueueAndStudyLimits) {
   EXPECT_EQ(refusal(full), "429 queue_full");
   EXPECT_EQ(full.headers["Retry-After"], "10");
   EXPECT_EQ(refusal(post("/api/v1/studies", {{"base", kTiny}, {"sweep", {{"seed", {7}}}}})), "429 queue_full");
+}
+
+TEST_F(Dispatch, ASweepFillingTheBodyLimitIsRefusedAtOnce) {
+  // About 150,000 seeds in a body just under 1 MiB: refused by their count, before any value
+  // is checked (checking each against every earlier one took tens of seconds of server CPU).
+  json seeds = json::array();
+  for (int s = 1; s <= 150000; ++s) seeds.push_back(s);
+  const std::string body = json({{"base", kTiny}, {"sweep", {{"seed", seeds}}}}).dump();
+  ASSERT_LE(body.size(), api_->options().max_body_bytes);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(refusal(call("POST", "/api/v1/studies", body)), "422 too_many_jobs sweep");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
 }
 
 TEST_F(Dispatch, TokenGuardsEveryMutatingRequest) {
@@ -826,10 +839,38 @@ TEST_F(Dispatch, OpenApiDeclaresOperationIdsSecurityAndServers) {
       ASSERT_TRUE(op.contains("operationId")) << method << " " << path;
       EXPECT_TRUE(ids.insert(op["operationId"].get<std::string>()).second) << op["operationId"];
       ASSERT_TRUE(op.contains("security")) << method << " " << path;
-      // The token on writes, nothing on reads.
+      // Nothing on reads; this service has no token, so the writes declare it optional.
       if (method == "get") EXPECT_TRUE(op["security"].empty()) << path;
-      else EXPECT_EQ(op["security"], json::array({{{"bearer", json::array()}}})) << method << " " << path;
+      else
+        EXPECT_EQ(op["security"], json::array({json::object(), {{"bearer", json::array()}}}))
+            << method << " " << path;
     }
+}
+
+TEST_F(Dispatch, OpenApiSecurityOfWritesIsWhatTheServiceChecks) {
+  const json required = json::array({{{"bearer", json::array()}}});
+  const json optional = json::array({json::object(), {{"bearer", json::array()}}});
+  for (const std::string token : {"", "s3cret"}) {
+    SCOPED_TRACE(token.empty() ? "without a token" : "with a token");
+    ApiOptions options;
+    options.token = token;
+    open(options);
+    const json doc = call("GET", "/api/v1/openapi.json").json_body();
+    const json& submit = doc.at("paths").at("/api/v1/jobs").at("post");
+    EXPECT_EQ(submit["security"], token.empty() ? optional : required);
+    EXPECT_EQ(submit["responses"].contains("401"), !token.empty());
+    for (const auto& [path, item] : doc["paths"].items())
+      for (const auto& [method, op] : item.items())
+        if (method != "get") {
+          EXPECT_EQ(op["security"], submit["security"]) << method << " " << path;
+        }
+    // A write without a token is accepted exactly when the document says it may be.
+    bool token_optional = false;
+    for (const auto& alternative : submit["security"]) token_optional |= alternative.empty();
+    const auto r = post("/api/v1/jobs", kTiny);
+    EXPECT_EQ(r.status == 201, token_optional) << r.body;
+    EXPECT_EQ(r.status == 401, !token_optional) << r.body;
+  }
 }
 
 }  // namespace
