@@ -27,6 +27,7 @@ Client of a running service (--server URL, default http://127.0.0.1:8080):
   reproduce     run the paper's cases and write the reproduction report (--quick: a smoke check)
   status        show a job, study or calibration
   cancel        cancel a job, study or calibration
+  continue      take a finished job (that kept its final state) to a larger strain
   fetch         download a job's curve (CSV) or result (HDF5)
 
   openapi       print the OpenAPI 3 document of the REST API
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
       {"study", study_command},       {"calibrate", calibrate_command},
       {"reproduce", reproduce_command},
       {"status", status_command},
-      {"cancel", cancel_command},     {"fetch", fetch_command},
+      {"cancel", cancel_command},     {"continue", continue_command},
+      {"fetch", fetch_command},
       {"openapi", openapi_command},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {

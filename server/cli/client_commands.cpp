@@ -123,6 +123,10 @@ void print_job(const json& job) {
     std::cout << ", result reused from job " << job["reused_from"].get<std::int64_t>();
   if (job.contains("study_id") && job["study_id"].is_number())
     std::cout << ", study " << job["study_id"].get<std::int64_t>();
+  if (job.contains("continues_job") && job["continues_job"].is_number())
+    std::cout << ", continues job " << job["continues_job"].get<std::int64_t>();
+  if (job.contains("resumed_from_step") && job["resumed_from_step"].is_number())
+    std::cout << ", resumed from step " << job["resumed_from_step"].get<std::int64_t>();
   std::cout << "\n";
   if (job.value("status", "") == "running" && job.contains("progress")) {
     const auto& p = job["progress"];
@@ -545,11 +549,12 @@ int reproduce_command(const Args& args) {
 
 int submit_command(const Args& args) {
   return guarded("submit", [&]() -> int {
-    const auto flags = parse_flags(args, {"server", "token", "kind"}, {"wait", "json", "recompute"});
+    const auto flags = parse_flags(args, {"server", "token", "kind"}, {"wait", "json", "recompute", "keep-final-state"});
     if (flags.help) {
       std::cout << "usage: porodem submit [--server URL] [--params FILE] [--FIELD VALUE...] "
-                   "[--kind tension|permeability] [--recompute] [--wait] [--json]\n"
-                << kClientFlags << "  --wait        follow the job until it has finished\n"
+                   "[--kind tension|permeability] [--recompute] [--keep-final-state] [--wait] [--json]\n"
+                << kClientFlags << "  --keep-final-state  keep the end state for `porodem continue`\n"
+                << "  --wait        follow the job until it has finished\n"
                 << "  --json        print the job as JSON\n\nParameter fields:" << parameter_help();
       return 0;
     }
@@ -557,6 +562,7 @@ int submit_command(const Args& args) {
     json body = to_json(flags.params);
     if (auto kind = flags.option("kind")) body["kind"] = *kind;
     if (flags.has("recompute")) body["recompute"] = true;
+    if (flags.has("keep-final-state")) body["keep_final_state"] = true;
     const auto r = client.request("POST", "/api/v1/jobs", body.dump());
     if (r.status != 201) return report_error("submit", r);
     json job = r.json();
@@ -680,6 +686,42 @@ int cancel_command(const Args& args) {
     if (study) std::cout << "study " << id << ": " << r.json().value("cancelled", 0) << " jobs cancelled\n";
     else std::cout << "job " << id << ": " << r.json().value("status", "") << "\n";
     return 0;
+  });
+}
+
+int continue_command(const Args& args) {
+  return guarded("continue", [&]() -> int {
+    const auto a = parse_client_args(args, {"server", "token", "max_strain_percent", "stop_stress_fraction"},
+                                     {"wait", "json", "keep-final-state"});
+    if (a.help || a.positional.size() != 1 ||
+        (!a.options.count("max_strain_percent") && !a.options.count("stop_stress_fraction"))) {
+      std::cout << "usage: porodem continue ID --max_strain_percent X [--stop_stress_fraction F]\n"
+                   "                        [--keep-final-state] [--wait] [--json] [--server URL]\n"
+                   "  takes the finished job ID (submitted with keep_final_state) further, as a new\n"
+                   "  job whose result equals one run to the new end\n"
+                << kClientFlags;
+      return a.help ? 0 : 2;
+    }
+    const auto id = parse_id(a.positional[0], "the job");
+    json body = json::object();
+    for (const char* k : {"max_strain_percent", "stop_stress_fraction"})
+      if (auto it = a.options.find(k); it != a.options.end()) {
+        char* end = nullptr;
+        const double v = std::strtod(it->second.c_str(), &end);
+        if (it->second.empty() || *end != '\0') throw UsageError(std::string("--") + k + " must be a number, got \"" + it->second + "\"");
+        body[k] = v;
+      }
+    if (a.switches.count("keep-final-state")) body["keep_final_state"] = true;
+    const auto client = client_for(a.options);
+    const auto r = client.request("POST", "/api/v1/jobs/" + std::to_string(id) + "/continue", body.dump());
+    if (r.status != 201) return report_error("continue", r);
+    json job = r.json();
+    if (a.switches.count("wait") && !finished(job.value("status", "")))
+      job = wait_for_job(client, job["id"].get<std::int64_t>(), a.switches.count("json") > 0);
+    if (a.switches.count("json")) std::cout << job.dump(2) << "\n";
+    else print_job(job);
+    const auto status = job.value("status", "");
+    return status == "failed" || status == "cancelled" ? 1 : 0;
   });
 }
 

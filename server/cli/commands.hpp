@@ -21,6 +21,7 @@ int calibrate_command(const Args& args);
 int reproduce_command(const Args& args);     // the paper's cases, then DIR/report.html
 int status_command(const Args& args);
 int cancel_command(const Args& args);
+int continue_command(const Args& args);      // a finished job to a later end (its final state)
 int fetch_command(const Args& args);
 int openapi_command(const Args& args);      // openapi_command.cpp: the OpenAPI document
 
