@@ -26,13 +26,16 @@ class Client:
         return self._http.json("GET", "/api/v1/openapi.json")
 
     # Jobs
-    def submit(self, kind="tension", recompute=False, **fields):
-        """Submits one job: the fields of `porodem run --params` as keywords."""
+    def submit(self, kind="tension", recompute=False, keep_final_state=False, **fields):
+        """Submits one job: the fields of `porodem run --params` as keywords.
+        keep_final_state: keep the end state, so that Job.continue_to() can take it further."""
         body = dict(fields)
         if kind != "tension":
             body["kind"] = kind
         if recompute:
             body["recompute"] = True
+        if keep_final_state:
+            body["keep_final_state"] = True
         return Job(self, self._http.json("POST", "/api/v1/jobs", body))
 
     def job(self, job_id):

@@ -159,6 +159,23 @@ class Job(_Resource):
             self.data["progress"] = data["progress"]
         return True
 
+    @property
+    def resumed_from_step(self):
+        """The step its latest run continued from a checkpoint (None: never resumed)."""
+        return self.data.get("resumed_from_step")
+
+    def continue_to(self, max_strain_percent=None, stop_stress_fraction=None, keep_final_state=False):
+        """A new job that takes this finished one (submitted with keep_final_state) to a later
+        end; its result equals one run to that end."""
+        body = {}
+        if max_strain_percent is not None:
+            body["max_strain_percent"] = max_strain_percent
+        if stop_stress_fraction is not None:
+            body["stop_stress_fraction"] = stop_stress_fraction
+        if keep_final_state:
+            body["keep_final_state"] = True
+        return Job(self._client, self._client._http.json("POST", f"{self._path}/{self.id}/continue", body))
+
     def curve(self):
         """The stress-strain curve as numpy arrays (`strain`, `stress`, ...); see Curve."""
         return Curve(self._client._http.json("GET", f"{self._path}/{self.id}/curve"))

@@ -101,3 +101,17 @@ def test_wait_times_out(client):
         job.wait(progress=False, timeout=0.5)
     job.cancel()
     assert job.status == "cancelled"
+
+
+def test_a_finished_job_continues_to_a_larger_strain(client):
+    short = dict(TINY, max_strain_percent=0.012, stop_stress_fraction=0, seed=13)
+    first = client.submit(keep_final_state=True, **short).wait(progress=False, timeout=120)
+    assert first.status == "succeeded" and first.data["keep_final_state"] is True
+    further = first.continue_to(max_strain_percent=0.03).wait(progress=False, timeout=120)
+    assert further.status == "succeeded" and further.data["continues_job"] == first.id
+    assert further.resumed_from_step is None  # a continuation, not a resume
+    longer = client.submit(recompute=True, **dict(short, max_strain_percent=0.03)).wait(progress=False, timeout=120)
+    assert np.array_equal(further.curve()["stress"], longer.curve()["stress"])
+    with pytest.raises(porodem.ApiError) as refused:
+        first.continue_to(max_strain_percent=0.005)
+    assert refused.value.field == "max_strain_percent"
