@@ -55,10 +55,11 @@ void JobService::start() {
   if (started_) return;
   started_ = true;
   store_->requeue_interrupted();
-  // A process killed mid-run leaves its .part behind; no live writer owns one now.
+  // A process killed mid-run leaves its .part (and a checkpoint being written, its .tmp)
+  // behind; no live writer owns one now. The checkpoints themselves are what resumes.
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(fs::path(options_.data_dir) / "results", ec))
-    if (entry.path().extension() == ".part") fs::remove(entry.path(), ec);
+    if (entry.path().extension() == ".part" || entry.path().extension() == ".tmp") fs::remove(entry.path(), ec);
   for (const auto& r : store_->queued_jobs()) {
     try {
       executor_->submit(spec_of(r));
