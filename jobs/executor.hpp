@@ -48,7 +48,9 @@ class ExecutionListener {
   virtual void on_success(std::int64_t id, const nlohmann::json& summary) = 0;
   virtual void on_failure(std::int64_t id, const std::string& error) = 0;
   virtual void on_cancelled(std::int64_t id) = 0;
-  // Stopped by a shutdown, not by the user: it must run again later.
+  // Stopped by a shutdown, not by the user: it must run again later. Also a Slurm task sent
+  // back to the cluster's queue (requeued after a checkpoint): the job is queued again, and
+  // the executor calls on_start when it runs.
   virtual void on_interrupted(std::int64_t id) = 0;
 };
 

@@ -44,8 +44,89 @@ std::string this_executable() {
   return ec ? std::string("porodem") : p.string();
 }
 
+// `porodem run`'s exit status for "interrupted, checkpoint written" (server/cli/run_command.cpp).
+constexpr int kInterruptedWithCheckpoint = 75;
+
 // "123_4" -> "123"
 std::string array_of(const std::string& slurm_id) { return slurm_id.substr(0, slurm_id.find('_')); }
+
+void substitute(std::string& text, const std::string& name, const std::string& value) {
+  for (auto at = text.find(name); at != std::string::npos; at = text.find(name, at + value.size()))
+    text.replace(at, name.size(), value);
+}
+
+// 60 -> "60", 0.5 -> "0.5": what `porodem run --checkpoint-interval` reads back exactly.
+std::string number_text(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
+
+// One task of a job array; @JOBS@, @RESULTS@ and @BIN@ are filled in (shell-quoted).
+//
+// Why it runs porodem in the background: Slurm's warning before the time limit
+// (sbatch --signal=B:USR1@grace) reaches this shell only, and a shell runs its traps only
+// between commands, so a porodem in the foreground would never hear of it. The trap passes
+// the signal on; porodem writes its checkpoint and exits 75; the task then requeues itself
+// and its next run continues from the checkpoint (which the start of the script keeps).
+// TERM means Slurm is ending the task (scancel, preemption, the time limit itself): every
+// process gets it, porodem checkpoints, and the task leaves no exit file, so that Slurm's
+// state tells the service how it ended (CANCELLED, TIMEOUT, or back to PENDING when Slurm
+// requeues a preempted task). A scancel is never undone: only USR1 without TERM requeues.
+constexpr const char* kTaskScript = R"task(#!/bin/bash
+# One task of a PoroDEM job array (written by the service's Slurm executor).
+set -u
+job=$(sed -n "$((SLURM_ARRAY_TASK_ID + 1))p" @JOBS@)
+[ -n "$job" ] || { echo "no job for task $SLURM_ARRAY_TASK_ID" >&2; exit 2; }
+cd @RESULTS@/job-"$job" || exit 2
+# A requeued task runs this again: what says how the last run ended goes, the checkpoint
+# (result.h5.checkpoint) and the log stay.
+rm -f exit summary.json progress.json
+echo "${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} ${SLURM_JOB_ID} $(hostname) $$ ${SLURM_RESTART_COUNT:-0}" > started.tmp && mv -f started.tmp started
+[ "${SLURM_RESTART_COUNT:-0}" -gt 0 ] && echo "porodem task: run $((SLURM_RESTART_COUNT + 1)) of Slurm task ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} (requeued)" >> task.log
+export OMP_NUM_THREADS="${SLURM_CPUS_PER_TASK:-1}"
+bin=@BIN@
+if [ "$(cat kind)" = permeability ]; then
+  args=(permeability --params params.json --json)
+else
+  args=(run --params params.json --out result.h5 --json)
+  # An older binary may lack these: then no progress file, no checkpoints.
+  help=$("$bin" run --help 2>&1)
+  grep -q -- --progress-file <<<"$help" && args+=(--progress-file progress.json)
+  grep -q -- --checkpoint <<<"$help" &&
+    args+=(--checkpoint result.h5.checkpoint --checkpoint-interval "$(cat checkpoint_interval_s 2>/dev/null || echo 60)")
+fi
+child="" warned="" ended="" again=""
+pass_on() {
+  again=1
+  if [ "$1" = USR1 ]; then warned=1; else ended=1; fi
+  [ -n "$child" ] && kill -s "$1" "$child" 2>/dev/null
+}
+trap 'pass_on USR1' USR1
+trap 'pass_on TERM' TERM
+"$bin" "${args[@]}" > summary.json.tmp 2>> task.log &
+child=$!
+# A trapped signal ends wait early: wait again, until porodem itself has ended.
+again=1
+while [ -n "$again" ]; do again=""; wait "$child"; rc=$?; done
+child=""  # ended: its PID is no longer its own to signal
+# When Slurm ends the task, its TERM to this shell can be a moment behind the one that ended
+# porodem (a process dies at once, wait returns, then the trap runs): give it that moment.
+[ $rc -ne 0 ] && [ -z "$ended" ] && sleep 1
+if [ $rc -eq 75 ] && [ -n "$warned" ] && [ -z "$ended" ]; then
+  # Near the time limit, state saved: back into the queue. Slurm ends this script as it
+  # requeues it; only a refused requeue gets past this line.
+  echo "porodem task: checkpoint written; requeueing Slurm job $SLURM_JOB_ID to continue" >> task.log
+  scontrol requeue "$SLURM_JOB_ID" >> task.log 2>&1 && exit 0
+  echo "porodem task: the requeue was refused" >> task.log
+elif [ -n "$ended" ] && [ $rc -ne 0 ]; then
+  exit $rc
+fi
+[ $rc -eq 0 ] && mv -f summary.json.tmp summary.json
+echo $rc > exit.tmp && mv -f exit.tmp exit
+exit $rc
+)task";
 
 }  // namespace
 
@@ -66,6 +147,7 @@ SlurmCluster::SlurmCluster(SlurmSettings settings) : settings_(std::move(setting
   fs::create_directories(settings_.results_dir);
   settings_.results_dir = fs::canonical(settings_.results_dir);
   if (settings_.porodem_binary.empty()) settings_.porodem_binary = this_executable();
+  check_slurm_settings(settings_);
 }
 
 fs::path SlurmCluster::job_dir(std::int64_t job_id) const {
@@ -93,6 +175,7 @@ std::vector<std::string> SlurmCluster::submit(const std::vector<SlurmJob>& jobs,
     write_file_atomic(dir / "params.json", job.params.dump(2) + "\n");
     write_file_atomic(dir / "kind", std::string(to_string(job.kind)) + "\n");
     write_file_atomic(dir / "batch", token + "\n");
+    write_file_atomic(dir / "checkpoint_interval_s", number_text(job.checkpoint_interval_s) + "\n");
     index += std::to_string(job.job_id) + "\n";
   }
   write_file_atomic(batch / "jobs.txt", index);
@@ -100,31 +183,11 @@ std::vector<std::string> SlurmCluster::submit(const std::vector<SlurmJob>& jobs,
   // The task: look up its job, record where it runs, run porodem, record how it ended.
   // Its own files are what the service trusts first; Slurm's states fill in what a task
   // killed from outside could not write.
-  std::ostringstream script;
-  script << "#!/bin/bash\n"
-         << "# One task of a PoroDEM job array (written by the service's Slurm executor).\n"
-         << "set -u\n"
-         << "job=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " << shell_quote((batch / "jobs.txt").string()) << ")\n"
-         << "[ -n \"$job\" ] || { echo \"no job for task $SLURM_ARRAY_TASK_ID\" >&2; exit 2; }\n"
-         << "cd " << shell_quote(settings_.results_dir.string()) << "/job-\"$job\" || exit 2\n"
-         << "rm -f exit summary.json progress.json\n"
-         << "echo \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} ${SLURM_JOB_ID} $(hostname) $$\" > started.tmp"
-         << " && mv -f started.tmp started\n"
-         << "export OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"
-         << "bin=" << shell_quote(settings_.porodem_binary) << "\n"
-         << "if [ \"$(cat kind)\" = permeability ]; then\n"
-         << "  \"$bin\" permeability --params params.json --json > summary.json.tmp 2> task.log\n"
-         << "else\n"
-         << "  progress=()\n"
-         << "  \"$bin\" run --help 2>&1 | grep -q -- --progress-file && progress=(--progress-file progress.json)\n"
-         << "  \"$bin\" run --params params.json --out result.h5 --json \"${progress[@]}\""
-         << " > summary.json.tmp 2> task.log\n"
-         << "fi\n"
-         << "rc=$?\n"
-         << "[ $rc -eq 0 ] && mv -f summary.json.tmp summary.json\n"
-         << "echo $rc > exit.tmp && mv -f exit.tmp exit\n"
-         << "exit $rc\n";
-  write_file_atomic(batch / "task.sh", script.str());
+  std::string script = kTaskScript;
+  substitute(script, "@JOBS@", shell_quote((batch / "jobs.txt").string()));
+  substitute(script, "@RESULTS@", shell_quote(settings_.results_dir.string()));
+  substitute(script, "@BIN@", shell_quote(settings_.porodem_binary));
+  write_file_atomic(batch / "task.sh", script);
   fs::permissions(batch / "task.sh", fs::perms::owner_all | fs::perms::group_read |
                                          fs::perms::group_exec | fs::perms::others_read |
                                          fs::perms::others_exec);
@@ -138,6 +201,10 @@ std::vector<std::string> SlurmCluster::submit(const std::vector<SlurmJob>& jobs,
   if (!settings_.partition.empty()) argv.push_back("--partition=" + settings_.partition);
   if (!settings_.account.empty()) argv.push_back("--account=" + settings_.account);
   if (!settings_.time_limit.empty()) argv.push_back("--time=" + settings_.time_limit);
+  // A task near its time limit is warned (its batch shell gets USR1), checkpoints and requeues
+  // itself; a preempted or node-failed one is requeued by Slurm. Either way it continues.
+  argv.push_back("--requeue");
+  if (settings_.signal_grace_s > 0) argv.push_back("--signal=B:USR1@" + std::to_string(settings_.signal_grace_s));
   argv.insert(argv.end(), settings_.extra_sbatch_args.begin(), settings_.extra_sbatch_args.end());
   argv.push_back((batch / "task.sh").string());
 
@@ -246,6 +313,7 @@ SlurmTaskState SlurmCluster::from_files(std::int64_t job_id, const std::string& 
   s.result_path = result_path(job_id).string();
   if (auto p = read_file(dir / "progress.json")) {
     s.progress = parse_progress(*p);
+    s.resumed_from_step = resumed_from_step_of(nlohmann::json::parse(*p, nullptr, false));
   } else if (auto tail = read_tail(dir / "task.log", 4096)) {
     double max_strain = 0;
     if (auto params = read_file(dir / "params.json")) {
@@ -265,11 +333,18 @@ SlurmTaskState SlurmCluster::from_files(std::int64_t job_id, const std::string& 
     if (!writes_file) s.result_path.clear();
     if (summary.is_object() && (!writes_file || fs::exists(result_path(job_id)))) {
       s.phase = SlurmTaskState::Phase::succeeded;
+      s.resumed_from_step = resumed_from_step_of(summary);
       s.summary = std::move(summary);
       return s;
     }
     s.phase = SlurmTaskState::Phase::failed;
     s.error = "porodem run ended without a summary or result file";
+  } else if (rc == kInterruptedWithCheckpoint) {
+    // Interrupted, and the task did not requeue itself: Slurm refused the requeue (the log
+    // says why), or porodem alone was signalled (a kill on the node, not Slurm's warning).
+    s.phase = SlurmTaskState::Phase::failed;
+    s.error = "porodem run was interrupted and wrote its checkpoint, but the task was not requeued "
+              "to continue it";
   } else {
     s.phase = SlurmTaskState::Phase::failed;
     s.error = "porodem run " + (rc > 128 ? "was killed by " + signal_text(rc - 128)

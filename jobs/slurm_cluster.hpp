@@ -6,15 +6,24 @@
 //   <results>/job-<id>/params.json    the job's parameters (what `porodem run --params` reads)
 //   <results>/job-<id>/batch          the submission it belongs to (its token)
 //   <results>/job-<id>/slurm_id       "<array job id>_<task index>", written after sbatch
-//   <results>/job-<id>/started        "<array>_<index> <raw job id> <host> <pid>", by the task
+//   <results>/job-<id>/started        "<array>_<index> <raw job id> <host> <pid> <restarts>",
+//                                     by the task (restarts: Slurm's count of its requeues)
+//   <results>/job-<id>/checkpoint_interval_s  seconds between the run's checkpoints
 //   <results>/job-<id>/progress.json  the run's latest progress, by `porodem run`
 //   <results>/job-<id>/result.h5      the HDF5 result (written as .part, renamed at the end)
+//   <results>/job-<id>/result.h5.checkpoint  the run's state, kept across a requeue
 //   <results>/job-<id>/summary.json   `porodem run --json` output, once the run succeeded
 //   <results>/job-<id>/exit           porodem's exit status, by the task when it ends
-//   <results>/job-<id>/task.log       porodem's standard error
+//   <results>/job-<id>/task.log       porodem's standard error, every run of the task
 //   <results>/batches/<token>/        jobs.txt (task index -> job id), task.sh, task-N.out
 // A batch of jobs is one job array (`--array=0-N%throttle`); each task runs task.sh, which
 // looks its job up in jobs.txt and runs the same porodem binary as the service.
+//
+// Time limits and preemption (docs/CLUSTER.md): tasks are submitted with --requeue and
+// --signal=B:USR1@<grace>. On that warning the task has porodem write its checkpoint and
+// requeues itself (scontrol requeue); a preempted task is requeued by Slurm. Either way it
+// runs again later, continues from result.h5.checkpoint, and its folder says nothing of an
+// end meanwhile (no exit file), so the service sees it pending, then running again.
 //
 // The state of a task comes from the task's own files first (exit, summary, result), then
 // from squeue/scontrol (which keep finished jobs for MinJobAge seconds), then from sacct
@@ -46,6 +55,8 @@ struct SlurmTaskState {
   std::optional<JobProgress> progress;
   nlohmann::json summary;      // for succeeded: the `porodem run --json` object
   std::string result_path;     // <results>/job-<id>/result.h5
+  // The run continued a checkpoint of this step (its progress file or summary says so); -1: no.
+  std::int64_t resumed_from_step = -1;
 };
 
 std::string_view to_string(SlurmTaskState::Phase phase);
@@ -67,6 +78,7 @@ struct SlurmJob {
   std::int64_t job_id = 0;
   JobKind kind = JobKind::tension;
   nlohmann::json params;  // every field, as `porodem run --params` takes them
+  double checkpoint_interval_s = 60;  // porodem run --checkpoint-interval (0: only when signalled)
 };
 
 class SlurmCluster {

@@ -6,6 +6,8 @@
 #include <optional>
 #include <vector>
 
+#include "jobs/checkpoint_file.hpp"
+
 namespace porodem {
 namespace fs = std::filesystem;
 
@@ -181,7 +183,7 @@ void SlurmExecutor::submit_waiting() {
       ids[specs[i].id] = *known;
       log_line("job " + std::to_string(specs[i].id) + " re-attached to Slurm task " + *known);
     } else {
-      fresh.push_back(SlurmJob{specs[i].id, specs[i].kind, params[i]});
+      fresh.push_back(SlurmJob{specs[i].id, specs[i].kind, params[i], specs[i].checkpoint_interval_s});
     }
   }
   std::string error;
@@ -246,6 +248,11 @@ void SlurmExecutor::submit_waiting() {
   }
 }
 
+void SlurmExecutor::remove_checkpoint(std::int64_t id) const {
+  std::error_code ignored;
+  fs::remove(checkpoint_path_of(cluster_.result_path(id)), ignored);
+}
+
 bool SlurmExecutor::ensure_started(std::int64_t id) {
   JobSpec spec;
   {
@@ -260,6 +267,34 @@ bool SlurmExecutor::ensure_started(std::int64_t id) {
   std::lock_guard lock(mutex_);
   if (auto it = tasks_.find(id); it != tasks_.end() && wanted) it->second.stage = Stage::running;
   return wanted;
+}
+
+void SlurmExecutor::note_requeued(std::int64_t id, const std::string& slurm_id) {
+  {
+    std::lock_guard lock(mutex_);
+    auto it = tasks_.find(id);
+    if (it == tasks_.end() || it->second.stage != Stage::running || it->second.cancel_requested) return;
+    it->second.stage = Stage::submitted;
+  }
+  log_line("Slurm task " + slurm_id + " of job " + std::to_string(id) +
+           " is pending again (requeued): it continues from its checkpoint when it runs");
+  listener_->on_interrupted(id);
+}
+
+void SlurmExecutor::report_progress(std::int64_t id, const SlurmTaskState& s) {
+  std::optional<Progress> p;
+  {
+    std::lock_guard lock(mutex_);
+    auto it = tasks_.find(id);
+    if (it == tasks_.end()) return;
+    if (s.progress) it->second.last_progress = to_progress(*s.progress);
+    p = it->second.last_progress;
+  }
+  // A summary's resume comes with no progress of its own: it rides on the last one.
+  if (!p && s.resumed_from_step < 0) return;
+  Progress out = p.value_or(Progress{});
+  out.resumed_from_step = s.resumed_from_step;
+  listener_->on_progress(id, out);
 }
 
 void SlurmExecutor::poll_cluster() {
@@ -294,6 +329,7 @@ void SlurmExecutor::poll_cluster() {
     };
     switch (s.phase) {
       case Phase::pending:
+        note_requeued(id, ids[id]);
         break;
       case Phase::running:
         if (!ensure_started(id)) {
@@ -305,15 +341,21 @@ void SlurmExecutor::poll_cluster() {
           }
           forget();
         } else if (s.progress) {
-          listener_->on_progress(id, to_progress(*s.progress));
+          report_progress(id, s);
         }
         break;
       case Phase::succeeded:
-        if (ensure_started(id)) listener_->on_success(id, s.summary);
+        if (ensure_started(id)) {
+          // Today's `porodem run` names the step it continued only in its summary.
+          if (s.resumed_from_step >= 0) report_progress(id, s);
+          listener_->on_success(id, s.summary);
+        }
         forget();
         break;
       case Phase::cancelled:
       case Phase::failed:
+        // It will not run again: nothing is left to resume.
+        remove_checkpoint(id);
         if (cancel_requested) {
           listener_->on_cancelled(id);
         } else if (ensure_started(id)) {
@@ -323,6 +365,7 @@ void SlurmExecutor::poll_cluster() {
         break;
       case Phase::unknown: {
         if (cancel_requested) {
+          remove_checkpoint(id);
           listener_->on_cancelled(id);
           forget();
           break;
@@ -343,6 +386,7 @@ void SlurmExecutor::poll_cluster() {
           }
           break;
         }
+        remove_checkpoint(id);
         if (ensure_started(id))
           listener_->on_failure(id, "Slurm task " + ids[id] +
                                         " started but the cluster has no record of how it ended");

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -21,6 +22,12 @@ namespace porodem {
 // other (a study is submitted in one go) become one job array. One thread polls the cluster
 // every poll_interval_s: it reports a task as started when Slurm runs it, its progress from
 // the task's progress file, and its end from the task's files and Slurm's final state.
+//
+// Requeue: a task that ran and is pending on the cluster again (it checkpointed near its time
+// limit and requeued itself, or Slurm requeued it after a preemption or a node failure) goes
+// back to queued in the service (on_interrupted), and is started again when it runs; the run
+// that continues a checkpoint says so (Progress::resumed_from_step, from the task's progress
+// file or, with today's `porodem run`, its summary at the end).
 //
 // Restart: a job handed to submit() whose folder shows it was submitted before (same
 // parameters, a Slurm id on record) is followed again, not submitted again, so a service
@@ -57,12 +64,18 @@ class SlurmExecutor final : public Executor {
     bool cancel_requested = false;
     int submit_failures = 0;
     int polls_unknown = 0;
+    std::optional<Progress> last_progress;  // as last reported to the service
   };
   void loop();
   void submit_waiting();
   void poll_cluster();
-  // Calls on_start once per task; false when the service no longer wants the job.
+  // Calls on_start once per run of the task (again after a requeue); false when the service
+  // no longer wants the job.
   bool ensure_started(std::int64_t id);
+  // The task ran, and the cluster has it pending again: tells the service it is queued.
+  void note_requeued(std::int64_t id, const std::string& slurm_id);
+  void report_progress(std::int64_t id, const SlurmTaskState& s);
+  void remove_checkpoint(std::int64_t id) const;
 
   SlurmCluster cluster_;
   ExecutionListener* listener_ = nullptr;

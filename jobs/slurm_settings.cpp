@@ -19,6 +19,8 @@ const std::vector<SlurmSettingField>& slurm_setting_fields() {
       {"slurm-binary", "PORODEM_SLURM_BINARY", "the binary tasks run (default: this one)"},
       {"slurm-sbatch-args", "PORODEM_SLURM_SBATCH_ARGS", "more sbatch arguments, space-separated"},
       {"slurm-poll", "PORODEM_SLURM_POLL_S", "seconds between looks at the cluster (default 1)"},
+      {"slurm-signal-grace", "PORODEM_SLURM_SIGNAL_GRACE",
+       "seconds before the time limit to checkpoint and requeue (default 120; 0: off)"},
   };
   return fields;
 }
@@ -43,6 +45,8 @@ void set_slurm_setting(SlurmSettings& s, std::string_view flag, const std::strin
   else if (flag == "slurm-time") s.time_limit = value;
   else if (flag == "slurm-cpus-per-task") s.cpus_per_task = whole_number(1, 1024);
   else if (flag == "slurm-throttle") s.array_throttle = whole_number(0, 100000);
+  // Slurm's own bound for --signal's time.
+  else if (flag == "slurm-signal-grace") s.signal_grace_s = whole_number(0, 65535);
   else if (flag == "slurm-results") s.results_dir = value;
   else if (flag == "slurm-binary") s.porodem_binary = value;
   else if (flag == "slurm-sbatch-args") {
@@ -58,6 +62,53 @@ void set_slurm_setting(SlurmSettings& s, std::string_view flag, const std::strin
   } else {
     throw std::invalid_argument("unknown Slurm setting " + name);
   }
+}
+
+std::optional<long> slurm_time_limit_s(const std::string& time) {
+  if (time.empty() || time == "INFINITE" || time == "UNLIMITED" || time == "infinite" || time == "unlimited")
+    return std::nullopt;
+  // Whole numbers separated by ':' -> their values; nullopt when anything else is there.
+  auto numbers = [](const std::string& text) -> std::optional<std::vector<long>> {
+    std::vector<long> out;
+    std::size_t from = 0;
+    for (;;) {
+      const std::size_t to = text.find(':', from);
+      const std::string part = text.substr(from, to == std::string::npos ? std::string::npos : to - from);
+      if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos)
+        return std::nullopt;
+      out.push_back(std::stol(part));
+      if (to == std::string::npos) return out;
+      from = to + 1;
+    }
+  };
+  if (const auto dash = time.find('-'); dash != std::string::npos) {
+    // days-hours, days-hours:minutes, days-hours:minutes:seconds
+    const auto days = numbers(time.substr(0, dash));
+    const auto rest = numbers(time.substr(dash + 1));
+    if (!days || days->size() != 1 || !rest || rest->size() > 3) return std::nullopt;
+    const long m = rest->size() > 1 ? (*rest)[1] : 0, sec = rest->size() > 2 ? (*rest)[2] : 0;
+    return (*days)[0] * 86400 + (*rest)[0] * 3600 + m * 60 + sec;
+  }
+  // minutes, minutes:seconds, hours:minutes:seconds
+  const auto n = numbers(time);
+  if (!n || n->size() > 3) return std::nullopt;
+  if (n->size() == 1) return (*n)[0] * 60;
+  if (n->size() == 2) return (*n)[0] * 60 + (*n)[1];
+  return (*n)[0] * 3600 + (*n)[1] * 60 + (*n)[2];
+}
+
+void check_slurm_settings(const SlurmSettings& s) {
+  if (s.signal_grace_s <= 0) return;
+  const auto limit = slurm_time_limit_s(s.time_limit);
+  if (!limit) return;  // the partition's limit: not known here
+  // Slurm may send the signal up to a minute early, and a run segment should get a minute
+  // of work done; below that every segment would be requeued on arrival.
+  const long needed = s.signal_grace_s + 120;
+  if (*limit < needed)
+    throw std::invalid_argument(
+        "--slurm-signal-grace " + std::to_string(s.signal_grace_s) + " s needs a --slurm-time of at least " +
+        std::to_string(needed) + " s (the grace, the minute Slurm may signal early and a minute of work), got \"" +
+        s.time_limit + "\" (" + std::to_string(*limit) + " s): lower --slurm-signal-grace, or 0 to turn it off");
 }
 
 std::string slurm_settings_help() {

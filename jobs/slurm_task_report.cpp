@@ -25,6 +25,12 @@ std::optional<JobProgress> parse_progress(const std::string& text) {
   return p;
 }
 
+std::int64_t resumed_from_step_of(const nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("resumed_from_step") || !j["resumed_from_step"].is_number_integer())
+    return -1;
+  return std::max<std::int64_t>(-1, j["resumed_from_step"].get<std::int64_t>());
+}
+
 std::optional<JobProgress> progress_from_log(const std::string& tail, double max_strain_percent) {
   std::vector<std::string> records;
   for (const auto& line : split(tail, '\n'))

@@ -3,6 +3,7 @@
 // functions of text, used by SlurmCluster (slurm_cluster.cpp).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -14,6 +15,9 @@ namespace porodem {
 
 // progress.json as `porodem run --progress-file` writes it; nullopt for anything else.
 std::optional<JobProgress> parse_progress(const std::string& text);
+// The checkpoint step a run continued, as its progress file or summary (`porodem run --json`)
+// names it ("resumed_from_step"); -1 when it started from step 0 or the object does not say.
+std::int64_t resumed_from_step_of(const nlohmann::json& progress_or_summary);
 // The latest complete progress line `porodem run` wrote to stderr:
 // "strain 0.01234 %  stress 2.345 MPa  12345 steps/s  ETA 12 s". The fraction is the
 // strain over the run's maximum strain (a run that softens early ends sooner).

@@ -163,6 +163,11 @@ int serve_command(const Args& args) {
           throw UsageError(e.what());
         }
       }
+      try {
+        check_slurm_settings(slurm);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
       executor = std::make_unique<SlurmExecutor>(slurm);
     } else {
       executor = std::make_unique<LocalExecutor>(workers, solver_runner(), hdf5_sinks());
