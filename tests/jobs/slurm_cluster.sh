@@ -144,7 +144,12 @@ SlurmctldDebug=info
 SlurmdDebug=info
 SlurmdParameters=config_overrides
 NodeName=localhost NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem State=UNKNOWN
-PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP
+# A job in "urgent" preempts the jobs of "debug" and Slurm requeues them, as a lab's
+# high-priority partition would (the Slurm tests' preemption case); nothing else goes there.
+PreemptType=preempt/partition_prio
+PreemptMode=REQUEUE
+PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP PriorityTier=1
+PartitionName=urgent Nodes=localhost MaxTime=INFINITE State=UP PriorityTier=2 PreemptMode=OFF
 EOF
   : >"$dir/log/jobcomp.txt"
   export SLURM_CONF="$dir/slurm.conf"

@@ -5,6 +5,10 @@
 //   seed 2xxx: three lines on stderr, exit status 3
 //   seed 3xxx: runs for a minute (to be cancelled or killed)
 //   seed 4xxx: no progress file, but porodem run's progress line on stderr; success after 2 s
+//   seed 5xxx: a checkpointing run, as `porodem run --checkpoint FILE` behaves: on USR1 or
+//              TERM it writes FILE ("4096", the step) and exits 75; started again with FILE
+//              there, it continues (progress and summary say "resumed_from_step": 4096),
+//              succeeds after 1.5 s and deletes FILE. Its arguments go to fake-args.
 // RealRunsMatchTheLocalExecutor runs the real porodem binary (tiny specimens) through both
 // executors and compares the summaries.
 // Where Slurm cannot start, every test here says why and skips (jobs/slurm_test_cluster.hpp).
@@ -20,6 +24,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include <unistd.h>
@@ -29,8 +34,10 @@
 #include "jobs/result_file.hpp"
 #include "jobs/process.hpp"
 #include "jobs/slurm_executor.hpp"
+#include "jobs/slurm_task_report.hpp"
 #include "jobs/solver_runner.hpp"
 #include "jobs/slurm_test_cluster.hpp"
+#include "jobs/text_utilities.hpp"
 
 namespace porodem {
 namespace {
@@ -40,12 +47,15 @@ using namespace std::chrono_literals;
 
 const char* kFakePorodem = R"(#!/bin/bash
 # Stand-in for `porodem run` in the Slurm executor's tests.
-if [ "$2" = --help ]; then echo "  --progress-file FILE"; exit 0; fi
+if [ "$2" = --help ]; then echo "  --progress-file FILE"; echo "  --checkpoint FILE"; exit 0; fi
+all="$*"
 while [ $# -gt 0 ]; do
   case "$1" in
     --params) params="$2"; shift ;;
     --out) out="$2"; shift ;;
     --progress-file) progress="$2"; shift ;;
+    --checkpoint) checkpoint="$2"; shift ;;
+    --checkpoint-interval) shift ;;
   esac
   shift
 done
@@ -63,6 +73,20 @@ case $seed in
       printf '\rstrain 0.02500 %%  stress 3.000 MPa  500 steps/s  ETA 1 s   ' >&2
       sleep 2; printf '\r%78s\r' "" >&2
       echo data > "$out.part" && mv "$out.part" "$out"; echo "{\"f\": $seed}" ;;
+  5*) echo "$all" > fake-args
+      if [ -f "$checkpoint" ]; then
+        step=$(cat "$checkpoint")
+        echo "continuing the checkpoint of step $step" >&2
+        echo "{\"fraction\": 0.6, \"steps\": 5000, \"resumed_from_step\": $step}" > "$progress.tmp"
+        mv "$progress.tmp" "$progress"
+        sleep 1.5
+        echo data > "$out.part" && mv "$out.part" "$out"; rm -f "$checkpoint"
+        echo "{\"f\": $seed, \"resumed_from_step\": $step}"
+        exit 0
+      fi
+      trap 'echo 4096 > "$checkpoint.tmp" && mv "$checkpoint.tmp" "$checkpoint"; echo "interrupted; the state is in $checkpoint" >&2; exit 75' USR1 TERM
+      echo "step 10: checkpointing run" >&2
+      for i in $(seq 600); do sleep 0.1; done ;;
 esac
 )";
 
@@ -77,6 +101,7 @@ struct Recorder final : ExecutionListener {
   std::map<std::int64_t, std::string> errors, result_paths;
   std::map<std::int64_t, int> progress_reports;
   std::map<std::int64_t, Progress> last_progress;
+  std::map<std::int64_t, long long> resumed_from_step;  // from a progress with it set
   std::set<std::int64_t> refuse;    // on_start answers false for these
 
   bool on_start(const JobSpec& job) override {
@@ -89,6 +114,7 @@ struct Recorder final : ExecutionListener {
     std::lock_guard l(m);
     if (p.fraction == 0.5 && p.stress == 2.5e6) ++progress_reports[id];
     last_progress[id] = p;
+    if (p.resumed_from_step >= 0) resumed_from_step[id] = p.resumed_from_step;
   }
   void on_success(std::int64_t id, const nlohmann::json& summary) override {
     std::lock_guard l(m);
@@ -146,6 +172,29 @@ class SlurmExecutorTest : public ::testing::Test {
   static std::string slurm_state(const std::string& slurm_id) {
     const auto r = run_process({"squeue", "-h", "-r", "-t", "all", "-j", slurm_id, "-o", "%T"}, 30);
     return r.out.substr(0, r.out.find('\n'));
+  }
+
+  // A file of a job's folder ("" when absent).
+  std::string job_file(const SlurmExecutor& ex, std::int64_t id, const std::string& name) const {
+    std::ifstream in(ex.cluster().job_dir(id) / name);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+  // Slurm holds a requeued job back for two minutes (Reason BeginTime); the tests let it
+  // start again sooner, as it would after that hold. Not at once: slurmd refuses to launch a
+  // job in the same second as it killed it ("already killed, do not launch batch job": the
+  // revoked credential is compared by the second).
+  static void end_requeue_hold(const std::string& slurm_id) {
+    ASSERT_TRUE(wait_for([&] { return slurm_state(slurm_id) == "PENDING"; }, 20s)) << slurm_state(slurm_id);
+    std::this_thread::sleep_for(2s);
+    const auto r = run_process({"scontrol", "update", "JobId=" + slurm_id, "StartTime=now"}, 30);
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+  }
+
+  static std::string show_job(const std::string& slurm_id) {
+    return run_process({"scontrol", "show", "job", slurm_id}, 30).out;
   }
 
   fs::path dir_, fake_;
@@ -274,6 +323,113 @@ TEST_F(SlurmExecutorTest, CancelledOnTheClusterIsAFailureNotAUserCancel) {
   ASSERT_EQ(rec.count("failure 1"), 1);
   EXPECT_NE(rec.errors[1].find("CANCELLED"), std::string::npos) << rec.errors[1];
   EXPECT_NE(rec.errors[1].find("not through the service"), std::string::npos) << rec.errors[1];
+}
+
+// What Slurm does `slurm-signal-grace` seconds before a task's time limit
+// (sbatch --signal=B:USR1@grace): USR1 to the batch shell only, as `scancel --signal=USR1
+// --batch` sends it. The task has porodem checkpoint, requeues itself, and its next run
+// continues; the service sees the job queued, then running again, then succeeded once.
+TEST_F(SlurmExecutorTest, TaskWarnedOfItsTimeLimitCheckpointsRequeuesItselfAndResumes) {
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  JobSpec job = spec(1, 5000);
+  job.checkpoint_interval_s = 42;
+  ex.submit(job);
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return job_file(ex, 1, "task.log").find("checkpointing run") != std::string::npos; }, 30s));
+  const std::string task = ex.slurm_id(1);
+  EXPECT_NE(job_file(ex, 1, "fake-args").find("--checkpoint result.h5.checkpoint --checkpoint-interval 42"),
+            std::string::npos) << job_file(ex, 1, "fake-args");
+  ASSERT_EQ(run_process({"scancel", "--signal=USR1", "--batch", task}, 30).exit_status, 0);
+
+  ASSERT_TRUE(wait_for([&] { return rec.count("interrupted 1") == 1; }, 20s)) << ::testing::PrintToString(rec.events);
+  EXPECT_EQ(job_file(ex, 1, "result.h5.checkpoint"), "4096\n") << "the state, kept for the next run";
+  EXPECT_FALSE(fs::exists(ex.cluster().job_dir(1) / "exit")) << "nothing says the task ended: " << job_file(ex, 1, "exit");
+  EXPECT_NE(job_file(ex, 1, "task.log").find("requeueing Slurm job"), std::string::npos) << job_file(ex, 1, "task.log");
+  end_requeue_hold(task);
+
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s)) << ::testing::PrintToString(rec.events);
+  {
+    std::lock_guard l(rec.m);
+    ASSERT_EQ(rec.events, (std::vector<std::string>{"start 1", "interrupted 1", "start 1", "success 1"}))
+        << rec.errors[1];
+    EXPECT_EQ(rec.summaries[1].value("resumed_from_step", -1), 4096);
+    EXPECT_EQ(rec.resumed_from_step[1], 4096) << "the resume, reported to the service";
+  }
+  EXPECT_TRUE(fs::exists(ex.cluster().result_path(1)));
+  EXPECT_FALSE(fs::exists(ex.cluster().job_dir(1) / "result.h5.checkpoint"));
+  EXPECT_EQ(slurm_state(task), "COMPLETED");
+  EXPECT_NE(show_job(task).find("Restarts=1"), std::string::npos) << show_job(task);
+  EXPECT_EQ(ex.slurm_id(1), "") << "done: no longer followed";
+}
+
+// A cluster that will not requeue the task (here: the user's --no-requeue): the job fails,
+// saying what happened, with Slurm's own words in the log tail.
+TEST_F(SlurmExecutorTest, RefusedRequeueFailsTheJobSayingSo) {
+  settings_.extra_sbatch_args = {"--no-requeue"};
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  ex.submit(spec(1, 5000));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return job_file(ex, 1, "task.log").find("checkpointing run") != std::string::npos; }, 30s));
+  ASSERT_EQ(run_process({"scancel", "--signal=USR1", "--batch", ex.slurm_id(1)}, 30).exit_status, 0);
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
+  ASSERT_EQ(rec.count("failure 1"), 1) << ::testing::PrintToString(rec.events);
+  EXPECT_EQ(rec.count("interrupted 1"), 0);
+  const std::string& error = rec.errors[1];
+  EXPECT_NE(error.find("interrupted and wrote its checkpoint, but the task was not requeued"), std::string::npos) << error;
+  EXPECT_NE(error.find("the requeue was refused"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(ex.cluster().job_dir(1) / "result.h5.checkpoint")) << "the job is over";
+}
+
+// Preemption: a job of the higher-priority partition takes the node; Slurm sends TERM to
+// every process of the task and, as it was submitted with --requeue, requeues it itself.
+TEST_F(SlurmExecutorTest, PreemptedTaskIsRequeuedBySlurmAndResumes) {
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  ex.submit(spec(1, 5000));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return job_file(ex, 1, "task.log").find("checkpointing run") != std::string::npos; }, 30s));
+  const std::string task = ex.slurm_id(1);
+  const auto urgent = run_process({"sbatch", "--parsable", "--partition=urgent", "--cpus-per-task=4",
+                                   "--output=/dev/null", "--wrap=sleep 1"}, 30);
+  ASSERT_EQ(urgent.exit_status, 0) << urgent.err;
+
+  ASSERT_TRUE(wait_for([&] { return rec.count("interrupted 1") == 1; }, 20s)) << ::testing::PrintToString(rec.events);
+  EXPECT_EQ(job_file(ex, 1, "result.h5.checkpoint"), "4096\n");
+  EXPECT_FALSE(fs::exists(ex.cluster().job_dir(1) / "exit")) << job_file(ex, 1, "exit");
+  EXPECT_EQ(job_file(ex, 1, "task.log").find("requeueing"), std::string::npos) << "Slurm requeued it, not the task";
+  ASSERT_TRUE(wait_for([&] { return slurm_state(trim(urgent.out)) == "COMPLETED"; }, 20s));
+  end_requeue_hold(task);
+
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s)) << ::testing::PrintToString(rec.events);
+  std::lock_guard l(rec.m);
+  ASSERT_EQ(rec.events, (std::vector<std::string>{"start 1", "interrupted 1", "start 1", "success 1"}))
+      << rec.errors[1];
+  EXPECT_EQ(rec.summaries[1].value("resumed_from_step", -1), 4096);
+  EXPECT_TRUE(fs::exists(ex.cluster().result_path(1)));
+}
+
+// TERM to the whole task is also what scancel sends: the checkpoint porodem writes then must
+// not bring the task back. It stays cancelled, and its checkpoint goes.
+TEST_F(SlurmExecutorTest, ScancelIsNotUndoneByTheCheckpoint) {
+  SlurmExecutor ex(settings_);
+  Recorder rec;
+  ex.submit(spec(1, 5000));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return job_file(ex, 1, "task.log").find("checkpointing run") != std::string::npos; }, 30s));
+  const std::string task = ex.slurm_id(1);
+  ASSERT_EQ(run_process({"scancel", task}, 30).exit_status, 0);
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
+  EXPECT_EQ(rec.count("failure 1"), 1) << ::testing::PrintToString(rec.events);
+  EXPECT_EQ(rec.count("interrupted 1"), 0);
+  EXPECT_NE(rec.errors[1].find("CANCELLED"), std::string::npos) << rec.errors[1];
+  EXPECT_NE(job_file(ex, 1, "task.log").find("interrupted; the state is in"), std::string::npos)
+      << "porodem did checkpoint: " << job_file(ex, 1, "task.log");
+  std::this_thread::sleep_for(2s);
+  EXPECT_EQ(slurm_state(task), "CANCELLED");
+  EXPECT_EQ(show_job(task).find("Restarts=1"), std::string::npos) << show_job(task);
+  EXPECT_FALSE(fs::exists(ex.cluster().job_dir(1) / "result.h5.checkpoint")) << "nothing left to resume";
 }
 
 TEST_F(SlurmExecutorTest, FailingRunShowsExitStatusAndLogTail) {
@@ -483,6 +639,29 @@ TEST_F(SlurmHistoryTest, NoRecordAnywhereIsUnknownSoTheExecutorDecides) {
   EXPECT_EQ(cluster.observe({{1, "12_0"}}).at(1).phase, SlurmTaskState::Phase::unknown);
 }
 
+TEST_F(SlurmHistoryTest, SubmittedToBeWarnedBeforeTheTimeLimitAndRequeued) {
+  command("sbatch", R"(echo "$@" >> "$(dirname "$0")/sbatch.args"; echo 77)");
+  settings_.signal_grace_s = 90;
+  SlurmCluster warned(settings_);
+  warned.submit({SlurmJob{1, JobKind::tension, {{"seed", 1}}, 42}}, "t");
+  settings_.signal_grace_s = 0;
+  SlurmCluster unwarned(settings_);
+  unwarned.submit({SlurmJob{2, JobKind::tension, {{"seed", 2}}, 60}}, "t");
+
+  std::ifstream args(dir_ / "bin" / "sbatch.args");
+  std::string first, second;
+  std::getline(args, first);
+  std::getline(args, second);
+  EXPECT_NE(first.find(" --requeue "), std::string::npos) << first;
+  EXPECT_NE(first.find(" --signal=B:USR1@90 "), std::string::npos) << first;
+  EXPECT_NE(second.find(" --requeue "), std::string::npos) << "0 turns the warning off, not the requeue: " << second;
+  EXPECT_EQ(second.find("--signal"), std::string::npos) << second;
+  std::ifstream interval(warned.job_dir(1) / "checkpoint_interval_s");
+  std::string seconds;
+  interval >> seconds;
+  EXPECT_EQ(seconds, "42");
+}
+
 TEST_F(SlurmHistoryTest, UnreachableControllerIsRetriedARefusalIsNot) {
   // The first sbatch finds no controller (a restart, a fail-over); the second gets through.
   command("sbatch", R"(n=$(cat "$(dirname "$0")/calls" 2>/dev/null || echo 0); echo $((n + 1)) > "$(dirname "$0")/calls"
@@ -582,6 +761,55 @@ TEST_F(SlurmExecutorTest, RealRunsMatchTheLocalExecutor) {
   EXPECT_GT(state.progress->strain_percent, 0.0);
   EXPECT_GT(state.progress->steps_per_s, 0.0);
   EXPECT_GT(state.progress->fraction, 0.0);
+}
+
+// The real binary, end to end through the service: a saturated specimen that runs for some
+// seconds is warned mid-run as at its time limit (USR1 to the batch shell), checkpoints,
+// requeues itself, resumes, and succeeds once with the same result as a run left alone.
+TEST_F(SlurmExecutorTest, RealRunWarnedOfItsTimeLimitResumesAndMatchesAnUninterruptedRun) {
+  const auto help = run_process({PORODEM_BINARY, "run", "--help"}, 30);
+  if (help.out.find("--checkpoint") == std::string::npos)
+    GTEST_SKIP() << PORODEM_BINARY << " run has no --checkpoint in this build";
+  settings_.porodem_binary = PORODEM_BINARY;
+  ServiceOptions options;
+  options.data_dir = (dir_ / "data").string();
+  auto executor = std::make_unique<SlurmExecutor>(settings_);
+  SlurmExecutor* ex = executor.get();
+  JobService service(options, std::move(executor));
+  service.start();
+  const nlohmann::json fields = {{"width_mm", 20}, {"height_mm", 20}, {"strain_rate_per_s", 0.05},
+                                 {"saturation", 1.0}, {"seed", 3}};
+  const std::int64_t id = service.submit(JobKind::tension, fields, true).id;
+  // Under way: its progress line is in the log.
+  ASSERT_TRUE(wait_for([&] { return job_file(*ex, id, "task.log").find("steps/s") != std::string::npos; }, 60s))
+      << job_file(*ex, id, "task.log");
+  const std::string task = ex->slurm_id(id);
+  ASSERT_EQ(run_process({"scancel", "--signal=USR1", "--batch", task}, 30).exit_status, 0);
+  ASSERT_TRUE(wait_for([&] { return service.store().job(id)->status == JobStatus::queued; }, 30s))
+      << "status " << to_string(service.store().job(id)->status) << ", error " << service.store().job(id)->error;
+  EXPECT_TRUE(fs::exists(ex->cluster().job_dir(id) / "result.h5.checkpoint"));
+  end_requeue_hold(task);
+
+  ASSERT_TRUE(wait_for([&] { return is_finished(service.store().job(id)->status); }, 90s));
+  const JobRecord job = service.store().job(id).value();
+  ASSERT_EQ(job.status, JobStatus::succeeded) << job.error;
+  ASSERT_TRUE(job.resumed_from_step.has_value()) << job.summary.dump();
+  EXPECT_GT(*job.resumed_from_step, 0);
+  EXPECT_EQ(*job.resumed_from_step, job.summary.value("resumed_from_step", -1));
+  EXPECT_EQ(job.resumes, 1);
+  EXPECT_EQ(job.attempts, 2) << "ran twice on the cluster";
+  EXPECT_FALSE(fs::exists(ex->cluster().job_dir(id) / "result.h5.checkpoint"));
+  EXPECT_NE(job_file(*ex, id, "task.log").find("continued from step"), std::string::npos);
+
+  // The same inputs, run straight through.
+  const auto straight = run_process({PORODEM_BINARY, "run", "--params", (ex->cluster().job_dir(id) / "params.json").string(),
+                                     "--out", (dir_ / "straight.h5").string(), "--json"}, 300);
+  ASSERT_EQ(straight.exit_status, 0) << straight.err;
+  nlohmann::json resumed = physics_of(job.summary);
+  resumed.erase("resumed_from_step");
+  EXPECT_EQ(resumed, physics_of(parse_summary(straight.out)));
+  const ResultFile f = ResultFile::open(job.result_path);
+  EXPECT_EQ(physics_of(f.summary()), physics_of(ResultFile::open((dir_ / "straight.h5").string()).summary()));
 }
 
 }  // namespace

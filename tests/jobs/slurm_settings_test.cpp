@@ -26,6 +26,55 @@ TEST(SlurmSettings, LimitsOfTheNumbers) {
   EXPECT_THROW(set_slurm_setting(s, "slurm-bogus", "1"), std::invalid_argument);
 }
 
+TEST(SlurmSettings, SignalGraceIsSecondsSlurmAccepts) {
+  SlurmSettings s;
+  EXPECT_EQ(s.signal_grace_s, 120);
+  set_slurm_setting(s, "slurm-signal-grace", "0");
+  EXPECT_EQ(s.signal_grace_s, 0);
+  set_slurm_setting(s, "slurm-signal-grace", "65535");
+  EXPECT_EQ(s.signal_grace_s, 65535);
+  for (const char* bad : {"-1", "65536", "2m", "1.5", ""}) {
+    try {
+      set_slurm_setting(s, "slurm-signal-grace", bad);
+      ADD_FAILURE() << bad << " must be refused";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--slurm-signal-grace must be a whole number in [0, 65535]"),
+                std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(SlurmSettings, TimeLimitsInSbatchFormats) {
+  EXPECT_EQ(slurm_time_limit_s("30"), 1800);
+  EXPECT_EQ(slurm_time_limit_s("5:30"), 330);
+  EXPECT_EQ(slurm_time_limit_s("2:00:00"), 7200);
+  EXPECT_EQ(slurm_time_limit_s("1-12"), 129600);
+  EXPECT_EQ(slurm_time_limit_s("1-0:30"), 88200);
+  EXPECT_EQ(slurm_time_limit_s("1-0:30:15"), 88215);
+  for (const char* unknown : {"", "INFINITE", "UNLIMITED", "1h", "1:2:3:4", "-5", "1-"})
+    EXPECT_FALSE(slurm_time_limit_s(unknown).has_value()) << unknown;
+}
+
+TEST(SlurmSettings, GraceMustLeaveTheRunTime) {
+  SlurmSettings s;
+  s.time_limit = "4";  // 240 s: the default 120 s of grace, a minute early, a minute of work
+  EXPECT_NO_THROW(check_slurm_settings(s));
+  s.time_limit = "3:59";
+  try {
+    check_slurm_settings(s);
+    ADD_FAILURE() << "120 s of grace in a 239 s limit must be refused";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--slurm-signal-grace 120 s needs a --slurm-time of at least 240 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("\"3:59\" (239 s)"), std::string::npos) << what;
+  }
+  s.signal_grace_s = 0;
+  EXPECT_NO_THROW(check_slurm_settings(s)) << "no warning, nothing to leave room for";
+  s.signal_grace_s = 120;
+  s.time_limit = "";
+  EXPECT_NO_THROW(check_slurm_settings(s)) << "the partition's limit is not known here";
+}
+
 TEST(SlurmSettings, SbatchArgumentsAreWords) {
   SlurmSettings s;
   set_slurm_setting(s, "slurm-sbatch-args", " --qos=short  --mem=2G ");
