@@ -33,13 +33,16 @@ specimen() {  # size_mm -> cached CSV path (the one bench/performance.sh uses)
 
 # name size -> one JSON line: the run's wall time and its checkpoints' figures.
 record() {
-  python3 - "$out/$1.json" "$1" "$2" >>"$results" <<'PY'
+  python3 - "$out/$1.json" "$out/$1.log" "$1" "$2" >>"$results" <<'PY'
 import json, sys
 text = open(sys.argv[1]).read()
 s = json.loads(text[text.find("{"):text.rfind("}") + 1])
-c = s.get("checkpoints", {})
+c = {}
+for line in open(sys.argv[2]).read().replace("\r", "\n").splitlines():
+    if line.startswith("porodem run: checkpoints "):
+        c = json.loads(line[len("porodem run: checkpoints "):])
 n = c.get("written", 0)
-print(json.dumps({"name": sys.argv[2], "size_mm": int(sys.argv[3]), "particles": s["particles"],
+print(json.dumps({"name": sys.argv[3], "size_mm": int(sys.argv[4]), "particles": s["particles"],
                   "pores": s.get("pores"), "steps": s["steps"], "wall_s": s["wall_s"],
                   "checkpoints": n, "state_mb": c.get("last_state_bytes", 0) / 1e6,
                   "encode_s": c.get("encode_s", 0) / n if n else None,

@@ -151,6 +151,16 @@ int run_command(const Args& args) {
       return 130;
     }
     restore_signals();
+    // What the checkpoints cost, one JSON line on stderr (bench/checkpoint.sh reads it); the
+    // summary stays the run's physics, equal to an uninterrupted run's.
+    if (!plan.checkpoint.empty() || !plan.final_state.empty())
+      std::cerr << "\rporodem run: checkpoints "
+                << nlohmann::json({{"written", run.checkpoints_written},
+                                   {"write_failures", run.checkpoint_write_failures},
+                                   {"last_state_bytes", run.last_checkpoint_bytes},
+                                   {"encode_s", run.checkpoint_encode_s},
+                                   {"write_s", run.checkpoint_write_s}}).dump()
+                << "\n";
     if (run.resumed_from_step >= 0)
       std::cerr << "\rporodem run: continued from step " << run.resumed_from_step << " (" << run.resumed_from << ")\n";
     std::cerr << "\r" << std::string(78, ' ') << "\r";
@@ -158,12 +168,7 @@ int run_command(const Args& args) {
       nlohmann::json j = summary_to_json(s);
       if (run.resumed_from_step >= 0) j["resumed_from_step"] = run.resumed_from_step;
       if (!run.refused.empty()) j["checkpoint_refused"] = run.refused;
-      if (!plan.checkpoint.empty() || !plan.final_state.empty())
-        j["checkpoints"] = {{"written", run.checkpoints_written},
-                            {"write_failures", run.checkpoint_write_failures},
-                            {"last_state_bytes", run.last_checkpoint_bytes},
-                            {"encode_s", run.checkpoint_encode_s},
-                            {"write_s", run.checkpoint_write_s}};
+
       std::cout << j.dump() << std::endl;
     } else {
       std::cout << format("f_t %.3f MPa at strain %.5f %%, E %.2f GPa, broken at peak %.3f %%\n",
