@@ -508,6 +508,16 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     emit_snapshot(now.snapshot);
   }
   const std::int64_t first_step = step;
+  // A resumed run says so at once, not at its first report: it may end before that.
+  if (resume && control.report) {
+    Progress pr;
+    pr.strain = rate * static_cast<double>(loop.step) * dt;
+    pr.fraction = std::min(1.0, pr.strain / max_strain);
+    pr.stress = curve.curve().empty() ? 0.0 : curve.curve().back().stress;
+    pr.steps = loop.step;
+    pr.resumed_from_step = resume->step;
+    control.report(pr);
+  }
 
   auto last_report = Clock::now();
   auto last_checkpoint = Clock::now();
