@@ -18,7 +18,9 @@ struct Progress {
   long long steps = 0;
   double steps_per_s = 0;
   double eta_s = 0;         // estimated seconds left
-  long long resumed_from_step = -1;  // this segment continued a checkpoint of that step; -1: none
+  // This segment continued an interrupted run's checkpoint of that step (not a finished
+  // run's final state); -1: none.
+  long long resumed_from_step = -1;
 };
 
 class RunCancelled : public std::runtime_error {

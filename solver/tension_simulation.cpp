@@ -508,14 +508,17 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     emit_snapshot(now.snapshot);
   }
   const std::int64_t first_step = step;
+  // The step of the interrupted run's checkpoint this one continues; a finished run's final
+  // state (a continuation to a later end) is not a resume.
+  const std::int64_t resumed_from = resume && !resume->final ? resume->step : -1;
   // A resumed run says so at once, not at its first report: it may end before that.
-  if (resume && control.report) {
+  if (resumed_from >= 0 && control.report) {
     Progress pr;
     pr.strain = rate * static_cast<double>(loop.step) * dt;
     pr.fraction = std::min(1.0, pr.strain / max_strain);
     pr.stress = curve.curve().empty() ? 0.0 : curve.curve().back().stress;
     pr.steps = loop.step;
-    pr.resumed_from_step = resume->step;
+    pr.resumed_from_step = resumed_from;
     control.report(pr);
   }
 
@@ -585,7 +588,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
         pr.strain = strain;
         pr.stress = stress;
         pr.steps = step;
-        pr.resumed_from_step = resume ? resume->step : -1;
+        pr.resumed_from_step = resumed_from;
         const double elapsed = seconds_since(wall0);
         pr.steps_per_s = elapsed > 0 ? static_cast<double>(step - first_step) / elapsed : 0.0;
         const double rate_of_strain = elapsed > 0 ? (strain - rate * static_cast<double>(first_step) * dt) / elapsed : 0.0;

@@ -115,6 +115,8 @@ TEST(JobCheckpoints, AFinishedJobContinuesToALargerStrainAsOneLongerRun) {
   EXPECT_EQ(continued.breaks(), at_once.breaks());
   EXPECT_EQ(continued.snapshot_list(), at_once.snapshot_list());
   EXPECT_EQ(service->job(next.id)->summary["steps"], service->job(whole)->summary["steps"]);
+  EXPECT_FALSE(service->job(next.id)->resumed_from_step) << "a continuation counted as a resume";
+  EXPECT_EQ(service->job(next.id)->resumes, 0);
   // A job that kept nothing cannot be continued.
   const auto plain = service->submit(JobKind::tension, shorter, true).id;
   ASSERT_TRUE(wait_until([&] { return job_has_status(*service, plain, JobStatus::succeeded); }, 60));
