@@ -131,16 +131,8 @@ CheckpointRead read_checkpoint_file(const fs::path& path, const Parameters& para
   if (h.value("solver_id", "") != solver_identity())
     return refuse("it was written by solver " + h.value("solver_id", std::string("?")) + ", this is " + solver_identity());
   if (h.value("platform", nlohmann::json()) != platform()) return refuse("it was written on another platform");
-  if (h.value("inputs", nlohmann::json()) != resumable_inputs(params)) {
-    std::string field = "?";
-    const nlohmann::json expected = resumable_inputs(params);
-    for (const auto& [k, v] : expected.items())
-      if (!h["inputs"].contains(k) || h["inputs"][k] != v) {
-        field = k;
-        break;
-      }
+  if (const std::string field = differing_input(h.value("inputs", nlohmann::json()), params); !field.empty())
     return refuse("it was written for other inputs (" + field + " differs)");
-  }
   RunCheckpoint c;
   try {
     c.step = h.at("step").get<std::int64_t>();

@@ -329,6 +329,14 @@ nlohmann::json resumable_inputs(const Parameters& p) {
   return j;
 }
 
+std::string differing_input(const nlohmann::json& stored, const Parameters& p) {
+  const nlohmann::json expected = resumable_inputs(p);
+  if (stored == expected) return "";
+  for (const auto& [k, v] : expected.items())
+    if (!stored.is_object() || !stored.contains(k) || stored[k] != v) return k;
+  return "?";  // the same fields and values, and more besides
+}
+
 double estimated_particle_count(const Parameters& p) {
   const double d_mean = 0.5 * (p.d_min_mm + p.d_max_mm);
   // Overlapping packing at a few % void fraction holds about 1.2 disks' area per unit area.

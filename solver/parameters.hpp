@@ -142,6 +142,9 @@ nlohmann::json to_json(const Parameters& p);
 // The inputs a checkpoint must share with the run that continues it: every field but the
 // end condition (max_strain_percent, stop_stress_fraction), which a continued run moves.
 nlohmann::json resumable_inputs(const Parameters& p);
+// The first field in which `stored` (a resumable_inputs() of some run) differs from this
+// run's; empty when they agree.
+std::string differing_input(const nlohmann::json& stored, const Parameters& p);
 
 // Cross-field checks (d_min <= d_max, notch fits, ...: invalid_value; particle count over
 // kMaxParticlesPerJob: too_many_particles). Throws ParameterError.

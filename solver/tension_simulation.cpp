@@ -397,13 +397,8 @@ void check_identity(StateReader& a, const Parameters& params) {
   if (solver != solver_identity())
     throw CheckpointError("checkpoint: written by solver " + solver + ", this is " + solver_identity());
   a("inputs", inputs);
-  const nlohmann::json expected = resumable_inputs(params);
-  if (inputs != expected) {
-    std::string field = "?";
-    for (const auto& [k, v] : expected.items())
-      if (!inputs.contains(k) || inputs[k] != v) { field = k; break; }
+  if (const std::string field = differing_input(inputs, params); !field.empty())
     throw CheckpointError("checkpoint: written for other inputs (" + field + " differs)");
-  }
 }
 
 }  // namespace
