@@ -4,16 +4,16 @@
 # tables of docs/VALIDATION.md (ours beside the paper's), made by tabulate_wet_study.py.
 #   bench/wet_study.sh [BUILD_DIR] [OUT_DIR]
 #   env: SEEDS="1 2 3", RATES="1.0 0.01", SATS="0 0.3 0.5 0.7 1.0", HALVED_VISCOSITY=1,
-#        BOUNDARIES="sealed drained", CAVITATION=on, JOBS=2, FLUID_SCHEME=explicit
-#        (the tables of docs/VALIDATION.md were made with the explicit fluid scheme, the
-#        builds before the implicit step; FLUID_SCHEME=implicit runs the current default),
-#        NOTCH_PARTICLES=0 (the tables were made on the depth notch, 2.5 mm x 1.4 mm, the
-#        default before issue 19; NOTCH_PARTICLES=5 runs the current default notch),
-#        FLOW_SOLVE_STEPS (unset: the field's default; docs/MODEL.md 5.12b),
+#        BOUNDARIES="sealed drained", CAVITATION=on, JOBS=2,
+#        FLUID_SCHEME, NOTCH_PARTICLES, FLOW_SOLVE_STEPS (each unset: the field's default,
+#        which is what the tables of docs/VALIDATION.md were made with; FLUID_SCHEME=explicit
+#        NOTCH_PARTICLES=0 give the tables made before issues 19 and 20),
 #        SERVE=1: through `porodem serve --workers JOBS` on a fresh data folder
 #        (OUT_DIR/serve-data, port SERVE_PORT, default 18123) instead of `porodem run`
 #        processes, printing the wall time from the first submission to the last job done
-#        (issue 20's target: the whole study within 20 minutes)
+#        (issue 20's target: the whole study within 20 minutes); then, unless REPRODUCE=0,
+#        `porodem reproduce` (the full report) on that service, whose sealed cases are the
+#        study's own jobs, and bench/validation_rows.py puts its rows into docs/VALIDATION.md
 # The dry run (alpha_q = 0) has no fluid, so it is run once per seed and rate and serves
 # both boundaries.
 # Each run is `porodem run --json` on the default 50 x 50 mm specimen; runs already in
@@ -28,11 +28,12 @@ sats="${SATS:-0 0.3 0.5 0.7 1.0}"
 halved="${HALVED_VISCOSITY:-1}"
 boundaries="${BOUNDARIES:-sealed drained}"
 cavitation="${CAVITATION:-on}"
-fluid_scheme="${FLUID_SCHEME:-explicit}"
-notch_particles="${NOTCH_PARTICLES:-0}"
+fluid_scheme="${FLUID_SCHEME:-}"
+notch_particles="${NOTCH_PARTICLES:-}"
 flow_solve_steps="${FLOW_SOLVE_STEPS:-}"
 serve="${SERVE:-0}"
 serve_port="${SERVE_PORT:-18123}"
+reproduce="${REPRODUCE:-1}"
 mkdir -p "$out"
 porodem="$(cd "$build" && pwd)/porodem"
 
@@ -65,10 +66,19 @@ if [[ "$serve" == 1 ]]; then
   done
   for c in "${cases[@]}"; do
     read -r seed rate sat mu boundary <<<"$c"
-    fields="{\"seed\": $seed, \"strain_rate_per_s\": $rate, \"saturation\": $sat, \"liquid_viscosity_pa_s\": $mu, \"boundary\": \"$boundary\", \"cavitation\": \"$cavitation\", \"fluid_scheme\": \"$fluid_scheme\", \"notch_particles\": $notch_particles${flow_solve_steps:+, \"flow_solve_steps\": $flow_solve_steps}}"
+    fields="{\"seed\": $seed, \"strain_rate_per_s\": $rate, \"saturation\": $sat, \"liquid_viscosity_pa_s\": $mu, \"boundary\": \"$boundary\", \"cavitation\": \"$cavitation\"${fluid_scheme:+, \"fluid_scheme\": \"$fluid_scheme\"}${notch_particles:+, \"notch_particles\": $notch_particles}${flow_solve_steps:+, \"flow_solve_steps\": $flow_solve_steps}}"
     echo "seed${seed}_rate${rate}_sat${sat}_mu${mu}_${boundary} $fields"
   done | python3 "$(dirname "$0")/serve_jobs.py" "http://127.0.0.1:$serve_port" "$out" | tee "$out/serve_wall.json"
   python3 "$(dirname "$0")/tabulate_wet_study.py" "$out"
+  if [[ "$reproduce" == 1 ]]; then
+    # The full reproduction on the same service: its sealed cases are the study's jobs
+    # (shared, not rerun), only the permeability runs are new; its rows go into
+    # docs/VALIDATION.md, so that the report and the document come from the same runs.
+    "$porodem" reproduce --server "http://127.0.0.1:$serve_port" --seeds "${seeds// /,}" \
+      --out "$out/reproduction"
+    python3 "$(dirname "$0")/validation_rows.py" "$out/reproduction/rows.md" \
+      "$(dirname "$0")/../docs/VALIDATION.md"
+  fi
   exit 0
 fi
 
@@ -79,7 +89,7 @@ run_case() {
   # Only the summary is tabulated: the result file goes to a scratch path and is deleted.
   if "$porodem" run --seed "$seed" --strain_rate_per_s "$rate" --saturation "$sat" \
        --liquid_viscosity_pa_s "$mu" --boundary "$boundary" --cavitation "$cavitation" \
-       --fluid_scheme "$fluid_scheme" --notch_particles "$notch_particles" \
+       ${fluid_scheme:+--fluid_scheme "$fluid_scheme"} ${notch_particles:+--notch_particles "$notch_particles"} \
        ${flow_solve_steps:+--flow_solve_steps "$flow_solve_steps"} \
        --out "$out/$name.h5" --json >"$out/$name.json.part" 2>"$out/$name.log"; then
     rm -f "$out/$name.h5" "$out/$name.xdmf"

@@ -46,6 +46,7 @@ void FluidCells::resize(std::size_t n) {
   compliance.resize(n, 0.0);
   held.resize(n, 0);
   held_pressure.resize(n, 0.0);
+  held_liquid_fraction.resize(n, 1.0);
 }
 
 void FluidChannels::resize(std::size_t n) {
@@ -446,7 +447,8 @@ void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added
     if (!cells.held[i]) continue;
     const double p = cells.held_pressure[i];
     const double rq = eos.liquid.density(p), rp = eos.gas.density(p);
-    const double a = cells.liquid_fraction[i];
+    const double a = cells.held_liquid_fraction[i];
+    cells.liquid_fraction[i] = a;
     const double mq = a * rq * cells.volume[i], mp = (1.0 - a) * rp * cells.volume[i];
     liquid_added += (mq - cells.water_mass[i]) - cells.water_mass_carry[i];
     gas_added += (mp - cells.air_mass[i]) - cells.air_mass_carry[i];

@@ -90,8 +90,12 @@ struct FluidCells {
   std::vector<double> liquid_density, gas_density;
   std::vector<double> vapour_mass;       // the part of water_mass that is vapour [kg]
   std::vector<double> compliance;        // 1 / K_mix = alpha / K_q + (1 - alpha) / K_p [1/Pa]
-  std::vector<std::uint8_t> held;        // 1: pressure held at held_pressure
+  std::vector<std::uint8_t> held;        // 1: a reservoir cell, held at held_pressure
   std::vector<double> held_pressure;     // [Pa]
+  // The reservoir's composition: a held cell is reset to this liquid fraction, not to its
+  // own, so gas that flows into it (vapour from a cavity) cannot turn the reservoir into
+  // air at P0 that then flows back into a saturated specimen.
+  std::vector<double> held_liquid_fraction;  // [-]
 
   std::size_t size() const { return volume.size(); }
   void resize(std::size_t n);
@@ -104,6 +108,7 @@ void describe(Archive& a, FluidCells& c) {  // checkpoints (state_archive.hpp)
   a("liquid_fraction", c.liquid_fraction), a("pressure", c.pressure);
   a("liquid_density", c.liquid_density), a("gas_density", c.gas_density), a("vapour_mass", c.vapour_mass);
   a("compliance", c.compliance), a("held", c.held), a("held_pressure", c.held_pressure);
+  a("held_liquid_fraction", c.held_liquid_fraction);
 }
 
 // Channels between distinct cells. Structure of arrays.

@@ -149,5 +149,22 @@ TEST(PoreMassBalance, HeldCellsReturnToTheirPressure) {
   EXPECT_EQ(g, 0.0);
 }
 
+// A reservoir cell keeps its own composition: vapour that flows into it from a cavity must
+// not lower its liquid fraction (it would come back into the specimen as air at P0).
+TEST(PoreMassBalance, HeldCellsKeepTheReservoirsLiquidFraction) {
+  TwoPores s(3e-8, 3e-8, 1e5, 1e5, 1.0, 1.0, 3.25e-6, 8e-4);
+  s.cells.held[0] = 1;
+  s.cells.held_pressure[0] = 1e5;
+  s.cells.held_liquid_fraction[0] = 1.0;
+  s.cells.air_mass[0] += 1e-12;  // vapour arrived; update_states would see alpha < 1
+  update_states(eos(), s.cells);
+  ASSERT_LT(s.cells.liquid_fraction[0], 1.0);
+  double l = 0, g = 0;
+  hold_pressures(eos(), s.cells, l, g);
+  EXPECT_EQ(s.cells.liquid_fraction[0], 1.0);
+  EXPECT_EQ(s.cells.air_mass[0], 0.0);
+  EXPECT_NEAR(g, -1e-12, 1e-24);  // the reservoir took the gas away
+}
+
 }  // namespace
 }  // namespace porodem
