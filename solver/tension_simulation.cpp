@@ -39,6 +39,7 @@
 #include "crack_pattern.hpp"
 #include "dem/cohesive_contact.hpp"
 #include "dem/dem_model.hpp"
+#include "elastic_modulus.hpp"
 #include "extensometer.hpp"
 #include "fluid_advance_schedule.hpp"
 #include "flow/pore_fluid.hpp"
@@ -84,38 +85,6 @@ std::string strain_label(double strain) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "strain_%.4fpct", strain * 100.0);
   return buf;
-}
-
-// Least-squares slope of the stress `stress_of` over the strain `strain_of` reads [Pa].
-template <class Strain, class Stress>
-double fitted_slope(const std::vector<CurvePoint>& pts, Strain strain_of, Stress stress_of) {
-  const double n = static_cast<double>(pts.size());
-  if (pts.size() < 2) return 0.0;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (const auto& p : pts) {
-    const double e = strain_of(p), t = stress_of(p);
-    sx += e;
-    sy += t;
-    sxx += e * e;
-    sxy += e * t;
-  }
-  const double den = n * sxx - sx * sx;
-  return den > 0 ? (n * sxy - sx * sy) / den : 0.0;
-}
-
-// E from the initial linear part: the rising branch between 10 % and 40 % of f_t (by the
-// top-row stress), as the slope of `stress_of` over `strain_of`.
-template <class Strain, class Stress>
-double elastic_modulus(const std::vector<CurvePoint>& curve, double peak, double peak_time,
-                       Strain strain_of, Stress stress_of) {
-  std::vector<CurvePoint> part;
-  for (const auto& p : curve)
-    if (p.time <= peak_time && p.stress >= 0.1 * peak && p.stress <= 0.4 * peak) part.push_back(p);
-  if (part.size() >= 3) return fitted_slope(part, strain_of, stress_of);
-  // Too few recorded points in that band: secant from the origin to 40 % of the peak.
-  for (const auto& p : curve)
-    if (p.time <= peak_time && p.stress >= 0.4 * peak && strain_of(p) > 0) return stress_of(p) / strain_of(p);
-  return 0.0;
 }
 
 // The specimen a run loads: the given one (checked) or a generated one, bonded in its
