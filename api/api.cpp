@@ -254,6 +254,8 @@ nlohmann::json parameter_table() {
       row["unset"] = std::string(f.unset);
     }
     if (!f.keyword.empty()) row["keyword"] = std::string(f.keyword);
+    row["primary"] = f.primary;
+    if (!f.paper.empty()) row["paper"] = std::string(f.paper);
     if (!f.choices.empty()) {
       row["type"] = "string";
       for (auto c : f.choices) row["choices"].push_back(std::string(c));
@@ -264,6 +266,14 @@ nlohmann::json parameter_table() {
     }
     rows.push_back(row);
   }
+  return rows;
+}
+
+nlohmann::json preset_table() {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& p : parameter_presets())
+    rows.push_back({{"name", std::string(p.name)}, {"label", std::string(p.label)},
+                    {"description", std::string(p.description)}, {"params", p.params}, {"sweep", p.sweep}});
   return rows;
 }
 
@@ -435,6 +445,7 @@ Response Api::route(const Request& request) {
   if (seg.size() == 3 && what == "parameters") {
     allow(request, {"GET"});
     return Response::json(200, {{"fields", parameter_table()},
+                                {"presets", preset_table()},
                                 {"calibration", calibration_table()},
                                 {"limits", {{"max_particles_per_job", kMaxParticlesPerJob},
                                             {"max_jobs_per_study", service_.options().max_jobs_per_study},

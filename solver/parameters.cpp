@@ -159,7 +159,42 @@ std::vector<FieldSpec> build_fields() {
           "advance)");
   real("pressure_difference_mpa", &P::pressure_difference_mpa, 1e-6, 10, "MPa", "permeability",
        "pressure difference across the permeability specimen");
+
+  // The question and the specimen: the fields a researcher sets every time, in the order
+  // the forms lead with them, each with the paper's value.
+  auto lead = [&](std::string_view name, int order, std::string_view paper) {
+    for (auto& row : f)
+      if (row.name == name) {
+        row.primary = order;
+        row.paper = paper;
+        return;
+      }
+    throw std::logic_error("parameter table: no field " + std::string(name));
+  };
+  lead("saturation", 1, "0 (dry) to 1.0 (saturated): the series 0, 0.3, 0.5, 0.7, 1.0");
+  lead("liquid_viscosity_pa_s", 2, "10.02e-4 (water, Table 1); 5.01e-4 the halved case");
+  lead("strain_rate_per_s", 3, "0.01 (quasi-static) and 1.0 (dynamic)");
+  lead("boundary", 4, "sealed");
+  lead("seed", 5, "one specimen per seed; the spread over seeds 1-3");
+  lead("width_mm", 6, "50 (50 x 50 mm specimen)");
+  lead("height_mm", 7, "50");
   return f;
+}
+
+std::vector<ParameterPreset> build_presets() {
+  using nlohmann::json;
+  return {
+      {"dry_quasi_static", "Dry, quasi-static",
+       "the paper's dry specimen at 0.01 1/s (Figs. 2-6)",
+       json{{"saturation", 0.0}, {"strain_rate_per_s", 0.01}}, json::object()},
+      {"saturated_dynamic", "Saturated, dynamic",
+       "fully saturated (alpha_q 1), sealed, at 1.0 1/s (Figs. 11-18)",
+       json{{"saturation", 1.0}, {"strain_rate_per_s", 1.0}, {"boundary", "sealed"}}, json::object()},
+      {"saturation_series", "Saturation series",
+       "alpha_q 0, 0.3, 0.5, 0.7 and 1.0 at 1.0 1/s over seeds 1-3 (Figs. 9 and 10)",
+       json{{"strain_rate_per_s", 1.0}},
+       json{{"saturation", {0.0, 0.3, 0.5, 0.7, 1.0}}, {"seed", {1, 2, 3}}}},
+  };
 }
 
 std::string format_number(double v) {
@@ -218,6 +253,11 @@ const FieldSpec& require_field(std::string_view name, const std::string& shown) 
 const std::vector<FieldSpec>& parameter_fields() {
   static const std::vector<FieldSpec> fields = build_fields();
   return fields;
+}
+
+const std::vector<ParameterPreset>& parameter_presets() {
+  static const std::vector<ParameterPreset> presets = build_presets();
+  return presets;
 }
 
 const FieldSpec* find_field(std::string_view name) {

@@ -111,6 +111,23 @@ struct FieldSpec {
   // A word accepted in place of a number (density_scaling: "auto"), stored as NaN and shown
   // as the word; empty: none.
   std::string_view keyword = {};
+  // Where the field stands among the few a researcher sets every time, the question this
+  // service answers (saturation, viscosity, strain rate) and the specimen: 1 first; 0 = not
+  // one of them (the forms keep it in its collapsed group).
+  int primary = 0;
+  // The paper's value or values for this field, as text ("1.0 (dynamic) and 0.01
+  // (quasi-static)"); empty: the default is the paper's.
+  std::string_view paper = {};
+};
+
+// One of the paper's cases, which fills the forms: the fields it sets (over the defaults)
+// and, for a series, the sweep of a study.
+struct ParameterPreset {
+  std::string_view name;   // dry_quasi_static, saturated_dynamic, saturation_series
+  std::string_view label;
+  std::string_view description;
+  nlohmann::json params;   // field -> value
+  nlohmann::json sweep;    // field -> [values]; empty object: a single job
 };
 
 // The field's value as JSON (null for an unset nullable number).
@@ -119,6 +136,8 @@ nlohmann::json field_value(const Parameters& p, const FieldSpec& f);
 // All fields, in display order.
 const std::vector<FieldSpec>& parameter_fields();
 const FieldSpec* find_field(std::string_view name);
+// The paper's cases, in the order the forms offer them.
+const std::vector<ParameterPreset>& parameter_presets();
 
 // The one parser from JSON to parameters, used by jobs/ (API requests, studies,
 // calibrations, stored jobs) and the CLI (--params files). Every refusal is a

@@ -2,6 +2,7 @@
 // code and field. Jobs run on the fake solver into real HDF5 result files.
 #include "api/api.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -120,6 +121,35 @@ TEST_F(Dispatch, HealthMetricsOpenApiParameters) {
   EXPECT_EQ(p.json_body()["limits"]["max_particles_per_job"], kMaxParticlesPerJob);
   EXPECT_EQ(p.json_body()["calibration"]["free"][0], "contact_modulus_gpa");
   EXPECT_EQ(p.json_body()["calibration"]["targets"][3]["kind"], "permeability");
+
+  // The leading fields come from the table: the question first, each with the paper's value.
+  std::vector<std::pair<int, std::string>> lead;
+  for (const auto& f : fields)
+    if (f["primary"].get<int>() > 0) {
+      lead.emplace_back(f["primary"].get<int>(), f["name"].get<std::string>());
+      EXPECT_FALSE(f.value("paper", "").empty()) << f["name"];
+    }
+  std::sort(lead.begin(), lead.end());
+  ASSERT_GE(lead.size(), 6u);
+  EXPECT_EQ(lead[0].second, "saturation");
+  EXPECT_EQ(lead[1].second, "liquid_viscosity_pa_s");
+  EXPECT_EQ(lead[2].second, "strain_rate_per_s");
+  EXPECT_EQ(fields[find_field("remesh_distance_mm") - &parameter_fields()[0]]["primary"], 0);
+  // Presets: the paper's cases, each valid as a job's fields (or a study's base and sweep).
+  const json presets = p.json_body()["presets"];
+  ASSERT_EQ(presets.size(), 3u);
+  EXPECT_EQ(presets[2]["name"], "saturation_series");
+  EXPECT_EQ(presets[2]["sweep"]["saturation"].size(), 5u);
+  for (const auto& preset : presets) EXPECT_NO_THROW(parameters_from_json(preset["params"])) << preset["name"];
+
+  // Every operation has its curl and Python examples (x-codeSamples, for /api/docs).
+  for (const auto& [path, item] : doc["paths"].items())
+    for (const auto& [method, op] : item.items()) {
+      ASSERT_TRUE(op.contains("x-codeSamples")) << method << " " << path;
+      std::set<std::string> labels;
+      for (const auto& sample : op["x-codeSamples"]) labels.insert(sample["label"].get<std::string>());
+      EXPECT_TRUE(labels.count("curl") && labels.count("Python client")) << op["operationId"];
+    }
 }
 
 TEST_F(Dispatch, SubmitGetListAndResults) {

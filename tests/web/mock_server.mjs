@@ -13,6 +13,12 @@ const here = dirname(fileURLToPath(import.meta.url));
 const port = Number(process.argv[2] || 8099);
 const dist = resolve(process.argv[3] || join(here, '../../web/dist'));
 const fields = JSON.parse(await readFile(join(here, 'fixtures/parameters.json'), 'utf8')).fields;
+// The paper's cases as the service offers them (solver/parameters.cpp, parameter_presets).
+const PRESETS = [
+  { name: 'dry_quasi_static', label: 'Dry, quasi-static', description: 'the dry specimen at 0.01 1/s', params: { saturation: 0, strain_rate_per_s: 0.01 }, sweep: {} },
+  { name: 'saturated_dynamic', label: 'Saturated, dynamic', description: 'alpha_q 1, sealed, at 1.0 1/s', params: { saturation: 1, strain_rate_per_s: 1, boundary: 'sealed' }, sweep: {} },
+  { name: 'saturation_series', label: 'Saturation series', description: 'alpha_q 0-1 over seeds 1-3', params: { strain_rate_per_s: 1 }, sweep: { saturation: [0, 0.3, 0.5, 0.7, 1], seed: [1, 2, 3] } },
+];
 const defaults = Object.fromEntries(fields.map((f) => [f.name, f.default]));
 
 const jobs = new Map(); const studies = new Map(); const clients = new Set();
@@ -290,7 +296,7 @@ http.createServer(async (req, res) => {
     try { const data = await readFile(file); res.writeHead(200, { 'Content-Type': TYPES[extname(file)] || 'application/octet-stream' }); return res.end(data); } catch { return refuse(res, 404, 'not_found', 'no file'); }
   }
   const [, , what, id, sub, name] = seg;
-  if (what === 'parameters') return json(res, 200, { fields, calibration: CALIBRATION, limits: { max_particles_per_job: 200000, max_jobs_per_study: 1000, max_queue: 1000, max_body_bytes: 1048576 } });
+  if (what === 'parameters') return json(res, 200, { fields, presets: PRESETS, calibration: CALIBRATION, limits: { max_particles_per_job: 200000, max_jobs_per_study: 1000, max_queue: 1000, max_body_bytes: 1048576 } });
   if (what === 'calibrations') return calibrationRoute(req, res, id, body);
   if (what === 'reproductions') return reproductionRoute(req, res, id, sub, body);
   if (what === 'events') {
