@@ -1,6 +1,7 @@
 // The OpenAPI 3 document served at /api/v1/openapi.json. The parameter schema comes from
 // the field table (parameters_schema()), so the document cannot drift from validation.
 #include "api/api.hpp"
+#include "api/code_samples.hpp"
 #include "jobs/calibration.hpp"
 #include "jobs/reproduction.hpp"
 #include "jobs/result_layout.hpp"
@@ -287,12 +288,21 @@ json openapi_document(bool token_required) {
                                     {"min", {{"type", "number"}}}, {"max", {{"type", "number"}}},
                                     {"choices", {{"type", "array"}, {"items", {{"type", "string"}}}}},
                                     {"nullable", {{"type", "boolean"}}}, {"unset", {{"type", "string"}}},
-                                    {"keyword", {{"type", "string"}}}}}};
+                                    {"keyword", {{"type", "string"}}},
+                                    {"primary", {{"type", "integer"}, {"minimum", 0},
+                                                 {"description", "place among the fields a researcher sets every "
+                                                                 "time (the forms lead with them), 1 first; 0: not one"}}},
+                                    {"paper", {{"type", "string"}, {"description", "the paper's value or values"}}}}}};
+  json preset_row = {{"type", "object"}, {"required", {"name", "label", "description", "params", "sweep"}},
+                     {"properties", {{"name", {{"type", "string"}}}, {"label", {{"type", "string"}}},
+                                     {"description", {{"type", "string"}}}, {"params", any_object},
+                                     {"sweep", {{"type", "object"}, {"description", "field -> values; empty: one job"}}}}}};
   schemas["ParameterTable"] = {
       {"type", "object"},
-      {"required", {"fields", "calibration", "limits"}},
+      {"required", {"fields", "presets", "calibration", "limits"}},
       {"properties",
        {{"fields", {{"type", "array"}, {"items", field_row}}},
+        {"presets", {{"type", "array"}, {"items", preset_row}, {"description", "the paper's cases, which fill the forms"}}},
         {"calibration", {{"type", "object"}, {"required", {"free", "targets", "limits"}},
                          {"properties", {{"free", {{"type", "array"}, {"items", {{"type", "string"}}}}},
                                          {"targets", {{"type", "array"}, {"items", columns({{"name", {{"type", "string"}}},
@@ -611,6 +621,7 @@ json openapi_document(bool token_required) {
       "getMetrics", "service", "Prometheus metrics",
       {{"description", "OK"}, {"content", {{"text/plain", {{"schema", {{"type", "string"}}}}}}}}, {});
 
+  add_code_samples(paths);
   if (!token_required) declare_token_optional(paths);
 
   const json tags = json::array(

@@ -28,11 +28,13 @@ add_custom_command(
 
 file(GLOB_RECURSE web_sources CONFIGURE_DEPENDS ${web_dir}/src/*.js ${web_dir}/src/*.css)
 set(web_outputs ${PORODEM_WEB_DIST}/index.html ${PORODEM_WEB_DIST}/assets/app.js
-                ${PORODEM_WEB_DIST}/assets/app.css)
+                ${PORODEM_WEB_DIST}/assets/app.css ${PORODEM_WEB_DIST}/api-docs.html
+                ${PORODEM_WEB_DIST}/assets/redoc.standalone.js)
 add_custom_command(
   OUTPUT ${web_outputs}
   COMMAND ${PORODEM_NODE} ${web_dir}/build.mjs ${PORODEM_WEB_DIST}
-  DEPENDS ${web_sources} ${web_dir}/build.mjs ${web_dir}/index.html ${web_installed}
+  DEPENDS ${web_sources} ${web_dir}/build.mjs ${web_dir}/index.html
+          ${web_dir}/api-docs.html ${web_installed}
   WORKING_DIRECTORY ${web_dir}
   COMMENT "web: bundling the front end into ${PORODEM_WEB_DIST}"
   VERBATIM)

@@ -30,6 +30,13 @@ api::Response error_json(int status, const std::string& code, const std::string&
   return api::Response::json(status, {{"error", {{"code", code}, {"message", message}, {"field", nullptr}}}});
 }
 
+// The API reference page (web/api-docs.html, Redoc over /api/v1/openapi.json): a static
+// file under the API's prefix.
+bool is_api_docs_path(std::string_view target) {
+  const auto path = target.substr(0, target.find('?'));
+  return path == "/api/docs" || path == "/api/docs/";
+}
+
 bool is_api_path(std::string_view target) {
   const auto path = target.substr(0, target.find('?'));
   return path.rfind("/api/", 0) == 0 || path == "/api" || path == "/healthz" || path == "/metrics";
@@ -105,14 +112,16 @@ class Session : public std::enable_shared_from_this<Session> {
 
   api::Response compute(const api::Request& request) {
     try {
-      if (is_api_path(request.target)) return server_.handler()(request);
+      const bool docs = is_api_docs_path(request.target);
+      if (!docs && is_api_path(request.target)) return server_.handler()(request);
       if (auto refused = api::check_site(request, server_.options().site)) return std::move(*refused);
       if (request.method != "GET" && request.method != "HEAD") {
         auto r = error_json(405, "method_not_allowed", "static files answer GET and HEAD only");
         r.headers["Allow"] = "GET, HEAD";
         return r;
       }
-      const StaticLookup found = find_static_file(server_.options().web_dir, request.target);
+      const StaticLookup found =
+          find_static_file(server_.options().web_dir, docs ? "/api-docs.html" : request.target);
       if (found.status == 403) return error_json(403, "forbidden", "path refused");
       if (found.status != 200) return error_json(404, "not_found", "no file " + request.target);
       api::Response r;
