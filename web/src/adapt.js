@@ -16,13 +16,21 @@ export function apiError(json) {
 }
 
 // GET /parameters: {fields: [{name, unit, description, group, default, type, min, max,
-// choices, nullable, unset, keyword}], calibration, limits}. keyword: a word the field
-// takes in place of a number (density_scaling: "auto").
+// choices, nullable, unset, keyword, primary, paper}], presets, calibration, limits}.
+// keyword: a word the field takes in place of a number (density_scaling: "auto");
+// primary: its place among the leading fields (1 first, 0 none); paper: the paper's value.
 export function parameterTable(json) {
   return (json?.fields || []).map((r) => ({
     name: r.name, unit: r.unit === '-' ? '' : r.unit, default: r.default, min: r.min, max: r.max,
     choices: r.choices || null, description: r.description, group: r.group, type: r.type,
-    unset: r.unset || '', keyword: r.keyword || '',
+    unset: r.unset || '', keyword: r.keyword || '', primary: r.primary || 0, paper: r.paper || '',
+  }));
+}
+
+// GET /parameters, "presets": the paper's cases [{name, label, description, params, sweep}].
+export function presetList(json) {
+  return (json?.presets || []).map((p) => ({
+    name: p.name, label: p.label, description: p.description || '', params: p.params || {}, sweep: p.sweep || {},
   }));
 }
 
@@ -59,6 +67,9 @@ export function job(j) {
     resumed_from_step: j.resumed_from_step ?? null,
     resumes: Number(j.resumes ?? 0),
     continues_job: j.continues_job ?? null,
+    // Its result files were deleted (purge or retention); the record and summary stay.
+    purged: j.purged === true,
+    purged_at: j.purged_at ?? null,
   };
 }
 

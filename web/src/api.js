@@ -41,6 +41,8 @@ async function request(method, path, body) {
 
 export const api = {
   parameters: async () => adapt.parameterTable(await request('GET', '/parameters')),
+  presets: async () => adapt.presetList(await request('GET', '/parameters')),
+  purgeJob: async (id) => adapt.job(await request('DELETE', `/jobs/${id}?purge=true`)),
   calibrationTable: async () => adapt.calibrationTable(await request('GET', '/parameters')),
   jobs: async () => adapt.jobList(await request('GET', '/jobs')),
   job: async (id) => adapt.job(await request('GET', `/jobs/${id}`)),

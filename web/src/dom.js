@@ -52,7 +52,8 @@ export function setProgress(bar, fraction) {
   bar.querySelector('.progress-text').textContent = `${pct.toFixed(0)} %`;
 }
 
-export function statusBadge(status, stalled = false) {
+export function statusBadge(status, stalled = false, purged = false) {
+  if (purged) return h('span', { class: `badge status-${status || 'unknown'} purged`, title: 'its result files were purged; the summary stays' }, `${status} · purged`);
   if (stalled) return h('span', { class: 'badge status-stalled', title: 'running, but its progress has not moved for a while' }, 'running · stalled');
   return h('span', { class: `badge status-${status || 'unknown'}` }, status || 'unknown');
 }

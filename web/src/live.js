@@ -1,5 +1,6 @@
-// Live updates: one EventSource on /api/v1/events shared by every page. Listeners get
-// normalised {type, id, data} events (adapt.event). The connection is reopened after an
+// Live updates: one EventSource on /api/v1/events shared by every page, and follow() for a
+// page's own filtered stream (a calibration's). Listeners get normalised {type, id, data}
+// events (adapt.event). The connection is reopened after an
 // error with a growing delay; pages also refresh on a slow timer, so nothing depends on a
 // single event arriving.
 import { BASE } from './api.js';
@@ -42,6 +43,16 @@ export function subscribe(fn) {
   listeners.add(fn);
   open();
   return () => listeners.delete(fn);
+}
+
+// A stream of its own: /api/v1/events?<query> (e.g. "calibration=3"); the service sends the
+// current state first, then every change, and the browser reopens it after an error (with
+// Last-Event-ID). Returns the function that closes it.
+export function follow(query, fn) {
+  if (typeof EventSource === 'undefined') return () => {};
+  const own = new EventSource(`${BASE}/events?${query}`);
+  for (const n of adapt.EVENT_NAMES) own.addEventListener(n, (e) => { const ev = adapt.event(n, e.data); if (ev) fn(ev); });
+  return () => own.close();
 }
 
 export function isConnected() { return connected; }

@@ -1,5 +1,8 @@
 """The entry point: Client(url, token) -> jobs, studies, calibrations, events."""
+import http.client
 import json
+import socket
+import time
 
 from .http import Http
 from .resources import Calibration, Job, Study
@@ -25,6 +28,18 @@ class Client:
     def openapi(self):
         return self._http.json("GET", "/api/v1/openapi.json")
 
+    def get(self, path):
+        """Any GET of the API (`/api/v1/...`) as parsed JSON."""
+        return self._http.json("GET", path)
+
+    def post(self, path, body):
+        """Any POST of the API with a JSON body; the parsed answer."""
+        return self._http.json("POST", path, body)
+
+    def get_text(self, path):
+        """Any GET of the API as text (the report, /metrics)."""
+        return self._http.text(path)
+
     # Jobs
     def submit(self, kind="tension", recompute=False, keep_final_state=False, **fields):
         """Submits one job: the fields of `porodem run --params` as keywords.
@@ -41,13 +56,27 @@ class Client:
     def job(self, job_id):
         return Job(self, self._http.json("GET", f"/api/v1/jobs/{int(job_id)}"))
 
-    def jobs(self, status=None, study=None, limit=100, offset=0):
-        query = f"?limit={int(limit)}&offset={int(offset)}"
-        if status:
-            query += f"&status={status}"
-        if study is not None:
-            query += f"&study={int(study)}"
-        return [Job(self, j) for j in self._http.json("GET", "/api/v1/jobs" + query)["jobs"]]
+    def jobs(self, status=None, study=None, limit=100, offset=0, page_size=1000):
+        """Jobs, newest first, from `offset`: at most `limit` (None: every one), read a page
+        of `page_size` at a time (the service answers at most 1000 per request)."""
+        found = []
+        while limit is None or len(found) < limit:
+            want = page_size if limit is None else min(page_size, limit - len(found))
+            query = f"?limit={int(want)}&offset={int(offset + len(found))}"
+            if status:
+                query += f"&status={status}"
+            if study is not None:
+                query += f"&study={int(study)}"
+            page = self._http.json("GET", "/api/v1/jobs" + query)
+            found += [Job(self, j) for j in page["jobs"]]
+            if not page["jobs"] or offset + len(found) >= page["total"]:
+                break
+        return found
+
+    def purge(self, job_id):
+        """Deletes the result files of a finished job (its record and summary stay);
+        returns the job, now `purged`."""
+        return Job(self, self._http.json("DELETE", f"/api/v1/jobs/{int(job_id)}?purge=true"))
 
     # Studies
     def study(self, base=None, sweep=None, kind="tension", recompute=False):
@@ -77,17 +106,39 @@ class Client:
         return Calibration(self, self._http.json("GET", f"/api/v1/calibrations/{int(calibration_id)}"))
 
     # Live events
-    def events(self, job=None, study=None, calibration=None, timeout=None):
-        """Yields (event_type, data) from /api/v1/events, optionally filtered. Runs until the
-        stream closes or a read waits longer than `timeout` seconds (socket.timeout)."""
+    def events(self, job=None, study=None, calibration=None, timeout=None, retry_for=30.0):
+        """Yields (event_type, data) from /api/v1/events, optionally filtered. A dropped
+        connection is opened again with Last-Event-ID, for up to `retry_for` seconds, and
+        the stream goes on after the last event seen (the service first sends the current
+        state again, with id 0). Runs until a read waits longer than `timeout` seconds
+        (socket.timeout) or the service stays away longer than `retry_for`."""
         query = [f"{k}={int(v)}" for k, v in (("job", job), ("study", study),
                                                ("calibration", calibration)) if v is not None]
         path = "/api/v1/events" + ("?" + "&".join(query) if query else "")
-        for event, data, _ in self._http.events(path, timeout=timeout):
+        last_id, down_since = None, None
+        while True:
             try:
-                yield event, json.loads(data)
-            except ValueError:
-                continue
+                for event, data, event_id in self._http.events(path, timeout=timeout,
+                                                               last_event_id=last_id):
+                    down_since = None
+                    seq = int(event_id) if event_id and event_id.isdigit() else 0
+                    if seq and last_id is not None and seq <= last_id:
+                        continue  # seen before the connection dropped
+                    if seq:
+                        last_id = seq
+                    try:
+                        payload = json.loads(data)
+                    except ValueError:
+                        continue
+                    yield event, payload
+            except socket.timeout:
+                raise
+            except (OSError, http.client.HTTPException):
+                pass  # dropped: open again below
+            down_since = down_since or time.monotonic()
+            if time.monotonic() - down_since > retry_for:
+                return
+            time.sleep(0.2)
 
     def __repr__(self):
         return f"Client({self.url!r})"

@@ -36,6 +36,10 @@ class Http:
         with self._open(self._request(method, path, body), self.timeout) as r:
             return json.loads(r.read().decode() or "null")
 
+    def text(self, path):
+        with self._open(self._request("GET", path, accept="*/*"), self.timeout) as r:
+            return r.read().decode("utf-8", "replace")
+
     def download(self, path, out_path, chunk=1 << 20):
         """Streams `path` into `out_path`; returns the bytes written."""
         written = 0
@@ -48,10 +52,13 @@ class Http:
                 out.write(block)
                 written += len(block)
 
-    def events(self, path, timeout=None):
+    def events(self, path, timeout=None, last_event_id=None):
         """Yields (event, data, id) from a Server-Sent Events stream until it closes.
-        `timeout` bounds the wait for each line (the service sends a keep-alive every 15 s)."""
+        `timeout` bounds the wait for each line (the service sends a keep-alive every 15 s);
+        `last_event_id` is sent as Last-Event-ID (a stream resumed after a broken one)."""
         request = self._request("GET", path, accept="text/event-stream")
+        if last_event_id is not None:
+            request.add_header("Last-Event-ID", str(last_event_id))
         with self._open(request, timeout if timeout is not None else 60.0) as r:
             event, data, last_id = "message", [], None
             for raw in r:
@@ -71,7 +78,6 @@ class Http:
                         data.append(value)
                     elif name == "id":
                         last_id = value
-
 
 def _api_error(e):
     try:

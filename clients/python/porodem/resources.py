@@ -160,6 +160,17 @@ class Job(_Resource):
         return True
 
     @property
+    def purged(self):
+        """True once the job's result files were purged (the record and summary stay)."""
+        return bool(self.data.get("purged"))
+
+    def purge(self):
+        """Deletes this finished job's result files (DELETE ...?purge=true); the job stays,
+        `purged`, with its summary."""
+        self.data = self._client.purge(self.id).data
+        return self
+
+    @property
     def resumed_from_step(self):
         """The step its latest run continued from a checkpoint (None: never resumed)."""
         return self.data.get("resumed_from_step")
@@ -225,8 +236,8 @@ class Study(_Resource):
         return self._client._http.json("GET", f"{self._path}/{self.id}/summary")
 
     def jobs(self):
-        answer = self._client._http.json("GET", f"/api/v1/jobs?study={self.id}&limit=1000")
-        return [Job(self._client, j) for j in answer["jobs"]]
+        """Every job of the study, however many (read a page at a time)."""
+        return self._client.jobs(study=self.id, limit=None)
 
 
 class Calibration(_Resource):

@@ -1,13 +1,15 @@
 // Calibration page: status and progress, why it stopped, a convergence plot per target
 // (the mean over the seeds per iteration with its min-max band, and the target), the free
 // parameters per iteration, the seed scatter at the end, and the calibrated set with a
-// button that starts a study from it.
+// button that starts a study from it. Followed through its own event stream
+// (/api/v1/events?calibration=ID: the state at once, then each change), no polling.
 import { api } from '../api.js';
 import { h, clear, note, progressBar, setProgress, statusBadge, section } from '../dom.js';
 import { num, time } from '../format.js';
 import * as live from '../live.js';
+import * as adapt from '../adapt.js';
 import { linePlot, PALETTE } from '../plots.js';
-import { parseList } from './new_study.js';
+import { parseList } from '../sweep.js';
 
 export function calibrationPage(root, id) {
   const st = { cal: null, alive: true, plots: [] };
@@ -27,7 +29,13 @@ export function calibrationPage(root, id) {
       clear(head, e.status === 404 ? note(`There is no calibration #${id}.`, 'error') : note(`Could not load the calibration: ${e.message}`, 'error'));
       return;
     }
-    if (!st.alive) return;
+    show(cal);
+    // Then its own event stream: its state at once, then each change (no polling).
+    if (st.alive && !st.off) st.off = live.follow(`calibration=${id}`, (ev) => { if (ev.type === 'calibration') show(adapt.calibration(ev.data)); });
+  }
+
+  function show(cal) {
+    if (!st.alive || String(cal.id) !== String(id)) return;
     const first = !st.cal;
     const changed = !st.cal || JSON.stringify(st.cal.iterations) !== JSON.stringify(cal.iterations) || st.cal.status !== cal.status;
     st.cal = cal;
@@ -137,12 +145,6 @@ export function calibrationPage(root, id) {
       h('p', { class: 'actions' }, start), msg);
   }
 
-  let timer = null;
-  const reload = () => { if (!timer) timer = setTimeout(() => { timer = null; load(); }, 500); };
-  const off = live.subscribe((ev) => {
-    if ((ev.type === 'calibration' && String(ev.id) === String(id)) || (ev.type === 'job' && ev.data.status && ev.data.status !== 'running')) reload();
-  });
-  const poll = setInterval(() => { if (st.cal && st.cal.status === 'running') load(); }, 2000);
   load();
-  return () => { st.alive = false; off(); clearInterval(poll); clearTimeout(timer); for (const p of st.plots) p.destroy(); };
+  return () => { st.alive = false; if (st.off) st.off(); for (const p of st.plots) p.destroy(); };
 }

@@ -1,5 +1,6 @@
 // Dashboard: every job, study and calibration with status and live progress (Server-Sent
-// Events, with a slow refresh behind them), filters, and cancel.
+// Events, with a slow refresh behind them), filters, cancel, and purge of a finished job
+// (after a confirmation; a purged job shows as such).
 import { api } from '../api.js';
 import { h, clear, note, progressBar, setProgress, statusBadge } from '../dom.js';
 import { num, time } from '../format.js';
@@ -77,11 +78,12 @@ export function dashboard(root) {
     const bar = progressBar(j.progress.fraction, `progress of job ${j.id}`);
     const cancel = ACTIVE.has(j.status)
       ? h('button', { type: 'button', class: 'small', 'aria-label': `Cancel job ${j.id}`, onclick: () => cancelJob(j.id, cancel) }, 'Cancel')
-      : null;
+      : j.purged ? null
+        : h('button', { type: 'button', class: 'small', 'aria-label': `Purge job ${j.id}`, title: 'delete its result files; the summary stays', onclick: () => purgeJob(j.id, cancel) }, 'Purge');
     const tr = h('tr', { 'data-job': j.id },
       h('td', null, h('a', { href: `#/jobs/${j.id}` }, `#${j.id}`)),
       h('td', null, j.kind),
-      h('td', { class: 'status-cell' }, statusBadge(j.status, j.stalled)),
+      h('td', { class: 'status-cell' }, statusBadge(j.status, j.stalled, j.purged)),
       h('td', null, bar),
       h('td', { class: 'num strain' }, live_(j, 'strain_percent')),
       h('td', { class: 'num stress' }, live_(j, 'stress_mpa')),
@@ -141,6 +143,11 @@ export function dashboard(root) {
     btn.disabled = true;
     try { await api.cancelJob(id); await refreshJob(id); } catch (e) { clear(jobNote, note(`Cancel failed: ${e.message}`, 'error')); btn.disabled = false; }
   }
+  async function purgeJob(id, btn) {
+    if (!window.confirm(`Purge job #${id}? Its result files are deleted; its summary stays.`)) return;
+    btn.disabled = true;
+    try { await api.purgeJob(id); await refreshJob(id); } catch (e) { clear(jobNote, note(`Purge failed: ${e.message}`, 'error')); btn.disabled = false; }
+  }
   async function cancelStudy(id, btn) {
     btn.disabled = true;
     try { await api.cancelStudy(id); await load(); } catch (e) { clear(studyNote, note(`Cancel failed: ${e.message}`, 'error')); btn.disabled = false; }
@@ -159,7 +166,7 @@ export function dashboard(root) {
       renderCalibrations(calibrations);
       // Rebuild the tables only when a job or study appeared or changed state; otherwise
       // patch the numbers in place, so focus and scroll stay where the reader left them.
-      const sig = (m) => [...m.values()].map((x) => `${x.id}:${x.status}`).join(',');
+      const sig = (m) => [...m.values()].map((x) => `${x.id}:${x.status}${x.purged ? ":purged" : ""}`).join(',');
       const oldSig = sig(state.jobs) + '|' + sig(state.studies);
       state.jobs = new Map(jobs.map((j) => [String(j.id), j]));
       state.studies = new Map(studies.map((s) => [String(s.id), s]));

@@ -31,13 +31,21 @@ export function jobPage(root, id) {
       return;
     }
     if (!st.alive) return;
-    header = jobHead(head, st.job, cancel);
+    header = jobHead(head, st.job, cancel, purge);
     buildBody();
     loadResults();
   }
 
   async function cancel() {
     try { await api.cancelJob(id); st.job = await api.job(id); header.update(st.job); } catch (e) { header.showError(fail('Cancel failed', e)); }
+  }
+
+  async function purge() {
+    try {
+      st.job = await api.purgeJob(id);
+      header.update(st.job);
+      for (const box of Object.values(boxes)) if (box) clear(box, note('The result files were purged.', 'empty'));
+    } catch (e) { header.showError(fail('Purge failed', e)); }
   }
 
   function buildBody() {
@@ -66,6 +74,10 @@ export function jobPage(root, id) {
   async function loadResults() {
     if (!curves) return;
     drawCurves();
+    if (st.job.purged) {
+      for (const box of Object.values(boxes)) if (box) clear(box, note('No results: the result files were purged.', 'empty'));
+      return;
+    }
     if (st.job.status !== 'succeeded') {
       if (!ACTIVE.has(st.job.status)) {
         for (const box of Object.values(boxes)) if (box) clear(box, note(`No results: the job ${st.job.status}.`, 'empty'));

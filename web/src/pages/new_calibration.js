@@ -5,7 +5,7 @@ import { api } from '../api.js';
 import { h, clear, note } from '../dom.js';
 import { parameterFields, parameterTable } from '../params.js';
 import { unitText } from '../format.js';
-import { parseList } from './new_study.js';
+import { parseList } from '../sweep.js';
 
 export function newCalibration(root) {
   clear(root, h('h1', { tabindex: '-1' }, 'New calibration'), note('Loading the parameter table…'));

@@ -1,33 +1,37 @@
-// New job: every parameter of the table with its unit, default and range. The API checks
-// the values; a refusal is shown at the field it names.
+// New job: the leading fields of the table (the question: saturation, viscosity, strain
+// rate; boundary, seed, specimen size) with their units and the paper's values, every other
+// field in collapsed groups; presets for the paper's cases fill the form. The API checks the
+// values; a refusal is shown at the field it names.
 import { api } from '../api.js';
 import { h, clear, note } from '../dom.js';
-import { parameterFields, parameterTable } from '../params.js';
+import { parameterFields, parameterTable, presetList, presetButtons } from '../params.js';
 
 export function newJob(root) {
   clear(root, h('h1', { tabindex: '-1' }, 'New job'), note('Loading the parameter table…'));
   let alive = true;
-  parameterTable().then((table) => { if (alive) render(root, table); })
+  Promise.all([parameterTable(), presetList().catch(() => [])]).then(([table, presets]) => { if (alive) render(root, table, presets); })
     .catch((e) => { if (alive) clear(root, h('h1', null, 'New job'), note(`Could not load the parameters: ${e.message}`, 'error')); });
   return () => { alive = false; };
 }
 
-function render(root, table) {
+function render(root, table, presets) {
   const fields = parameterFields(table, 'job');
+  const presetBar = presetButtons(presets, (p) => { fields.clearErrors(); fields.setValues(p.params); }, 'job');
   const kind = h('select', { id: 'job-kind', name: 'kind' },
     h('option', { value: 'tension' }, 'tension (uniaxial tension test)'),
     h('option', { value: 'permeability' }, 'permeability (rigid specimen, Darcy)'));
   const formError = h('div', { 'aria-live': 'assertive' });
   const submit = h('button', { type: 'submit', class: 'primary', id: 'job-submit' }, 'Submit job');
   const form = h('form', { id: 'job-form', novalidate: true, onsubmit: onSubmit },
+    presetBar,
     h('div', { class: 'field' }, h('label', { for: 'job-kind' }, 'Kind'), kind),
     fields.element,
     formError,
-    h('p', { class: 'actions' }, submit, h('button', { type: 'reset', onclick: () => { fields.clearErrors(); clear(formError); } }, 'Reset to defaults')));
+    h('p', { class: 'actions' }, submit, h('button', { type: 'reset', onclick: () => { fields.clearErrors(); clear(formError); setTimeout(fields.updateCounts); } }, 'Reset to defaults')));
 
   clear(root,
     h('h1', { tabindex: '-1' }, 'New job'),
-    h('p', { class: 'lede' }, 'Defaults are the paper’s (Table 1 and the model notes): a 50 × 50 mm specimen of about 1,600 spheres. Only the fields you change are sent. Saturation 0 runs pure DEM; above 0 the pore fluid is coupled in.'),
+    h('p', { class: 'lede' }, 'Defaults are the paper’s (Table 1 and the model notes): a 50 × 50 mm specimen of about 1,600 spheres. The fields this service’s question turns on come first; the rest are in the groups below, closed, each saying how many of its fields you changed. Only the fields you change are sent. Saturation 0 runs pure DEM; above 0 the pore fluid is coupled in. The saturation series is a study: ', h('a', { href: '#/studies/new' }, 'New study'), '.'),
     form);
 
   async function onSubmit(e) {

@@ -1,4 +1,5 @@
-// The job page's header: status, progress and cancel, the error, the summary (cards and the
+// The job page's header: status, progress, cancel and purge (a finished job's result files,
+// after a confirmation), the error, the summary (cards and the
 // collapsed table of all figures), the parameters and the downloads.
 import { downloads } from '../../api.js';
 import { h, clear, note, progressBar, setProgress, statusBadge } from '../../dom.js';
@@ -8,9 +9,9 @@ import { summaryCards, allFigures } from '../../summary.js';
 export const ACTIVE = new Set(['queued', 'running']);
 export const isWet = (j) => Number(j.params.saturation) > 0;
 
-// Fills `head` for job j; onCancel() is called by the cancel button. Returns
-// {update(job), showError(node)}.
-export function jobHead(head, j, onCancel) {
+// Fills `head` for job j; onCancel() and onPurge() are called by the cancel and purge
+// buttons. Returns {update(job), showError(node)}.
+export function jobHead(head, j, onCancel, onPurge) {
   const bar = progressBar(j.progress.fraction, `progress of job ${j.id}`);
   const facts = h('p', { class: 'facts', 'aria-live': 'polite' });
   const errBox = h('div');
@@ -19,7 +20,19 @@ export function jobHead(head, j, onCancel) {
     await onCancel();
     cancelBtn.disabled = false;
   } }, 'Cancel job');
+  const purgeBtn = h('button', { type: 'button', id: 'purge-job', title: 'delete the result files; the summary stays', onclick: async () => {
+    if (!window.confirm(`Purge job #${j.id}? Its result files (curve, snapshots, HDF5) are deleted; its summary stays.`)) return;
+    purgeBtn.disabled = true;
+    await onPurge();
+    purgeBtn.disabled = false;
+  } }, 'Purge results');
+  const purgedNote = h('div', { id: 'purged-note' });
   const summaryBox = h('div', { class: 'summary' });
+  const downloadsBox = j.kind !== 'tension' ? h('p') : h('p', { class: 'downloads', id: 'downloads' }, 'Downloads: ',
+    h('a', { href: downloads.curveCsv(j.id), download: `job-${j.id}-curve.csv` }, 'curve (CSV)'), ' · ',
+    h('a', { href: downloads.curveJson(j.id), download: `job-${j.id}-curve.json` }, 'curve (JSON)'), ' · ',
+    h('a', { href: downloads.breaks(j.id), download: `job-${j.id}-breaks.json` }, 'bond breaks (JSON)'), ' · ',
+    h('a', { href: downloads.resultH5(j.id), download: `job-${j.id}.h5` }, 'result (HDF5)'));
   const status = h('span', { id: 'job-status' });
   clear(head,
     h('div', { class: 'status-line' }, status, ' ',
@@ -27,20 +40,17 @@ export function jobHead(head, j, onCancel) {
       j.study_id != null ? h('span', null, ' · part of ', h('a', { href: `#/studies/${j.study_id}` }, `study #${j.study_id}`)) : null,
       j.reused_from != null ? h('span', null, ' · result reused from ', h('a', { href: `#/jobs/${j.reused_from}` }, `job #${j.reused_from}`)) : null,
       j.continues_job != null ? h('span', null, ' · continues ', h('a', { href: `#/jobs/${j.continues_job}` }, `job #${j.continues_job}`)) : null),
-    h('div', { class: 'progress-line' }, bar, facts, cancelBtn),
+    h('div', { class: 'progress-line' }, bar, facts, cancelBtn, purgeBtn),
+    purgedNote,
     errBox,
     summaryBox,
     h('details', { class: 'params' }, h('summary', null, 'Parameters of this job'), paramsTable(j.params)),
-    j.kind !== 'tension' ? null : h('p', { class: 'downloads', id: 'downloads' }, 'Downloads: ',
-      h('a', { href: downloads.curveCsv(j.id), download: `job-${j.id}-curve.csv` }, 'curve (CSV)'), ' · ',
-      h('a', { href: downloads.curveJson(j.id), download: `job-${j.id}-curve.json` }, 'curve (JSON)'), ' · ',
-      h('a', { href: downloads.breaks(j.id), download: `job-${j.id}-breaks.json` }, 'bond breaks (JSON)'), ' · ',
-      h('a', { href: downloads.resultH5(j.id), download: `job-${j.id}.h5` }, 'result (HDF5)')));
+    downloadsBox);
 
   function update(job) {
     const p = job.progress;
     setProgress(bar, job.status === 'succeeded' ? 1 : p.fraction);
-    clear(status, statusBadge(job.status, job.stalled));
+    clear(status, statusBadge(job.status, job.stalled, job.purged));
     // A finished job's figures are in its summary; its last progress report may be stale.
     const showProgress = ACTIVE.has(job.status) || !job.summary;
     facts.textContent = [
@@ -54,6 +64,9 @@ export function jobHead(head, j, onCancel) {
       job.finished_at ? `finished ${time(job.finished_at)}` : job.started_at ? `started ${time(job.started_at)}` : `submitted ${time(job.created_at)}`,
     ].filter(Boolean).join(' · ');
     cancelBtn.hidden = !ACTIVE.has(job.status);
+    purgeBtn.hidden = ACTIVE.has(job.status) || job.purged || !onPurge;
+    downloadsBox.hidden = job.purged;
+    clear(purgedNote, job.purged ? note(`Purged${job.purged_at ? ` ${time(job.purged_at)}` : ''}: the result files were deleted; the summary below stays. Submit the same parameters with recompute to run it again.`, 'empty') : null);
     clear(errBox, job.error ? note(`${job.status === 'cancelled' ? 'Cancelled' : 'Failed'}: ${job.error}`, 'error') : null);
     clear(summaryBox, summaryView(job));
   }
