@@ -1,9 +1,12 @@
 // Browser test of the front end against the real server, in Debian's headless Chromium
 // driven by playwright-core (no browser download). Starts `porodem serve` on a free port
 // with a fresh data folder and 2 workers, then: a bad value shows the API's error at its
-// field; a tiny job submitted through the form reaches 100 %; the curve plot and the crack
-// viewer really drew (canvas pixels), the macro-crack of the breaks over it; a wet job shows the fluid figures; a small study
-// shows its table and Fig. 10; a running job is cancelled from the dashboard; the first
+// field; the new-job form leads with the table's primary fields (the rest collapsed, with
+// their count of changed fields; presets fill it); a tiny job submitted through its leading
+// fields only reaches 100 %; the curve plot and the crack
+// viewer really drew (canvas pixels), the macro-crack of the breaks over it; a wet job shows the fluid figures; a 3 x 2
+// study built from a range shows its six jobs and Fig. 10; /api/docs shows every operationId
+// with its examples; a running job is cancelled from the dashboard; a purged job shows as purged; the first
 // paint of a finished job's page is timed; 100,000 particles are drawn and timed.
 //   node tests/web/browser.test.mjs <path to porodem> <output folder>
 // Screenshots, the server log and results.json go to the output folder.
@@ -142,6 +145,15 @@ context = await chromium.launchPersistentContext(userDataDir, {
   viewport: { width: 1400, height: 1000 },
 });
 page = context.pages()[0] || await context.newPage();
+// The front end and the API reference load nothing from the internet: any request that
+// leaves 127.0.0.1 is refused and fails the test (checked at the end and on /api/docs).
+const offsite = [];
+await context.route('**/*', (route) => {
+  const url = new URL(route.request().url());
+  if (url.hostname === '127.0.0.1' || url.protocol === 'data:' || url.protocol === 'blob:') return route.continue();
+  offsite.push(url.href);
+  return route.abort();
+});
 const pageErrors = [];
 page.on('pageerror', (e) => pageErrors.push(e.message));
 // Refusals the test provokes (400) show as console errors of the resource load; only
@@ -198,9 +210,34 @@ await step('a bad value shows the API error at its field', async () => {
 });
 
 let dryId = null;
-await step('a tiny job submitted through the form reaches 100 %', async () => {
+await step('the new-job form leads with the question; the rest is collapsed; presets fill it', async () => {
   await page.goto(`${base}/#/jobs/new`);
   await page.waitForSelector('#job-width_mm');
+  const lead = await page.$$eval('fieldset.lead-fields [data-field]', (els) => els.map((e) => e.dataset.field));
+  const table = (await api('GET', '/api/v1/parameters')).json.fields;
+  const want = table.filter((f) => f.primary > 0).sort((a, b) => a.primary - b.primary).map((f) => f.name);
+  check(JSON.stringify(lead) === JSON.stringify(want), `leading fields ${lead} against the table's ${want}`);
+  for (const f of ['saturation', 'liquid_viscosity_pa_s', 'strain_rate_per_s', 'boundary', 'seed', 'width_mm']) check(lead.includes(f), `${f} does not lead`);
+  check(/The paper: /.test(await page.textContent('[data-field="strain_rate_per_s"] .hint')), 'strain_rate_per_s shows no paper value');
+  const open = await page.$$eval('.param-fields details.group', (ds) => ds.filter((d) => d.open).length);
+  check(open === 0, `${open} groups open at first`);
+  const visible = await page.$$eval('.param-fields input, .param-fields select', (els) => els.filter((e) => e.checkVisibility()).length);
+  check(visible === want.length, `${visible} inputs visible, not the ${want.length} leading ones`);
+  await page.click('details[data-group="contact"] summary');
+  await page.fill('#job-damping', '0.1');
+  const count = await page.textContent('details[data-group="contact"] .count');
+  check(/1 differs from the defaults/.test(count), `the contact group says "${count}"`);
+  await page.click('button[data-preset="saturated_dynamic"]');
+  check((await page.inputValue('#job-saturation')) === '1' && (await page.inputValue('#job-strain_rate_per_s')) === '1', 'the saturated dynamic preset did not fill the form');
+  check((await page.inputValue('#job-damping')) === String(table.find((f) => f.name === 'damping').default), 'a preset kept a changed field');
+  await page.goto(`${base}/#/`);  // leave the form, so that the next step builds it afresh
+  return { lead, contact_count: count };
+});
+
+await step('a tiny job submitted through the form (leading fields only) reaches 100 %', async () => {
+  await page.goto(`${base}/#/jobs/new`);
+  await page.waitForSelector('#job-width_mm');
+  for (const f of ['width_mm', 'height_mm', 'strain_rate_per_s']) check(await page.$(`fieldset.lead-fields #job-${f}`), `${f} is not a leading field`);
   await page.fill('#job-width_mm', '8');
   await page.fill('#job-height_mm', '8');
   await page.fill('#job-strain_rate_per_s', '1.0');
@@ -384,38 +421,46 @@ await step('a wet job shows pore pressure, fluid speed and the pore-fluid view',
   return { job: job.id, pressure_pixels: pressure.line, fluid_pixels: fluid.drawn };
 });
 
-await step('a bad sweep value shows its error at the sweep field', async () => {
+await step('a bad sweep value shows its error at the sweep axis', async () => {
   await page.goto(`${base}/#/studies/new`);
-  await page.waitForSelector('#sweep-saturation');
-  await page.fill('#sweep-saturation', '0, 2');
+  await page.waitForSelector('#sweep-0-values');
+  check((await page.inputValue('#sweep-0-field')) === 'saturation', 'the first axis is not saturation');
+  await page.fill('#sweep-0-values', '0, 2');
   await page.click('#study-submit');
-  await page.waitForFunction(() => document.querySelector('#sweep-saturation-error')?.textContent.length > 0, null, { timeout: 10000 });
-  return { message: await page.textContent('#sweep-saturation-error') };
+  await page.waitForFunction(() => document.querySelector('#sweep-0-error')?.textContent.length > 0, null, { timeout: 10000 });
+  return { message: await page.textContent('#sweep-0-error') };
 });
 
 let studyId = null;
-await step('a small study shows its job count, table and Fig. 10', async () => {
+await step('a 3 x 2 study built from a range shows its six jobs and Fig. 10', async () => {
   await page.goto(`${base}/#/studies/new`);
-  await page.waitForSelector('#sweep-saturation');
-  // Saturation 0 and 1 over two seeds; without the pore fluid (skipped above), two dry
-  // strain rates over two seeds instead, so the table and Fig. 10 are still checked.
-  await page.fill('#sweep-saturation', fluidMissing ? '0' : '0, 1');
-  await page.fill('#sweep-seed', '1, 2');
-  if (fluidMissing) await page.fill('#sweep-strain_rate_per_s', '0.5, 1.0');
+  await page.waitForSelector('#sweep-0-values');
+  // Saturation 0 to 1 in steps of 0.5 over two seeds; without the pore fluid (skipped
+  // above), three dry strain rates instead, so the table and Fig. 10 are still checked.
+  if (fluidMissing) await page.selectOption('#sweep-0-field', 'strain_rate_per_s');
+  await page.selectOption('#sweep-0-mode', 'range');
+  await page.fill('#sweep-0-from', fluidMissing ? '0.5' : '0');
+  await page.fill('#sweep-0-to', '1');
+  await page.fill('#sweep-0-step', fluidMissing ? '0.25' : '0.5');
+  await page.click('#sweep-add');
+  await page.selectOption('#sweep-1-field', 'seed');
+  await page.fill('#sweep-1-values', '1, 2');
   await page.fill('#base-width_mm', '8');
   await page.fill('#base-height_mm', '8');
   if (!fluidMissing) await page.fill('#base-strain_rate_per_s', '1.0');
-  else check(await page.isDisabled('#base-strain_rate_per_s'), 'the swept strain rate is still editable in the base');
+  check(await page.isDisabled('#base-seed'), 'the swept seed is still editable in the base');
   const count = await page.textContent('#study-count');
-  check(/create 4 jobs/.test(count), `the form announces "${count}"`);
+  check(/create 6 jobs \(3 \S+ × 2 seed\)/.test(count), `the form announces "${count}"`);
   await shot('new-study');
   await page.click('#study-submit');
   await page.waitForURL(/#\/studies\/\d+$/, { timeout: 15000 });
   studyId = Number(/#\/studies\/(\d+)$/.exec(page.url())[1]);
+  const sent = (await api('GET', `/api/v1/studies/${studyId}`)).json;
+  check(JSON.stringify(sent.sweep[fluidMissing ? 'strain_rate_per_s' : 'saturation']) === (fluidMissing ? '[0.5,0.75,1]' : '[0,0.5,1]'), `the range was sent as ${JSON.stringify(sent.sweep)}`);
   await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled'].includes(document.querySelector('#study-status')?.textContent), null, { timeout: 600000, polling: 500 });
   const status = await page.textContent('#study-status');
   check(status === 'succeeded', `the study ${status}`);
-  await page.waitForFunction(() => document.querySelectorAll('#study-jobs tbody tr').length === 4, null, { timeout: 15000 });
+  await page.waitForFunction(() => document.querySelectorAll('#study-jobs tbody tr').length === 6, null, { timeout: 15000 });
   await page.waitForSelector('#fig10 canvas', { timeout: 15000 });
   await page.waitForTimeout(500);
   const fig10 = await canvasPixels('#fig10 canvas', { mean: STRESS_BLUE });
@@ -424,6 +469,30 @@ await step('a small study shows its job count, table and Fig. 10', async () => {
   const rows = await page.$$eval('#study-jobs tbody tr', (trs) => trs.map((tr) => tr.innerText.replace(/\s+/g, ' ')));
   await shot('study');
   return { study: studyId, count, fig10_pixels: fig10.mean, rows };
+});
+
+await step('/api/docs, linked from the header, shows every operationId with its examples, offline', async () => {
+  await page.goto(`${base}/#/`);
+  const href = await page.getAttribute('#api-docs-link', 'href');
+  check(href === '/api/docs', `the header links the reference as ${href}`);
+  const before = offsite.length;
+  await page.click('#api-docs-link');
+  await page.waitForURL(/\/api\/docs$/, { timeout: 10000 });
+  const doc = (await api('GET', '/api/v1/openapi.json')).json;
+  const ids = Object.values(doc.paths).flatMap((item) => Object.values(item).map((op) => op.operationId));
+  await page.waitForSelector('[data-section-id*="operation/"]', { timeout: 30000 });
+  const shown = await page.$$eval('[data-section-id*="operation/"]', (els) => els.map((e) => e.dataset.sectionId.split('operation/').pop()));
+  const missing = ids.filter((id) => !shown.includes(id));
+  check(!missing.length, `operations not shown: ${missing.join(', ')}`);
+  // Each operation's examples are tabs beside its request payload; one of them opened.
+  const tabs = await page.$$eval('[data-section-id*="operation/"]', (els) => els.map((e) => [...e.querySelectorAll('[role="tab"]')].map((t) => t.textContent.trim())));
+  const without = tabs.filter((t) => !(t.includes('curl') && t.includes('Python client'))).length;
+  check(!without, `${without} operations without both a curl and a Python example`);
+  await page.locator('[data-section-id$="operation/submitJob"] [role="tab"]', { hasText: 'Python client' }).first().click();
+  const code = await page.textContent('[data-section-id$="operation/submitJob"]');
+  check(/porodem\.Client/.test(code) && /client\.submit\(/.test(code), 'the Python example of submitJob is not shown');
+  check(offsite.length === before, `the reference page asked the internet for ${offsite.slice(before).join(', ')}`);
+  return { operations: ids.length };
 });
 
 await step('a calibration: refusal at its field, convergence per target, a study from the set', async () => {
@@ -503,6 +572,24 @@ await step('reproductions: a quick one started from the page, its rows, jobs and
   await page.goto(`${base}/#/reproductions`);
   await page.waitForSelector(`#reproductions-table tr[data-reproduction="${id}"]`, { timeout: 10000 });
   return { reproduction: id, rows, job_link: jobLink };
+});
+
+await step('a finished job purged from its page (after a confirmation) shows as purged', async () => {
+  check(dryId, 'no job');
+  await page.goto(`${base}/#/jobs/${dryId}`);
+  await page.waitForSelector('#purge-job:not([hidden])', { timeout: 15000 });
+  page.once('dialog', (d) => d.dismiss());
+  await page.click('#purge-job');
+  check(!(await api('GET', `/api/v1/jobs/${dryId}`)).json.purged, 'dismissing the confirmation purged the job');
+  page.once('dialog', (d) => d.accept());
+  await page.click('#purge-job');
+  await page.waitForFunction(() => /purged/.test(document.querySelector('#job-status')?.textContent), null, { timeout: 10000 });
+  check((await api('GET', `/api/v1/jobs/${dryId}`)).json.purged === true, 'the service does not show the job purged');
+  check(await page.isHidden('#purge-job'), 'a purged job still offers purge');
+  await page.goto(`${base}/#/`);
+  await page.waitForFunction((id) => /purged/.test(document.querySelector(`tr[data-job="${id}"] .status-cell`)?.textContent), dryId, { timeout: 10000 });
+  check(!offsite.length, `requests left 127.0.0.1: ${offsite.join(', ')}`);
+  return { job: dryId };
 });
 
 await step('100,000 particles: crack viewer repaint time', async () => {

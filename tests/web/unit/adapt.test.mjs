@@ -85,3 +85,21 @@ test('a reproduction keeps its rows, verdicts and links; the list lacks rows', (
   assert.deepEqual(list[0].rows, []);
   assert.equal(list[0].report_url, '/api/v1/reproductions/1/report.html');
 });
+
+test('presets: the paper cases with their fields and sweep (empty sweep: one job)', () => {
+  const list = adapt.presetList({ presets: [
+    { name: 'dry_quasi_static', label: 'Dry, quasi-static', description: 'd', params: { saturation: 0 }, sweep: {} },
+    { name: 'saturation_series', label: 'Saturation series', params: { strain_rate_per_s: 1 }, sweep: { saturation: [0, 1] } }] });
+  assert.equal(list.length, 2);
+  assert.deepEqual(list[0].sweep, {});
+  assert.deepEqual(list[1].sweep.saturation, [0, 1]);
+  assert.equal(list[1].description, '');
+  assert.deepEqual(adapt.presetList({}), []);
+});
+
+test('a job carries purged and purged_at', () => {
+  const j = adapt.job({ id: 3, status: 'succeeded', purged: true, purged_at: '2026-01-01T00:00:00Z' });
+  assert.equal(j.purged, true);
+  assert.equal(j.purged_at, '2026-01-01T00:00:00Z');
+  assert.equal(adapt.job({ id: 4, status: 'queued' }).purged, false);
+});

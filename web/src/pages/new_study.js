@@ -113,7 +113,9 @@ function render(root, table, presets) {
     count.dataset.jobs = String(n);
     for (const a of axes) {
       const bad = a.field.value && a.mode.value === 'range' && [a.from, a.to, a.step].every((x) => x.value.trim()) && !a.values();
-      a.err.textContent = bad ? 'Not a range: from ≤ to, a step above 0, at most 10,000 values.' : '';
+      // The form's own message about a range; the API's refusal stays until the next submit.
+      if (bad) { a.err.textContent = 'Not a range: from ≤ to, a step above 0, at most 10,000 values.'; a.err.dataset.source = 'range'; }
+      else if (a.err.dataset.source === 'range') { a.err.textContent = ''; delete a.err.dataset.source; }
     }
     // A swept field's base value is not used: say so at the base field.
     for (const f of table) {
@@ -139,7 +141,7 @@ function render(root, table, presets) {
     const name = field.replace(/^(base|sweep)\./, '');
     if (field.startsWith('sweep')) {
       const a = axes.find((x) => x.field.value === name) || axes[0];
-      if (a) { a.err.textContent = message; (a.mode.value === 'range' ? a.from : a.list).focus(); return true; }
+      if (a) { a.err.textContent = message; a.err.dataset.source = 'api'; (a.mode.value === 'range' ? a.from : a.list).focus(); return true; }
     }
     if (fields.showError(name, message)) { fields.fieldInput(name).focus(); return true; }
     return false;
