@@ -39,6 +39,7 @@ class Loopback : public ::testing::Test {
     fs::create_directories(web_ + "/assets");
     std::ofstream(web_ + "/index.html") << "<!doctype html><title>PoroDEM</title>";
     std::ofstream(web_ + "/assets/app.js") << "export const x = 1;";
+    std::ofstream(web_ + "/api-docs.html") << "<!doctype html><title>PoroDEM API reference</title>";
     std::ofstream(web_ + "/assets/style.css") << "body{}";
     std::ofstream(dir_ + "/secret.txt") << "outside the web folder";
     fs::create_symlink(dir_ + "/secret.txt", web_ + "/link.txt");
@@ -154,6 +155,15 @@ TEST_F(Loopback, StaticFilesWithTypesAndNoWayOut) {
   EXPECT_EQ(client_->request("GET", "/assets/").status, 404);
   EXPECT_EQ(client_->request("GET", "/missing.js").status, 404);
   EXPECT_EQ(client_->request("POST", "/index.html", "x").status, 405);
+  // The API reference page: a static file under the API's prefix; the rest of it stays the API's.
+  for (const char* path : {"/api/docs", "/api/docs/", "/api/docs?x=1"}) {
+    const auto docs = client_->request("GET", path);
+    EXPECT_EQ(docs.status, 200) << path;
+    EXPECT_NE(docs.body.find("API reference"), std::string::npos) << path;
+  }
+  EXPECT_EQ(client_->request("GET", "/api/docs/x").json()["error"]["code"], "not_found");
+  EXPECT_EQ(client_->request("GET", "/api-docs.html").status, 200);
+  EXPECT_EQ(client_->request("POST", "/api/docs", "{}").status, 405);
   for (const char* path : {"/../secret.txt", "/assets/../../secret.txt", "/%2e%2e/secret.txt",
                            "/assets/%2e%2e/%2e%2e/secret.txt", "/..%2fsecret.txt", "/link.txt",
                            "/assets/..%5c..%5csecret.txt", "/%00index.html"}) {
