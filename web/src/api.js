@@ -40,8 +40,11 @@ async function request(method, path, body) {
 }
 
 export const api = {
-  parameters: async () => adapt.parameterTable(await request('GET', '/parameters')),
-  presets: async () => adapt.presetList(await request('GET', '/parameters')),
+  // The fields and the presets of one GET /parameters.
+  parameterSet: async () => {
+    const json = await request('GET', '/parameters');
+    return { fields: adapt.parameterTable(json), presets: adapt.presetList(json) };
+  },
   purgeJob: async (id) => adapt.job(await request('DELETE', `/jobs/${id}?purge=true`)),
   calibrationTable: async () => adapt.calibrationTable(await request('GET', '/parameters')),
   jobs: async () => adapt.jobList(await request('GET', '/jobs')),

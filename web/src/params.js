@@ -8,17 +8,15 @@ import { api } from './api.js';
 import { h } from './dom.js';
 import { unitText, num } from './format.js';
 
-let tablePromise = null;
-export function parameterTable() {
-  if (!tablePromise) tablePromise = api.parameters().catch((e) => { tablePromise = null; throw e; });
-  return tablePromise;
+let setPromise = null;
+function parameterSet() {
+  if (!setPromise) setPromise = api.parameterSet().catch((e) => { setPromise = null; throw e; });
+  return setPromise;
 }
-let presetPromise = null;
+// The fields of GET /api/v1/parameters, fetched once.
+export const parameterTable = () => parameterSet().then((s) => s.fields);
 // The paper's cases (GET /parameters "presets"): [{name, label, description, params, sweep}].
-export function presetList() {
-  if (!presetPromise) presetPromise = api.presets().catch((e) => { presetPromise = null; throw e; });
-  return presetPromise;
-}
+export const presetList = () => parameterSet().then((s) => s.presets);
 
 // The leading fields, in the table's order (primary 1 first).
 export function primaryFields(table, exclude = []) {
