@@ -1,11 +1,38 @@
 // The field table's rules that span two fields: a notch given by its depth or by its count,
-// and the extensometer's length.
+// and the extensometer's length; its leading fields and the paper's cases (presets).
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
 
 #include "parameters.hpp"
 
 namespace porodem {
 namespace {
+
+TEST(Parameters, LeadingFieldsAreNumberedOnceEachWithThePapersValue) {
+  std::vector<int> order;
+  for (const auto& f : parameter_fields())
+    if (f.primary > 0) {
+      order.push_back(f.primary);
+      EXPECT_FALSE(f.paper.empty()) << f.name;
+    }
+  std::sort(order.begin(), order.end());
+  ASSERT_EQ(order.size(), 7u);
+  for (std::size_t i = 0; i < order.size(); ++i) EXPECT_EQ(order[i], static_cast<int>(i) + 1);
+  EXPECT_EQ(find_field("saturation")->primary, 1);
+  EXPECT_EQ(find_field("remesh_distance_mm")->primary, 0);
+}
+
+TEST(Parameters, PresetsAreValidJobsAndSweeps) {
+  ASSERT_EQ(parameter_presets().size(), 3u);
+  for (const auto& preset : parameter_presets()) {
+    Parameters p = parameters_from_json(preset.params);
+    for (const auto& [field, values] : preset.sweep.items())
+      for (const auto& v : values) EXPECT_NO_THROW(set_field(p, field, v)) << preset.name << " " << field;
+  }
+  EXPECT_EQ(parameters_from_json(parameter_presets()[1].params).saturation, 1.0);
+}
 
 TEST(Parameters, DefaultNotchIsFiveParticles) {
   EXPECT_EQ(Parameters{}.notch_particles, 5);
