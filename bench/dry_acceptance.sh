@@ -3,7 +3,8 @@
 # at both strain rates (0.01 and 1.0 1/s), with only the paper's constants and the
 # model-notes defaults (no fitting), beside the paper's figures.
 # Usage: bench/dry_acceptance.sh [BUILD_DIR] [OUT_DIR]  (defaults: build, BUILD_DIR/acceptance)
-# Extra porodem flags can be passed in PORODEM_FLAGS (e.g. "--threads 2").
+# Extra porodem flags can be passed in PORODEM_FLAGS (e.g. "--threads 2"); SEEDS (default
+# "1 2 3") picks other seeds, e.g. SEEDS="301 302 303 304 305", the notch rule's seeds.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}"
@@ -12,8 +13,9 @@ porodem="$build/porodem"
 [[ -x "$porodem" ]] || { echo "missing $porodem: cmake --build $build --target porodem" >&2; exit 2; }
 command -v python3 >/dev/null || { echo "dry_acceptance.sh needs python3 for the table" >&2; exit 2; }
 mkdir -p "$out"
+seeds="${SEEDS:-1 2 3}"
 for rate in 0.01 1.0; do
-  for seed in 1 2 3; do
+  for seed in $seeds; do
     name="dry_seed${seed}_rate${rate}"
     [[ -s "$out/$name.json" && -z "${RERUN:-}" ]] && continue  # RERUN=1: run again
     echo "running $name ..." >&2
@@ -23,12 +25,12 @@ for rate in 0.01 1.0; do
     mv "$out/$name.json.part" "$out/$name.json"
   done
 done
-python3 - "$out" "$root" <<'PY'
+python3 - "$out" "$root" "$seeds" <<'PY'
 import json, pathlib, statistics, sys
 out = pathlib.Path(sys.argv[1])
 rows = []
 for rate in ("0.01", "1.0"):
-    for seed in (1, 2, 3):
+    for seed in [int(x) for x in sys.argv[3].split()]:
         j = json.loads((out / f"dry_seed{seed}_rate{rate}.json").read_text())
         rows.append((rate, seed, j))
 head = ("rate 1/s", "seed", "f_t MPa", "E GPa (gauge)", "E GPa (boundary)", "eps_peak %",
