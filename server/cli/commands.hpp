@@ -15,9 +15,9 @@ int permeability_command(const Args& args);  // fluid_commands.cpp
 int eos_command(const Args& args);           // fluid_commands.cpp
 int serve_command(const Args& args);         // serve_command.cpp: the HTTP service
 int backup_command(const Args& args);        // backup_command.cpp: online copy of the job database
-int submit_command(const Args& args);        // client_commands.cpp: REST client
+int submit_command(const Args& args);        // client_job_commands.cpp: REST client
 int study_command(const Args& args);
-int calibrate_command(const Args& args);
+int calibrate_command(const Args& args);     // client_paper_commands.cpp
 int reproduce_command(const Args& args);     // the paper's cases, then DIR/report.html
 int status_command(const Args& args);
 int cancel_command(const Args& args);
