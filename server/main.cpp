@@ -31,6 +31,7 @@ Client of a running service (--server URL, default http://127.0.0.1:8080):
   fetch         download a job's curve (CSV) or result (HDF5)
 
   openapi       print the OpenAPI 3 document of the REST API
+  fields        print the parameter field table as Markdown (docs/MODEL.md section 1)
 
 `porodem COMMAND --help` lists the command's flags and every parameter field.
 )";
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
       {"status", status_command},
       {"cancel", cancel_command},     {"continue", continue_command},
       {"fetch", fetch_command},
-      {"openapi", openapi_command},
+      {"openapi", openapi_command},     {"fields", fields_command},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::cout << kUsage;

@@ -178,6 +178,77 @@ std::vector<FieldSpec> build_fields() {
   lead("seed", 5, "one specimen per seed; the spread over seeds 1-3");
   lead("width_mm", 6, "50 (50 x 50 mm specimen)");
   lead("height_mm", 7, "50");
+  // Where each default comes from: docs/MODEL.md's field table (porodem fields --markdown).
+  auto cite = [&](std::string_view name, std::string_view source) {
+    for (auto& row : f)
+      if (row.name == name) {
+        row.source = source;
+        return;
+      }
+    throw std::logic_error("parameter table: no field " + std::string(name));
+  };
+  cite("seed", "ours");
+  cite("width_mm", "paper §3, model-notes 1");
+  cite("height_mm", "paper §3, model-notes 1");
+  cite("d_min_mm", "paper §3, model-notes 1");
+  cite("d_max_mm", "paper §3, model-notes 1");
+  cite("porosity", "Table 1 (p = 5 %), model-notes 1");
+  cite("notch_depth_mm",
+       "model-notes 1; used when notch_particles is 0 (setting it alone sets notch_particles to 0)");
+  cite("notch_height_mm", "model-notes 1 (\"one particle row high\", read as d50 = 1.4 mm: ours)");
+  cite("thickness_mm", "paper §3, model-notes 1; 0 = d50 = 1.4 mm");
+  cite("notch_particles",
+       "chosen from the crack pattern by a rule fixed first (section 2, \"The default notch\"); 0 = set by notch_depth_mm");
+  cite("initial_state", "model-notes 1 (decided by measurement: section 2, \"Initial state\")");
+  cite("bonding_stress_mpa", "calibrated (section 2, \"Initial state\")");
+  cite("relaxation_damping", "ours (moves only how fast the field relaxes)");
+  cite("relaxation_kinetic_fraction", "ours (tested: 1e-5 moves f_t < 1 %)");
+  cite("relaxation_max_steps", "ours");
+  cite("contact_modulus_gpa", "Table 1 (E_c, A3)");
+  cite("contact_poisson_ratio", "Table 1 (nu_c, A3)");
+  cite("cohesion_mpa", "Table 1 (C, A6)");
+  cite("contact_tensile_strength_mpa", "Table 1 (T, A6)");
+  cite("friction_angle_deg", "Table 1 (mu_c, A4, A5)");
+  cite("density_kg_m3", "Table 1 (rho)");
+  cite("damping", "Table 1 (alpha_d, A7)");
+  cite("density_scaling", "ours (section 3, \"Density scaling\")");
+  cite("strain_rate_per_s", "paper §3 (0.01 quasi-static, 1.0 dynamic)");
+  cite("max_strain_percent", "ours (2.5 x the paper's peak strain)");
+  cite("stop_stress_fraction", "ours");
+  cite("time_step_safety", "ours (model-notes 2 asks for \"a safety factor\")");
+  cite("dt_cap_s", "model-notes 2 (the paper's 1e-8 s cap kept as an option, not the default); 0 = no cap");
+  cite("threads", "ours");
+  cite("curve_interval_strain_percent", "ours");
+  cite("snapshot_interval_strain_percent", "ours");
+  cite("gauge_length_mm",
+       "ours (section 4, \"Strain as a lab measures it\"); 0 = H0 / 2, at most H0 - 2 d_max");
+  cite("saturation", "ours: 0 = dry (the paper's wet runs use 0.3, 0.5, 0.7, 1.0: Table 1, paper §5)");
+  cite("liquid_viscosity_pa_s", "Table 1 (mu_q; 5.01e-4 is the paper's \"halved\" case)");
+  cite("gas_viscosity_pa_s", "Table 1 (mu_p)");
+  cite("initial_pressure_mpa", "model-notes 3 (P0)");
+  cite("temperature_k", "model-notes 3");
+  cite("boundary", "model-notes 3");
+  cite("aperture_h_inf_m", "Table 1 (B1)");
+  cite("aperture_h0_m", "Table 1 (B1)");
+  cite("aperture_beta", "Table 1 (B1)");
+  cite("aperture_gamma", "Table 1 (B2)");
+  cite("remesh_distance_mm", "ours (model-notes 3: \"a set distance\")");
+  cite("fluid_time_step_safety", "ours");
+  cite("min_cell_volume_fraction", "ours (tiny-pore merging, section 5.10)");
+  cite("geometry_update_distance_mm", "ours (section 5.11)");
+  cite("liquid_eos",
+       "model-notes 3 (Peng-Robinson with the Peneloux shift, B10-B17, section 5.8); tait as an option (section 5.8b)");
+  cite("cavitation",
+       "model-notes 3 (revised: \"water vapor or moist air\", the paper's feature 6); off = the paper's text (section 5.8a)");
+  cite("cavitation_pressure_mpa",
+       "model-notes 3: unset = the saturation vapour pressure at temperature_k (section 5.8a)");
+  cite("max_fluid_sub_steps", "ours (a bound, so that no advance hangs)");
+  cite("fluid_scheme", "ours (section 5.12a; explicit is the paper's scheme)");
+  cite("implicit_step_ratio", "ours (section 5.12a)");
+  cite("flow_solve_steps", "ours (section 5.12b; 0 = auto)");
+  cite("pressure_difference_mpa", "ours");
+  for (const auto& row : f)
+    if (row.source.empty()) throw std::logic_error("parameter table: field " + std::string(row.name) + " has no source");
   return f;
 }
 

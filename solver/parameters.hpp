@@ -118,6 +118,9 @@ struct FieldSpec {
   // The paper's value or values for this field, as text ("1.0 (dynamic) and 0.01
   // (quasi-static)"); empty: the default is the paper's.
   std::string_view paper = {};
+  // Where the default comes from (the paper's table or equation, the model notes, or "ours"
+  // with the reason), as docs/MODEL.md's field table shows it (`porodem fields --markdown`).
+  std::string_view source = {};
 };
 
 // One of the paper's cases, which fills the forms: the fields it sets (over the defaults)

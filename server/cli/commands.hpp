@@ -24,5 +24,6 @@ int cancel_command(const Args& args);
 int continue_command(const Args& args);      // a finished job to a later end (its final state)
 int fetch_command(const Args& args);
 int openapi_command(const Args& args);      // openapi_command.cpp: the OpenAPI document
+int fields_command(const Args& args);       // fields_command.cpp: the field table as Markdown
 
 }  // namespace porodem::cli
