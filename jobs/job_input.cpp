@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 namespace porodem {
 
@@ -42,13 +41,7 @@ std::string reuse_key(JobKind kind, const nlohmann::json& params) {
 }
 
 double estimated_step_count(const Parameters& p) {
-  // dt = safety sqrt(m_min / k_max) with m = rho pi r^2 t and k ~ E t: the thickness cancels.
-  const double r_min = 0.5e-3 * p.d_min_mm;
-  // The density the DEM sees: with its mass scaling (density_scaling, "auto" included).
-  const double density = to_model(p).contact.density;
-  double dt = p.time_step_safety * r_min *
-              std::sqrt(std::numbers::pi * density / (p.contact_modulus_gpa * 1e9));
-  if (p.dt_cap_s > 0) dt = std::min(dt, p.dt_cap_s);
+  const double dt = estimated_time_step(p);
   const double strain_per_step = p.strain_rate_per_s * dt;
   return strain_per_step > 0 ? 1e-2 * p.max_strain_percent / strain_per_step : 0;
 }

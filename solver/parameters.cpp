@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "dem/density_scaling.hpp"
+#include "dem/time_step.hpp"
 #include "flow/water_vapour.hpp"
 #include "model_parameters.hpp"
 
@@ -341,6 +342,12 @@ double estimated_particle_count(const Parameters& p) {
   const double d_mean = 0.5 * (p.d_min_mm + p.d_max_mm);
   // Overlapping packing at a few % void fraction holds about 1.2 disks' area per unit area.
   return 1.2 * p.width_mm * p.height_mm / (std::numbers::pi * 0.25 * d_mean * d_mean);
+}
+
+double estimated_time_step(const Parameters& p) {
+  const ModelParameters m = to_model(p);
+  return dem_time_step(particle_mass(m.contact.density, 0.5e-3 * p.d_min_mm), 0.5e-3 * p.d_max_mm,
+                       m.contact.modulus, m.loading.time_step_safety, m.loading.dt_cap);
 }
 
 void validate(const Parameters& p) {

@@ -152,6 +152,9 @@ void validate(const Parameters& p);
 
 // Estimated particle count of the specimen these parameters describe.
 double estimated_particle_count(const Parameters& p);
+// The DEM time step of that specimen before it is built (dem_time_step, the solver's rule):
+// its lightest particle has diameter d_min, its stiffest pair two of d_max [s].
+double estimated_time_step(const Parameters& p);
 // Refusal limit for one job, so that a request cannot exhaust the machine.
 inline constexpr double kMaxParticlesPerJob = 200000.0;
 

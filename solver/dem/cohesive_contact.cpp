@@ -25,7 +25,7 @@ void add_bonds(Interactions& c, const Specimen& s, const BondTable& bonds,
   for (std::size_t k = 0; k < nb; ++k) {
     const double ra = s.radius[bonds.a[k]], rb = s.radius[bonds.b[k]];
     c.kn[k] = normal_stiffness(prm.modulus, ra, rb);
-    c.ks[k] = prm.poisson_ratio * c.kn[k];
+    c.ks[k] = shear_stiffness(prm.poisson_ratio, c.kn[k]);
     const bool weak = s.weak[bonds.a[k]] || s.weak[bonds.b[k]];
     const double rs = std::min(ra, rb);
     c.tensile_limit[k] = weak ? 0.0 : prm.tensile_strength * rs * rs;

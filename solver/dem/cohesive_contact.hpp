@@ -26,10 +26,11 @@
 
 namespace porodem {
 
-// Normal and shear stiffness of a pair (A3) [N/m].
+// Normal and shear stiffness of a pair (A3) [N/m]: Kn from the contact modulus, Ks = nu Kn.
 inline double normal_stiffness(double modulus, double ra, double rb) {
   return modulus * 2.0 * ra * rb / (ra + rb);
 }
+inline double shear_stiffness(double poisson_ratio, double kn) { return poisson_ratio * kn; }
 
 // The bond entries of an interaction list from the specimen's bond table: stiffness (A3),
 // limits (A6), and C = T = 0 for every bond of a weak particle.

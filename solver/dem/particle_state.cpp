@@ -23,7 +23,7 @@ ParticleState make_particle_state(const Specimen& s, double density) {
   p.inv_inertia.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = s.radius[i];
-    p.mass[i] = density * (4.0 / 3.0) * std::numbers::pi * r * r * r;
+    p.mass[i] = particle_mass(density, r);
     p.inertia[i] = 0.4 * p.mass[i] * r * r;
     p.inv_mass[i] = 1.0 / p.mass[i];
     p.inv_inertia[i] = 1.0 / p.inertia[i];

@@ -5,11 +5,17 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "specimen/specimen.hpp"
 
 namespace porodem {
+
+// m = rho (4/3) pi R^3 [kg].
+inline double particle_mass(double density, double radius) {
+  return density * (4.0 / 3.0) * std::numbers::pi * radius * radius * radius;
+}
 
 struct ParticleState {
   std::vector<double> x, y, rotation;   // centre [m], rotation about z [rad]

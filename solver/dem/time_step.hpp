@@ -11,5 +11,10 @@ namespace porodem {
 
 // dt_cap <= 0 means no cap. Returns seconds.
 double dem_time_step(const ParticleState& p, double modulus, double safety, double dt_cap);
+// The same rule from the two extremes alone, for a specimen not built yet (the step count
+// estimate of a job, estimated_time_step in parameters.hpp): `lightest_mass` [kg] and the
+// radius of the largest particle [m].
+double dem_time_step(double lightest_mass, double largest_radius, double modulus, double safety,
+                     double dt_cap);
 
 }  // namespace porodem

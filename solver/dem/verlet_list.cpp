@@ -72,7 +72,7 @@ void VerletList::rebuild(ParticleState& p, Interactions& c, const ContactParamet
     c.state[e] = kContact;
     c.u0[e] = 0.0;
     c.kn[e] = normal_stiffness(prm.modulus, p.radius[na[k]], p.radius[nb[k]]);
-    c.ks[e] = prm.poisson_ratio * c.kn[e];
+    c.ks[e] = shear_stiffness(prm.poisson_ratio, c.kn[e]);
     c.tensile_limit[e] = 0.0;
     c.shear_limit[e] = 0.0;
     c.fs[e] = fs[k];

@@ -2,7 +2,9 @@
 // and the extensometer's length.
 #include <gtest/gtest.h>
 
+#include "model_parameters.hpp"
 #include "parameters.hpp"
+#include "specimen/initial_state.hpp"
 
 namespace porodem {
 namespace {
@@ -50,6 +52,24 @@ TEST(Parameters, GaugeLengthMustFitBetweenTheBoundaryRows) {
     EXPECT_EQ(e.field(), "gauge_length_mm");
     EXPECT_NE(std::string(e.what()).find("46.4"), std::string::npos) << e.what();
   }
+}
+
+// The estimate a job's time limit uses is the solver's rule applied to the extreme sizes:
+// never longer than the step of a built specimen (whose lightest particle is no lighter and
+// whose stiffest pair no softer), and equal to it under a cap both reach.
+TEST(Parameters, EstimatedTimeStepBoundsTheSolversStep) {
+  Parameters p;
+  p.width_mm = 12;
+  p.height_mm = 12;
+  const ModelParameters m = to_model(p);
+  const double built = specimen_time_step(generate_specimen(m.specimen), m);
+  const double estimate = estimated_time_step(p);
+  EXPECT_GT(estimate, 0);
+  EXPECT_LE(estimate, built);
+  EXPECT_GT(estimate, 0.25 * built);
+  p.dt_cap_s = 1e-3 * estimate;
+  const ModelParameters capped = to_model(p);
+  EXPECT_EQ(estimated_time_step(p), specimen_time_step(generate_specimen(capped.specimen), capped));
 }
 
 }  // namespace
