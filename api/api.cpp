@@ -30,10 +30,7 @@ struct ApiError {
 }
 
 Response error_response(const ApiError& e) {
-  Response r = Response::json(
-      e.status, {{"error", {{"code", e.code},
-                            {"message", e.message},
-                            {"field", e.field.empty() ? nlohmann::json() : nlohmann::json(e.field)}}}});
+  Response r = api::error_response(e.status, e.code, e.message, e.field);
   for (const auto& [k, v] : e.headers) r.headers[k] = v;
   return r;
 }

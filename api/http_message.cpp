@@ -40,6 +40,18 @@ nlohmann::json Response::json_body() const {
   return j.is_discarded() ? nlohmann::json() : j;
 }
 
+nlohmann::json error_body(const std::string& code, const std::string& message,
+                          const std::string& field) {
+  return {{"error", {{"code", code},
+                     {"message", message},
+                     {"field", field.empty() ? nlohmann::json() : nlohmann::json(field)}}}};
+}
+
+Response error_response(int status, const std::string& code, const std::string& message,
+                        const std::string& field) {
+  return Response::json(status, error_body(code, message, field));
+}
+
 Response internal_error(const std::string& detail) {
   // The start time in the id keeps ids unique across restarts of the service.
   static const auto started = static_cast<unsigned long long>(
@@ -49,12 +61,11 @@ Response internal_error(const std::string& detail) {
   char id[40];
   std::snprintf(id, sizeof id, "%llx-%llu", started, ++counter);
   std::cerr << "porodem: request " << id << ": internal error: " << detail << std::endl;
-  Response r = Response::json(
-      500, {{"error", {{"code", "internal"},
-                       {"message", std::string("internal error; the server log has the details under "
-                                               "request id ") + id},
-                       {"field", nullptr},
-                       {"request_id", id}}}});
+  nlohmann::json body = error_body(
+      "internal",
+      std::string("internal error; the server log has the details under request id ") + id);
+  body["error"]["request_id"] = id;
+  Response r = Response::json(500, body);
   r.headers["X-Request-Id"] = id;
   return r;
 }

@@ -45,6 +45,14 @@ struct Response {
   nlohmann::json json_body() const;
 };
 
+// The body of every refusal of the service, {"error": {"code", "message", "field"}}
+// (docs/API.md): `field` names the input at fault, null when empty.
+nlohmann::json error_body(const std::string& code, const std::string& message,
+                          const std::string& field = "");
+// A response with that body.
+Response error_response(int status, const std::string& code, const std::string& message,
+                        const std::string& field = "");
+
 // A 500 that tells the client nothing of the internals: `detail` goes to the log (stderr)
 // under a fresh request id, and the client gets that id (body and X-Request-Id) to quote.
 Response internal_error(const std::string& detail);

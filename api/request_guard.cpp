@@ -29,13 +29,6 @@ bool is_ipv6(const std::string& h) {
   in6_addr a{};
   return inet_pton(AF_INET6, h.c_str(), &a) == 1;
 }
-bool is_loopback_ip(const std::string& h) {
-  return (is_ipv4(h) && h.rfind("127.", 0) == 0) || (is_ipv6(h) && (h == "::1" || h == "0:0:0:0:0:0:0:1"));
-}
-
-Response refusal(int status, const std::string& code, const std::string& message) {
-  return Response::json(status, {{"error", {{"code", code}, {"message", message}, {"field", nullptr}}}});
-}
 
 }  // namespace
 
@@ -54,12 +47,17 @@ std::string host_of_authority(std::string_view authority) {
   return h;
 }
 
+bool is_loopback_address(std::string_view host_view) {
+  const std::string h(host_view);
+  return (is_ipv4(h) && h.rfind("127.", 0) == 0) || (is_ipv6(h) && (h == "::1" || h == "0:0:0:0:0:0:0:1"));
+}
+
 bool host_allowed(std::string_view host_view, const SiteGuard& guard) {
   const std::string host(host_view);
   for (const auto& a : guard.allowed_hosts)
     if (a == "*" || host_of_authority(a) == host) return true;
   if (host == "localhost" || (host.size() > 10 && host.ends_with(".localhost"))) return true;
-  if (is_loopback_ip(host)) return true;
+  if (is_loopback_address(host)) return true;
   const std::string bound = host_of_authority(guard.bound_host);
   if (!bound.empty() && host == bound) return true;
   // Bound to every address: any IP literal names this machine; DNS rebinding needs a name.
@@ -75,7 +73,7 @@ std::optional<Response> check_site(const Request& r, const SiteGuard& guard) {
   // HTTP/1.0 clients may leave Host out; a browser never does.
   const std::string host_header = r.header("Host");
   if (!host_header.empty() && !host_allowed(host_of_authority(host_header), guard))
-    return refusal(403, "host_not_allowed",
+    return error_response(403, "host_not_allowed",
                    "Host \"" + host_header +
                        "\" is not a name of this server (loopback addresses, localhost and the "
                        "listening address are; add others with --allowed-host)");
@@ -88,18 +86,18 @@ std::optional<Response> check_site(const Request& r, const SiteGuard& guard) {
     // Same origin: the page was served by this server under the name the request uses.
     const bool same = !authority.empty() && lower(authority) == lower(std::string(trim(host_header)));
     if (!same)
-      return refusal(403, "cross_origin",
+      return error_response(403, "cross_origin",
                      "a " + r.method + " from the page of another site (Origin " + origin +
                          ") is refused");
   } else if (lower(r.header("Sec-Fetch-Site")) == "cross-site") {
-    return refusal(403, "cross_origin", "a " + r.method + " from the page of another site is refused");
+    return error_response(403, "cross_origin", "a " + r.method + " from the page of another site is refused");
   }
 
   if (r.method != "DELETE" || !r.body.empty()) {
     const std::string type = r.header("Content-Type");
     const std::string media = lower(trim(std::string_view(type).substr(0, type.find(';'))));
     if (media != "application/json")
-      return refusal(415, "unsupported_media_type",
+      return error_response(415, "unsupported_media_type",
                      r.method + " needs Content-Type: application/json" +
                          (type.empty() ? std::string(" (none was sent)") : ", got \"" + type + "\""));
   }

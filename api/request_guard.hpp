@@ -24,6 +24,9 @@ struct SiteGuard {
 
 // "Example.org:8080" -> "example.org", "[::1]:8080" -> "::1".
 std::string host_of_authority(std::string_view authority);
+// An IP literal of this machine's loopback interface ("127.0.0.1", "127.1.2.3", "::1"); not
+// a name ("localhost" is resolved by the caller that accepts it).
+bool is_loopback_address(std::string_view host);
 bool host_allowed(std::string_view host, const SiteGuard& guard);
 bool is_mutating(const Request& request);
 

@@ -89,10 +89,6 @@ double seconds(const std::string& text, const char* what, double lo, double hi) 
   return v;
 }
 
-bool is_loopback(const std::string& host) {
-  return host.rfind("127.", 0) == 0 || host == "::1" || host == "localhost";
-}
-
 }  // namespace
 
 int serve_command(const Args& args) {
@@ -138,7 +134,7 @@ int serve_command(const Args& args) {
     const std::string executor_kind = setting(flags, "executor", "PORODEM_EXECUTOR", "local");
     if (executor_kind != "local" && executor_kind != "slurm")
       throw UsageError("--executor must be local or slurm, got \"" + executor_kind + "\"");
-    if (!is_loopback(host) && token.empty())
+    if (!api::is_loopback_address(host) && token.empty())
       throw UsageError("refusing to listen on " + host +
                        " without --token: jobs could be submitted and cancelled by anyone on "
                        "the network (set --token or PORODEM_TOKEN)");

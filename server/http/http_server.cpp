@@ -26,10 +26,6 @@ using tcp = net::ip::tcp;
 
 namespace {
 
-api::Response error_json(int status, const std::string& code, const std::string& message) {
-  return api::Response::json(status, {{"error", {{"code", code}, {"message", message}, {"field", nullptr}}}});
-}
-
 bool is_api_path(std::string_view target) {
   const auto path = target.substr(0, target.find('?'));
   return path.rfind("/api/", 0) == 0 || path == "/api" || path == "/healthz" || path == "/metrics";
@@ -75,13 +71,13 @@ class Session : public std::enable_shared_from_this<Session> {
     if (ec == http::error::body_limit) {
       keep_alive_ = false;
       version_ = parser_->get().version();
-      return answer(error_json(413, "body_too_large",
+      return answer(api::error_response(413, "body_too_large",
                                "the body is larger than " +
                                    std::to_string(server_.options().max_body_bytes) + " bytes"));
     }
     if (ec && ec.category() == http::make_error_code(http::error::bad_target).category()) {
       keep_alive_ = false;
-      return answer(error_json(400, "bad_request", "malformed HTTP request: " + ec.message()));
+      return answer(api::error_response(400, "bad_request", "malformed HTTP request: " + ec.message()));
     }
     if (ec) return do_close();
 
@@ -108,13 +104,13 @@ class Session : public std::enable_shared_from_this<Session> {
       if (is_api_path(request.target)) return server_.handler()(request);
       if (auto refused = api::check_site(request, server_.options().site)) return std::move(*refused);
       if (request.method != "GET" && request.method != "HEAD") {
-        auto r = error_json(405, "method_not_allowed", "static files answer GET and HEAD only");
+        auto r = api::error_response(405, "method_not_allowed", "static files answer GET and HEAD only");
         r.headers["Allow"] = "GET, HEAD";
         return r;
       }
       const StaticLookup found = find_static_file(server_.options().web_dir, request.target);
-      if (found.status == 403) return error_json(403, "forbidden", "path refused");
-      if (found.status != 200) return error_json(404, "not_found", "no file " + request.target);
+      if (found.status == 403) return api::error_response(403, "forbidden", "path refused");
+      if (found.status != 200) return api::error_response(404, "not_found", "no file " + request.target);
       api::Response r;
       r.file_path = found.file;
       r.content_type = found.content_type;
@@ -131,7 +127,7 @@ class Session : public std::enable_shared_from_this<Session> {
       http::file_body::value_type file;
       file.open(r.file_path.c_str(), beast::file_mode::scan, ec);
       if (ec) {
-        r = error_json(404, "not_found", "the file is gone");
+        r = api::error_response(404, "not_found", "the file is gone");
       } else if (head_) {
         auto res = std::make_shared<http::response<http::empty_body>>(
             static_cast<http::status>(r.status), version_);

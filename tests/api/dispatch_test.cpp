@@ -527,6 +527,25 @@ TEST(HostOfAuthority, PortsBracketsCaseAndTrailingDot) {
   EXPECT_EQ(host_of_authority("127.0.0.1"), "127.0.0.1");
 }
 
+// The rule `serve` applies before it listens without a token, and the Host check applies.
+TEST(LoopbackAddress, OnlyIpLiteralsOfTheLoopbackInterface) {
+  for (const char* yes : {"127.0.0.1", "127.1.2.3", "::1", "0:0:0:0:0:0:0:1"})
+    EXPECT_TRUE(is_loopback_address(yes)) << yes;
+  for (const char* no : {"0.0.0.0", "::", "10.0.0.1", "128.0.0.1", "127.example.org", "localhost", ""})
+    EXPECT_FALSE(is_loopback_address(no)) << no;
+}
+
+// Every refusal, whichever layer makes it, has this one shape (docs/API.md).
+TEST(ErrorBody, CodeMessageAndFieldNullWhenNoneIsNamed) {
+  EXPECT_EQ(error_body("queue_full", "full").dump(),
+            R"({"error":{"code":"queue_full","field":null,"message":"full"}})");
+  EXPECT_EQ(error_body("invalid_value", "bad", "seed").dump(),
+            R"({"error":{"code":"invalid_value","field":"seed","message":"bad"}})");
+  const Response r = error_response(413, "body_too_large", "too large");
+  EXPECT_EQ(r.status, 413);
+  EXPECT_EQ(r.json_body(), error_body("body_too_large", "too large"));
+}
+
 
 TEST_F(Dispatch, DuplicateKeysAreRefusedNamingTheKey) {
   auto r = call("POST", "/api/v1/jobs", R"({"seed": 1, "width_mm": 8, "seed": 2})");
