@@ -557,15 +557,16 @@ struct PoreFluid::State {
     stats.held_gas_added += g;
   }
 
-  // Explicit sub-steps below the stability limit (pore_mass_balance.hpp); returns the last.
-  double advance_explicit(double dt) {
+  // Explicit sub-steps below the stability limit (pore_mass_balance.hpp); returns the last,
+  // and sets `stable` to the stable step of the last one.
+  double advance_explicit(double dt, double& stable) {
     double t = 0;
     double last_h = 0;
     std::int64_t sub_steps = 0;
     while (t < dt) {
       channel_flows(mu, cells, channels, threads);
       const double limit = params.time_step_safety * stability_limit(cells, channels, scratch);
-      stats.stable_time_step = limit;
+      stable = limit;
       double h = std::min(dt - t, limit);
       if (dt - t - h < 1e-6 * h) h = dt - t;
       if (!(h > 0) || ++sub_steps > params.max_sub_steps) throw_stalled(dt, limit, sub_steps);
@@ -633,7 +634,8 @@ struct PoreFluid::State {
     volume_start.assign(cells.volume.begin(), cells.volume.end());
     cell_volumes(volume_end);
     const bool implicit_steps = implicit_needed(dt);
-    stats.last_sub_step = implicit_steps ? advance_implicit(dt) : advance_explicit(dt);
+    double stable = 0;
+    stats.last_sub_step = implicit_steps ? advance_implicit(dt) : advance_explicit(dt, stable);
     for (std::size_t c = 0; c < cells.size(); ++c)
       if (!std::isfinite(cells.pressure[c]))
         throw std::runtime_error(
@@ -642,11 +644,10 @@ struct PoreFluid::State {
             "often or reduce remesh_distance");
     if (multi_rate()) start_tracking(pc);
     update_deformation_limit(dt, particles_view);
-    // The explicit sub-steps set stable_time_step (their last limit); after implicit steps
-    // it is the limit with the conductances of their last flows.
-    if (implicit_steps)
-      stats.stable_time_step = params.time_step_safety * stability_limit(cells, channels, scratch);
-    stats.stable_time_step = advance_interval(stats.stable_time_step);
+    // The explicit sub-steps left their last stable step; after implicit steps it is the
+    // limit with the conductances of their last flows.
+    if (implicit_steps) stable = params.time_step_safety * stability_limit(cells, channels, scratch);
+    stats.advance_interval = advance_interval(stable);
     track_extremes();
     compute_forces(pc);
     totals_stale = true;
@@ -699,7 +700,7 @@ PoreFluid::PoreFluid(const FluidParameters& params, double box_width, double box
   channel_flows(s.mu, s.cells, s.channels);
   // The first advance is one DEM step (explicit limit), whatever the scheme: the deformation
   // limit that bounds the implicit advance needs one advance's volume rates.
-  s.stats.stable_time_step = params.time_step_safety * stability_limit(s.cells, s.channels, s.scratch);
+  s.stats.advance_interval = params.time_step_safety * stability_limit(s.cells, s.channels, s.scratch);
   s.track_extremes();
   s.compute_forces(pc);
   s.note_undrained_stiffness();
@@ -717,7 +718,7 @@ void PoreFluid::set_coupling_step(double dt) { state_->coupling_step = std::max(
 
 double PoreFluid::stable_time_step() const { return state_->current_stability_limit(); }
 
-double PoreFluid::advance_interval() const { return state_->stats.stable_time_step; }
+double PoreFluid::advance_interval() const { return state_->stats.advance_interval; }
 
 void PoreFluid::advance(double dt, const ParticleView& particles, const InteractionView& interactions) {
   if (!(dt > 0)) return;

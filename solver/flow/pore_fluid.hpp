@@ -78,7 +78,9 @@ struct FluidStatistics {
   double time_remesh = 0;  // wall seconds in re-triangulation and state transfer
   // Network and step figures (the latest triangulation / advance).
   std::int64_t pores = 0, cells = 0, channels = 0, trimmed_faces = 0, hidden_particles = 0;
-  double stable_time_step = 0;  // explicit limit at the end of the last advance [s]
+  // The interval to the next advance as the last advance (or the initial state) left it:
+  // the stable explicit step, floored and bounded as advance_interval() says [s].
+  double advance_interval = 0;
   double last_sub_step = 0;     // sub-step used in the last advance [s]
   // Mass put in (negative: taken out) by held boundary pores: water, air [kg].
   double held_liquid_added = 0, held_gas_added = 0;
@@ -105,7 +107,8 @@ void describe(Archive& a, FluidStatistics& s) {  // checkpoints (state_archive.h
   a("time_fluid", s.time_fluid), a("time_remesh", s.time_remesh);
   a("pores", s.pores), a("cells", s.cells), a("channels", s.channels);
   a("trimmed_faces", s.trimmed_faces), a("hidden_particles", s.hidden_particles);
-  a("stable_time_step", s.stable_time_step), a("last_sub_step", s.last_sub_step);
+  // The old key, so that checkpoints written before the rename still read.
+  a("stable_time_step", s.advance_interval), a("last_sub_step", s.last_sub_step);
   a("held_liquid_added", s.held_liquid_added), a("held_gas_added", s.held_gas_added);
   a("undrained_steps", s.undrained_steps), a("early_solves", s.early_solves);
   a("max_undrained_stiffness", s.max_undrained_stiffness);
@@ -150,7 +153,7 @@ class PoreFluid {
   // never longer than the deformation limit.
   double stable_time_step() const;
   // The interval to the next advance as the last advance left it (statistics().
-  // stable_time_step, without gathering the statistics) [s].
+  // advance_interval, without gathering the statistics) [s].
   double advance_interval() const;
   // Advance the fluid by dt (sub-steps internally if dt exceeds the stable step).
   void advance(double dt, const ParticleView& particles, const InteractionView& interactions);

@@ -334,8 +334,8 @@ inline void fold_carry(double& m, double& c, std::uint8_t held) {
 }  // namespace
 
 namespace {
-// Scale factors of step 2 (stored in place of the outflows): 1, or m / outflow shaved by a
-// few ulps so that the sender cannot dip below zero through round-off.
+// Scale factor of step 2 for a cell holding `held` that would send out `out`: 1, or
+// held / out shaved by a few ulps so that the sender cannot dip below zero through round-off.
 inline double outflow_factor(double held, double out) {
   if (out <= held) return 1.0;
   return held > 0 ? (held / out) * (1.0 - 8 * std::numeric_limits<double>::epsilon()) : 0.0;
@@ -352,27 +352,29 @@ inline void add_compensated(double& hi, double& carry, double x) {
 void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s,
                    int threads) {
   const std::size_t nc = cells.size(), n = ch.size();
-  s.out_liquid.assign(nc, 0.0);
-  s.out_gas.assign(nc, 0.0);
+  s.water_outflow_scale.resize(nc);
+  s.air_outflow_scale.resize(nc);
   threads = loop_threads(threads, n);
   // One thread: the sweep over the channels (faster alone; the same result).
   const bool gather = threads > 1 && ch.cell_channel_start.size() == nc + 1;
   if (!gather) {
+    s.water_outflow.assign(nc, 0.0);
+    s.air_outflow.assign(nc, 0.0);
     for (std::size_t k = 0; k < n; ++k) {
       const double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
-      s.out_liquid[mq >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mq);
-      s.out_gas[mp >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mp);
+      s.water_outflow[mq >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mq);
+      s.air_outflow[mp >= 0 ? ch.cell_a[k] : ch.cell_b[k]] += std::fabs(mp);
     }
     // Held cells are reservoirs (reset right after): not limited.
     for (std::size_t i = 0; i < nc; ++i) {
-      s.out_liquid[i] = cells.held[i] ? 1.0 : outflow_factor(cells.water_mass[i], s.out_liquid[i]);
-      s.out_gas[i] = cells.held[i] ? 1.0 : outflow_factor(cells.air_mass[i], s.out_gas[i]);
+      s.water_outflow_scale[i] = cells.held[i] ? 1.0 : outflow_factor(cells.water_mass[i], s.water_outflow[i]);
+      s.air_outflow_scale[i] = cells.held[i] ? 1.0 : outflow_factor(cells.air_mass[i], s.air_outflow[i]);
     }
     for (std::size_t k = 0; k < n; ++k) {
       const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
       double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
-      mq *= s.out_liquid[mq >= 0 ? a : b];
-      mp *= s.out_gas[mp >= 0 ? a : b];
+      mq *= s.water_outflow_scale[mq >= 0 ? a : b];
+      mp *= s.air_outflow_scale[mp >= 0 ? a : b];
       add_compensated(cells.water_mass[a], cells.water_mass_carry[a], -mq);
       add_compensated(cells.water_mass[b], cells.water_mass_carry[b], mq);
       add_compensated(cells.air_mass[a], cells.air_mass_carry[a], -mp);
@@ -400,8 +402,8 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
         if (static_cast<std::size_t>(mq >= 0 ? ch.cell_a[k] : ch.cell_b[k]) == i) out_q += std::fabs(mq);
         if (static_cast<std::size_t>(mp >= 0 ? ch.cell_a[k] : ch.cell_b[k]) == i) out_p += std::fabs(mp);
       }
-      s.out_liquid[i] = cells.held[i] ? 1.0 : outflow_factor(cells.water_mass[i], out_q);
-      s.out_gas[i] = cells.held[i] ? 1.0 : outflow_factor(cells.air_mass[i], out_p);
+      s.water_outflow_scale[i] = cells.held[i] ? 1.0 : outflow_factor(cells.water_mass[i], out_q);
+      s.air_outflow_scale[i] = cells.held[i] ? 1.0 : outflow_factor(cells.air_mass[i], out_p);
     }
 #pragma omp for schedule(static)
     for (std::int64_t ci = 0; ci < cells_n; ++ci) {
@@ -410,8 +412,8 @@ void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBa
         const auto k = static_cast<std::size_t>(ch.cell_channel[static_cast<std::size_t>(j)]);
         const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
         double mq = ch.water_mass_flow[k] * dt, mp = ch.air_mass_flow[k] * dt;
-        mq *= s.out_liquid[mq >= 0 ? a : b];
-        mp *= s.out_gas[mp >= 0 ? a : b];
+        mq *= s.water_outflow_scale[mq >= 0 ? a : b];
+        mp *= s.air_outflow_scale[mp >= 0 ? a : b];
         const double sign = static_cast<std::size_t>(a) == i ? -1.0 : 1.0;
         add_compensated(cells.water_mass[i], cells.water_mass_carry[i], sign * mq);
         add_compensated(cells.air_mass[i], cells.air_mass_carry[i], sign * mp);

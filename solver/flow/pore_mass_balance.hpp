@@ -174,12 +174,20 @@ void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels
 void channel_conductances(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads = 1);
 
 struct MassBalanceScratch {
-  std::vector<double> out_liquid, out_gas, conductance_sum;
+  // Step 2 per cell: the water and air mass the step sends out of it [kg] (the serial sweep
+  // only), then the factor that scales its outflows so that it cannot send more than it
+  // holds [-].
+  std::vector<double> water_outflow, air_outflow;
+  std::vector<double> water_outflow_scale, air_outflow_scale;
+  std::vector<double> conductance_sum;
 };
 
 template <class Archive>
 void describe(Archive& a, MassBalanceScratch& s) {  // checkpoints (state_archive.hpp)
-  a("out_liquid", s.out_liquid), a("out_gas", s.out_gas), a("conductance_sum", s.conductance_sum);
+  // The scale factors under their old keys, so that earlier checkpoints still read; the
+  // outflow sums are rebuilt by every update_masses.
+  a("out_liquid", s.water_outflow_scale), a("out_gas", s.air_outflow_scale);
+  a("conductance_sum", s.conductance_sum);
 }
 // Steps 2 and 3.
 void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s,
