@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "api/event_stream.hpp"
-#include "api/request_guard.hpp"
+#include "api/site_guard.hpp"
 #include "jobs/calibration.hpp"
 #include "jobs/calibration_service.hpp"
 #include "jobs/reproduction.hpp"
@@ -377,7 +377,7 @@ Response Api::route(const Request& request) {
   const Target target = parse_target(request.target);
   const auto seg = split_path(target.path);
 
-  if (auto refused = check_site(request, options_.site)) return std::move(*refused);
+  if (auto refused = options_.site.check(request)) return std::move(*refused);
   if (is_mutating(request) && !options_.token.empty()) {
     const std::string auth = request.header("Authorization");
     const std::string prefix = "Bearer ";

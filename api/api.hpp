@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "api/http_message.hpp"
-#include "api/request_guard.hpp"
+#include "api/site_guard.hpp"
 #include "jobs/job_service.hpp"
 #include "jobs/result_file.hpp"
 

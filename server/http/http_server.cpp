@@ -102,7 +102,7 @@ class Session : public std::enable_shared_from_this<Session> {
   api::Response compute(const api::Request& request) {
     try {
       if (is_api_path(request.target)) return server_.handler()(request);
-      if (auto refused = api::check_site(request, server_.options().site)) return std::move(*refused);
+      if (auto refused = server_.options().site.check(request)) return std::move(*refused);
       if (request.method != "GET" && request.method != "HEAD") {
         auto r = api::error_response(405, "method_not_allowed", "static files answer GET and HEAD only");
         r.headers["Allow"] = "GET, HEAD";

@@ -19,7 +19,7 @@
 #include <boost/asio/thread_pool.hpp>
 
 #include "api/http_message.hpp"
-#include "api/request_guard.hpp"
+#include "api/site_guard.hpp"
 
 namespace porodem::server {
 

@@ -459,7 +459,7 @@ TEST_F(Dispatch, ResubmissionReusesUnlessRecompute) {
 }
 
 
-// The site rules (api/request_guard.hpp): what a web page could send to a loopback service.
+// The site rules (api/site_guard.hpp): what a web page could send to a loopback service.
 TEST_F(Dispatch, MutatingRequestsNeedJsonContentType) {
   const std::string body = kTiny.dump();
   EXPECT_EQ(refusal(call("POST", "/api/v1/jobs", body, {{"Content-Type", "text/plain"}})),

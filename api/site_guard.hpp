@@ -20,6 +20,9 @@ struct SiteGuard {
   std::string bound_host;
   // --allowed-host: further names this server answers to; "*" turns the Host check off.
   std::vector<std::string> allowed_hosts;
+
+  // The refusal (403 host_not_allowed, 403 cross_origin, 415 unsupported_media_type) or none.
+  std::optional<Response> check(const Request& request) const;
 };
 
 // "Example.org:8080" -> "example.org", "[::1]:8080" -> "::1".
@@ -29,8 +32,5 @@ std::string host_of_authority(std::string_view authority);
 bool is_loopback_address(std::string_view host);
 bool host_allowed(std::string_view host, const SiteGuard& guard);
 bool is_mutating(const Request& request);
-
-// The refusal (403 host_not_allowed, 403 cross_origin, 415 unsupported_media_type) or none.
-std::optional<Response> check_site(const Request& request, const SiteGuard& guard);
 
 }  // namespace porodem::api

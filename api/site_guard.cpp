@@ -1,4 +1,4 @@
-#include "request_guard.hpp"
+#include "site_guard.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -69,10 +69,10 @@ bool is_mutating(const Request& r) {
   return r.method == "POST" || r.method == "PUT" || r.method == "PATCH" || r.method == "DELETE";
 }
 
-std::optional<Response> check_site(const Request& r, const SiteGuard& guard) {
+std::optional<Response> SiteGuard::check(const Request& r) const {
   // HTTP/1.0 clients may leave Host out; a browser never does.
   const std::string host_header = r.header("Host");
-  if (!host_header.empty() && !host_allowed(host_of_authority(host_header), guard))
+  if (!host_header.empty() && !host_allowed(host_of_authority(host_header), *this))
     return error_response(403, "host_not_allowed",
                    "Host \"" + host_header +
                        "\" is not a name of this server (loopback addresses, localhost and the "
