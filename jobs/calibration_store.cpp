@@ -82,7 +82,7 @@ bool JobStore::finish_calibration(std::int64_t id, JobStatus status, const std::
                                   const std::string& message, const nlohmann::json& state) {
   std::lock_guard lock(write_mutex_);
   writer_.prepare("UPDATE calibrations SET status = ?2, stop_reason = ?3, message = ?4, state = ?5, "
-                  "finished_at = ?6 WHERE id = ?1 AND status = 'running'")
+                  "finished_at = ?6 WHERE id = ?1 AND " + status_condition(kCalibrationTransitions, status))
       .bind(1, id)
       .bind(2, to_string(status))
       .bind(3, stop_reason)

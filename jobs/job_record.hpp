@@ -1,6 +1,7 @@
 // What the service knows about a job and a study: the rows of the job store, in memory.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -21,6 +22,38 @@ std::optional<JobKind> parse_job_kind(std::string_view text);
 std::optional<JobStatus> parse_job_status(std::string_view text);
 inline bool is_finished(JobStatus s) {
   return s == JobStatus::succeeded || s == JobStatus::failed || s == JobStatus::cancelled;
+}
+
+// The life of a job (jobs/README.md, "State machines"): every change of a job's status the
+// store makes is one of these; each mark_* of JobStore refuses any other. A job is born
+// queued, or succeeded when it reuses a result.
+struct JobTransition {
+  JobStatus from, to;
+};
+inline constexpr std::array<JobTransition, 6> kJobTransitions{{
+    {JobStatus::queued, JobStatus::running},      // a worker took it
+    {JobStatus::running, JobStatus::succeeded},
+    {JobStatus::running, JobStatus::failed},
+    {JobStatus::queued, JobStatus::cancelled},
+    {JobStatus::running, JobStatus::cancelled},
+    {JobStatus::running, JobStatus::queued},      // interrupted (shutdown, Slurm requeue)
+}};
+constexpr bool can_transition(JobStatus from, JobStatus to) {
+  for (const auto& t : kJobTransitions)
+    if (t.from == from && t.to == to) return true;
+  return false;
+}
+
+// A calibration's status (CalibrationRecord::status): born running, finished once.
+inline constexpr std::array<JobTransition, 3> kCalibrationTransitions{{
+    {JobStatus::running, JobStatus::succeeded},   // converged
+    {JobStatus::running, JobStatus::failed},      // iteration limit, unreachable, a job failed
+    {JobStatus::running, JobStatus::cancelled},
+}};
+constexpr bool can_calibration_transition(JobStatus from, JobStatus to) {
+  for (const auto& t : kCalibrationTransitions)
+    if (t.from == from && t.to == to) return true;
+  return false;
 }
 
 // Progress in user units, as the API shows it.

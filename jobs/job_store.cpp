@@ -3,6 +3,10 @@
 #include <array>
 
 namespace porodem {
+
+namespace {
+std::string from_states_sql(JobStatus to) { return status_condition(kJobTransitions, to); }
+}  // namespace
 namespace {
 
 constexpr const char* kJobColumns =
@@ -389,7 +393,7 @@ bool JobStore::mark_running(std::int64_t id, const std::string& result_path) {
   std::lock_guard lock(write_mutex_);
   writer_.prepare("UPDATE jobs SET status = 'running', started_at = ?2, result_path = ?3, "
                   "attempts = attempts + 1, error = NULL, error_code = NULL "
-                  "WHERE id = ?1 AND status = 'queued'")
+                  "WHERE id = ?1 AND " + from_states_sql(JobStatus::running))
       .bind(1, id)
       .bind(2, utc_now_iso())
       .bind(3, result_path)
@@ -417,14 +421,15 @@ double seconds_between(const std::string& a, const std::string& b) {
 bool JobStore::mark_succeeded(std::int64_t id, const nlohmann::json& summary) {
   std::lock_guard lock(write_mutex_);
   Transaction t(writer_);
-  auto q = writer_.prepare("SELECT started_at FROM jobs WHERE id = ?1 AND status = 'running'");
+  auto q = writer_.prepare("SELECT started_at FROM jobs WHERE id = ?1 AND " +
+                           from_states_sql(JobStatus::succeeded));
   q.bind(1, id);
   if (!q.step()) return false;
   const std::string started = q.text(0);
   const std::string now = utc_now_iso();
   writer_.prepare("UPDATE jobs SET status = 'succeeded', finished_at = ?2, duration_s = ?3, "
                   "summary = ?4, progress_fraction = 1, progress_eta_s = 0 "
-                  "WHERE id = ?1 AND status = 'running'")
+                  "WHERE id = ?1 AND " + from_states_sql(JobStatus::succeeded))
       .bind(1, id)
       .bind(2, now)
       .bind(3, seconds_between(started, now))
@@ -438,7 +443,7 @@ bool JobStore::mark_failed(std::int64_t id, const std::string& error,
                            const std::string& error_code) {
   std::lock_guard lock(write_mutex_);
   writer_.prepare("UPDATE jobs SET status = 'failed', finished_at = ?2, error = ?3, "
-                  "error_code = ?4 WHERE id = ?1 AND status = 'running'")
+                  "error_code = ?4 WHERE id = ?1 AND " + from_states_sql(JobStatus::failed))
       .bind(1, id)
       .bind(2, utc_now_iso())
       .bind(3, error)
@@ -449,8 +454,8 @@ bool JobStore::mark_failed(std::int64_t id, const std::string& error,
 
 bool JobStore::mark_cancelled(std::int64_t id) {
   std::lock_guard lock(write_mutex_);
-  writer_.prepare("UPDATE jobs SET status = 'cancelled', finished_at = ?2 "
-                  "WHERE id = ?1 AND status IN ('queued', 'running')")
+  writer_.prepare("UPDATE jobs SET status = 'cancelled', finished_at = ?2 WHERE id = ?1 AND " +
+                  from_states_sql(JobStatus::cancelled))
       .bind(1, id)
       .bind(2, utc_now_iso())
       .run();
@@ -466,7 +471,7 @@ constexpr const char* kResetProgress =
 bool JobStore::requeue(std::int64_t id) {
   std::lock_guard lock(write_mutex_);
   writer_.prepare(std::string("UPDATE jobs SET status = 'queued', started_at = NULL, ") +
-                  kResetProgress + " WHERE id = ?1 AND status = 'running'")
+                  kResetProgress + " WHERE id = ?1 AND " + from_states_sql(JobStatus::queued))
       .bind(1, id)
       .run();
   return writer_.changes() == 1;
@@ -501,6 +506,7 @@ std::vector<std::int64_t> JobStore::requeue_interrupted() {
   std::vector<std::int64_t> ids;
   auto q = writer_.prepare("SELECT id FROM jobs WHERE status = 'running' ORDER BY id");
   while (q.step()) ids.push_back(q.integer(0));
+  static_assert(can_transition(JobStatus::running, JobStatus::queued));
   writer_.execute(std::string("UPDATE jobs SET status = 'queued', started_at = NULL, ") +
                   kResetProgress + " WHERE status = 'running'");
   t.commit();

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <mutex>
+#include <stdexcept>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,18 @@
 #include "sqlite_database.hpp"
 
 namespace porodem {
+
+// "status IN ('queued', 'running')": the states a table of transitions (job_record.hpp) lets
+// a row leave for `to`, as the condition of the UPDATE that makes the change; so the store
+// can make no change its table does not list. A `to` no transition reaches is a bug.
+template <std::size_t N>
+std::string status_condition(const std::array<JobTransition, N>& table, JobStatus to) {
+  std::string list;
+  for (const auto& t : table)
+    if (t.to == to) list += (list.empty() ? "'" : ", '") + std::string(to_string(t.from)) + "'";
+  if (list.empty()) throw std::logic_error("no transition leads to status " + std::string(to_string(to)));
+  return "status IN (" + list + ")";
+}
 
 struct Migration {
   int version;

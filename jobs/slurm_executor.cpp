@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include "jobs/checkpoint_file.hpp"
@@ -162,7 +163,7 @@ void SlurmExecutor::submit_waiting() {
     if (now - last_submit_ < kBatchQuiet || now < retry_submit_at_) return;
     for (auto& [id, t] : tasks_) {
       if (t.stage != Stage::waiting) continue;
-      t.stage = Stage::submitting;
+      set_stage(id, t, Stage::submitting);
       specs.push_back(t.spec);
       params.push_back(t.params_json);
     }
@@ -216,14 +217,14 @@ void SlurmExecutor::submit_waiting() {
       if (it == tasks_.end()) continue;
       Task& t = it->second;
       if (auto id = ids.find(spec.id); id != ids.end()) {
-        t.stage = Stage::submitted;
+        set_stage(spec.id, t, Stage::submitted);
         t.slurm_id = id->second;
         t.polls_unknown = 0;
         if (t.cancel_requested) to_cancel.push_back(t.slurm_id);
       } else if (t.cancel_requested) {
         tasks_.erase(it);
       } else if (transient && ++t.submit_failures < kSubmitTries) {
-        t.stage = Stage::waiting;
+        set_stage(spec.id, t, Stage::waiting);
         retry_submit_at_ = std::chrono::steady_clock::now() +
                            std::chrono::seconds(std::min(60, 1 << (t.submit_failures - 1)));
       } else {
@@ -248,6 +249,15 @@ void SlurmExecutor::submit_waiting() {
   }
 }
 
+void SlurmExecutor::set_stage(std::int64_t id, Task& task, Stage to) {
+  if (!can_transition(task.stage, to))
+    throw std::logic_error("Slurm executor: job " + std::to_string(id) + " cannot go from stage " +
+                           std::to_string(static_cast<int>(task.stage)) + " to " +
+                           std::to_string(static_cast<int>(to)));
+  if (stage_observer_) stage_observer_(id, task.stage, to);
+  task.stage = to;
+}
+
 void SlurmExecutor::remove_checkpoint(std::int64_t id) const {
   std::error_code ignored;
   fs::remove(checkpoint_path_of(cluster_.result_path(id)), ignored);
@@ -265,7 +275,8 @@ bool SlurmExecutor::ensure_started(std::int64_t id) {
   spec.result_path = spec.kind == JobKind::tension ? cluster_.result_path(id).string() : "";
   const bool wanted = listener_->on_start(spec);
   std::lock_guard lock(mutex_);
-  if (auto it = tasks_.find(id); it != tasks_.end() && wanted) it->second.stage = Stage::running;
+  if (auto it = tasks_.find(id); it != tasks_.end() && wanted && it->second.stage != Stage::running)
+    set_stage(id, it->second, Stage::running);
   return wanted;
 }
 
@@ -274,7 +285,7 @@ void SlurmExecutor::note_requeued(std::int64_t id, const std::string& slurm_id) 
     std::lock_guard lock(mutex_);
     auto it = tasks_.find(id);
     if (it == tasks_.end() || it->second.stage != Stage::running || it->second.cancel_requested) return;
-    it->second.stage = Stage::submitted;
+    set_stage(id, it->second, Stage::submitted);
   }
   log_line("Slurm task " + slurm_id + " of job " + std::to_string(id) +
            " is pending again (requeued): it continues from its checkpoint when it runs");
@@ -378,7 +389,7 @@ void SlurmExecutor::poll_cluster() {
                    " is unknown to the cluster and never started: submitting it again");
           std::lock_guard lock(mutex_);
           if (auto it = tasks_.find(id); it != tasks_.end()) {
-            it->second.stage = Stage::waiting;
+            set_stage(id, it->second, Stage::waiting);
             it->second.slurm_id.clear();
             it->second.polls_unknown = 0;
             fs::remove(cluster_.job_dir(id) / "slurm_id");

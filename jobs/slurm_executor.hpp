@@ -2,9 +2,11 @@
 // SlurmExecutor is the service's Executor on top of a SlurmCluster (slurm_cluster.hpp).
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -50,12 +52,36 @@ class SlurmExecutor final : public Executor {
   // Tasks that may run at once: the array throttle, or 0 when the cluster decides.
   std::size_t workers() const override;
 
+  // Where a followed job is on the way to the cluster and back (jobs/README.md, "State
+  // machines"). A task enters waiting and leaves the table when it ends, is cancelled or
+  // cannot be submitted; every change between stages is one of kStageTransitions.
+  enum class Stage { waiting, submitting, submitted, running };
+  struct StageTransition {
+    Stage from, to;
+  };
+  static constexpr std::array<StageTransition, 7> kStageTransitions{{
+      {Stage::waiting, Stage::submitting},    // taken into a batch for sbatch
+      {Stage::submitting, Stage::submitted},  // sbatch named its Slurm id (or one was found)
+      {Stage::submitting, Stage::waiting},    // the controller was unreachable: retried later
+      {Stage::submitted, Stage::running},     // the cluster runs it and the service was told
+      {Stage::running, Stage::submitted},     // requeued: pending on the cluster again
+      {Stage::submitted, Stage::waiting},     // unknown to the cluster and never started
+      {Stage::running, Stage::waiting},       // the same, its start marker missing
+  }};
+  static constexpr bool can_transition(Stage from, Stage to) {
+    for (const auto& t : kStageTransitions)
+      if (t.from == from && t.to == to) return true;
+    return false;
+  }
+  // Tests: called (under the executor's lock) with every change of stage the executor makes.
+  using StageObserver = std::function<void(std::int64_t id, Stage from, Stage to)>;
+  void observe_stages(StageObserver observer) { stage_observer_ = std::move(observer); }
+
   const SlurmCluster& cluster() const { return cluster_; }
   // The Slurm id of a job followed here ("<array>_<index>"), empty when not submitted yet.
   std::string slurm_id(std::int64_t id) const;
 
  private:
-  enum class Stage { waiting, submitting, submitted, running };
   struct Task {
     JobSpec spec;
     nlohmann::json params_json;
@@ -66,6 +92,9 @@ class SlurmExecutor final : public Executor {
     int polls_unknown = 0;
     std::optional<Progress> last_progress;  // as last reported to the service
   };
+  // The one place a task's stage changes: throws std::logic_error on a change the table
+  // does not list.
+  void set_stage(std::int64_t id, Task& task, Stage to);
   void loop();
   void submit_waiting();
   void poll_cluster();
@@ -87,6 +116,7 @@ class SlurmExecutor final : public Executor {
   std::chrono::steady_clock::time_point retry_submit_at_;  // after an unreachable controller
   bool stopping_ = false;
   std::thread thread_;
+  StageObserver stage_observer_;
 };
 
 }  // namespace porodem

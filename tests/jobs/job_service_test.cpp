@@ -214,22 +214,32 @@ TEST(JobService, EventsFollowAJob) {
   auto sub = service->events().subscribe(std::nullopt, std::nullopt);
   service->start();
   const auto id = service->submit(JobKind::tension, tiny(), false).id;
-  ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
+  // Until the last event itself has come (the store says succeeded a moment before it).
   std::vector<std::string> seen;
+  std::vector<JobStatus> statuses;
   std::uint64_t last_seq = 0;
-  for (const auto& e : sub->drain()) {
-    EXPECT_EQ(e.job_id, id);
-    EXPECT_GT(e.seq, last_seq);
-    last_seq = e.seq;
-    seen.push_back(e.type + ":" + e.data["status"].get<std::string>());
-  }
+  ASSERT_TRUE(wait_until([&] {
+    for (const auto& e : sub->drain()) {
+      EXPECT_EQ(e.job_id, id);
+      EXPECT_GT(e.seq, last_seq);
+      last_seq = e.seq;
+      const std::string status = e.data["status"].get<std::string>();
+      seen.push_back(e.type + ":" + status);
+      const auto st = parse_job_status(status);
+      EXPECT_TRUE(st) << status;
+      if (st && (statuses.empty() || statuses.back() != *st)) statuses.push_back(*st);
+    }
+    return !seen.empty() && seen.back() == "status:succeeded";
+  }, 60)) << ::testing::PrintToString(seen);
   ASSERT_GE(seen.size(), 4u);
   EXPECT_EQ(seen.front(), "status:queued");
   EXPECT_EQ(seen[1], "status:running");
-  EXPECT_EQ(seen.back(), "status:succeeded");
   EXPECT_NE(std::find(seen.begin(), seen.end(), "progress:running"), seen.end());
+  // Every change of status the service made is one the table allows.
+  for (std::size_t k = 1; k < statuses.size(); ++k)
+    EXPECT_TRUE(can_transition(statuses[k - 1], statuses[k]))
+        << to_string(statuses[k - 1]) << " -> " << to_string(statuses[k]);
 }
-
 
 TEST(JobService, StalledRunIsShownThenFailsAtItsTimeLimitAndFreesTheWorker) {
   ServiceOptions options;

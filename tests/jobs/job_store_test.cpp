@@ -266,5 +266,65 @@ TEST(JobStore, MetricsCountStatusesAndDurations) {
   EXPECT_EQ(m.duration_bucket_count.back(), 3);  // all well under two hours
 }
 
+// Every (from, to) pair of statuses: the store makes the change exactly when the table
+// (kJobTransitions) lists it, and refuses it otherwise.
+TEST(JobStore, EveryStatusChangeIsTheTablesAndNoOther) {
+  const auto path = testing::fresh_dir("store") + "/jobs.db";
+  JobStore store(path);
+  constexpr JobStatus all[] = {JobStatus::queued, JobStatus::running, JobStatus::succeeded,
+                               JobStatus::failed, JobStatus::cancelled};
+  // A fresh job brought to `from` along the table's own transitions.
+  auto job_in = [&](JobStatus from) {
+    const auto id = store.insert_job(new_job(0));
+    if (from == JobStatus::queued) return id;
+    EXPECT_TRUE(store.mark_running(id, "r.h5"));
+    if (from == JobStatus::succeeded) {
+      EXPECT_TRUE(store.mark_succeeded(id, {{"f", 1}}));
+    } else if (from == JobStatus::failed) {
+      EXPECT_TRUE(store.mark_failed(id, "boom"));
+    } else if (from == JobStatus::cancelled) {
+      EXPECT_TRUE(store.mark_cancelled(id));
+    }
+    EXPECT_EQ(store.job(id)->status, from);
+    return id;
+  };
+  auto change = [&](std::int64_t id, JobStatus to) {
+    switch (to) {
+      case JobStatus::queued: return store.requeue(id);
+      case JobStatus::running: return store.mark_running(id, "r.h5");
+      case JobStatus::succeeded: return store.mark_succeeded(id, {{"f", 1}});
+      case JobStatus::failed: return store.mark_failed(id, "boom");
+      case JobStatus::cancelled: return store.mark_cancelled(id);
+    }
+    return false;
+  };
+  int allowed = 0;
+  for (JobStatus from : all)
+    for (JobStatus to : all) {
+      const auto id = job_in(from);
+      const bool changed = change(id, to);
+      EXPECT_EQ(changed, can_transition(from, to)) << to_string(from) << " -> " << to_string(to);
+      EXPECT_EQ(store.job(id)->status, changed ? to : from) << to_string(from) << " -> " << to_string(to);
+      allowed += changed;
+    }
+  EXPECT_EQ(allowed, static_cast<int>(kJobTransitions.size()));
+  EXPECT_FALSE(can_transition(JobStatus::succeeded, JobStatus::running));
+  EXPECT_FALSE(can_transition(JobStatus::cancelled, JobStatus::queued));
+}
+
+// A calibration finishes once, from running, and only to a finished status.
+TEST(JobStore, CalibrationStatusChangesAreTheTables) {
+  const auto path = testing::fresh_dir("store") + "/jobs.db";
+  JobStore store(path);
+  const auto id = store.insert_calibration({{"r", 1}}, {{"s", 1}});
+  EXPECT_THROW(store.finish_calibration(id, JobStatus::queued, "x", "x", {}), std::logic_error);
+  EXPECT_EQ(store.calibration(id)->status, JobStatus::running);
+  EXPECT_TRUE(store.finish_calibration(id, JobStatus::succeeded, "converged", "done", {}));
+  EXPECT_FALSE(store.finish_calibration(id, JobStatus::failed, "iteration_limit", "again", {}));
+  EXPECT_EQ(store.calibration(id)->status, JobStatus::succeeded);
+  EXPECT_TRUE(can_calibration_transition(JobStatus::running, JobStatus::cancelled));
+  EXPECT_FALSE(can_calibration_transition(JobStatus::succeeded, JobStatus::cancelled));
+}
+
 }  // namespace
 }  // namespace porodem

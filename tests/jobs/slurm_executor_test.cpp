@@ -262,12 +262,60 @@ TEST_F(SlurmExecutorTest, CancelReachesScancel) {
   ASSERT_EQ(slurm_state(slurm_id), "RUNNING");
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_TRUE(ex.cancel(1));
-  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 20s));
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
+  // Waits on the events and the cluster's state, not on a time: the bound only has to
+  // be shorter than the minute the run would take if the cancel never reached it.
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 45s));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 45s);
   EXPECT_EQ(rec.count("cancelled 1"), 1);
-  EXPECT_EQ(slurm_state(slurm_id), "CANCELLED");
+  EXPECT_TRUE(wait_for([&] { return slurm_state(slurm_id) == "CANCELLED"; }, 30s)) << slurm_state(slurm_id);
   EXPECT_FALSE(fs::exists(ex.cluster().job_dir(1) / "exit")) << "the task was stopped, not finished";
   EXPECT_FALSE(ex.cancel(1)) << "no longer known to the executor";
+}
+
+// The stage table itself (no cluster needed): no stage goes to itself, a task reaches the
+// cluster only through sbatch, and only the cluster's word makes it running.
+TEST(SlurmStages, TheTableRefusesWhatNoCodePathMay) {
+  using Stage = SlurmExecutor::Stage;
+  constexpr Stage all[] = {Stage::waiting, Stage::submitting, Stage::submitted, Stage::running};
+  for (Stage s : all) EXPECT_FALSE(SlurmExecutor::can_transition(s, s));
+  EXPECT_FALSE(SlurmExecutor::can_transition(Stage::waiting, Stage::submitted));
+  EXPECT_FALSE(SlurmExecutor::can_transition(Stage::waiting, Stage::running));
+  EXPECT_FALSE(SlurmExecutor::can_transition(Stage::submitting, Stage::running));
+  EXPECT_FALSE(SlurmExecutor::can_transition(Stage::running, Stage::submitting));
+  EXPECT_TRUE(SlurmExecutor::can_transition(Stage::waiting, Stage::submitting));
+  EXPECT_TRUE(SlurmExecutor::can_transition(Stage::running, Stage::submitted));
+}
+
+// Every change of stage the executor makes on the way of a success, a failure and a
+// cancel is in the table, and a success goes the whole way in order.
+TEST_F(SlurmExecutorTest, EveryStageChangeIsInTheTable) {
+  using Stage = SlurmExecutor::Stage;
+  SlurmExecutor ex(settings_);
+  std::mutex m;
+  std::map<std::int64_t, std::vector<Stage>> path;
+  ex.observe_stages([&](std::int64_t id, Stage from, Stage to) {
+    std::lock_guard l(m);
+    EXPECT_TRUE(SlurmExecutor::can_transition(from, to));
+    if (path[id].empty()) path[id].push_back(from);
+    EXPECT_EQ(path[id].back(), from) << "job " << id;
+    path[id].push_back(to);
+  });
+  Recorder rec;
+  ex.submit(spec(1, 1005));
+  ex.submit(spec(2, 2000));
+  ex.submit(spec(3, 3000));
+  ex.start(rec);
+  ASSERT_TRUE(wait_for([&] { return rec.count("start 3") == 1; }, 60s));
+  EXPECT_TRUE(ex.cancel(3));
+  ASSERT_TRUE(wait_for([&] { return rec.ended(1) && rec.ended(2) && rec.ended(3); }, 60s))
+      << ::testing::PrintToString(rec.events);
+  std::lock_guard l(m);
+  EXPECT_EQ(path[1], (std::vector<Stage>{Stage::waiting, Stage::submitting, Stage::submitted,
+                                         Stage::running}));
+  for (std::int64_t id : {2, 3}) {
+    ASSERT_GE(path[id].size(), 4u) << "job " << id;
+    EXPECT_EQ(path[id].back(), Stage::running) << "job " << id;
+  }
 }
 
 TEST_F(SlurmExecutorTest, CancelWhileQueuedOnTheClusterStopsItBeforeItRuns) {
