@@ -119,11 +119,9 @@ void LocalExecutor::run_one(const JobSpec& job, Run& run) {
       std::unique_ptr<ResultSink> sink = sinks_(job);
       summary = runner_(job, *sink, control);
     }  // the sink is closed (the result file complete) before the store says succeeded
-    if (run.cancel && summary.value("stop_reason", "") == "cancelled") {
-      stopped();
-    } else {
-      listener_->on_success(job.id, summary);
-    }
+    // A cancelled run ends by RunCancelled; one that returns finished, even when the cancel
+    // came too late to stop it.
+    listener_->on_success(job.id, summary);
   } catch (const RunCancelled&) {
     stopped();
   } catch (const std::exception& e) {

@@ -23,7 +23,7 @@ nlohmann::json summary_to_json(const Summary& s) {
       {"mean_pressure_min_mpa", s.mean_pressure_min * 1e-6},
       {"mean_fluid_speed_max_m_s", s.mean_fluid_speed_max},
       {"max_fluid_speed_at_peak_m_s", s.max_fluid_speed_at_peak},
-      {"liquid_mass_drift_rel", s.liquid_mass_drift_rel},
+      {"liquid_mass_drift_rel", s.water_mass_drift_rel},  // deprecated name (docs/API.md)
       {"gas_mass_drift_rel", s.gas_mass_drift_rel},
       {"water_mass_drift_rel", s.water_mass_drift_rel},
       {"cavitated_fraction_max", s.cavitated_fraction_max},

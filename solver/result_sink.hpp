@@ -140,13 +140,13 @@ struct Summary {
   std::int64_t particles = 0, bonds = 0, steps = 0;
   double dt = 0, dt_fluid = 0, wall_time = 0;  // [s]
   double achieved_porosity = 0, coordination_number = 0;
-  std::string stop_reason;          // "max_strain", "softened", "cancelled"
+  std::string stop_reason;          // "max_strain", "softened" (a cancel throws RunCancelled)
   // Fluid figures (zero when dry).
   double mean_pressure_max = 0, mean_pressure_min = 0;  // [Pa]
   double mean_fluid_speed_max = 0, max_fluid_speed_at_peak = 0;  // [m/s]
-  // Relative drift of the water (liquid plus vapour; liquid_mass_drift_rel is the same
-  // figure under its first name) and of the air.
-  double liquid_mass_drift_rel = 0, gas_mass_drift_rel = 0, water_mass_drift_rel = 0;
+  // Relative drift of the water (liquid plus vapour) and of the air. The summary also shows
+  // the water's under its deprecated first name, liquid_mass_drift_rel (docs/API.md).
+  double gas_mass_drift_rel = 0, water_mass_drift_rel = 0;
   // Cavitation: the largest share of the pore volume holding vapour, and the largest vapour
   // mass over the initial water mass, over the run [-].
   double cavitated_fraction_max = 0, vapour_mass_max_rel = 0;

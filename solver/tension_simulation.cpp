@@ -357,7 +357,6 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
     s.max_fluid_speed_at_peak = peaks.peak_state().fluid_totals.max_fluid_speed;
     const double water0 = start.water_mass;
     s.water_mass_drift_rel = water0 > 0 ? (end.water_mass - water0) / water0 : 0.0;
-    s.liquid_mass_drift_rel = s.water_mass_drift_rel;
     s.cavitated_fraction_max = st.max_vapour_fraction;
     s.vapour_mass_max_rel = water0 > 0 ? st.max_vapour_mass / water0 : 0.0;
     s.gas_mass_drift_rel = start.gas_mass > 0 ? (end.gas_mass - start.gas_mass) / start.gas_mass : 0.0;

@@ -257,7 +257,7 @@ TEST_F(Hdf5ResultLayout, GroupsDatasetsAndAttributes) {
   EXPECT_EQ(hdf5::read_attribute_double(sum.get(), "vapour_mass_max_rel"),
             run_->summary.vapour_mass_max_rel);
   EXPECT_EQ(hdf5::read_attribute_double(sum.get(), "liquid_mass_drift_rel"),
-            run_->summary.liquid_mass_drift_rel);
+            run_->summary.water_mass_drift_rel);
   for (const auto& [key, value] : expected.items())
     EXPECT_TRUE(hdf5::has_attribute(sum.get(), key)) << key;
   EXPECT_EQ(nlohmann::json::parse(hdf5::read_string_dataset(id, "summary/json")), expected);

@@ -85,7 +85,7 @@ TEST_F(ResultFileTest, IdentityAndSummary) {
   EXPECT_EQ(f.summary()["series"], nlohmann::json({1, 2, 3}));
   // The fluid and cavitation figures, under the names of `porodem run --json`.
   const Summary& s = run().summary;
-  EXPECT_EQ(f.summary()["liquid_mass_drift_rel"].get<double>(), s.liquid_mass_drift_rel);
+  EXPECT_EQ(f.summary()["liquid_mass_drift_rel"].get<double>(), s.water_mass_drift_rel);
   EXPECT_EQ(f.summary()["gas_mass_drift_rel"].get<double>(), s.gas_mass_drift_rel);
   EXPECT_EQ(f.summary()["water_mass_drift_rel"].get<double>(), s.water_mass_drift_rel);
   EXPECT_EQ(f.summary()["cavitated_fraction_max"].get<double>(), s.cavitated_fraction_max);

@@ -11,7 +11,8 @@
 //              succeeds after 1.5 s and deletes FILE. Its arguments go to fake-args.
 // RealRunsMatchTheLocalExecutor runs the real porodem binary (tiny specimens) through both
 // executors and compares the summaries.
-// Where Slurm cannot start, every test here says why and skips (jobs/slurm_test_cluster.hpp).
+// Where Slurm or a piece of the binary is missing, every test here says why and skips, or fails
+// under CI=true (jobs/slurm_test_cluster.hpp).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -780,7 +781,7 @@ std::map<std::int64_t, nlohmann::json> run_study(const fs::path& data, std::uniq
 
 TEST_F(SlurmExecutorTest, RealRunsMatchTheLocalExecutor) {
   const auto help = run_process({PORODEM_BINARY, "run", "--help"}, 30);
-  if (help.exit_status != 0) GTEST_SKIP() << PORODEM_BINARY << " run is not available: " << help.err;
+  PORODEM_REQUIRE_PIECE(help.exit_status == 0, PORODEM_BINARY << " run is not available: " << help.err);
   settings_.porodem_binary = PORODEM_BINARY;
   settings_.array_throttle = 2;
   std::map<std::int64_t, std::string> files;
@@ -816,8 +817,8 @@ TEST_F(SlurmExecutorTest, RealRunsMatchTheLocalExecutor) {
 // requeues itself, resumes, and succeeds once with the same result as a run left alone.
 TEST_F(SlurmExecutorTest, RealRunWarnedOfItsTimeLimitResumesAndMatchesAnUninterruptedRun) {
   const auto help = run_process({PORODEM_BINARY, "run", "--help"}, 30);
-  if (help.out.find("--checkpoint") == std::string::npos)
-    GTEST_SKIP() << PORODEM_BINARY << " run has no --checkpoint in this build";
+  PORODEM_REQUIRE_PIECE(help.out.find("--checkpoint") != std::string::npos,
+                        PORODEM_BINARY << " run has no --checkpoint in this build");
   settings_.porodem_binary = PORODEM_BINARY;
   ServiceOptions options;
   options.data_dir = (dir_ / "data").string();

@@ -90,6 +90,16 @@ class SlurmTestCluster : public ::testing::Environment {
     }                                                                                           \
   } while (false)
 
+// A piece of the build a test needs (a flag of the binary, a subcommand): skips the test
+// without it, or fails it under CI=true, where a missing piece is a broken build.
+#define PORODEM_REQUIRE_PIECE(present, why)                                                     \
+  do {                                                                                          \
+    if (!(present)) {                                                                           \
+      if (::porodem::testing::SlurmTestCluster::required()) GTEST_FAIL() << "CI=true: " << why; \
+      GTEST_SKIP() << why;                                                                      \
+    }                                                                                           \
+  } while (false)
+
 // Polls `pred` every 50 ms until it holds or `timeout` passes; returns its last value.
 template <typename Pred>
 bool wait_for(Pred pred, std::chrono::milliseconds timeout) {

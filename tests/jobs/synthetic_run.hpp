@@ -180,7 +180,6 @@ inline SyntheticRun make_synthetic_run(size_t particles = 5000, size_t curve_poi
   s.achieved_porosity = 0.051;
   s.coordination_number = 3.9;
   s.stop_reason = "softened";
-  s.liquid_mass_drift_rel = -2.5e-7;
   s.gas_mass_drift_rel = 1.25e-6;
   s.water_mass_drift_rel = -2.5e-7;
   s.cavitated_fraction_max = 0.075;

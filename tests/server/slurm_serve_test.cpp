@@ -107,10 +107,10 @@ class SlurmServeTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto help = run_process({PORODEM_BINARY, "serve", "--help"}, 30);
-    if (help.out.find("--executor") == std::string::npos)
-      GTEST_SKIP() << PORODEM_BINARY << " serve has no --executor flag in this build";
-    if (run_process({PORODEM_BINARY, "run", "--help"}, 30).exit_status != 0)
-      GTEST_SKIP() << PORODEM_BINARY << " run is not available in this build";
+    PORODEM_REQUIRE_PIECE(help.out.find("--executor") != std::string::npos,
+                          PORODEM_BINARY << " serve has no --executor flag in this build");
+    PORODEM_REQUIRE_PIECE(run_process({PORODEM_BINARY, "run", "--help"}, 30).exit_status == 0,
+                          PORODEM_BINARY << " run is not available in this build");
     PORODEM_REQUIRE_SLURM();
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::path(PORODEM_TEST_OUTPUT) / "slurm-serve" / info->name();

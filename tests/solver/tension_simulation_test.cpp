@@ -293,7 +293,7 @@ TEST(TensionTest, WetRunCouplesThePoreFluid) {
   ASSERT_NE(initial, nullptr);
   EXPECT_FALSE(initial->fluid.pressure.empty());
   EXPECT_EQ(initial->fluid.pressure.size(), initial->fluid.pore_x.size());
-  EXPECT_LT(std::fabs(s.summary.liquid_mass_drift_rel), 1e-9);
+  EXPECT_LT(std::fabs(s.summary.water_mass_drift_rel), 1e-9);
   EXPECT_GT(s.summary.mean_pressure_max, 0.0);
   EXPECT_GT(s.summary.time_fluid, 0.0);
 }
