@@ -458,7 +458,7 @@ Response Api::jobs_collection(const Request& r, const Target& t) {
     for (const auto& j : service_.jobs(f)) list.push_back(job_json(j));
     JobFilter all = f;
     return Response::json(200, {{"jobs", list},
-                                {"total", service_.store().count_jobs(all)},
+                                {"total", service_.count_jobs(all)},
                                 {"limit", f.limit},
                                 {"offset", f.offset}});
   }
@@ -686,10 +686,10 @@ Response Api::studies_collection(const Request& r, const Target& t) {
     const auto limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
     const auto offset = query_count(t, "offset", 0, INT64_MAX / 2);
     nlohmann::json list = nlohmann::json::array();
-    for (const auto& s : service_.store().studies(limit, offset))
-      list.push_back(study_to_json(s, service_.store().status_counts(s.id), nullptr));
+    for (const auto& s : service_.studies(limit, offset))
+      list.push_back(study_to_json(s, service_.status_counts(s.id), nullptr));
     return Response::json(200, {{"studies", list},
-                                {"total", service_.store().count_studies()},
+                                {"total", service_.count_studies()},
                                 {"limit", limit},
                                 {"offset", offset}});
   }
@@ -706,7 +706,7 @@ Response Api::studies_collection(const Request& r, const Target& t) {
   const StudyCreated created = service_.submit_study(kind, base, body["sweep"], how);
   std::vector<JobRecord> jobs = service_.jobs(
       JobFilter{std::nullopt, created.study.id, INT64_MAX, 0});
-  nlohmann::json out = study_to_json(created.study, service_.store().status_counts(created.study.id), &jobs);
+  nlohmann::json out = study_to_json(created.study, service_.status_counts(created.study.id), &jobs);
   out["reused"] = created.reused;
   Response resp = Response::json(201, out);
   resp.headers["Location"] = "/api/v1/studies/" + std::to_string(created.study.id);
@@ -719,7 +719,7 @@ Response Api::study_resource(const Request& r, const Target& t, const std::vecto
   if (!known) refuse(404, "not_found", "no route " + t.path);
   if (seg.size() == 4) allow(r, {"GET", "DELETE"});
   else allow(r, {"GET"});
-  auto study = service_.store().study(id);
+  auto study = service_.study(id);
   if (!study) refuse(404, "study_not_found", "no study " + std::to_string(id));
   std::size_t cancelled = 0;
   if (r.method == "DELETE") cancelled = service_.cancel_study(id).value_or(0);
@@ -734,7 +734,7 @@ Response Api::study_resource(const Request& r, const Target& t, const std::vecto
     }
     return Response::json(200, summary);
   }
-  nlohmann::json out = study_to_json(*study, service_.store().status_counts(id), &jobs);
+  nlohmann::json out = study_to_json(*study, service_.status_counts(id), &jobs);
   if (r.method == "DELETE") out["cancelled"] = cancelled;
   return Response::json(200, out);
 }
@@ -778,10 +778,10 @@ Response Api::reproductions_collection(const Request& r, const Target& t) {
     const auto limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
     const auto offset = query_count(t, "offset", 0, INT64_MAX / 2);
     nlohmann::json list = nlohmann::json::array();
-    for (const auto& rec : service_.store().reproductions(limit, offset))
+    for (const auto& rec : service_.reproductions(limit, offset))
       list.push_back(reproduction_to_json(rec, reproduction_jobs(service_, rec), false));
     return Response::json(200, {{"reproductions", list},
-                                {"total", service_.store().count_reproductions()},
+                                {"total", service_.count_reproductions()},
                                 {"limit", limit},
                                 {"offset", offset}});
   }
@@ -796,7 +796,7 @@ Response Api::reproduction_resource(const Request& r, const Target& t, const std
   if (!known) refuse(404, "not_found", "no route " + t.path);
   const std::int64_t id = require_id(seg[3], "reproduction");
   allow(r, {"GET"});
-  const auto rec = service_.store().reproduction(id);
+  const auto rec = service_.reproduction(id);
   if (!rec) refuse(404, "reproduction_not_found", "no reproduction " + std::to_string(id));
   const auto jobs = reproduction_jobs(service_, *rec);
   if (seg.size() == 4) return Response::json(200, reproduction_to_json(*rec, jobs, true));
@@ -821,9 +821,9 @@ Response Api::events(const Target& t) {
   const auto study = query_id(t, "study");
   const auto calibration = query_id(t, "calibration");
   if (job && !service_.job(*job)) refuse(404, "job_not_found", "no job " + std::to_string(*job));
-  if (study && !service_.store().study(*study))
+  if (study && !service_.study(*study))
     refuse(404, "study_not_found", "no study " + std::to_string(*study));
-  if (calibration && !service_.store().calibration(*calibration))
+  if (calibration && !service_.calibration_exists(*calibration))
     refuse(404, "calibration_not_found", "no calibration " + std::to_string(*calibration));
   // Subscribe before reading the state, so that nothing falls between the two.
   auto subscription = service_.events().subscribe(job, study, calibration);
@@ -854,7 +854,7 @@ nlohmann::json Api::job_json(const JobRecord& job) const {
 Response Api::health() {
   nlohmann::json h = {{"status", "ok"},
                       {"version", code_version()},
-                      {"schema_version", service_.store().schema_version()},
+                      {"schema_version", service_.schema_version()},
                       {"workers", service_.executor().workers()},
                       {"running", service_.executor().running()},
                       {"queued", service_.executor().queued()}};
@@ -868,7 +868,7 @@ Response Api::health() {
 }
 
 Response Api::metrics() {
-  const StoreMetrics m = service_.store().metrics();
+  const StoreMetrics m = service_.store_metrics();
   std::string s;
   auto metric = [&](const char* name, const char* type, const char* help) {
     s += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n";

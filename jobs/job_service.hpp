@@ -131,6 +131,23 @@ class JobService final : public ExecutionListener {
   // Running jobs show their live progress.
   std::optional<JobRecord> job(std::int64_t id);
   std::vector<JobRecord> jobs(const JobFilter& filter);
+  // The reads the API needs beyond jobs(), straight from the store: the API asks the
+  // service, never the store behind it.
+  std::int64_t count_jobs(const JobFilter& filter) { return store_->count_jobs(filter); }
+  std::optional<StudyRecord> study(std::int64_t id) { return store_->study(id); }
+  std::vector<StudyRecord> studies(std::int64_t limit, std::int64_t offset) {
+    return store_->studies(limit, offset);
+  }
+  std::int64_t count_studies() { return store_->count_studies(); }
+  StatusCounts status_counts(std::int64_t study_id) { return store_->status_counts(study_id); }
+  std::optional<ReproductionRecord> reproduction(std::int64_t id) { return store_->reproduction(id); }
+  std::vector<ReproductionRecord> reproductions(std::int64_t limit, std::int64_t offset) {
+    return store_->reproductions(limit, offset);
+  }
+  std::int64_t count_reproductions() { return store_->count_reproductions(); }
+  bool calibration_exists(std::int64_t id) { return store_->calibration(id).has_value(); }
+  int schema_version() { return store_->schema_version(); }
+  StoreMetrics store_metrics() { return store_->metrics(); }
   CancelOutcome cancel_job(std::int64_t id);
   // Deletes a finished job's result files (HDF5, XDMF and any leftover .part), then marks
   // it, and every job sharing that file, purged. Idempotent: a purged job purges again
