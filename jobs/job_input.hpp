@@ -43,7 +43,7 @@ Parameters parse_parameters(const nlohmann::json& fields, const std::string& pre
 std::string reuse_key(JobKind kind, const nlohmann::json& params);
 
 // About how many DEM steps a tension run of `p` takes (max strain over the strain per step,
-// the time step estimated as the solver computes it from the smallest disk).
+// the step from estimated_time_step, the solver's rule before the specimen is built).
 double estimated_step_count(const Parameters& p);
 // The wall-time limit a job gets when neither it nor the server sets one: ten times a
 // pessimistic estimate from the step and particle counts (wet runs cost more per step),
