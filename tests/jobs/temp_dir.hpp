@@ -11,9 +11,17 @@ namespace porodem::testing {
 
 inline std::string fresh_dir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  // Appended piece by piece: GCC 12 at -O3 warns (-Wrestrict, a false positive in
+  // char_traits) on `"-" + std::string&&`.
   std::string leaf = name;
-  if (info) leaf += std::string("-") + info->test_suite_name() + "-" + info->name();
-  leaf += "-" + std::to_string(::getpid());
+  if (info) {
+    leaf += '-';
+    leaf += info->test_suite_name();
+    leaf += '-';
+    leaf += info->name();
+  }
+  leaf += '-';
+  leaf += std::to_string(::getpid());
   const auto dir = std::filesystem::path(PORODEM_TEST_OUTPUT) / leaf;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
