@@ -57,7 +57,10 @@ TEST(SlurmSettings, TimeLimitsInSbatchFormats) {
 
 TEST(SlurmSettings, GraceMustLeaveTheRunTime) {
   SlurmSettings s;
-  s.time_limit = "4";  // 240 s: the default 120 s of grace, a minute early, a minute of work
+  // 240 s: the default 120 s of grace, a minute early, a minute of work. A std::string, not
+  // the literal: GCC 12 at -O3 warns on this assignment from a short literal (-Wrestrict, a
+  // false positive inside char_traits).
+  s.time_limit = std::string("4");
   EXPECT_NO_THROW(check_slurm_settings(s));
   s.time_limit = "3:59";
   try {
