@@ -34,7 +34,7 @@ PoreFluid::PoreFluid(const FluidParameters& params, double box_width, double box
   channel_flows(s.mu, s.cells, s.channels);
   // The first advance is one DEM step (explicit limit), whatever the scheme: the deformation
   // limit that bounds the implicit advance needs one advance's volume rates.
-  s.stats.stable_time_step = params.time_step_safety * stability_limit(s.cells, s.channels, s.scratch);
+  s.stats.advance_interval = params.time_step_safety * stability_limit(s.cells, s.channels, s.scratch);
   s.track_extremes();
   s.compute_forces(pc);
   s.note_undrained_stiffness();
@@ -52,7 +52,7 @@ void PoreFluid::set_coupling_step(double dt) { state_->coupling_step = std::max(
 
 double PoreFluid::stable_time_step() const { return state_->current_stability_limit(); }
 
-double PoreFluid::advance_interval() const { return state_->stats.stable_time_step; }
+double PoreFluid::advance_interval() const { return state_->stats.advance_interval; }
 
 void PoreFluid::advance(double dt, const ParticleView& particles, const InteractionView& interactions) {
   if (!(dt > 0)) return;

@@ -156,14 +156,14 @@ void PoreFluid::State::update_states_and_holds() {
   stats.held_gas_added += g;
 }
 
-double PoreFluid::State::advance_explicit(double dt) {
+double PoreFluid::State::advance_explicit(double dt, double& stable) {
   double t = 0;
   double last_h = 0;
   std::int64_t sub_steps = 0;
   while (t < dt) {
     channel_flows(mu, cells, channels, threads);
     const double limit = params.time_step_safety * stability_limit(cells, channels, scratch);
-    stats.stable_time_step = limit;
+    stable = limit;
     double h = std::min(dt - t, limit);
     if (dt - t - h < 1e-6 * h) h = dt - t;
     if (!(h > 0) || ++sub_steps > params.max_sub_steps) throw_stalled(dt, limit, sub_steps);
@@ -221,7 +221,8 @@ void PoreFluid::State::advance(double dt, const ParticleView& particles_view, co
   volume_start.assign(cells.volume.begin(), cells.volume.end());
   cell_volumes(volume_end);
   const bool implicit_steps = implicit_needed(dt);
-  stats.last_sub_step = implicit_steps ? advance_implicit(dt) : advance_explicit(dt);
+  double stable = 0;
+  stats.last_sub_step = implicit_steps ? advance_implicit(dt) : advance_explicit(dt, stable);
   for (std::size_t c = 0; c < cells.size(); ++c)
     if (!std::isfinite(cells.pressure[c]))
       throw std::runtime_error(
@@ -230,11 +231,10 @@ void PoreFluid::State::advance(double dt, const ParticleView& particles_view, co
           "often or reduce remesh_distance");
   if (multi_rate()) start_tracking(pc);
   update_deformation_limit(dt, particles_view);
-  // The explicit sub-steps set stable_time_step (their last limit); after implicit steps
-  // it is the limit with the conductances of their last flows.
-  if (implicit_steps)
-    stats.stable_time_step = params.time_step_safety * stability_limit(cells, channels, scratch);
-  stats.stable_time_step = advance_interval(stats.stable_time_step);
+  // The explicit sub-steps left their last stable step; after implicit steps it is the
+  // limit with the conductances of their last flows.
+  if (implicit_steps) stable = params.time_step_safety * stability_limit(cells, channels, scratch);
+  stats.advance_interval = advance_interval(stable);
   track_extremes();
   compute_forces(pc);
   totals_stale = true;

@@ -195,8 +195,9 @@ struct PoreFluid::State {
 
   void update_states_and_holds();
 
-  // Explicit sub-steps below the stability limit (pore_mass_balance.hpp); returns the last.
-  double advance_explicit(double dt);
+  // Explicit sub-steps below the stability limit (pore_mass_balance.hpp); returns the last,
+  // and sets `stable` to the stable step of the last one.
+  double advance_explicit(double dt, double& stable);
 
   // The implicit scheme steps only where the explicit one would need sub-steps shorter than
   // the coupling step: an advance within the explicit stable step, or one that the explicit
