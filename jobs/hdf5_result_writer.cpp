@@ -147,7 +147,7 @@ struct Hdf5ResultWriter::State {
   std::optional<BufferedColumn<std::int64_t>> c_broken_tension, c_broken_shear;
   std::optional<BufferedColumn<double>> c_kinetic_energy, c_mean_pressure, c_mean_fluid_speed,
       c_max_fluid_speed, c_liquid_mass, c_gas_mass, c_mean_liquid_fraction, c_vapour_mass,
-      c_vapour_fraction;
+      c_vapour_fraction, c_lateral_strain, c_lateral_strain_ends, c_volumetric_strain, c_max_pressure;
   size_t curve_rows = 0;
 
   std::optional<BufferedColumn<double>> b_time, b_strain;
@@ -162,6 +162,7 @@ struct Hdf5ResultWriter::State {
     c_mean_pressure->flush(); c_mean_fluid_speed->flush(); c_max_fluid_speed->flush();
     c_liquid_mass->flush(); c_gas_mass->flush(); c_mean_liquid_fraction->flush();
     c_vapour_mass->flush(); c_vapour_fraction->flush();
+    c_lateral_strain->flush(); c_lateral_strain_ends->flush(); c_volumetric_strain->flush(); c_max_pressure->flush();
   }
   void flush_breaks() {
     b_time->flush(); b_strain->flush(); b_bond->flush(); b_particle_a->flush();
@@ -173,6 +174,7 @@ struct Hdf5ResultWriter::State {
     c_mean_pressure->close(); c_mean_fluid_speed->close(); c_max_fluid_speed->close();
     c_liquid_mass->close(); c_gas_mass->close(); c_mean_liquid_fraction->close();
     c_vapour_mass->close(); c_vapour_fraction->close();
+    c_lateral_strain->close(); c_lateral_strain_ends->close(); c_volumetric_strain->close(); c_max_pressure->close();
     b_time->close(); b_strain->close(); b_bond->close(); b_particle_a->close();
     b_particle_b->close(); b_x->close(); b_y->close(); b_mode->close();
   }
@@ -183,6 +185,7 @@ struct Hdf5ResultWriter::State {
     c_mean_fluid_speed.reset(); c_max_fluid_speed.reset(); c_liquid_mass.reset();
     c_gas_mass.reset(); c_mean_liquid_fraction.reset(); c_vapour_mass.reset();
     c_vapour_fraction.reset();
+    c_lateral_strain.reset(); c_lateral_strain_ends.reset(); c_volumetric_strain.reset(); c_max_pressure.reset();
     b_time.reset(); b_strain.reset(); b_bond.reset(); b_particle_a.reset();
     b_particle_b.reset(); b_x.reset(); b_y.reset(); b_mode.reset();
     curve_group.reset(); breaks_group.reset(); snapshots_group.reset();
@@ -287,6 +290,10 @@ void Hdf5ResultWriter::begin(const RunHeader& h) {
   s.c_mean_liquid_fraction.emplace(c, "mean_liquid_fraction", "1");
   s.c_vapour_mass.emplace(c, "vapour_mass", "kg");
   s.c_vapour_fraction.emplace(c, "vapour_fraction", "1");
+  s.c_lateral_strain.emplace(c, "lateral_strain", "1");
+  s.c_lateral_strain_ends.emplace(c, "lateral_strain_ends", "1");
+  s.c_volumetric_strain.emplace(c, "volumetric_strain", "1");
+  s.c_max_pressure.emplace(c, "max_pressure", "Pa");
 
   s.breaks_group = hdf5::create_group(root, "breaks");
   const hid_t b = s.breaks_group.get();
@@ -328,6 +335,10 @@ void Hdf5ResultWriter::curve_point(const CurvePoint& p) {
   s.c_gas_mass->push(p.gas_mass);
   s.c_mean_liquid_fraction->push(p.mean_liquid_fraction);
   s.c_vapour_mass->push(p.vapour_mass);
+  s.c_lateral_strain->push(p.lateral_strain);
+  s.c_lateral_strain_ends->push(p.lateral_strain_ends);
+  s.c_volumetric_strain->push(p.volumetric_strain);
+  s.c_max_pressure->push(p.max_pressure);
   s.c_vapour_fraction->push(p.vapour_fraction);
   if (++s.curve_rows % kBufferRows == 0) s.flush_curve();
 }

@@ -22,6 +22,9 @@ const std::vector<Column>& curve_columns() {
       {"vapour_mass", "kg", true}, {"vapour_fraction", "1", true},
       // Appended, so that the columns scripts read by position keep their place.
       {"gauge_strain", "1", true}, {"stress_bottom", "Pa", true},
+      // Issue 22 (compression): lateral gauges, area strain, highest pore pressure.
+      {"lateral_strain", "1", true}, {"lateral_strain_ends", "1", true},
+      {"volumetric_strain", "1", true}, {"max_pressure", "Pa", true},
   };
   return columns;
 }

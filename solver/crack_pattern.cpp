@@ -118,7 +118,8 @@ CrackPattern find_crack_pattern(const CrackInput& in) {
     out.spanning_clusters += s;
     if (!macro) { macro = &c; continue; }
     const bool ms = spans(*macro);
-    if ((s && !ms) || (s == ms && c.rows.size() > macro->rows.size())) macro = &c;
+    const bool larger = c.rows.size() > macro->rows.size();
+    if (in.prefer_spanning ? (s && !ms) || (s == ms && larger) : larger) macro = &c;
   }
 
   out.spans_width = spans(*macro);

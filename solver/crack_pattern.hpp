@@ -32,6 +32,9 @@ struct CrackInput {
   double edge_reach = 0;    // a cluster touches a side edge within this distance [m] (d_max)
   double link_distance = 0; // break points this close are adjacent [m] (d_max); 0: shared particles only
   double column_width = 0;  // profile column width for the tortuosity [m] (2 d50)
+  // true: the macro-crack is the spanning cluster with the most breaks (tension); false:
+  // the cluster with the most breaks, spanning or not (compression, issue 22).
+  bool prefer_spanning = true;
 };
 
 struct CrackPattern {

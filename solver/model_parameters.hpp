@@ -47,7 +47,12 @@ struct ContactParameters {
   double damping = 0.08;              // alpha_d [-] (A7)
 };
 
+// Which way the top row moves (issue 22): away from the bottom row or toward it.
+enum class LoadingTest { tension, compression };
+
 struct LoadingParameters {
+  LoadingTest test = LoadingTest::tension;
+  double platen_friction = 0.0;       // Coulomb coefficient of the platens, compression [-]
   double strain_rate = 0.01;          // [1/s]
   double max_strain = 5e-4;           // [-]
   double stop_stress_fraction = 0.3;  // [-]

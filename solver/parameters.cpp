@@ -81,6 +81,12 @@ std::vector<FieldSpec> build_fields() {
                         "elastic wave transits over the loading to 0.02 % strain (1 at 1.0 1/s)",
                         "contact", &P::density_scaling, 1, 10000, {}, false, {}, "auto"});
 
+  choice("test", &P::test, {"tension", "compression"}, "loading",
+         "the test: tension (the top row pulled away from the bottom row) or compression (the "
+         "top row pushed toward it; give max_strain_percent of about 1 % for a whole curve)");
+  real("platen_friction", &P::platen_friction, 0, 2, "-", "loading",
+       "compression: Coulomb friction coefficient of the platens on the end rows; 0 = "
+       "frictionless platens (test compression only)");
   real("strain_rate_per_s", &P::strain_rate_per_s, 1e-4, 100, "1/s", "loading",
        "vertical strain rate of the top row (0.01 quasi-static, 1.0 dynamic)");
   real("max_strain_percent", &P::max_strain_percent, 1e-4, 10, "%", "loading",
@@ -363,6 +369,10 @@ void validate(const Parameters& p) {
                          "the boundary row (at most height_mm - 2 d_max_mm = " +
                              format_number(p.height_mm - 2 * p.d_max_mm) + " mm), got " +
                              format_number(p.gauge_length_mm));
+  if (p.test != "compression" && p.platen_friction > 0)
+    throw ParameterError(Code::invalid_value, "platen_friction",
+                         "platen_friction applies only with test \"compression\", got " +
+                             format_number(p.platen_friction) + " with \"" + p.test + "\"");
   if (p.initial_state == "stress_free" && p.bonding_stress_mpa > 0)
     throw ParameterError(Code::invalid_value, "bonding_stress_mpa",
                          "bonding_stress_mpa applies only with initial_state \"residual\", got " +
@@ -462,6 +472,8 @@ ModelParameters to_model(const Parameters& p) {
   c.damping = p.damping;
 
   auto& l = m.loading;
+  l.test = p.test == "compression" ? LoadingTest::compression : LoadingTest::tension;
+  l.platen_friction = p.platen_friction;
   l.strain_rate = p.strain_rate_per_s;
   l.max_strain = p.max_strain_percent * 1e-2;
   l.stop_stress_fraction = p.stop_stress_fraction;

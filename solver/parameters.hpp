@@ -55,6 +55,8 @@ struct Parameters {
   double density_scaling = 1.0;
 
   // Loading and run control
+  std::string test = "tension";          // tension | compression (issue 22)
+  double platen_friction = 0.0;          // compression: Coulomb coefficient of the platens, 0 smooth
   double strain_rate_per_s = 0.01;
   double max_strain_percent = 0.05;
   double stop_stress_fraction = 0.3;     // stop once stress < this x peak after the peak; 0 = never

@@ -33,6 +33,11 @@ nlohmann::json summary_to_json(const Summary& s) {
       {"wall_fluid_s", s.time_fluid},
       {"wall_remesh_s", s.time_remesh},
   };
+  if (s.test == "compression") {
+    j.erase("tensile_strength_mpa");
+    j["compressive_strength_mpa"] = s.compressive_strength * 1e-6;
+    j["test"] = s.test;
+  }
   for (const auto& [k, v] : s.extra.items()) j[k] = v;
   return j;
 }

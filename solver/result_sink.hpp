@@ -31,6 +31,8 @@ struct RunHeader {
 };
 
 // One row of the curve, written at the curve interval (and at the peak and the end).
+// strain, gauge_strain, stress and stress_bottom are positive in the test's own sense:
+// extension and tension in a tension run, shortening and compression in a compression run.
 struct CurvePoint {
   double time = 0;            // [s]
   double strain = 0;          // eps_y = top displacement / H0 [-]
@@ -49,6 +51,13 @@ struct CurvePoint {
   double mean_liquid_fraction = 0; // volume-weighted [-]
   double vapour_mass = 0;          // water vapour from cavitation [kg]
   double vapour_fraction = 0;      // share of the pore volume holding vapour [-]
+  // Issue 22 (both tests; lateral_gauge.hpp): the width change over the gauged middle and
+  // at the end rows, expansion positive, and the area strain eps_x + eps_y over the gauged
+  // middle (the extensometer's eps_y), dilation positive [-].
+  double lateral_strain = 0;
+  double lateral_strain_ends = 0;
+  double volumetric_strain = 0;
+  double max_pressure = 0;         // highest cell pressure [Pa], zero when dry
 };
 
 template <class Archive>
@@ -59,6 +68,8 @@ void describe(Archive& a, CurvePoint& c) {  // checkpoints (state_archive.hpp)
   a("mean_fluid_speed", c.mean_fluid_speed), a("max_fluid_speed", c.max_fluid_speed);
   a("liquid_mass", c.liquid_mass), a("gas_mass", c.gas_mass), a("mean_liquid_fraction", c.mean_liquid_fraction);
   a("vapour_mass", c.vapour_mass), a("vapour_fraction", c.vapour_fraction);
+  a("lateral_strain", c.lateral_strain), a("lateral_strain_ends", c.lateral_strain_ends);
+  a("volumetric_strain", c.volumetric_strain), a("max_pressure", c.max_pressure);
 }
 
 struct BondBreak {
@@ -132,6 +143,11 @@ void describe(Archive& a, ForceNetwork& n) {  // checkpoints (state_archive.hpp)
 }
 
 struct Summary {
+  // "tension" or "compression" (issue 22). A compression run's peak stress is in
+  // compressive_strength (compression positive) and tensile_strength is 0; summary_to_json
+  // names it compressive_strength_mpa and adds "test".
+  std::string test = "tension";
+  double compressive_strength = 0;  // f_c [Pa]
   double tensile_strength = 0;      // f_t [Pa]
   double strain_at_peak = 0;        // [-]
   double elastic_modulus = 0;       // E from the initial linear part, gauge strain [Pa]

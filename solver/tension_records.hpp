@@ -16,6 +16,7 @@
 #include "extensometer.hpp"
 #include "flow/pore_fluid.hpp"
 #include "interaction_state.hpp"
+#include "lateral_gauge.hpp"
 #include "result_sink.hpp"
 #include "specimen/specimen.hpp"
 
@@ -44,11 +45,14 @@ inline Diameters specimen_diameters(const Specimen& spec) {
 // even when it falls between two recording strains, and the fluid's extremes over them.
 class CurveRecorder {
  public:
-  // bottom: the bottom row's particles; area: W0 t [m2].
+  // bottom: the bottom row's particles; area: W0 t [m2]; sense: +1 tension, -1 compression
+  // (the sign that makes the ends' stresses and the gauge strain positive in the test's
+  // sense); mid, ends: the lateral gauges (lateral_gauge.hpp).
   CurveRecorder(ResultSink& sink, const DemModel& dem, const PoreFluid* fluid, Extensometer gauge,
-                std::vector<std::int32_t> bottom, double area)
+                std::vector<std::int32_t> bottom, double area, double sense = 1.0,
+                LateralGauge mid = {}, LateralGauge ends = {})
       : sink_(sink), dem_(dem), fluid_(fluid), gauge_(std::move(gauge)), bottom_(std::move(bottom)),
-        area_(area) {}
+        area_(area), sense_(sense), mid_(std::move(mid)), ends_(std::move(ends)) {}
 
   // With the forces of the current step computed.
   CurvePoint make_point(double time, double strain, double stress, std::int64_t broken_tension,
@@ -59,8 +63,12 @@ class CurveRecorder {
     c.stress = stress;
     double fy_bottom = 0;
     for (std::int32_t i : bottom_) fy_bottom += dem_.particles().fy[i];
-    c.stress_bottom = fy_bottom / area_;
-    c.gauge_strain = gauge_strain(gauge_, dem_.particles().y.data());
+    c.stress_bottom = sense_ * fy_bottom / area_;
+    const double eps_g = gauge_strain(gauge_, dem_.particles().y.data());
+    c.gauge_strain = sense_ * eps_g;
+    c.lateral_strain = lateral_strain(mid_, dem_.particles().x.data());
+    c.lateral_strain_ends = lateral_strain(ends_, dem_.particles().x.data());
+    c.volumetric_strain = eps_g + c.lateral_strain;
     c.broken_tension = broken_tension;
     c.broken_shear = broken_shear;
     c.kinetic_energy = dem_.kinetic_energy();
@@ -74,6 +82,7 @@ class CurveRecorder {
       c.mean_liquid_fraction = ft.mean_liquid_fraction;
       c.vapour_mass = ft.vapour_mass;
       c.vapour_fraction = ft.vapour_fraction;
+      c.max_pressure = ft.max_pressure;
     }
     return c;
   }
@@ -121,6 +130,8 @@ class CurveRecorder {
   Extensometer gauge_;
   std::vector<std::int32_t> bottom_;  // the force they receive is the other end's stress
   double area_;
+  double sense_;
+  LateralGauge mid_, ends_;
   std::vector<CurvePoint> curve_;
   std::optional<CurvePoint> pending_peak_;
   double last_time_ = -1;
@@ -169,7 +180,7 @@ class BreakTally {
   }
 
   // The crack clusters over every break so far, with the particles where they are now.
-  CrackPattern crack_pattern(const ParticleState& p, const Specimen& spec) const {
+  CrackPattern crack_pattern(const ParticleState& p, const Specimen& spec, bool prefer_spanning = true) const {
     std::vector<std::int32_t> bond, particle_a, particle_b;
     std::vector<double> x, y;
     for (const BondBreak& e : breaks_) {
@@ -195,6 +206,7 @@ class BreakTally {
     in.edge_reach = d.max;
     in.link_distance = d.max;
     in.column_width = 2 * d.mean;
+    in.prefer_spanning = prefer_spanning;
     return find_crack_pattern(in);
   }
 

@@ -19,6 +19,15 @@
 // peak is known; periodic snapshots are emitted as they happen, so snapshots do not arrive
 // in time order; each carries its time.
 //
+// Compression (test = compression, issue 22; docs/MODEL.md 4a): the top row moves toward
+// the bottom row (compression_boundary.hpp), rough platens add Coulomb friction on both end
+// rows after the fluid forces (platen_friction.hpp), and every stress and strain of the loop
+// and the curve is taken positive in compression:
+//   sigma_c = +(sum of fy over the top row) / (W0 t),  eps = strain_rate t   (shortening)
+// so that the peak, the stop rule and the E fit read the same as in tension; the summary
+// names the peak compressive_strength_mpa and adds the compression figures
+// (compression_summary).
+//
 // The pieces, in the order a run uses them: the specimen and its initial state
 // (prepare_specimen), the header (make_header), the fluid coupling (FluidCoupling), the
 // curve and the bond breaks (CurveRecorder, BreakTally in tension_records.hpp), the step
@@ -36,14 +45,18 @@
 #include <optional>
 
 #include "build_stamp.hpp"
+#include "compression_boundary.hpp"
+#include "crack_orientation.hpp"
 #include "crack_pattern.hpp"
 #include "dem/cohesive_contact.hpp"
 #include "dem/dem_model.hpp"
 #include "extensometer.hpp"
 #include "fluid_advance_schedule.hpp"
 #include "flow/pore_fluid.hpp"
+#include "lateral_gauge.hpp"
 #include "model_parameters.hpp"
 #include "parameters.hpp"
+#include "platen_friction.hpp"
 #include "simulation.hpp"
 #include "specimen/initial_state.hpp"
 #include "specimen/specimen.hpp"
@@ -281,11 +294,71 @@ struct LoopState {
   }
 };
 
+// The compression figures (docs/MODEL.md 4a): the peak as f_c, Poisson's ratio over the E
+// band, the volumetric strain and its turning point (zero dilatancy), the barrel shape, the
+// crack orientation and, wet, the pore-pressure extremes.
+void compression_summary(Summary& s, const DemModel& dem, const CurveRecorder& curve,
+                         const BreakTally& breaks, const CrackPattern& crack, const Peak& peak, bool wet) {
+  s.test = "compression";
+  s.compressive_strength = s.tensile_strength;
+  s.tensile_strength = 0;
+  const auto& pts = curve.curve();
+  const double fc = s.compressive_strength;
+  // Poisson's ratio: the slope of the lateral strain over the gauge strain in the E band.
+  std::vector<CurvePoint> band;
+  for (const auto& c : pts)
+    if (c.time <= peak.time && c.stress >= 0.1 * fc && c.stress <= 0.4 * fc) band.push_back(c);
+  s.extra["poisson_ratio"] = band.size() >= 3
+                                 ? fitted_slope(band, [](const CurvePoint& c) { return c.gauge_strain; },
+                                                [](const CurvePoint& c) { return c.lateral_strain; })
+                                 : 0.0;
+  const CurvePoint* at_peak = nullptr;  // the recorded point of the peak (the largest stress)
+  for (const auto& c : pts)
+    if (!at_peak || c.stress > at_peak->stress) at_peak = &c;
+  // Zero dilatancy: the most compacted state (least area strain) before the end.
+  const CurvePoint* compact = nullptr;
+  for (const auto& c : pts)
+    if (!compact || c.volumetric_strain < compact->volumetric_strain) compact = &c;
+  s.extra["lateral_strain_at_peak_percent"] = at_peak ? at_peak->lateral_strain * 100.0 : 0.0;
+  s.extra["volumetric_strain_at_peak_percent"] = at_peak ? at_peak->volumetric_strain * 100.0 : 0.0;
+  s.extra["gauge_strain_at_peak_percent"] = at_peak ? at_peak->gauge_strain * 100.0 : 0.0;
+  s.extra["zero_dilatancy_strain_percent"] = compact ? compact->strain * 100.0 : 0.0;
+  s.extra["zero_dilatancy_gauge_strain_percent"] = compact ? compact->gauge_strain * 100.0 : 0.0;
+  s.extra["zero_dilatancy_stress_ratio"] = compact && fc > 0 ? compact->stress / fc : 0.0;
+  s.extra["zero_dilatancy_reached"] = compact && !pts.empty() && compact != &pts.back();
+  const double mid = at_peak ? at_peak->lateral_strain : 0.0, ends = at_peak ? at_peak->lateral_strain_ends : 0.0;
+  s.extra["lateral_strain_ends_at_peak_percent"] = ends * 100.0;
+  s.extra["barrel_ratio"] = mid > 0 ? 1.0 - ends / mid : 0.0;
+  // Crack orientation over every break, with the particles where they are now.
+  const ParticleState& p = dem.particles();
+  std::vector<std::int32_t> a, b;
+  std::vector<double> mx, my;
+  for (const BondBreak& e : breaks.breaks()) {
+    a.push_back(e.particle_a);
+    b.push_back(e.particle_b);
+    if (std::binary_search(crack.bonds.begin(), crack.bonds.end(), e.bond)) {
+      mx.push_back(e.x);
+      my.push_back(e.y);
+    }
+  }
+  const CrackOrientation o = measure_crack_orientation(p.x.data(), p.y.data(), a.data(), b.data(), a.size(),
+                                                       mx.data(), my.data(), mx.size());
+  s.extra["crack_plane_mean_inclination_deg"] = o.mean_plane_inclination_deg;
+  s.extra["macro_crack_inclination_deg"] = o.macro_inclination_deg;
+  s.extra["macro_crack_elongation"] = o.macro_elongation;
+  s.extra["crack_pattern"] = o.pattern;
+  if (wet) {
+    double max_p = 0;
+    for (const auto& c : pts) max_p = std::max(max_p, c.max_pressure);
+    s.extra["max_pore_pressure_max_mpa"] = max_p * 1e-6;
+    s.extra["mean_pore_pressure_at_peak_mpa"] = at_peak ? at_peak->mean_pressure * 1e-6 : 0.0;
+  }
+}
 
 Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const FluidCoupling& coupling,
                   const CurveRecorder& curve, const BreakTally& breaks, const Peak& peak,
                   const PeakStates& peaks, std::int64_t steps, double dt, bool given,
-                  const std::string& stop_reason, double density_scaling) {
+                  const std::string& stop_reason, double density_scaling, bool compression) {
   const Specimen& spec = loaded.specimen;
   const std::size_t nb = spec.bonds.size();
   const InitialStateReport& initial = loaded.initial;
@@ -318,7 +391,7 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
   s.extra["breaks_near_mid_height_fraction"] =
       breaks.strong_broken ? static_cast<double>(breaks.strong_mid) / static_cast<double>(breaks.strong_broken) : 0.0;
   s.extra["mid_height_band_mm"] = breaks.band() * 1e3;
-  const CrackPattern crack = breaks.crack_pattern(dem.particles(), spec);
+  const CrackPattern crack = breaks.crack_pattern(dem.particles(), spec, !compression);
   s.extra["single_macro_crack"] = crack.single_macro_crack;
   s.extra["macro_crack_spans_width"] = crack.spans_width;
   s.extra["macro_crack_joins_notches"] = crack.joins_notches;
@@ -382,6 +455,7 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
     s.extra["pores"] = st.pores;
     s.extra["channels"] = st.channels;
   }
+  if (compression) compression_summary(s, dem, curve, breaks, crack, peak, coupling.fluid() != nullptr);
   return s;
 }
 
@@ -424,7 +498,12 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
 
   DemModel dem(spec, spec.bonds, m.contact, m.loading.threads);
   ParticleState& p = dem.particles();
-  const std::vector<std::int32_t> top = apply_tension_boundary(p, spec, rate * height);
+  const bool compression = m.loading.test == LoadingTest::compression;
+  const double sense = compression ? -1.0 : 1.0;  // the top row's direction
+  const double platen_friction = m.loading.platen_friction;
+  EndRows ends;
+  if (compression) ends = apply_compression_boundary(p, spec, rate * height);
+  const std::vector<std::int32_t> top = compression ? ends.top : apply_tension_boundary(p, spec, rate * height);
   if (top.empty()) throw ParameterError(ParameterError::Code::invalid_value, "specimen", "the specimen has no top-row particle (role 2)");
   const Interactions& it = dem.interactions();
 
@@ -439,7 +518,11 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   CurveRecorder curve(sink, dem, fluid,
                       place_extensometer(spec.y.data(), spec.size(), height, m.loading.gauge_length,
                                          0.5 * specimen_diameters(spec).mean),
-                      bottom_row(spec), width * thickness);
+                      bottom_row(spec), width * thickness, sense,
+                      place_lateral_gauge(spec.x.data(), spec.y.data(), spec.role.data(), spec.size(), height,
+                                          m.loading.gauge_length, false),
+                      place_lateral_gauge(spec.x.data(), spec.y.data(), spec.role.data(), spec.size(), height,
+                                          m.loading.gauge_length, true));
   PeakStates peaks;
   Peak peak;
   LoopState loop;
@@ -527,9 +610,13 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     dem.compute_forces(dt);
     if (step == 0) describe_initial_state(dem, spec, thickness, loaded.initial);
     coupling.couple(step, p, it);
+    if (compression) {
+      add_platen_friction(p, ends.top, +1, platen_friction, dt);
+      add_platen_friction(p, ends.bottom, -1, platen_friction, dt);
+    }
     double fy_top = 0;
     for (std::int32_t i : top) fy_top += p.fy[i];
-    stress = -fy_top / (width * thickness);
+    stress = compression ? fy_top / (width * thickness) : -fy_top / (width * thickness);
     breaks.record(dem, time, strain, sink);
 
     const bool new_peak = stress > peak.stress;
@@ -605,7 +692,7 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   sink.snapshot(now.snapshot);
 
   Summary s = summarize(loaded, dem, coupling, curve, breaks, peak, peaks, step, dt, given != nullptr,
-                        stop_reason, m.contact.density_scaling);
+                        stop_reason, m.contact.density_scaling, compression);
   s.wall_time = wall_before + seconds_since(wall0);
   s.time_dem = s.wall_time - coupling.time_in_calls();
   sink.finish(s);

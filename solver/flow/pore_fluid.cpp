@@ -789,6 +789,7 @@ FluidTotals PoreFluid::State::compute_totals() const {
     water_carry += s.cells.water_mass_carry[c];
     air_carry += s.cells.air_mass_carry[c];
     if (!(v > 0)) continue;
+    t.max_pressure = vsum > 0 ? std::max(t.max_pressure, s.cells.pressure[c]) : s.cells.pressure[c];
     vsum += v;
     t.mean_pressure += v * s.cells.pressure[c];
     t.mean_liquid_fraction += v * s.cells.liquid_fraction[c];
@@ -798,6 +799,7 @@ FluidTotals PoreFluid::State::compute_totals() const {
   t.gas_mass += air_carry;
   t.liquid_mass = t.water_mass - t.vapour_mass;
   s.totals_volume = vsum;
+  t.pore_volume = vsum;
   if (vsum > 0) {
     t.mean_pressure /= vsum;
     t.mean_liquid_fraction /= vsum;

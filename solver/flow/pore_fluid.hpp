@@ -53,6 +53,8 @@ struct FluidTotals {
   double gas_mass = 0;              // air [kg]
   double mean_liquid_fraction = 0;  // pore-volume-weighted [-]
   double vapour_fraction = 0;       // share of the pore volume holding vapour [-]
+  double max_pressure = 0;          // highest cell pressure (at the last flow solve) [Pa]
+  double pore_volume = 0;           // the cells' void volume (unit third dimension) [m3]
 };
 
 template <class Archive>
@@ -61,6 +63,7 @@ void describe(Archive& a, FluidTotals& t) {  // checkpoints (state_archive.hpp)
   a("max_fluid_speed", t.max_fluid_speed), a("water_mass", t.water_mass), a("liquid_mass", t.liquid_mass);
   a("vapour_mass", t.vapour_mass), a("gas_mass", t.gas_mass);
   a("mean_liquid_fraction", t.mean_liquid_fraction), a("vapour_fraction", t.vapour_fraction);
+  a("max_pressure", t.max_pressure), a("pore_volume", t.pore_volume);
 }
 
 struct FluidStatistics {
