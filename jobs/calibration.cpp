@@ -71,22 +71,26 @@ const std::vector<CalibrationTarget>& calibration_targets() {
       {"tensile_strength_mpa", JobKind::tension, "MPa", "f_t"},
       {"strain_at_peak_percent", JobKind::tension, "%", "strain at peak"},
       {"permeability_m2", JobKind::permeability, "m2", "permeability"},
+      // Issue 22: a compression run's f_c (the base sets test "compression").
+      {"compressive_strength_mpa", JobKind::tension, "MPa", "f_c"},
   };
   return targets;
 }
 
 const std::vector<FreeParameter>& free_parameters() {
-  // Prior slopes, in the order E, f_t, strain at peak, permeability: E ~ E_c; f_t ~ T (and
-  // partly C, which bounds the shear of the same bonds); strain at peak ~ f_t / E;
-  // permeability ~ h^3 (cubic law of the channels, B1 at zero stress).
+  // Prior slopes, in the order E, f_t, strain at peak, permeability, f_c: E ~ E_c; f_t ~ T
+  // (and partly C, which bounds the shear of the same bonds); strain at peak ~ f_t / E;
+  // permeability ~ h^3 (cubic law of the channels, B1 at zero stress); f_c: the f_t slopes
+  // (the compressive failure of the bonded spheres is by tensile bond breaks, issue 22;
+  // not measured: the iteration measures the Jacobian itself).
   static const std::vector<FreeParameter> params = {
-      {"contact_modulus_gpa", {1.0, 0.0, -1.0, 0.0}, ""},
-      {"contact_tensile_strength_mpa", {0.0, 1.0, 1.0, 0.0}, ""},
-      {"cohesion_mpa", {0.0, 0.3, 0.3, 0.0}, ""},
-      {"aperture_h0_m", {0.0, 0.0, 0.0, 3.0}, "aperture_h_inf_m"},
+      {"contact_modulus_gpa", {1.0, 0.0, -1.0, 0.0, 0.0}, ""},
+      {"contact_tensile_strength_mpa", {0.0, 1.0, 1.0, 0.0, 1.0}, ""},
+      {"cohesion_mpa", {0.0, 0.3, 0.3, 0.0, 0.3}, ""},
+      {"aperture_h0_m", {0.0, 0.0, 0.0, 3.0, 0.0}, "aperture_h_inf_m"},
       // The residual field's bonding stress (base needs initial_state "residual"); slopes
       // measured between 10 and 15 MPa on seeds 111-115 (docs/VALIDATION.md).
-      {"bonding_stress_mpa", {0.0, -0.25, -0.1, -0.9}, ""},
+      {"bonding_stress_mpa", {0.0, -0.25, -0.1, -0.9, -0.25}, ""},
   };
   return params;
 }
@@ -174,6 +178,16 @@ CalibrationRequest parse_calibration_request(const json& body) {
                        std::string(t.name) + " depends on none of the free parameters; free " + movers);
     }
     r.targets.emplace_back(std::string(t.name), v.get<double>());
+  }
+  // One tension study per iteration: its test decides which strength it measures.
+  const bool compression = base.test == "compression";
+  for (const auto& [name, value] : r.targets) {
+    if (name == "compressive_strength_mpa" && !compression)
+      throw InputError("invalid_value", "targets." + name,
+                       "targets.compressive_strength_mpa needs base.test \"compression\"");
+    if (name == "tensile_strength_mpa" && compression)
+      throw InputError("invalid_value", "targets." + name,
+                       "targets.tensile_strength_mpa needs base.test \"tension\" (a compression run has f_c)");
   }
   for (const auto& [k, v] : targets.items()) {
     const bool known = std::any_of(calibration_targets().begin(), calibration_targets().end(),

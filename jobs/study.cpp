@@ -14,7 +14,7 @@ namespace {
 
 // The figures a study summary reports, as named in summary_to_json().
 const std::vector<std::string> kFigures = {"tensile_strength_mpa", "strain_at_peak_percent",
-                                           "elastic_modulus_gpa"};
+                                           "elastic_modulus_gpa", "compressive_strength_mpa"};
 
 int field_order(const std::string& name) {
   const auto& fields = parameter_fields();
@@ -239,6 +239,12 @@ nlohmann::json study_summary(const StudyRecord& study, const std::vector<JobReco
          {"tensile_strength_mpa", ft.n ? nlohmann::json(ft.mean) : nlohmann::json()},
          {"tensile_strength_mpa_std", ft.n ? nlohmann::json(ft.spread) : nlohmann::json()},
          {"n", ft.n}});
+    // A compression group (issue 22) has f_c instead of f_t.
+    if (const auto& fc = figure_stats["compressive_strength_mpa"]; fc.n) {
+      it->second.second.back()["compressive_strength_mpa"] = fc.mean;
+      it->second.second.back()["compressive_strength_mpa_std"] = fc.spread;
+      it->second.second.back()["n"] = fc.n;
+    }
   }
   nlohmann::json series_rows = nlohmann::json::array();
   for (const auto& skey : series_order) {

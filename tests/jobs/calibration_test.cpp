@@ -84,6 +84,18 @@ TEST(Calibration, TheBondingStressIsAFreeParameterOfAResidualBase) {
   EXPECT_NE(refusal(body), "accepted") << "a bonding stress needs the residual state";
 }
 
+TEST(Calibration, TheCompressiveStrengthIsATargetOfACompressionBase) {
+  json body = kValid;
+  body["free"] = {"contact_tensile_strength_mpa"};
+  body["targets"] = {{"compressive_strength_mpa", 20.0}};
+  EXPECT_EQ(refusal(body), "invalid_value:targets.compressive_strength_mpa") << "a tension base has no f_c";
+  body["base"]["test"] = "compression";
+  EXPECT_EQ(refusal(body), "accepted");
+  EXPECT_EQ(parse_calibration_request(body).kinds(), std::vector<JobKind>{JobKind::tension});
+  body["targets"]["tensile_strength_mpa"] = 2.0;
+  EXPECT_EQ(refusal(body), "invalid_value:targets.tensile_strength_mpa") << "a compression run has no f_t";
+}
+
 TEST(Calibration, EveryFreeParameterIsAFieldWithASlopePerTarget) {
   for (const auto& f : free_parameters()) {
     EXPECT_NE(find_field(f.name), nullptr) << f.name;

@@ -129,8 +129,9 @@ TEST(Study, SummaryHandlesUnfinishedJobs) {
   EXPECT_EQ(s["counts"]["running"].get<int>(), 1);
   const auto csv = study_summary_csv(s);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "job_id,status,saturation,tensile_strength_mpa,strain_at_peak_percent,elastic_modulus_gpa");
-  EXPECT_NE(csv.find("\n2,running,1,,,"), std::string::npos);
+            "job_id,status,saturation,tensile_strength_mpa,strain_at_peak_percent,elastic_modulus_gpa,"
+            "compressive_strength_mpa");
+  EXPECT_NE(csv.find("\n2,running,1,,,,"), std::string::npos);
 }
 
 }  // namespace

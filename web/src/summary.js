@@ -6,11 +6,21 @@ import { num, int, duration, withUnit } from './format.js';
 // [key, label, unit, digits, factor]; unit 'text', 'duration', 'count' or 'bool' (yes/no)
 // format by kind.
 const LABELLED = [
+  ['test', 'Test', 'text'],
   ['tensile_strength_mpa', 'Tensile strength fₜ', 'MPa', 4],
+  // A compression run (issue 22; docs/MODEL.md 4a): compression positive.
+  ['compressive_strength_mpa', 'Compressive strength f_c', 'MPa', 4],
   ['strain_at_peak_percent', 'Strain at peak', '%', 4],
   ['elastic_modulus_gpa', 'Elastic modulus E', 'GPa', 4],
   ['damage_onset_strain_percent', 'Damage onset strain', '%', 4],
   ['broken_fraction_at_peak', 'Broken bonds at peak', '%', 3, 100],
+  ['poisson_ratio', "Poisson's ratio (E band)", '', 3],
+  ['zero_dilatancy_strain_percent', 'Strain at zero dilatancy', '%', 4],
+  ['zero_dilatancy_stress_ratio', 'Stress at zero dilatancy / f_c', '', 3],
+  ['barrel_ratio', 'Barrel ratio (1 − end / middle lateral strain)', '', 3],
+  ['crack_pattern', 'Crack pattern (measured)', 'text'],
+  ['macro_crack_inclination_deg', 'Macro-crack inclination', 'deg', 3],
+  ['max_pore_pressure_max_mpa', 'Pore pressure, max', 'MPa', 6],
   ['notch_particles_left', 'Notch particles, left', 'count'],
   ['notch_particles_right', 'Notch particles, right', 'count'],
   // The crack pattern at the end of the run (docs/MODEL.md "Crack pattern"): the paper's
@@ -57,7 +67,7 @@ const BY_KEY = new Map(LABELLED.map((f) => [f[0], f]));
 const CARDS = new Set(LABELLED.slice(0, LABELLED.findIndex(([k]) => k === 'steps')).map(([k]) => k));
 // Figures of the pore fluid: a dry run reports them as zeros, which say nothing.
 const FLUID = new Set(['mean_pressure_max_mpa', 'mean_fluid_speed_max_m_s', 'max_fluid_speed_at_peak_m_s',
-  'cavitated_fraction_max']);
+  'cavitated_fraction_max', 'max_pore_pressure_max_mpa']);
 
 function text(key, v) {
   const [, , unit, digits, factor] = BY_KEY.get(key) || [];

@@ -35,3 +35,14 @@ test('crack pattern: the outcome as cards (yes/no, mm), the detail in the table 
   // An unlabelled boolean keeps its raw text.
   assert.equal(allFigures({ some_flag: true })[0].text, 'true');
 });
+
+test('compression: f_c and the compression figures as cards, the pore pressure only wet (issue 22)', () => {
+  const c = { test: 'compression', compressive_strength_mpa: 25.1, poisson_ratio: 0.2528, barrel_ratio: 0.01,
+    crack_pattern: 'inclined_band', max_pore_pressure_max_mpa: 3.2, zero_dilatancy_stress_ratio: 0.66 };
+  const dry = summaryCards(c, false);
+  assert.deepEqual(dry.map((x) => x.key), ['test', 'compressive_strength_mpa', 'poisson_ratio', 'zero_dilatancy_stress_ratio',
+    'barrel_ratio', 'crack_pattern']);
+  assert.equal(dry[0].text, 'compression');
+  assert.equal(dry[1].text, '25.1 MPa');
+  assert.ok(summaryCards(c, true).some((x) => x.key === 'max_pore_pressure_max_mpa'));
+});

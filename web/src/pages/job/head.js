@@ -7,6 +7,8 @@ import { summaryCards, allFigures } from '../../summary.js';
 
 export const ACTIVE = new Set(['queued', 'running']);
 export const isWet = (j) => Number(j.params.saturation) > 0;
+// The test a tension-kind job ran (issue 22): its `test` field, tension when unset.
+export const testOf = (j) => (j.kind === 'tension' ? (j.params.test || 'tension') : j.kind);
 
 // Fills `head` for job j; onCancel() is called by the cancel button. Returns
 // {update(job), showError(node)}.
@@ -23,7 +25,7 @@ export function jobHead(head, j, onCancel) {
   const status = h('span', { id: 'job-status' });
   clear(head,
     h('div', { class: 'status-line' }, status, ' ',
-      h('span', { class: 'kind' }, `${j.kind}, ${isWet(j) ? `wet (saturation ${num(j.params.saturation)})` : 'dry'}, strain rate ${num(j.params.strain_rate_per_s)} 1/s, seed ${j.params.seed ?? '–'}`),
+      h('span', { class: 'kind', 'data-test': testOf(j) }, `${testOf(j)}, ${isWet(j) ? `wet (saturation ${num(j.params.saturation)})` : 'dry'}, strain rate ${num(j.params.strain_rate_per_s)} 1/s, seed ${j.params.seed ?? '–'}`),
       j.study_id != null ? h('span', null, ' · part of ', h('a', { href: `#/studies/${j.study_id}` }, `study #${j.study_id}`)) : null,
       j.reused_from != null ? h('span', null, ' · result reused from ', h('a', { href: `#/jobs/${j.reused_from}` }, `job #${j.reused_from}`)) : null,
       j.continues_job != null ? h('span', null, ' · continues ', h('a', { href: `#/jobs/${j.continues_job}` }, `job #${j.continues_job}`)) : null),
