@@ -139,7 +139,10 @@ void print_job(const json& job) {
     std::cout << "  error: " << job["error"].get<std::string>() << "\n";
   if (job.contains("summary") && job["summary"].is_object()) {
     const auto& s = job["summary"];
-    std::cout << "  f_t " << fixed(s.value("tensile_strength_mpa", json()), 4) << " MPa, strain at peak "
+    const bool compression = s.contains("compressive_strength_mpa");
+    std::cout << (compression ? "  f_c " : "  f_t ")
+              << fixed(s.value(compression ? "compressive_strength_mpa" : "tensile_strength_mpa", json()), 4)
+              << " MPa, strain at peak "
               << fixed(s.value("strain_at_peak_percent", json()), 5) << " %, E "
               << fixed(s.value("elastic_modulus_gpa", json()), 3) << " GPa, " << s.value("particles", 0)
               << " particles, " << fixed(s.value("wall_s", json()), 2) << " s\n";

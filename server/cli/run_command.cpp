@@ -171,8 +171,10 @@ int run_command(const Args& args) {
 
       std::cout << j.dump() << std::endl;
     } else {
-      std::cout << format("f_t %.3f MPa at strain %.5f %%, E %.2f GPa, broken at peak %.3f %%\n",
-                          s.tensile_strength * 1e-6, s.strain_at_peak * 100,
+      const bool compression = s.test == "compression";
+      std::cout << format(compression ? "f_c %.3f MPa at strain %.5f %%, E %.2f GPa, broken at peak %.3f %%\n"
+                                      : "f_t %.3f MPa at strain %.5f %%, E %.2f GPa, broken at peak %.3f %%\n",
+                          (compression ? s.compressive_strength : s.tensile_strength) * 1e-6, s.strain_at_peak * 100,
                           s.elastic_modulus * 1e-9, s.broken_fraction_at_peak * 100)
                 << s.particles << " particles, " << s.bonds << " bonds, " << s.steps
                 << " steps of " << s.dt << " s in " << format("%.1f", s.wall_time)
