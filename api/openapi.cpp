@@ -221,7 +221,8 @@ json openapi_document(bool token_required) {
         {"jobs", {{"type", "array"}, {"description", "per job: axes, status and the figures"}}},
         {"groups", {{"type", "array"},
                     {"description", "per combination of the axes but seed: mean, std, min, max of "
-                                    "tensile_strength_mpa, strain_at_peak_percent, elastic_modulus_gpa"}}},
+                                    "tensile_strength_mpa, strain_at_peak_percent, elastic_modulus_gpa, "
+                                    "compressive_strength_mpa (a compression group)"}}},
         {"series", {{"type", "array"},
                     {"description", "f_t against saturation per strain rate (and other axes): "
                                     "the paper's Fig. 10"}}},

@@ -8,7 +8,8 @@
 #   wet:  test compression, sealed, saturation 0, 0.5, 1.0 and 1.0 with the liquid viscosity
 #         halved, seeds 1-3, both rates: f_c change against dry, pore pressure, cavitation,
 #         water drift.
-# Usage: bench/compression.sh [dry|wet|all] [BUILD_DIR] [OUT_DIR]
+#   sens: seed 1, 1.0 1/s, C and mu_c halved and doubled: what sets f_c / f_t.
+# Usage: bench/compression.sh [dry|wet|sens|all] [BUILD_DIR] [OUT_DIR]
 #        (defaults: dry, build, BUILD_DIR/compression)
 # RATES="1.0" restricts the rates; SEEDS="1 2" the seeds; RERUN=1 runs finished cases again;
 # extra porodem flags in PORODEM_FLAGS (e.g. "--threads 2"). The table: python3
@@ -57,6 +58,16 @@ if [[ "$part" == wet || "$part" == all ]]; then
         --strain_rate_per_s "$rate" --max_strain_percent "$compression_strain" \
         --saturation 1.0 --boundary sealed --liquid_viscosity_pa_s 5.01e-4
     done
+  done
+fi
+if [[ "$part" == sens || "$part" == all ]]; then
+  # What sets f_c / f_t: seed 1 at 1.0 1/s with the contact cohesion C or the friction angle
+  # mu_c halved and doubled (one at a time), compression and tension.
+  for v in "cohesion_mpa 60" "cohesion_mpa 240" "friction_angle_deg 9" "friction_angle_deg 36"; do
+    set -- $v
+    run_case "sens_${1}_${2}_compression" --test compression --seed 1 --strain_rate_per_s 1.0 \
+      --max_strain_percent "$compression_strain" --"$1" "$2"
+    run_case "sens_${1}_${2}_tension" --test tension --seed 1 --strain_rate_per_s 1.0 --"$1" "$2"
   done
 fi
 python3 "$root/bench/tabulate_compression.py" "$out"

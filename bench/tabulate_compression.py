@@ -86,3 +86,19 @@ if wet:
             f"{j['mean_pressure_max_mpa']:.3f}", f"{j.get('max_pore_pressure_max_mpa', 0):.3f}",
             f"{j.get('mean_pore_pressure_at_peak_mpa', 0):.3f}", f"{100 * j['cavitated_fraction_max']:.2f}",
             f"{j['water_mass_drift_rel']:.1e}", str(j["remeshes"]), f"{j['wall_s']:.0f}"]) + " |")
+
+sens = sorted(out.glob("sens_*_compression.json"))
+if sens:
+    print("\nWhat sets f_c / f_t (seed 1, 1.0 1/s, one contact parameter changed):\n")
+    head = ("change", "f_c MPa", "f_t MPa", "f_c / f_t", "breaks t/s (compression)", "crack pattern")
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    base_c, base_t = load("dry_compression_seed1_rate1.0"), load("dry_tension_seed1_rate1.0")
+    rows = [("none (defaults)", base_c, base_t)] if base_c and base_t else []
+    for p in sens:
+        name = p.stem[len("sens_"):-len("_compression")]
+        rows.append((name, json.loads(p.read_text()), load(f"sens_{name}_tension")))
+    for name, c, t in rows:
+        fc, ft = c["compressive_strength_mpa"], t["tensile_strength_mpa"] if t else None
+        print("| " + " | ".join([name, f"{fc:.2f}", f"{ft:.3f}" if ft else "–", f"{fc / ft:.2f}" if ft else "–",
+                                 f"{c['breaks_tension']}/{c['breaks_shear']}", c["crack_pattern"]]) + " |")
