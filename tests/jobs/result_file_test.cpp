@@ -97,8 +97,8 @@ TEST_F(ResultFileTest, CurveHasEveryColumnAtFullPrecision) {
   const nlohmann::json c = file().curve();
   const auto& pts = run().curve;
   ASSERT_EQ(c["count"].get<size_t>(), pts.size());
-  ASSERT_EQ(c["columns"].size(), 16u);
-  ASSERT_EQ(c["units"].size(), 16u);
+  ASSERT_EQ(c["columns"].size(), 20u);
+  ASSERT_EQ(c["units"].size(), 20u);
   EXPECT_EQ(c["units"][2], "Pa");
   EXPECT_EQ(c["columns"][12], "vapour_mass");
   EXPECT_EQ(c["units"][12], "kg");
@@ -123,6 +123,10 @@ TEST_F(ResultFileTest, CurveHasEveryColumnAtFullPrecision) {
     ASSERT_EQ(d["vapour_fraction"][i].get<double>(), p.vapour_fraction);
     ASSERT_EQ(d["gauge_strain"][i].get<double>(), p.gauge_strain);
     ASSERT_EQ(d["stress_bottom"][i].get<double>(), p.stress_bottom);
+    ASSERT_EQ(d["lateral_strain"][i].get<double>(), p.lateral_strain);
+    ASSERT_EQ(d["lateral_strain_ends"][i].get<double>(), p.lateral_strain_ends);
+    ASSERT_EQ(d["volumetric_strain"][i].get<double>(), p.volumetric_strain);
+    ASSERT_EQ(d["max_pressure"][i].get<double>(), p.max_pressure);
   }
 }
 
@@ -134,14 +138,15 @@ TEST_F(ResultFileTest, CurveCsvRoundTrips) {
   EXPECT_EQ(line,
             "time,strain,stress,broken_tension,broken_shear,kinetic_energy,mean_pressure,"
             "mean_fluid_speed,max_fluid_speed,liquid_mass,gas_mass,mean_liquid_fraction,"
-            "vapour_mass,vapour_fraction,gauge_strain,stress_bottom");
+            "vapour_mass,vapour_fraction,gauge_strain,stress_bottom,lateral_strain,"
+            "lateral_strain_ends,volumetric_strain,max_pressure");
   size_t rows = 0;
   while (std::getline(in, line)) {
     std::istringstream cells(line);
     std::string cell;
     std::vector<double> v;
     while (std::getline(cells, cell, ',')) v.push_back(std::stod(cell));
-    ASSERT_EQ(v.size(), 16u);
+    ASSERT_EQ(v.size(), 20u);
     const CurvePoint& p = run().curve[rows];
     ASSERT_EQ(v[0], p.time);
     ASSERT_EQ(v[2], p.stress);
@@ -398,7 +403,7 @@ TEST(ResultFileErrors, FileWithoutVapourDataReadsZeros) {
     const ResultFile f = ResultFile::open(path);
     const nlohmann::json c = f.curve();
     ASSERT_EQ(c["count"].get<size_t>(), r.curve.size());
-    EXPECT_EQ(c["columns"].size(), 16u);
+    EXPECT_EQ(c["columns"].size(), 20u);
     const nlohmann::json zeros(std::vector<double>(r.curve.size(), 0.0));
     EXPECT_EQ(c["data"]["vapour_mass"], zeros);
     EXPECT_EQ(c["data"]["vapour_fraction"], zeros);

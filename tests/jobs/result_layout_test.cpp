@@ -53,17 +53,22 @@ TEST(ResultLayout, ReservedRootAttributesAndColumns) {
   EXPECT_TRUE(result_layout::is_reserved_root_attribute("complete"));
   EXPECT_TRUE(result_layout::is_reserved_root_attribute("kind"));
   EXPECT_FALSE(result_layout::is_reserved_root_attribute("seed"));
-  EXPECT_EQ(result_layout::curve_columns().size(), 16u);
+  EXPECT_EQ(result_layout::curve_columns().size(), 20u);
   // The vapour columns came after format 1 was fixed, the gauge strain and the bottom stress
-  // after them (issue 19, appended); older files lack them.
+  // after them (issue 19, appended), the lateral gauges, the area strain and the highest pore
+  // pressure after those (issue 22, appended); older files lack them.
   for (const auto& c : result_layout::curve_columns()) {
     const std::string name = c.name;
     EXPECT_EQ(c.may_be_absent, name == "vapour_mass" || name == "vapour_fraction" ||
-                                   name == "gauge_strain" || name == "stress_bottom")
+                                   name == "gauge_strain" || name == "stress_bottom" ||
+                                   name == "lateral_strain" || name == "lateral_strain_ends" ||
+                                   name == "volumetric_strain" || name == "max_pressure")
         << name;
   }
   EXPECT_STREQ(result_layout::curve_columns()[14].name, "gauge_strain");
   EXPECT_STREQ(result_layout::curve_columns()[15].name, "stress_bottom");
+  EXPECT_STREQ(result_layout::curve_columns()[16].name, "lateral_strain");
+  EXPECT_STREQ(result_layout::curve_columns()[19].name, "max_pressure");
   EXPECT_EQ(result_layout::break_columns().size(), 8u);
 }
 

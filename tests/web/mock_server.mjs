@@ -91,7 +91,7 @@ function crackSummary(p) {
 
 function curveOf(p) {
   const n = 120, peak = 0.0002, ft = 2.7e6 * (1 - 0.05 * p.saturation);
-  const cols = { time: [], strain: [], stress: [], broken_tension: [], broken_shear: [], kinetic_energy: [], mean_pressure: [], mean_fluid_speed: [], max_fluid_speed: [], liquid_mass: [], gas_mass: [], mean_liquid_fraction: [], vapour_mass: [], vapour_fraction: [], gauge_strain: [], stress_bottom: [] };
+  const cols = { time: [], strain: [], stress: [], broken_tension: [], broken_shear: [], kinetic_energy: [], mean_pressure: [], mean_fluid_speed: [], max_fluid_speed: [], liquid_mass: [], gas_mass: [], mean_liquid_fraction: [], vapour_mass: [], vapour_fraction: [], gauge_strain: [], stress_bottom: [], lateral_strain: [], lateral_strain_ends: [], volumetric_strain: [], max_pressure: [] };
   for (let i = 0; i < n; i++) {
     const e = (i / (n - 1)) * 0.0003;
     const s = e < peak ? ft * (e / peak) : ft * Math.exp(-(e - peak) / 0.00002);
@@ -108,6 +108,9 @@ function curveOf(p) {
     cols.vapour_mass.push(cav * 1e-9); cols.vapour_fraction.push(cav);
     // The extensometer over the notched middle reads a little more strain; the bottom row carries the same stress.
     cols.gauge_strain.push(1.05 * e); cols.stress_bottom.push(s);
+    // The lateral gauges (issue 22): contraction in tension, nu = 0.2; the area strain.
+    cols.lateral_strain.push(-0.2 * 1.05 * e); cols.lateral_strain_ends.push(-0.2 * 1.05 * e);
+    cols.volumetric_strain.push(0.8 * 1.05 * e); cols.max_pressure.push(wet ? 1.1e5 : 0);
   }
   return cols;
 }
