@@ -126,6 +126,16 @@ TEST(RunCheckpoint, ResidualInitialStateResumesBitIdentical) {
   expect_resumed_identical(p, 0.4);
 }
 
+TEST(RunCheckpoint, CompressionRunBetweenRoughPlatensResumesBitIdentical) {
+  // Issue 22: the platens' friction and the lateral gauges come from the specimen, not the
+  // checkpoint; the resumed run is the uninterrupted one bit for bit.
+  Parameters p = small_run();
+  p.test = "compression";
+  p.platen_friction = 0.5;
+  p.max_strain_percent = 0.3;
+  expect_resumed_identical(p, 0.5);
+}
+
 TEST(RunCheckpoint, SaturatedRunWithOpenCavitiesResumesBitIdentical) {
   Parameters p = small_run();
   p.saturation = 1.0;
