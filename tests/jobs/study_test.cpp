@@ -55,6 +55,29 @@ TEST(Study, ExpandsTheCartesianProductLastAxisFastest) {
   EXPECT_EQ(s.sweep()["saturation"].size(), 3u);
 }
 
+TEST(Study, SweepsTheTestAndSummarisesEachStrength) {
+  // Issue 22: `test` is an axis like any field; a compression group reports f_c.
+  const auto s = expand_study({{"width_mm", 8}, {"height_mm", 8}}, {{"test", {"tension", "compression"}}}, 500);
+  ASSERT_EQ(s.jobs.size(), 2u);
+  EXPECT_EQ(s.jobs[0].test, "tension");
+  EXPECT_EQ(s.jobs[1].test, "compression");
+  StudyRecord study;
+  study.sweep = {{"test", {"tension", "compression"}}};
+  JobRecord a, b;
+  a.id = 1;
+  a.status = b.status = JobStatus::succeeded;
+  a.params = {{"test", "tension"}};
+  a.summary = {{"tensile_strength_mpa", 2.7}};
+  b.id = 2;
+  b.params = {{"test", "compression"}};
+  b.summary = {{"compressive_strength_mpa", 22.0}, {"test", "compression"}};
+  const auto sum = study_summary(study, {a, b});
+  ASSERT_EQ(sum["groups"].size(), 2u);
+  EXPECT_EQ(sum["groups"][1]["compressive_strength_mpa"]["mean"].get<double>(), 22.0);
+  EXPECT_TRUE(sum["groups"][1]["tensile_strength_mpa"].is_null());
+  EXPECT_EQ(sum["jobs"][1]["compressive_strength_mpa"].get<double>(), 22.0);
+}
+
 TEST(Study, AListInTheBaseIsAnAxis) {
   const auto s = expand_study({{"seed", {1, 2, 3}}, {"liquid_viscosity_pa_s", {1e-3, 1e-2}}}, nlohmann::json::object(), 500);
   EXPECT_EQ(s.jobs.size(), 6u);
