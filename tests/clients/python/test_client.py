@@ -115,3 +115,22 @@ def test_a_finished_job_continues_to_a_larger_strain(client):
     with pytest.raises(porodem.ApiError) as refused:
         first.continue_to(max_strain_percent=0.005)
     assert refused.value.field == "max_strain_percent"
+
+
+def test_compression_job_and_a_study_over_the_test(client):
+    # Issue 22: the same client, test="compression": f_c positive in compression, the lateral
+    # gauge on the curve; a study sweeps the test and reports both strengths.
+    job = client.submit(**TINY, seed=31, test="compression", max_strain_percent=0.02).wait(progress=False, timeout=180)
+    assert job.status == "succeeded"
+    s = job.summary
+    assert s["test"] == "compression" and "tensile_strength_mpa" not in s
+    curve = job.curve()
+    assert curve["stress"].max() == pytest.approx(s["compressive_strength_mpa"] * 1e6, rel=1e-6)
+    assert curve["lateral_strain"][-1] > 0  # the sides move out
+    study = client.study(base={**TINY, "max_strain_percent": 0.02}, sweep={"seed": [32], "test": ["tension", "compression"]})
+    study.wait(progress=False, timeout=240)
+    groups = study.summary()["groups"]
+    assert {g["test"] for g in groups} == {"tension", "compression"}
+    by_test = {g["test"]: g for g in groups}
+    assert by_test["compression"]["compressive_strength_mpa"]["n"] == 1
+    assert by_test["tension"]["tensile_strength_mpa"]["n"] == 1
