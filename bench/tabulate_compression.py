@@ -87,6 +87,26 @@ if wet:
             f"{j.get('mean_pore_pressure_at_peak_mpa', 0):.3f}", f"{100 * j['cavitated_fraction_max']:.2f}",
             f"{j['water_mass_drift_rel']:.1e}", str(j["remeshes"]), f"{j['wall_s']:.0f}"]) + " |")
 
+if wet:
+    print("\nWet against dry, mean ± sd over the seeds (f_c / f_c of the same seed dry):\n")
+    head = ("case", "rate 1/s", "n", "f_c MPa", "f_c / dry", "E GPa", "mean p max MPa", "mean p at peak MPa",
+            "cavitated max %", "max abs water drift")
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    groups = {}
+    for p in wet:
+        m = re.match(r"wet_(.+)_seed(\d+)_rate([0-9.]+)\.json", p.name)
+        if m:
+            groups.setdefault((m.group(1), m.group(3)), []).append((json.loads(p.read_text()), load(f"dry_compression_seed{m.group(2)}_rate{m.group(3)}")))
+    for (case, rate), rows in sorted(groups.items()):
+        print("| " + " | ".join([
+            case, rate, str(len(rows)), ms([j["compressive_strength_mpa"] for j, _ in rows], 2),
+            ms([j["compressive_strength_mpa"] / d["compressive_strength_mpa"] for j, d in rows if d], 3),
+            ms([j["elastic_modulus_gpa"] for j, _ in rows], 2), ms([j["mean_pressure_max_mpa"] for j, _ in rows], 3),
+            ms([j.get("mean_pore_pressure_at_peak_mpa", 0) for j, _ in rows], 3),
+            ms([100 * j["cavitated_fraction_max"] for j, _ in rows], 2),
+            f"{max(abs(j['water_mass_drift_rel']) for j, _ in rows):.1e}"]) + " |")
+
 sens = sorted(out.glob("sens_*_compression.json"))
 if sens:
     print("\nWhat sets f_c / f_t (seed 1, 1.0 1/s, one contact parameter changed):\n")
