@@ -6,7 +6,7 @@ import { api } from '../api.js';
 import * as adapt from '../adapt.js';
 import { h, clear, note, section } from '../dom.js';
 import * as live from '../live.js';
-import { jobHead, ACTIVE, isWet } from './job/head.js';
+import { jobHead, ACTIVE, isWet, testOf } from './job/head.js';
 import { curvePanels } from './job/curves.js';
 import { snapshotStore } from './job/snapshots.js';
 import { crackPanel } from './job/crack.js';
@@ -46,7 +46,7 @@ export function jobPage(root, id) {
       return;
     }
     const wet = isWet(st.job);
-    curves = curvePanels(wet);
+    curves = curvePanels(wet, testOf(st.job));
     cleanups.push(curves.destroy);
     boxes = {
       crack: h('div', null, note('The crack viewer shows the snapshots once the run has finished.', 'empty')),

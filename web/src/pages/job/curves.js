@@ -5,8 +5,9 @@ import { linePlot } from '../../plots.js';
 
 // Returns {element, draw(curve, livePts, job), destroy()}. draw plots the finished curve
 // (adapt.curve) or, while there is none, the live points {strain, stress} of the progress.
-export function curvePanels(wet) {
-  const stressSec = section('Stress against strain', 'Fig. 2');
+// test: 'tension' or 'compression' (issue 22: a compression run's curve is positive in compression).
+export function curvePanels(wet, test = 'tension') {
+  const stressSec = section(test === 'compression' ? 'Stress against strain (compression positive)' : 'Stress against strain', 'Fig. 2');
   const brokenSec = section('Broken bonds against strain', 'Figs. 7, 15');
   const curveNote = h('div'), brokenNote = h('div');
   stressSec.append(curveNote); brokenSec.append(brokenNote);
