@@ -219,6 +219,8 @@ std::vector<FieldSpec> build_fields() {
   cite("density_kg_m3", "Table 1 (rho)");
   cite("damping", "Table 1 (alpha_d, A7)");
   cite("density_scaling", "ours (section 3, \"Density scaling\")");
+  cite("test", "tension: the paper's test; compression: the companion papers' (section 4a)");
+  cite("platen_friction", "ours: 0 = frictionless platens; compression only (section 4a)");
   cite("strain_rate_per_s", "paper §3 (0.01 quasi-static, 1.0 dynamic)");
   cite("max_strain_percent", "ours (2.5 x the paper's peak strain)");
   cite("stop_stress_fraction", "ours");

@@ -49,6 +49,12 @@ add_test(NAME api.openapi_lint
                  ${CMAKE_CURRENT_SOURCE_DIR}/api/redocly.yaml ${PORODEM_TEST_OUTPUT}/openapi)
 set_tests_properties(api.openapi_lint PROPERTIES TIMEOUT 120)
 
+# docs/MODEL.md's field table is `porodem fields --markdown` (one home: the field table).
+add_test(NAME docs.model_field_table
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/model_field_table.sh $<TARGET_FILE:porodem>
+                 ${CMAKE_SOURCE_DIR}/docs/MODEL.md)
+set_tests_properties(docs.model_field_table PROPERTIES TIMEOUT 60)
+
 # The Python client (clients/python) with pytest against a real `porodem serve`. Debian's
 # interpreter: it sees the Debian packages numpy, h5py, matplotlib and pytest.
 find_program(PORODEM_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
