@@ -23,7 +23,13 @@ std::string number(double v) {
 
 std::string default_text(const FieldSpec& f) {
   const auto v = field_value(Parameters{}, f);
-  if (v.is_string()) return "`" + v.get<std::string>() + "`";
+  if (v.is_string()) {
+    // Built piece by piece: GCC 12 -O3 warns falsely (-Wrestrict) on "`" + std::string&&.
+    std::string quoted = "`";
+    quoted += v.get<std::string>();
+    quoted += "`";
+    return quoted;
+  }
   if (v.is_null()) return "unset";
   if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
   if (v.is_number()) return number(v.get<double>());
