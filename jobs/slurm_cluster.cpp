@@ -389,9 +389,11 @@ std::map<std::int64_t, SlurmTaskState> SlurmCluster::observe(
       s.phase = SlurmTaskState::Phase::pending;
     } else if (!is_final_slurm_state(s.slurm_state)) {
       s.phase = SlurmTaskState::Phase::running;
-    } else if (++waiting_for_files_[job] <= 3 && s.slurm_state == "COMPLETED") {
-      // Ended cleanly by Slurm's account, but the exit file is not visible yet: report
-      // running until it is (or until three polls have passed).
+    } else if (++waiting_for_files_[job] <= 3 && (s.slurm_state == "COMPLETED" || s.slurm_state == "FAILED")) {
+      // Ended by Slurm's account, but the exit file is not visible yet (the files were read
+      // just before the task wrote it): report running until it is, or until three polls
+      // have passed. A task that exits non-zero (FAILED; 75: interrupted with a checkpoint)
+      // writes its exit file too, and that file says more than Slurm's state.
       s.phase = SlurmTaskState::Phase::running;
     } else {
       waiting_for_files_.erase(job);
