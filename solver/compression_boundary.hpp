@@ -4,17 +4,9 @@
 // platens are frictionless unless platen_friction.hpp adds Coulomb friction to them.
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
-#include "dem/particle_state.hpp"
-#include "specimen/specimen.hpp"
+#include "tension_boundary.hpp"
 
 namespace porodem {
-
-struct EndRows {
-  std::vector<std::int32_t> top, bottom;  // ascending; bottom includes the fixed particle
-};
 
 // Sets the prescribed velocity components from the specimen's roles, the top row moving
 // down at v_top [m/s] (> 0); returns the two end rows.
