@@ -407,6 +407,7 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
     s.time_remesh = st.time_remesh;
     s.extra["fluid_steps"] = st.fluid_steps;
     s.extra["fluid_geometry_evaluations"] = st.geometry_evaluations;
+    s.extra["fluid_pore_evaluations"] = st.pore_evaluations;
     s.extra["implicit_iterations"] = st.implicit_iterations;
     s.extra["implicit_direct_solves"] = st.implicit_direct_solves;
     s.extra["min_pore_pressure_mpa"] = st.min_pressure * 1e-6;
@@ -417,6 +418,8 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
     s.extra["flow_solve_steps"] = coupling.flow_solve_steps();
     s.extra["fluid_undrained_steps"] = st.undrained_steps;
     s.extra["fluid_early_solves"] = st.early_solves;
+    s.extra["fluid_early_solves_linear_range"] = st.early_solves_linear_range;
+    s.extra["fluid_early_solves_cavity_closed"] = st.early_solves_cavity_closed;
     // The undrained stiffness against the stiffest bond the DEM step is chosen for
     // (dem/time_step.hpp): the step's margin with the pore water included.
     s.extra["fluid_undrained_stiffness_ratio"] = st.max_undrained_stiffness / coupling.largest_bond_stiffness();

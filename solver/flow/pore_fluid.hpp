@@ -73,7 +73,8 @@ struct FluidStatistics {
   // Vanished pores whose centroid lay in no new pore, and the farthest their masses went [m].
   std::int64_t remesh_fallbacks = 0;
   double remesh_max_fallback_distance = 0;
-  std::int64_t geometry_evaluations = 0;  // exact void-area and force-geometry evaluations
+  std::int64_t geometry_evaluations = 0;  // advances (and remeshes) that evaluated any pore exactly
+  std::int64_t pore_evaluations = 0;      // exact void-area and force-geometry evaluations of one pore
   std::int64_t fluid_steps = 0;
   // Implicit scheme: conjugate-gradient iterations and direct (Cholesky) solves.
   std::int64_t implicit_iterations = 0, implicit_direct_solves = 0;
@@ -91,6 +92,8 @@ struct FluidStatistics {
   // liquid cells followed their volume undrained, and flow solves brought forward by a
   // volume change beyond the linear bound.
   std::int64_t undrained_steps = 0, early_solves = 0;
+  // The early solves by their event: a cell beyond the linear range, a cavity with air closed.
+  std::int64_t early_solves_linear_range = 0, early_solves_cavity_closed = 0;
   // Largest undrained spring constant of the gas-free liquid cells on one particle, at the
   // initial state and every remesh (Gershgorin's bound, undrained_pressure.hpp) [N/m].
   double max_undrained_stiffness = 0;
@@ -105,7 +108,8 @@ template <class Archive>
 void describe(Archive& a, FluidStatistics& s) {  // checkpoints (state_archive.hpp)
   a("remeshes", s.remeshes), a("remeshed_pores", s.remeshed_pores), a("pooled_cavities", s.pooled_cavities);
   a("remesh_fallbacks", s.remesh_fallbacks), a("remesh_max_fallback_distance", s.remesh_max_fallback_distance);
-  a("geometry_evaluations", s.geometry_evaluations), a("fluid_steps", s.fluid_steps);
+  a("geometry_evaluations", s.geometry_evaluations), a("pore_evaluations", s.pore_evaluations);
+  a("fluid_steps", s.fluid_steps);
   a("implicit_iterations", s.implicit_iterations), a("implicit_direct_solves", s.implicit_direct_solves);
   a("time_fluid", s.time_fluid), a("time_remesh", s.time_remesh);
   a("pores", s.pores), a("cells", s.cells), a("channels", s.channels);
@@ -114,6 +118,8 @@ void describe(Archive& a, FluidStatistics& s) {  // checkpoints (state_archive.h
   a("stable_time_step", s.advance_interval), a("last_sub_step", s.last_sub_step);
   a("held_liquid_added", s.held_liquid_added), a("held_gas_added", s.held_gas_added);
   a("undrained_steps", s.undrained_steps), a("early_solves", s.early_solves);
+  a("early_solves_linear_range", s.early_solves_linear_range);
+  a("early_solves_cavity_closed", s.early_solves_cavity_closed);
   a("max_undrained_stiffness", s.max_undrained_stiffness);
   a("min_pressure", s.min_pressure), a("max_vapour_fraction", s.max_vapour_fraction);
   a("max_vapour_mass", s.max_vapour_mass), a("min_phase_mass", s.min_phase_mass);

@@ -127,11 +127,15 @@ bool PoreFluid::State::follow_deformation(const ParticleView& pv) {
   if (!multi_rate() || !undrained.active()) return false;
   const auto t0 = Clock::now();
   // The volumes follow the particles to first order, as between exact evaluations.
-  const bool linear = follow_undrained(cells, cell_gradients, eos.cavitation, coordinates(pv), thickness, undrained);
+  const auto followed = follow_undrained(cells, cell_gradients, eos.cavitation, coordinates(pv), thickness, undrained);
   stats.time_fluid += seconds_since(t0);
-  if (linear) ++stats.undrained_steps;
-  else ++stats.early_solves;
-  return !linear;
+  switch (followed) {
+    case UndrainedFollow::followed: ++stats.undrained_steps; return false;
+    case UndrainedFollow::beyond_linear_range: ++stats.early_solves_linear_range; break;
+    case UndrainedFollow::cavity_closed: ++stats.early_solves_cavity_closed; break;
+  }
+  ++stats.early_solves;
+  return true;
 }
 
 double PoreFluid::State::stiff_cell_compliance() const {
@@ -213,8 +217,11 @@ void PoreFluid::State::advance(double dt, const ParticleView& particles_view, co
   if (needs_remesh(pc, x_ref, y_ref, params.remesh_distance)) {
     remesh(pc, iv);
   } else {
-    if (deformation_since_exact(net, geom, pc) > params.geometry_update_distance) exact_geometry(pc);
-    else extrapolate_pore_geometry(net, pc, geom, threads);
+    const std::size_t evaluated = refresh_pore_geometry(net, pc, geom, params.geometry_update_distance, threads);
+    if (evaluated > 0) {
+      ++stats.geometry_evaluations;
+      stats.pore_evaluations += static_cast<std::int64_t>(evaluated);
+    }
     update_apertures(pc, iv);
   }
   const auto t0 = Clock::now();

@@ -12,10 +12,10 @@
 //
 // Geometry between exact evaluations. The exact void areas and the pressure-force arcs cost
 // far more than a fluid sub-step, and in a quasi-static run neighbours move relative to each
-// other by ~1e-12 m per DEM step. The volumes are therefore evaluated exactly (with their
-// gradients) only when two neighbours' relative position has changed by more than
-// geometry_update_distance since the last exact evaluation (and at every remesh); rigid
-// motion changes nothing. In between the volumes follow the particles to first order,
+// other by ~1e-12 m per DEM step. A pore's volume is therefore evaluated exactly (with its
+// gradient) only when its own particles' relative positions have changed by more than
+// geometry_update_distance since its own last exact evaluation (and every pore at every
+// remesh); rigid motion changes nothing. In between the volumes follow the particles to first order,
 // V = V_exact + grad V . dx (B19 with the geometric dV/dt); the pressure forces are the
 // virtual work of these volumes, (P - P0) t grad V (fluid_forces.hpp). The T2T gaps and S2S
 // normal forces are updated at every advance.
@@ -27,6 +27,7 @@ namespace porodem {
 void PoreFluid::State::exact_geometry(const ParticleCoordinates& pc) {
   compute_pore_geometry(net, pc, geom, threads);
   ++stats.geometry_evaluations;
+  stats.pore_evaluations += static_cast<std::int64_t>(net.pores());
 }
 
 void PoreFluid::State::triangulate(const ParticleCoordinates& pc, const PoreNetwork* previous) {

@@ -45,10 +45,63 @@ double face_void_area(const PoreNetwork& net, const ParticleCoordinates& p, std:
   return area;
 }
 
+namespace {
+
+// Exact volume, gradient and centroid of pore i, and the positions they were taken at.
+void evaluate_pore(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g, std::size_t i) {
+  const std::size_t f = net.pore_face[i];
+  const std::int32_t a = net.face_a[f], b = net.face_b[f], c = net.face_c[f];
+  g.centroid_x[i] = (p.x[a] + p.x[b] + p.x[c]) / 3.0;
+  g.centroid_y[i] = (p.y[a] + p.y[b] + p.y[c]) / 3.0;
+  // Unit third dimension: volume [m3] = area [m2] x 1 m.
+  g.volume[i] = face_void_area(net, p, f, &g.volume_particle[6 * i], &g.volume_gradient[12 * i]);
+  g.volume_exact[i] = g.volume[i];
+  for (int k = 0; k < 6; ++k) {
+    const std::int32_t q = g.volume_particle[6 * i + k];
+    g.particle_x_exact[6 * i + k] = q < 0 ? 0.0 : p.x[q];
+    g.particle_y_exact[6 * i + k] = q < 0 ? 0.0 : p.y[q];
+  }
+}
+
+// Length, centre distance and angle of channel k from the current centroids.
+void evaluate_channel(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g, std::size_t k) {
+  const std::size_t e = net.channel_edge[k];
+  const std::int32_t i = net.face_pore[net.edge_left[e]], j = net.face_pore[net.edge_right[e]];
+  const double lx = g.centroid_x[j] - g.centroid_x[i], ly = g.centroid_y[j] - g.centroid_y[i];
+  const std::int32_t a = net.edge_a[e], b = net.edge_b[e];
+  const double ex = p.x[b] - p.x[a], ey = p.y[b] - p.y[a];
+  const double len = std::sqrt(lx * lx + ly * ly), d = std::sqrt(ex * ex + ey * ey);
+  g.length[k] = len;
+  g.centre_distance[k] = d;
+  g.sin_omega[k] = (len > 0 && d > 0) ? std::fabs(ex * ly - ey * lx) / (len * d) : 0.0;
+}
+
+double extrapolated_volume(const PoreGeometry& g, const ParticleCoordinates& p, std::size_t i) {
+  double v = g.volume_exact[i];
+  for (int k = 0; k < 6; ++k) {
+    const std::int32_t q = g.volume_particle[6 * i + k];
+    if (q < 0) continue;
+    v += g.volume_gradient[12 * i + 2 * k] * (p.x[q] - g.particle_x_exact[6 * i + k]) +
+         g.volume_gradient[12 * i + 2 * k + 1] * (p.y[q] - g.particle_y_exact[6 * i + k]);
+  }
+  return std::max(0.0, v);
+}
+
+void update_centre_distances(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g) {
+  for (std::size_t k = 0; k < net.channel_edge.size(); ++k) {
+    const std::size_t e = net.channel_edge[k];
+    const double ex = p.x[net.edge_b[e]] - p.x[net.edge_a[e]], ey = p.y[net.edge_b[e]] - p.y[net.edge_a[e]];
+    g.centre_distance[k] = std::sqrt(ex * ex + ey * ey);
+  }
+}
+
+}  // namespace
+
 void compute_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g,
                            int threads) {
   const std::size_t np = net.pores(), nc = net.channel_edge.size();
   g.volume.resize(np);
+  g.volume_exact.resize(np);
   g.centroid_x.resize(np);
   g.centroid_y.resize(np);
   g.length.resize(nc);
@@ -56,29 +109,11 @@ void compute_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p,
   g.sin_omega.resize(nc);
   g.volume_particle.resize(6 * np);
   g.volume_gradient.resize(12 * np);
+  g.particle_x_exact.resize(6 * np);
+  g.particle_y_exact.resize(6 * np);
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (std::size_t i = 0; i < np; ++i) {
-    const std::size_t f = net.pore_face[i];
-    const std::int32_t a = net.face_a[f], b = net.face_b[f], c = net.face_c[f];
-    g.centroid_x[i] = (p.x[a] + p.x[b] + p.x[c]) / 3.0;
-    g.centroid_y[i] = (p.y[a] + p.y[b] + p.y[c]) / 3.0;
-    // Unit third dimension: volume [m3] = area [m2] x 1 m.
-    g.volume[i] = face_void_area(net, p, f, &g.volume_particle[6 * i], &g.volume_gradient[12 * i]);
-  }
-  g.volume_exact = g.volume;
-  g.x_exact.assign(p.x.begin(), p.x.end());
-  g.y_exact.assign(p.y.begin(), p.y.end());
-  for (std::size_t k = 0; k < nc; ++k) {
-    const std::size_t e = net.channel_edge[k];
-    const std::int32_t i = net.face_pore[net.edge_left[e]], j = net.face_pore[net.edge_right[e]];
-    const double lx = g.centroid_x[j] - g.centroid_x[i], ly = g.centroid_y[j] - g.centroid_y[i];
-    const std::int32_t a = net.edge_a[e], b = net.edge_b[e];
-    const double ex = p.x[b] - p.x[a], ey = p.y[b] - p.y[a];
-    const double len = std::sqrt(lx * lx + ly * ly), d = std::sqrt(ex * ex + ey * ey);
-    g.length[k] = len;
-    g.centre_distance[k] = d;
-    g.sin_omega[k] = (len > 0 && d > 0) ? std::fabs(ex * ly - ey * lx) / (len * d) : 0.0;
-  }
+  for (std::size_t i = 0; i < np; ++i) evaluate_pore(net, p, g, i);
+  for (std::size_t k = 0; k < nc; ++k) evaluate_channel(net, p, g, k);
 }
 
 }  // namespace porodem
@@ -90,34 +125,78 @@ void extrapolate_pore_geometry(const PoreNetwork& net, const ParticleCoordinates
   const std::size_t np = net.pores();
   threads = loop_threads(threads, np);
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::size_t i = 0; i < np; ++i) g.volume[i] = extrapolated_volume(g, p, i);
+  update_centre_distances(net, p, g);
+}
+
+std::size_t refresh_pore_geometry(const PoreNetwork& net, const ParticleCoordinates& p, PoreGeometry& g,
+                                  double distance, int threads) {
+  const std::size_t np = net.pores();
+  g.evaluated.assign(np, 0);
+  std::size_t evaluated = 0;
+  threads = loop_threads(threads, np);
+  const double limit = distance * distance;
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1) reduction(+ : evaluated)
   for (std::size_t i = 0; i < np; ++i) {
-    double v = g.volume_exact[i];
-    for (int k = 0; k < 6; ++k) {
-      const std::int32_t q = g.volume_particle[6 * i + k];
-      if (q < 0) continue;
-      v += g.volume_gradient[12 * i + 2 * k] * (p.x[q] - g.x_exact[q]) +
-           g.volume_gradient[12 * i + 2 * k + 1] * (p.y[q] - g.y_exact[q]);
+    // One pass over the pore's particles: their displacements since its exact evaluation
+    // give both the deformation (relative to the first vertex) and the first-order volume.
+    const std::int32_t* q = &g.volume_particle[6 * i];
+    const double* gradient = &g.volume_gradient[12 * i];
+    const double* rx = &g.particle_x_exact[6 * i];
+    const double* ry = &g.particle_y_exact[6 * i];
+    const double dx0 = p.x[q[0]] - rx[0], dy0 = p.y[q[0]] - ry[0];
+    double v = g.volume_exact[i] + gradient[0] * dx0 + gradient[1] * dy0, worst = 0;
+    for (int k = 1; k < 6; ++k) {
+      if (q[k] < 0) continue;
+      const double dx = p.x[q[k]] - rx[k], dy = p.y[q[k]] - ry[k];
+      v += gradient[2 * k] * dx + gradient[2 * k + 1] * dy;
+      worst = std::max(worst, (dx - dx0) * (dx - dx0) + (dy - dy0) * (dy - dy0));
     }
-    g.volume[i] = std::max(0.0, v);
+    if (worst > limit) {
+      evaluate_pore(net, p, g, i);
+      g.evaluated[i] = 1;
+      ++evaluated;
+    } else {
+      g.volume[i] = std::max(0.0, v);
+    }
+  }
+  if (evaluated == 0) {
+    update_centre_distances(net, p, g);
+    return 0;
   }
   for (std::size_t k = 0; k < net.channel_edge.size(); ++k) {
     const std::size_t e = net.channel_edge[k];
-    const double ex = p.x[net.edge_b[e]] - p.x[net.edge_a[e]], ey = p.y[net.edge_b[e]] - p.y[net.edge_a[e]];
-    g.centre_distance[k] = std::sqrt(ex * ex + ey * ey);
+    if (g.evaluated[net.face_pore[net.edge_left[e]]] || g.evaluated[net.face_pore[net.edge_right[e]]]) {
+      evaluate_channel(net, p, g, k);
+    } else {
+      const double ex = p.x[net.edge_b[e]] - p.x[net.edge_a[e]], ey = p.y[net.edge_b[e]] - p.y[net.edge_a[e]];
+      g.centre_distance[k] = std::sqrt(ex * ex + ey * ey);
+    }
   }
+  return evaluated;
+}
+
+double pore_deformation_since_exact(const PoreGeometry& g, const ParticleCoordinates& p, std::size_t i) {
+  const std::int32_t v0 = g.volume_particle[6 * i];
+  if (v0 < 0) return 0.0;
+  const double x0 = p.x[v0] - g.particle_x_exact[6 * i], y0 = p.y[v0] - g.particle_y_exact[6 * i];
+  double m = 0;
+  for (int k = 1; k < 6; ++k) {
+    const std::int32_t q = g.volume_particle[6 * i + k];
+    if (q < 0) continue;
+    const double dx = p.x[q] - g.particle_x_exact[6 * i + k] - x0;
+    const double dy = p.y[q] - g.particle_y_exact[6 * i + k] - y0;
+    m = std::max(m, dx * dx + dy * dy);
+  }
+  return std::sqrt(m);
 }
 
 double deformation_since_exact(const PoreNetwork& net, const PoreGeometry& g,
                                const ParticleCoordinates& p) {
+  if (g.volume_particle.size() != 6 * net.pores()) return std::numeric_limits<double>::infinity();
   double m = 0;
-  if (g.x_exact.size() != p.x.size()) return std::numeric_limits<double>::infinity();
-  for (std::size_t e = 0; e < net.edges(); ++e) {
-    const auto a = net.edge_a[e], b = net.edge_b[e];
-    const double dx = (p.x[b] - p.x[a]) - (g.x_exact[b] - g.x_exact[a]);
-    const double dy = (p.y[b] - p.y[a]) - (g.y_exact[b] - g.y_exact[a]);
-    m = std::max(m, dx * dx + dy * dy);
-  }
-  return std::sqrt(m);
+  for (std::size_t i = 0; i < net.pores(); ++i) m = std::max(m, pore_deformation_since_exact(g, p, i));
+  return m;
 }
 
 }  // namespace porodem

@@ -72,9 +72,9 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
   t.force.assign(2 * n, 0.0);
 }
 
-bool follow_undrained(const FluidCells& cells, const CellGradients& gradients,
-                      const Cavitation& cavitation, const ParticleCoordinates& p, double thickness,
-                      UndrainedTracking& t) {
+UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& gradients,
+                                 const Cavitation& cavitation, const ParticleCoordinates& p,
+                                 double thickness, UndrainedTracking& t) {
   const std::size_t np = p.x.size();
   double* const d = t.displacement.data();
   const double* const x0 = t.position_solve.data();
@@ -95,14 +95,16 @@ bool follow_undrained(const FluidCells& cells, const CellGradients& gradients,
       dv += grad[2 * e] * d[2 * j] + grad[2 * e + 1] * d[2 * j + 1];
     }
     const double vs = cells.volume[c];
-    if (std::fabs(dv) > kLinearVolumeChange * vs) return false;
+    const bool cavity = t.vapour_volume[i] > 0;
+    if (dv < -kLinearVolumeChange * vs || (!cavity && dv > kLinearVolumeChange * vs))
+      return UndrainedFollow::beyond_linear_range;
     const double stiffness = 1.0 / (vs * t.compliance[i]);  // [Pa/m3]
     double dp = 0;
-    if (t.vapour_volume[i] > 0) {
+    if (cavity) {
       // A cavity: at p_cav until the compression has taken its vapour volume. Closed, one
       // with air is as stiff as its air: the solve, not the liquid's law, says how stiff.
       const double squeezed = -t.vapour_volume[i] - dv;
-      if (squeezed > 0 && t.holds_air[i]) return false;
+      if (squeezed > 0 && t.holds_air[i]) return UndrainedFollow::cavity_closed;
       dp = std::max(0.0, squeezed * stiffness);
     } else {
       dp = -dv * stiffness;
@@ -124,7 +126,7 @@ bool follow_undrained(const FluidCells& cells, const CellGradients& gradients,
       f[2 * j + 1] += w * grad[2 * e + 1];
     }
   }
-  return true;
+  return UndrainedFollow::followed;
 }
 
 // Gershgorin's bound on the undrained stiffness: a followed cell c without vapour is the rank-one

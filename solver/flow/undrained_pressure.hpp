@@ -34,7 +34,8 @@
 // follow_undrained() then asks for a flow solve at once instead of waiting for the next one:
 // a followed cell's volume changes by more than kLinearVolumeChange x V_s (the
 // linearisation's range), or a cavity holding air closes (how stiff it then is, is the
-// air's: the solve's business).
+// air's: the solve's business). A growing cavity has no linear range to leave: its pressure
+// is p_cav however far it opens, and only its compression (toward closing) is bounded.
 #pragma once
 
 #include <cstdint>
@@ -97,10 +98,13 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
                               const Cavitation& cavitation, double max_compliance,
                               const ParticleCoordinates& p, UndrainedTracking& t);
 
+// Why follow_undrained() asks for a flow solve now, or that it does not (`followed`).
+enum class UndrainedFollow : std::uint8_t { followed, beyond_linear_range, cavity_closed };
+
 // One DEM step after the solve: dP of every followed cell and its forces into t.force.
-// Returns false when a cell left the linear range (a flow solve is needed now); true when
-// t.force holds this step's forces. `cavitation.enabled` selects the law.
-bool follow_undrained(const FluidCells& cells, const CellGradients& gradients,
+// Returns `followed` when t.force holds this step's forces, else the event that needs a flow
+// solve now. `cavitation.enabled` selects the law.
+UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& gradients,
                       const Cavitation& cavitation, const ParticleCoordinates& p, double thickness,
                       UndrainedTracking& t);
 

@@ -240,5 +240,46 @@ TEST_F(SlurmServeTest, TaskKilledOnTheClusterShowsAsFailedWithItsReason) {
   EXPECT_NE(error.find("Slurm task " + task), std::string::npos) << error;
 }
 
+// Issue 22: a study sweeping the test runs both kinds on the cluster, and the compression
+// job comes back through the shared folder as the tension job does: its summary in
+// compression's words, its curve and its result file.
+TEST_F(SlurmServeTest, StudySweepingTheTestRunsCompressionOnTheCluster) {
+  Service s(dir_ / "data", dir_ / "serve.log");
+  ASSERT_FALSE(s.url().empty()) << "serve did not start; see " << dir_ / "serve.log";
+  const Reply created = http("POST", s.url() + "/api/v1/studies", R"({"base": {"width_mm": 10,
+    "height_mm": 10, "notch_depth_mm": 1.0, "strain_rate_per_s": 1.0, "max_strain_percent": 0.3,
+    "snapshot_interval_strain_percent": 0.1},
+    "sweep": {"test": ["tension", "compression"]}})");
+  ASSERT_EQ(created.status, 201) << created.body;
+  const auto study = created.data()["id"].get<std::int64_t>();
+  ASSERT_TRUE(wait_for([&] {
+    const std::string status =
+        http("GET", s.url() + "/api/v1/studies/" + std::to_string(study)).data().value("status", "");
+    return status != "queued" && status != "running";
+  }, 180s));
+  const json listed = http("GET", s.url() + "/api/v1/jobs?study=" + std::to_string(study)).data();
+  ASSERT_EQ(listed["total"].get<int>(), 2) << listed.dump();
+  std::set<std::string> tests;
+  for (const auto& j : listed["jobs"]) {
+    ASSERT_EQ(j["status"], "succeeded") << j.dump();
+    const auto id = j["id"].get<std::int64_t>();
+    EXPECT_FALSE(slurm_id(id).empty()) << "job " << id << " did not run on the cluster";
+    const std::string test = j["params"].value("test", "tension");
+    tests.insert(test);
+    const json& summary = j["summary"];
+    if (test == "compression") {
+      EXPECT_GT(summary.value("compressive_strength_mpa", 0.0), 0.0) << summary.dump();
+      EXPECT_GT(summary.value("elastic_modulus_gpa", 0.0), 0.0) << summary.dump();
+    } else {
+      EXPECT_GT(summary.value("tensile_strength_mpa", 0.0), 0.0) << summary.dump();
+    }
+    const Reply curve = http("GET", s.url() + "/api/v1/jobs/" + std::to_string(id) + "/curve");
+    EXPECT_EQ(curve.status, 200) << curve.body;
+    const Reply h5 = http("GET", s.url() + "/api/v1/jobs/" + std::to_string(id) + "/result.h5");
+    EXPECT_EQ(h5.body.substr(0, 4), "\x89HDF") << "job " << id;
+  }
+  EXPECT_EQ(tests, (std::set<std::string>{"compression", "tension"}));
+}
+
 }  // namespace
 }  // namespace porodem

@@ -55,7 +55,10 @@ struct OnePore {
     gather_cell_gradients(g, pore_cell, 1, gradients);
     start_undrained_tracking(cells, vapour, cav, kStiff, coordinates(), t);
   }
-  bool follow(UndrainedTracking& t) { return follow_undrained(cells, gradients, cav, coordinates(), kThickness, t); }
+  UndrainedFollow follow_result(UndrainedTracking& t) {
+    return follow_undrained(cells, gradients, cav, coordinates(), kThickness, t);
+  }
+  bool follow(UndrainedTracking& t) { return follow_result(t) == UndrainedFollow::followed; }
 };
 
 TEST(UndrainedPressure, LiquidCellFollowsItsVolumeAndPushesByVirtualWork) {
@@ -121,7 +124,22 @@ TEST(UndrainedPressure, VolumeChangeBeyondTheLinearBoundAsksForASolve) {
   c.x[1] += 0.9 * kLinearVolumeChange * kVolume / 3e-4;
   EXPECT_TRUE(c.follow(t));
   c.x[1] += 0.2 * kLinearVolumeChange * kVolume / 3e-4;
-  EXPECT_FALSE(c.follow(t));
+  EXPECT_EQ(c.follow_result(t), UndrainedFollow::beyond_linear_range);
+}
+
+TEST(UndrainedPressure, GrowingCavityNeedsNoSolveButItsCompressionIsBounded) {
+  OnePore c;
+  c.make_cavity();
+  UndrainedTracking t;
+  c.start(t, 0.5 * kVolume);
+  ASSERT_EQ(t.cells.size(), 1u);
+  // Opened by 50 linear ranges: still at p_cav, no solve asked for.
+  c.x[1] += 50 * kLinearVolumeChange * kVolume / 3e-4;
+  EXPECT_EQ(c.follow_result(t), UndrainedFollow::followed);
+  EXPECT_EQ(t.pressure_change[0], 0.0);
+  // Squeezed by 1.1 linear ranges from the solve's volume: the linearisation's range again.
+  c.x[1] -= 51.1 * kLinearVolumeChange * kVolume / 3e-4;
+  EXPECT_EQ(c.follow_result(t), UndrainedFollow::beyond_linear_range);
 }
 
 TEST(UndrainedPressure, CompliantOrHeldCellsKeepTheirSolvedPressure) {
@@ -155,7 +173,7 @@ TEST(UndrainedPressure, CavityWithAirThatClosesAsksForASolve) {
   ASSERT_TRUE(c.follow(t));
   EXPECT_EQ(t.pressure_change[0], 0.0);
   c.x[1] -= 1.0 * vapour / 3e-4;
-  EXPECT_FALSE(c.follow(t));
+  EXPECT_EQ(c.follow_result(t), UndrainedFollow::cavity_closed);
 }
 
 TEST(UndrainedPressure, StiffnessBoundIsGershgorinsRowSum) {

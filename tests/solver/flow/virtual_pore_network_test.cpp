@@ -132,6 +132,44 @@ TEST(PoreGeometry, FirstOrderVolumesBetweenExactEvaluations) {
   EXPECT_LT(deformation_since_exact(net, g, coords(t)), 1e-15);
 }
 
+// Issue 20, lever 4: only the pores whose own particles moved relative to each other are
+// evaluated again; they then equal a full exact evaluation, and the rest stay first order.
+TEST(PoreGeometry, RefreshEvaluatesOnlyThePoresOfTheParticleThatMoved) {
+  auto p = small_packing(4);
+  const auto net = build_pore_network(p.x, p.y, p.radius);
+  PoreGeometry g;
+  compute_pore_geometry(net, coords(p), g);
+  const double distance = 1e-7;
+  // A rigid translation deforms no pore.
+  auto t = p;
+  for (auto& x : t.x) x += 5e-6;
+  PoreGeometry shifted = g;
+  EXPECT_EQ(refresh_pore_geometry(net, coords(t), shifted, distance), 0u);
+  // One interior particle moves by 3 distances: exactly the pores it bounds are evaluated.
+  const std::size_t moved = p.size() / 2;
+  auto q = p;
+  q.x[moved] += 3 * distance;
+  std::size_t bounded = 0;
+  for (std::size_t i = 0; i < net.pores(); ++i)
+    for (int k = 0; k < 6; ++k) bounded += g.volume_particle[6 * i + k] == static_cast<std::int32_t>(moved);
+  ASSERT_GT(bounded, 2u);
+  PoreGeometry refreshed = g, exact;
+  EXPECT_EQ(refresh_pore_geometry(net, coords(q), refreshed, distance), bounded);
+  compute_pore_geometry(net, coords(q), exact);
+  for (std::size_t i = 0; i < net.pores(); ++i) {
+    if (refreshed.evaluated[i]) {
+      EXPECT_EQ(refreshed.volume[i], exact.volume[i]) << "pore " << i;
+      EXPECT_EQ(refreshed.centroid_x[i], exact.centroid_x[i]) << "pore " << i;
+    } else {
+      EXPECT_EQ(refreshed.volume[i], g.volume[i]) << "pore " << i;  // its particles did not move
+    }
+  }
+  for (std::size_t k = 0; k < net.channel_edge.size(); ++k) EXPECT_NEAR(refreshed.length[k], exact.length[k], 1e-18);
+  // Nothing has moved since: no pore is due again.
+  EXPECT_EQ(refresh_pore_geometry(net, coords(q), refreshed, distance), 0u);
+  EXPECT_LE(deformation_since_exact(net, refreshed, coords(q)), 1e-18);
+}
+
 // Nearly collinear particles along a side give stacked slivers between the hull and the
 // real boundary; the inner ones touch no hull particle. Seed 23 of the default specimen
 // had a 16 mm sliver along its left side kept as a pore: its tiny width against its length
