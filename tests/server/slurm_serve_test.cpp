@@ -128,6 +128,14 @@ class SlurmServeTest : public ::testing::Test {
     return s;
   }
 
+  // Waits until the study has left queued and running; false after `limit`.
+  static bool wait_for_study(const Service& s, std::int64_t study, std::chrono::seconds limit) {
+    return wait_for([&] {
+      const std::string status =
+          http("GET", s.url() + "/api/v1/studies/" + std::to_string(study)).data().value("status", "");
+      return status != "queued" && status != "running";
+    }, limit);
+  }
   static std::string slurm_state(const std::string& slurm_id) {
     const auto r = run_process({"squeue", "-h", "-r", "-t", "all", "-j", slurm_id, "-o", "%T"}, 30);
     return r.out.substr(0, r.out.find('\n'));
@@ -166,11 +174,7 @@ TEST_F(SlurmServeTest, ServiceKilledMidStudyFinishesEveryJobExactlyOnce) {
 
   Service second(dir_ / "data", dir_ / "serve-2.log");
   ASSERT_FALSE(second.url().empty()) << "serve did not restart; see " << dir_ / "serve-2.log";
-  ASSERT_TRUE(wait_for([&] {
-    const std::string status =
-        http("GET", second.url() + "/api/v1/studies/" + std::to_string(study)).data().value("status", "");
-    return status != "queued" && status != "running";
-  }, 120s));
+  ASSERT_TRUE(wait_for_study(second, study, 120s));
   const json listed = http("GET", second.url() + "/api/v1/jobs?study=" + std::to_string(study)).data();
   ASSERT_EQ(listed["total"].get<int>(), 6) << listed.dump();
   std::set<std::string> arrays;
@@ -252,11 +256,7 @@ TEST_F(SlurmServeTest, StudySweepingTheTestRunsCompressionOnTheCluster) {
     "sweep": {"test": ["tension", "compression"]}})");
   ASSERT_EQ(created.status, 201) << created.body;
   const auto study = created.data()["id"].get<std::int64_t>();
-  ASSERT_TRUE(wait_for([&] {
-    const std::string status =
-        http("GET", s.url() + "/api/v1/studies/" + std::to_string(study)).data().value("status", "");
-    return status != "queued" && status != "running";
-  }, 180s));
+  ASSERT_TRUE(wait_for_study(s, study, 120s));
   const json listed = http("GET", s.url() + "/api/v1/jobs?study=" + std::to_string(study)).data();
   ASSERT_EQ(listed["total"].get<int>(), 2) << listed.dump();
   std::set<std::string> tests;
