@@ -3,10 +3,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
+#include <variant>
 
 #include "hdf5_support.hpp"
 #include "result_layout.hpp"
@@ -16,48 +19,104 @@ namespace porodem {
 namespace {
 
 using hdf5::Handle;
+using result_layout::Dataset;
 
 // Rows buffered per table before they go to the extendible datasets (also their chunk).
 constexpr hsize_t kBufferRows = 4096;
 
-// One extendible column and the rows not yet written to it.
+// The attributes the layout gives a dataset.
+void label(hid_t group, const Dataset& d) {
+  if (d.unit[0] == '\0' && d.meaning == nullptr) return;
+  Handle ds(hdf5::check(H5Dopen2(group, d.name, H5P_DEFAULT), "opening a dataset"), H5Dclose);
+  if (d.unit[0] != '\0') hdf5::write_attribute(ds.get(), "unit", std::string(d.unit));
+  if (d.meaning != nullptr) hdf5::write_attribute(ds.get(), "meaning", std::string(d.meaning));
+}
+
+// `table`'s dataset `name`, shaped, typed and labelled as the layout says; one the layout
+// does not list, or of another element type, is a programming error.
 template <typename T>
-class BufferedColumn {
+void write_dataset(hid_t group, const std::vector<Dataset>& table, std::string_view name,
+                   const std::vector<T>& v) {
+  const Dataset& d = result_layout::find(table, name);
+  if (d.type != result_layout::type_of<T>())
+    throw std::logic_error("Hdf5ResultWriter: " + std::string(name) +
+                           " is not of the layout's type");
+  hdf5::write_array(group, d.name, hdf5::native_type<T>(), v.data(), v.size() / d.components,
+                    d.components);
+  label(group, d);
+}
+
+void write_text(hid_t group, const std::vector<Dataset>& table, std::string_view name,
+                const std::string& text) {
+  const Dataset& d = result_layout::find(table, name);
+  if (d.type != result_layout::Type::text)
+    throw std::logic_error("Hdf5ResultWriter: " + std::string(name) + " is not a text dataset");
+  hdf5::write_string_dataset(group, d.name, text);
+}
+
+// One extendible column of a streamed table, filled from its field of each record.
+template <class Record>
+class StreamedColumn {
  public:
-  BufferedColumn(hid_t group, const std::string& name, const char* unit)
-      : column_(group, name, hdf5::native_type<T>(), hdf5::native_type<T>(), kBufferRows) {
-    if (unit != nullptr && unit[0] != '\0') {
-      Handle d(hdf5::check(H5Dopen2(group, name.c_str(), H5P_DEFAULT), "opening a column"),
-               H5Dclose);
-      hdf5::write_attribute(d.get(), "unit", std::string(unit));
-    }
+  virtual ~StreamedColumn() = default;
+  virtual void push(const Record& r) = 0;
+  virtual void flush() = 0;
+  virtual void close() = 0;
+};
+
+template <class Record, typename Field>
+class FieldColumn final : public StreamedColumn<Record> {
+  using Stored = result_layout::stored_t<Field>;
+
+ public:
+  FieldColumn(hid_t group, const Dataset& d, Field Record::*field)
+      : field_(field),
+        column_(group, d.name, hdf5::native_type<Stored>(), hdf5::native_type<Stored>(),
+                kBufferRows) {
+    label(group, d);
     rows_.reserve(kBufferRows);
   }
-  void push(T v) { rows_.push_back(v); }
-  void flush() {
+  void push(const Record& r) override { rows_.push_back(static_cast<Stored>(r.*field_)); }
+  void flush() override {
     column_.append(rows_.data(), rows_.size());
     rows_.clear();
   }
-  void close() {
+  void close() override {
     flush();
     column_.close();
   }
 
  private:
+  Field Record::*field_;
   hdf5::AppendableColumn column_;
-  std::vector<T> rows_;
+  std::vector<Stored> rows_;
 };
 
-template <typename T>
-void write_column(hid_t group, const std::string& name, const std::vector<T>& v,
-                  const char* unit = "") {
-  hdf5::write_array(group, name, v);
-  if (unit[0] != '\0') {
-    Handle d(hdf5::check(H5Dopen2(group, name.c_str(), H5P_DEFAULT), "opening a dataset"),
-             H5Dclose);
-    hdf5::write_attribute(d.get(), "unit", std::string(unit));
+// /curve or /breaks: a column per layout column, written kBufferRows records at a time.
+template <class Record>
+class StreamedTable {
+ public:
+  StreamedTable(hid_t group, const std::vector<result_layout::Column<Record>>& columns) {
+    for (const auto& c : columns)
+      std::visit(
+          [&]<typename Field>(Field Record::*field) {
+            columns_.push_back(std::make_unique<FieldColumn<Record, Field>>(group, c, field));
+          },
+          c.field);
   }
-}
+  void push(const Record& r) {
+    for (auto& c : columns_) c->push(r);
+    if (++rows_ % kBufferRows == 0)
+      for (auto& c : columns_) c->flush();
+  }
+  void close() {
+    for (auto& c : columns_) c->close();
+  }
+
+ private:
+  std::vector<std::unique_ptr<StreamedColumn<Record>>> columns_;
+  size_t rows_ = 0;
+};
 
 // Three components per row; the third is zero (the model is 2-D, ParaView wants 3-D).
 std::vector<double> interleave3(const std::vector<double>& a, const std::vector<double>& b) {
@@ -67,15 +126,6 @@ std::vector<double> interleave3(const std::vector<double>& a, const std::vector<
     out[3 * i + 1] = b[i];
   }
   return out;
-}
-
-void write_vector3(hid_t group, const std::string& name, const std::vector<double>& a,
-                   const std::vector<double>& b, const char* unit) {
-  const std::vector<double> v = interleave3(a, b);
-  hdf5::write_array(group, name, H5T_NATIVE_DOUBLE, v.data(), a.size(), 3);
-  Handle d(hdf5::check(H5Dopen2(group, name.c_str(), H5P_DEFAULT), "opening a dataset"),
-           H5Dclose);
-  hdf5::write_attribute(d.get(), "unit", std::string(unit));
 }
 
 // JSON scalars as HDF5 attributes; anything else only lives in the stored JSON.
@@ -143,51 +193,13 @@ struct Hdf5ResultWriter::State {
   size_t particles = 0, bonds = 0;
   std::vector<SnapshotEntry> snapshots;
 
-  std::optional<BufferedColumn<double>> c_time, c_strain, c_gauge_strain, c_stress, c_stress_bottom;
-  std::optional<BufferedColumn<std::int64_t>> c_broken_tension, c_broken_shear;
-  std::optional<BufferedColumn<double>> c_kinetic_energy, c_mean_pressure, c_mean_fluid_speed,
-      c_max_fluid_speed, c_liquid_mass, c_gas_mass, c_mean_liquid_fraction, c_vapour_mass,
-      c_vapour_fraction, c_lateral_strain, c_lateral_strain_ends, c_volumetric_strain, c_max_pressure;
-  size_t curve_rows = 0;
+  std::optional<StreamedTable<CurvePoint>> curve;
+  std::optional<StreamedTable<BondBreak>> breaks;
 
-  std::optional<BufferedColumn<double>> b_time, b_strain;
-  std::optional<BufferedColumn<std::int32_t>> b_bond, b_particle_a, b_particle_b;
-  std::optional<BufferedColumn<double>> b_x, b_y;
-  std::optional<BufferedColumn<std::uint8_t>> b_mode;
-  size_t break_rows = 0;
-
-  void flush_curve() {
-    c_time->flush(); c_strain->flush(); c_gauge_strain->flush(); c_stress->flush(); c_stress_bottom->flush();
-    c_broken_tension->flush(); c_broken_shear->flush(); c_kinetic_energy->flush();
-    c_mean_pressure->flush(); c_mean_fluid_speed->flush(); c_max_fluid_speed->flush();
-    c_liquid_mass->flush(); c_gas_mass->flush(); c_mean_liquid_fraction->flush();
-    c_vapour_mass->flush(); c_vapour_fraction->flush();
-    c_lateral_strain->flush(); c_lateral_strain_ends->flush(); c_volumetric_strain->flush(); c_max_pressure->flush();
-  }
-  void flush_breaks() {
-    b_time->flush(); b_strain->flush(); b_bond->flush(); b_particle_a->flush();
-    b_particle_b->flush(); b_x->flush(); b_y->flush(); b_mode->flush();
-  }
-  void close_tables() {
-    c_time->close(); c_strain->close(); c_gauge_strain->close(); c_stress->close(); c_stress_bottom->close();
-    c_broken_tension->close(); c_broken_shear->close(); c_kinetic_energy->close();
-    c_mean_pressure->close(); c_mean_fluid_speed->close(); c_max_fluid_speed->close();
-    c_liquid_mass->close(); c_gas_mass->close(); c_mean_liquid_fraction->close();
-    c_vapour_mass->close(); c_vapour_fraction->close();
-    c_lateral_strain->close(); c_lateral_strain_ends->close(); c_volumetric_strain->close(); c_max_pressure->close();
-    b_time->close(); b_strain->close(); b_bond->close(); b_particle_a->close();
-    b_particle_b->close(); b_x->close(); b_y->close(); b_mode->close();
-  }
   // Closes the datasets before the file: their handles would otherwise keep it open.
   void release() {
-    c_time.reset(); c_strain.reset(); c_gauge_strain.reset(); c_stress.reset(); c_stress_bottom.reset(); c_broken_tension.reset();
-    c_broken_shear.reset(); c_kinetic_energy.reset(); c_mean_pressure.reset();
-    c_mean_fluid_speed.reset(); c_max_fluid_speed.reset(); c_liquid_mass.reset();
-    c_gas_mass.reset(); c_mean_liquid_fraction.reset(); c_vapour_mass.reset();
-    c_vapour_fraction.reset();
-    c_lateral_strain.reset(); c_lateral_strain_ends.reset(); c_volumetric_strain.reset(); c_max_pressure.reset();
-    b_time.reset(); b_strain.reset(); b_bond.reset(); b_particle_a.reset();
-    b_particle_b.reset(); b_x.reset(); b_y.reset(); b_mode.reset();
+    curve.reset();
+    breaks.reset();
     curve_group.reset(); breaks_group.reset(); snapshots_group.reset();
   }
 };
@@ -245,7 +257,8 @@ void Hdf5ResultWriter::begin(const RunHeader& h) {
   }
   {
     Handle inputs = hdf5::create_group(root, "inputs");
-    hdf5::write_string_dataset(inputs.get(), "parameters_json", h.parameters.dump());
+    write_text(inputs.get(), result_layout::input_datasets(), "parameters_json",
+               h.parameters.dump());
   }
   {
     Handle spec = hdf5::create_group(root, "specimen");
@@ -257,58 +270,28 @@ void Hdf5ResultWriter::begin(const RunHeader& h) {
     hdf5::write_attribute(g, "dt_fluid", h.dt_fluid);
     hdf5::write_attribute(g, "particles", static_cast<std::int64_t>(n));
     hdf5::write_attribute(g, "bonds", static_cast<std::int64_t>(m));
-    write_column(g, "x", h.x, "m");
-    write_column(g, "y", h.y, "m");
-    write_column(g, "radius", h.radius, "m");
-    write_column(g, "weak", h.weak);
-    write_column(g, "role", h.role);
+    const auto& specimen = result_layout::specimen_datasets();
+    write_dataset(g, specimen, "x", h.x);
+    write_dataset(g, specimen, "y", h.y);
+    write_dataset(g, specimen, "radius", h.radius);
+    write_dataset(g, specimen, "role", h.role);
+    write_dataset(g, specimen, "weak", h.weak);
     std::vector<std::int32_t> index(n);
     std::iota(index.begin(), index.end(), 0);
-    write_column(g, "vertex_index", index);
-    Handle bonds = hdf5::create_group(g, "bonds");
-    write_column(bonds.get(), "a", h.bond_a);
-    write_column(bonds.get(), "b", h.bond_b);
-    write_column(bonds.get(), "u0", h.bond_u0, "m");
-    write_column(bonds.get(), "tensile_limit", h.bond_tensile_limit, "N");
-    write_column(bonds.get(), "shear_limit", h.bond_shear_limit, "N");
+    write_dataset(g, specimen, "vertex_index", index);
+    Handle bonds_group = hdf5::create_group(g, "bonds");
+    const hid_t bg = bonds_group.get();
+    const auto& bonds = result_layout::specimen_bond_datasets();
+    write_dataset(bg, bonds, "a", h.bond_a);
+    write_dataset(bg, bonds, "b", h.bond_b);
+    write_dataset(bg, bonds, "u0", h.bond_u0);
+    write_dataset(bg, bonds, "tensile_limit", h.bond_tensile_limit);
+    write_dataset(bg, bonds, "shear_limit", h.bond_shear_limit);
   }
   s.curve_group = hdf5::create_group(root, "curve");
-  const hid_t c = s.curve_group.get();
-  s.c_time.emplace(c, "time", "s");
-  s.c_strain.emplace(c, "strain", "1");
-  s.c_gauge_strain.emplace(c, "gauge_strain", "1");
-  s.c_stress.emplace(c, "stress", "Pa");
-  s.c_stress_bottom.emplace(c, "stress_bottom", "Pa");
-  s.c_broken_tension.emplace(c, "broken_tension", "1");
-  s.c_broken_shear.emplace(c, "broken_shear", "1");
-  s.c_kinetic_energy.emplace(c, "kinetic_energy", "J");
-  s.c_mean_pressure.emplace(c, "mean_pressure", "Pa");
-  s.c_mean_fluid_speed.emplace(c, "mean_fluid_speed", "m/s");
-  s.c_max_fluid_speed.emplace(c, "max_fluid_speed", "m/s");
-  s.c_liquid_mass.emplace(c, "liquid_mass", "kg");
-  s.c_gas_mass.emplace(c, "gas_mass", "kg");
-  s.c_mean_liquid_fraction.emplace(c, "mean_liquid_fraction", "1");
-  s.c_vapour_mass.emplace(c, "vapour_mass", "kg");
-  s.c_vapour_fraction.emplace(c, "vapour_fraction", "1");
-  s.c_lateral_strain.emplace(c, "lateral_strain", "1");
-  s.c_lateral_strain_ends.emplace(c, "lateral_strain_ends", "1");
-  s.c_volumetric_strain.emplace(c, "volumetric_strain", "1");
-  s.c_max_pressure.emplace(c, "max_pressure", "Pa");
-
+  s.curve.emplace(s.curve_group.get(), result_layout::curve_columns());
   s.breaks_group = hdf5::create_group(root, "breaks");
-  const hid_t b = s.breaks_group.get();
-  s.b_time.emplace(b, "time", "s");
-  s.b_strain.emplace(b, "strain", "1");
-  s.b_bond.emplace(b, "bond", "");
-  s.b_particle_a.emplace(b, "particle_a", "");
-  s.b_particle_b.emplace(b, "particle_b", "");
-  s.b_x.emplace(b, "x", "m");
-  s.b_y.emplace(b, "y", "m");
-  s.b_mode.emplace(b, "mode", "");
-  {
-    Handle d(hdf5::check(H5Dopen2(b, "mode", H5P_DEFAULT), "opening breaks/mode"), H5Dclose);
-    hdf5::write_attribute(d.get(), "meaning", std::string("1 tension, 2 shear"));
-  }
+  s.breaks.emplace(s.breaks_group.get(), result_layout::break_columns());
 
   s.snapshots_group = hdf5::create_group(root, "snapshots");
   s.particles = n;
@@ -320,42 +303,14 @@ void Hdf5ResultWriter::curve_point(const CurvePoint& p) {
   State& s = *state_;
   if (!s.begun || s.finished) throw std::logic_error("Hdf5ResultWriter: curve_point outside a run");
   hdf5::Lock lock;
-  s.c_time->push(p.time);
-  s.c_strain->push(p.strain);
-  s.c_gauge_strain->push(p.gauge_strain);
-  s.c_stress->push(p.stress);
-  s.c_stress_bottom->push(p.stress_bottom);
-  s.c_broken_tension->push(p.broken_tension);
-  s.c_broken_shear->push(p.broken_shear);
-  s.c_kinetic_energy->push(p.kinetic_energy);
-  s.c_mean_pressure->push(p.mean_pressure);
-  s.c_mean_fluid_speed->push(p.mean_fluid_speed);
-  s.c_max_fluid_speed->push(p.max_fluid_speed);
-  s.c_liquid_mass->push(p.liquid_mass);
-  s.c_gas_mass->push(p.gas_mass);
-  s.c_mean_liquid_fraction->push(p.mean_liquid_fraction);
-  s.c_vapour_mass->push(p.vapour_mass);
-  s.c_lateral_strain->push(p.lateral_strain);
-  s.c_lateral_strain_ends->push(p.lateral_strain_ends);
-  s.c_volumetric_strain->push(p.volumetric_strain);
-  s.c_max_pressure->push(p.max_pressure);
-  s.c_vapour_fraction->push(p.vapour_fraction);
-  if (++s.curve_rows % kBufferRows == 0) s.flush_curve();
+  s.curve->push(p);
 }
 
 void Hdf5ResultWriter::bond_break(const BondBreak& e) {
   State& s = *state_;
   if (!s.begun || s.finished) throw std::logic_error("Hdf5ResultWriter: bond_break outside a run");
   hdf5::Lock lock;
-  s.b_time->push(e.time);
-  s.b_strain->push(e.strain);
-  s.b_bond->push(e.bond);
-  s.b_particle_a->push(e.particle_a);
-  s.b_particle_b->push(e.particle_b);
-  s.b_x->push(e.x);
-  s.b_y->push(e.y);
-  s.b_mode->push(static_cast<std::uint8_t>(e.mode));
-  if (++s.break_rows % kBufferRows == 0) s.flush_breaks();
+  s.breaks->push(e);
 }
 
 void Hdf5ResultWriter::snapshot(const Snapshot& snap) {
@@ -404,43 +359,45 @@ void Hdf5ResultWriter::snapshot(const Snapshot& snap) {
   hdf5::write_attribute(gid, "strain", snap.strain);
   hdf5::write_attribute(gid, "stress", snap.stress);
   hdf5::write_attribute(gid, "index", static_cast<std::int64_t>(s.snapshots.size()));
-  write_column(gid, "x", snap.x, "m");
-  write_column(gid, "y", snap.y, "m");
-  write_column(gid, "ux", snap.ux, "m");
-  write_column(gid, "uy", snap.uy, "m");
-  write_column(gid, "rotation", snap.rotation, "rad");
-  write_column(gid, "vx", snap.vx, "m/s");
-  write_column(gid, "vy", snap.vy, "m/s");
-  write_column(gid, "bond_intact", snap.bond_intact);
-  write_vector3(gid, "xyz", snap.x, snap.y, "m");
-  write_vector3(gid, "displacement", snap.ux, snap.uy, "m");
-  write_vector3(gid, "velocity", snap.vx, snap.vy, "m/s");
+  const auto& datasets = result_layout::snapshot_datasets();
+  write_dataset(gid, datasets, "x", snap.x);
+  write_dataset(gid, datasets, "y", snap.y);
+  write_dataset(gid, datasets, "xyz", interleave3(snap.x, snap.y));
+  write_dataset(gid, datasets, "ux", snap.ux);
+  write_dataset(gid, datasets, "uy", snap.uy);
+  write_dataset(gid, datasets, "displacement", interleave3(snap.ux, snap.uy));
+  write_dataset(gid, datasets, "rotation", snap.rotation);
+  write_dataset(gid, datasets, "vx", snap.vx);
+  write_dataset(gid, datasets, "vy", snap.vy);
+  write_dataset(gid, datasets, "velocity", interleave3(snap.vx, snap.vy));
+  write_dataset(gid, datasets, "bond_intact", snap.bond_intact);
   if (pores > 0 || channels > 0) {
     Handle fg = hdf5::create_group(gid, "fluid");
     const hid_t fid = fg.get();
-    write_column(fid, "pore_a", f.pore_a);
-    write_column(fid, "pore_b", f.pore_b);
-    write_column(fid, "pore_c", f.pore_c);
-    write_column(fid, "pore_x", f.pore_x, "m");
-    write_column(fid, "pore_y", f.pore_y, "m");
-    write_column(fid, "pressure", f.pressure, "Pa");
-    write_column(fid, "liquid_fraction", f.liquid_fraction, "1");
-    write_column(fid, "vapour_fraction", vapour_fraction_of(f), "1");
-    write_column(fid, "velocity_x", f.velocity_x, "m/s");
-    write_column(fid, "velocity_y", f.velocity_y, "m/s");
-    write_column(fid, "volume", f.volume, "m3");
-    write_column(fid, "channel_pore_a", f.channel_pore_a);
-    write_column(fid, "channel_pore_b", f.channel_pore_b);
-    write_column(fid, "channel_aperture", f.channel_aperture, "m");
-    write_column(fid, "channel_type", f.channel_type);
+    const auto& fluid = result_layout::fluid_datasets();
+    write_dataset(fid, fluid, "pore_a", f.pore_a);
+    write_dataset(fid, fluid, "pore_b", f.pore_b);
+    write_dataset(fid, fluid, "pore_c", f.pore_c);
     std::vector<std::int32_t> triangles(3 * pores);
     for (size_t i = 0; i < pores; ++i) {
       triangles[3 * i] = f.pore_a[i];
       triangles[3 * i + 1] = f.pore_b[i];
       triangles[3 * i + 2] = f.pore_c[i];
     }
-    hdf5::write_array(fid, "triangles", H5T_NATIVE_INT32, triangles.data(), pores, 3);
-    write_vector3(fid, "velocity", f.velocity_x, f.velocity_y, "m/s");
+    write_dataset(fid, fluid, "triangles", triangles);
+    write_dataset(fid, fluid, "pore_x", f.pore_x);
+    write_dataset(fid, fluid, "pore_y", f.pore_y);
+    write_dataset(fid, fluid, "pressure", f.pressure);
+    write_dataset(fid, fluid, "liquid_fraction", f.liquid_fraction);
+    write_dataset(fid, fluid, "vapour_fraction", vapour_fraction_of(f));
+    write_dataset(fid, fluid, "velocity_x", f.velocity_x);
+    write_dataset(fid, fluid, "velocity_y", f.velocity_y);
+    write_dataset(fid, fluid, "velocity", interleave3(f.velocity_x, f.velocity_y));
+    write_dataset(fid, fluid, "volume", f.volume);
+    write_dataset(fid, fluid, "channel_pore_a", f.channel_pore_a);
+    write_dataset(fid, fluid, "channel_pore_b", f.channel_pore_b);
+    write_dataset(fid, fluid, "channel_aperture", f.channel_aperture);
+    write_dataset(fid, fluid, "channel_type", f.channel_type);
   }
   s.snapshots.push_back({name, snap.time, pores});
 }
@@ -462,11 +419,12 @@ void Hdf5ResultWriter::force_network(const ForceNetwork& net) {
   Handle g = hdf5::create_group(root, "force_network");
   hdf5::write_attribute(g.get(), "time", net.time);
   hdf5::write_attribute(g.get(), "strain", net.strain);
-  write_column(g.get(), "particle_a", net.particle_a);
-  write_column(g.get(), "particle_b", net.particle_b);
-  write_column(g.get(), "normal_force", net.normal_force, "N");
-  write_column(g.get(), "shear_force", net.shear_force, "N");
-  write_column(g.get(), "bonded", net.bonded);
+  const auto& datasets = result_layout::force_network_datasets();
+  write_dataset(g.get(), datasets, "particle_a", net.particle_a);
+  write_dataset(g.get(), datasets, "particle_b", net.particle_b);
+  write_dataset(g.get(), datasets, "normal_force", net.normal_force);
+  write_dataset(g.get(), datasets, "shear_force", net.shear_force);
+  write_dataset(g.get(), datasets, "bonded", net.bonded);
 }
 
 void Hdf5ResultWriter::finish(const Summary& summary) {
@@ -475,19 +433,21 @@ void Hdf5ResultWriter::finish(const Summary& summary) {
   const nlohmann::json j = summary_to_json(summary);
   {
     hdf5::Lock lock;
-    s.close_tables();
+    s.curve->close();
+    s.breaks->close();
     const hid_t root = s.file.get();
     {
       Handle g = hdf5::create_group(root, "summary");
       for (const auto& [key, value] : j.items()) {
         if (key != "json") write_json_attribute(g.get(), key, value);
       }
-      hdf5::write_string_dataset(g.get(), "json", j.dump());
+      write_text(g.get(), result_layout::summary_datasets(), "json", j.dump());
     }
     {
       // The macro-crack (docs/MODEL.md "Crack pattern"): bond indices into /specimen's bonds.
       Handle g = hdf5::create_group(root, "crack");
-      write_column(g.get(), "macro_crack_bonds", summary.macro_crack_bonds);
+      write_dataset(g.get(), result_layout::crack_datasets(), "macro_crack_bonds",
+                    summary.macro_crack_bonds);
     }
     hdf5::write_attribute(root, "complete", std::int64_t{1});
     s.release();

@@ -1,10 +1,13 @@
-#include <algorithm>
 #include "result_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <string_view>
+#include <utility>
+#include <variant>
 
 #include "hdf5_support.hpp"
 #include "result_layout.hpp"
@@ -46,20 +49,46 @@ nlohmann::json ints(const std::vector<T>& v) {
   return a;
 }
 
-// A curve column; one the file predates (Column::may_be_absent) reads as `rows` zeros.
+using result_layout::Dataset;
+using result_layout::Type;
+
+// A curve column; one the file predates (Dataset::may_be_absent) reads as `rows` zeros.
 template <typename T>
-std::vector<T> curve_column(hid_t f, const result_layout::Column& c, size_t rows) {
+std::vector<T> curve_column(hid_t f, const Dataset& c, size_t rows) {
   const std::string ds = std::string("curve/") + c.name;
   if (c.may_be_absent && !hdf5::exists(f, ds)) return std::vector<T>(rows, T{0});
   return hdf5::read_array<T>(f, ds);
 }
 
-// A per-pore array; one the file predates (vapour_fraction before the cavitation model)
-// reads as zeros: no pore held vapour.
-std::vector<double> pore_column(hid_t fluid, const char* name, size_t pores) {
-  if (std::string_view(name) == "vapour_fraction" && !hdf5::exists(fluid, name))
-    return std::vector<double>(pores, 0.0);
-  return hdf5::read_array<double>(fluid, name);
+enum class Digits { full, float7 };
+
+// `table`'s dataset `name` in `group` as a JSON array of the layout's type: integers stay
+// integers, floats keep full precision or are rounded (compact). A dataset the file
+// predates (Dataset::may_be_absent) reads as `rows` zeros.
+nlohmann::json column_json(hid_t group, const std::vector<Dataset>& table, std::string_view name,
+                           Digits digits, size_t rows = 0) {
+  const Dataset& d = result_layout::find(table, name);
+  const bool absent = d.may_be_absent && !hdf5::exists(group, d.name);
+  if (d.type == Type::float64) {
+    const auto v = absent ? std::vector<double>(rows, 0.0) : hdf5::read_array<double>(group, d.name);
+    return digits == Digits::full ? exact(v) : compact(v);
+  }
+  return ints(absent ? std::vector<std::int64_t>(rows, 0)
+                     : hdf5::read_array<std::int64_t>(group, d.name));
+}
+
+// The JSON keys of a group's answer and the datasets they come from, where they differ.
+using Renames = std::initializer_list<std::pair<const char*, const char*>>;
+
+void add_columns(nlohmann::json& out, hid_t group, const std::vector<Dataset>& table,
+                 Renames keys, Digits digits) {
+  for (const auto& [key, name] : keys) out[key] = column_json(group, table, name, digits);
+}
+
+// The same, each under the dataset's own name.
+void add_columns(nlohmann::json& out, hid_t group, const std::vector<Dataset>& table,
+                 std::initializer_list<const char*> names, Digits digits, size_t rows = 0) {
+  for (const char* name : names) out[name] = column_json(group, table, name, digits, rows);
 }
 
 // Turns HDF5 failures inside the reader into ResultFileError(invalid).
@@ -159,7 +188,7 @@ nlohmann::json ResultFile::curve() const {
     for (const auto& c : result_layout::curve_columns()) {
       j["columns"].push_back(c.name);
       j["units"].push_back(c.unit);
-      if (std::string_view(c.name).starts_with("broken_"))
+      if (c.type == Type::int64)
         j["data"][c.name] = ints(curve_column<std::int64_t>(f, c, count));
       else
         j["data"][c.name] = exact(curve_column<double>(f, c, count));
@@ -199,58 +228,53 @@ std::string ResultFile::curve_csv() const {
 nlohmann::json ResultFile::breaks(double min_strain, double max_strain) const {
   return guarded(impl_->path, [&] {
     const hid_t f = impl_->file.get();
-    const auto time = hdf5::read_array<double>(f, "breaks/time");
     const auto strain = hdf5::read_array<double>(f, "breaks/strain");
     const auto bond = hdf5::read_array<std::int32_t>(f, "breaks/bond");
-    const auto pa = hdf5::read_array<std::int32_t>(f, "breaks/particle_a");
-    const auto pb = hdf5::read_array<std::int32_t>(f, "breaks/particle_b");
-    const auto x = hdf5::read_array<double>(f, "breaks/x");
-    const auto y = hdf5::read_array<double>(f, "breaks/y");
-    const auto mode = hdf5::read_array<std::uint8_t>(f, "breaks/mode");
-    const size_t n = time.size();
-    if (strain.size() != n || bond.size() != n || pa.size() != n || pb.size() != n ||
-        x.size() != n || y.size() != n || mode.size() != n)
-      throw ResultFileError(Reason::invalid, "result file " + impl_->path +
-                                                 ": /breaks columns differ in length");
-    // The macro-crack's bonds (written at the end of a run; absent in older files).
-    const bool have_crack = hdf5::exists(f, "crack/macro_crack_bonds");
-    std::vector<std::int32_t> crack;
-    if (have_crack) crack = hdf5::read_array<std::int32_t>(f, "crack/macro_crack_bonds");
-    std::sort(crack.begin(), crack.end());
-    std::vector<double> t_out, s_out, x_out, y_out;
-    std::vector<std::int32_t> bond_out, a_out, b_out;
-    nlohmann::json mode_out = nlohmann::json::array();
-    nlohmann::json crack_out = nlohmann::json::array();
-    for (size_t i = 0; i < n; ++i) {
-      if (!(strain[i] >= min_strain && strain[i] <= max_strain)) continue;
-      t_out.push_back(time[i]);
-      s_out.push_back(strain[i]);
-      bond_out.push_back(bond[i]);
-      a_out.push_back(pa[i]);
-      b_out.push_back(pb[i]);
-      x_out.push_back(x[i]);
-      y_out.push_back(y[i]);
-      mode_out.push_back(mode[i] == static_cast<std::uint8_t>(2) ? "shear" : "tension");
-      if (have_crack) crack_out.push_back(std::binary_search(crack.begin(), crack.end(), bond[i]));
-    }
-    nlohmann::json j = {{"count", t_out.size()},
+    const size_t n = strain.size();
+    std::vector<size_t> rows;  // the breaks kept, in the order they happened
+    for (size_t i = 0; i < n; ++i)
+      if (strain[i] >= min_strain && strain[i] <= max_strain) rows.push_back(i);
+    nlohmann::json j = {{"count", rows.size()},
                         {"columns", nlohmann::json::array()},
-                        {"units", nlohmann::json::array()}};
+                        {"units", nlohmann::json::array()},
+                        {"data", nlohmann::json::object()}};
     // JSON has no infinity: an open bound is reported as null.
     j["min_strain"] = std::isfinite(min_strain) ? nlohmann::json(min_strain) : nullptr;
     j["max_strain"] = std::isfinite(max_strain) ? nlohmann::json(max_strain) : nullptr;
     for (const auto& c : result_layout::break_columns()) {
+      const std::string ds = std::string("breaks/") + c.name;
+      if (hdf5::dataset_shape(f, ds).first != n)
+        throw ResultFileError(Reason::invalid, "result file " + impl_->path +
+                                                   ": /breaks columns differ in length");
       j["columns"].push_back(c.name);
-      j["units"].push_back(std::string_view(c.name) == "mode" ? "tension|shear" : c.unit);
+      nlohmann::json values = nlohmann::json::array();
+      if (std::holds_alternative<BreakMode BondBreak::*>(c.field)) {
+        // The mode's code as its word; the unit names the words.
+        j["units"].push_back("tension|shear");
+        const auto mode = hdf5::read_array<std::uint8_t>(f, ds);
+        for (size_t i : rows)
+          values.push_back(mode[i] == static_cast<std::uint8_t>(BreakMode::shear) ? "shear"
+                                                                                    : "tension");
+      } else if (c.type == Type::float64) {
+        j["units"].push_back(c.unit);
+        const auto v = hdf5::read_array<double>(f, ds);
+        for (size_t i : rows) values.push_back(round7(v[i]));
+      } else {
+        j["units"].push_back(c.unit);
+        const auto v = hdf5::read_array<std::int64_t>(f, ds);
+        for (size_t i : rows) values.push_back(v[i]);
+      }
+      j["data"][c.name] = std::move(values);
     }
-    j["data"] = {{"time", compact(t_out)}, {"strain", compact(s_out)},
-                 {"bond", ints(bond_out)},  {"particle_a", ints(a_out)},
-                 {"particle_b", ints(b_out)}, {"x", compact(x_out)},
-                 {"y", compact(y_out)},     {"mode", std::move(mode_out)}};
-    if (have_crack) {
+    // The macro-crack's bonds (written at the end of a run; absent in older files).
+    if (hdf5::exists(f, "crack/macro_crack_bonds")) {
+      auto crack = hdf5::read_array<std::int32_t>(f, "crack/macro_crack_bonds");
+      std::sort(crack.begin(), crack.end());
+      nlohmann::json in_crack = nlohmann::json::array();
+      for (size_t i : rows) in_crack.push_back(std::binary_search(crack.begin(), crack.end(), bond[i]));
       j["columns"].push_back("macro_crack");
       j["units"].push_back("true|false");
-      j["data"]["macro_crack"] = std::move(crack_out);
+      j["data"]["macro_crack"] = std::move(in_crack);
       j["macro_crack_bonds"] = crack.size();
     }
     return j;
@@ -308,41 +332,42 @@ nlohmann::json ResultFile::snapshot(const std::string& wanted) const {
                         {"time", hdf5::read_attribute_double(s, "time")},
                         {"strain", hdf5::read_attribute_double(s, "strain")},
                         {"stress", hdf5::read_attribute_double(s, "stress")}};
-    const auto x = hdf5::read_array<double>(s, "x");
-    nlohmann::json p = {{"count", x.size()}, {"x", compact(x)}};
-    for (const char* c : {"y", "ux", "uy", "rotation", "vx", "vy"})
-      p[c] = compact(hdf5::read_array<double>(s, c));
-    p["radius"] = compact(hdf5::read_array<double>(f, "specimen/radius"));
-    p["role"] = ints(hdf5::read_array<std::uint8_t>(f, "specimen/role"));
-    p["weak"] = ints(hdf5::read_array<std::uint8_t>(f, "specimen/weak"));
+    const size_t particles = hdf5::dataset_shape(s, "x").first;
+    nlohmann::json p = {{"count", particles}};
+    add_columns(p, s, result_layout::snapshot_datasets(),
+                {"x", "y", "ux", "uy", "rotation", "vx", "vy"}, Digits::float7);
+    Handle spec = hdf5::open_group(f, "specimen");
+    add_columns(p, spec.get(), result_layout::specimen_datasets(), {"radius", "role", "weak"},
+                Digits::float7);
     j["particles"] = std::move(p);
 
-    const auto a = hdf5::read_array<std::int32_t>(f, "specimen/bonds/a");
-    j["bonds"] = {{"count", a.size()},
-                  {"a", ints(a)},
-                  {"b", ints(hdf5::read_array<std::int32_t>(f, "specimen/bonds/b"))},
-                  {"intact", ints(hdf5::read_array<std::uint8_t>(s, "bond_intact"))}};
+    Handle bonds = hdf5::open_group(spec.get(), "bonds");
+    nlohmann::json b = {{"count", hdf5::dataset_shape(bonds.get(), "a").first}};
+    add_columns(b, bonds.get(), result_layout::specimen_bond_datasets(), {"a", "b"},
+                Digits::float7);
+    add_columns(b, s, result_layout::snapshot_datasets(), {{"intact", "bond_intact"}},
+                Digits::float7);
+    j["bonds"] = std::move(b);
 
     if (hdf5::exists(s, "fluid")) {
       Handle fg = hdf5::open_group(s, "fluid");
       const hid_t fl = fg.get();
-      const auto pa = hdf5::read_array<std::int32_t>(fl, "pore_a");
-      nlohmann::json pores = {{"count", pa.size()},
-                              {"a", ints(pa)},
-                              {"b", ints(hdf5::read_array<std::int32_t>(fl, "pore_b"))},
-                              {"c", ints(hdf5::read_array<std::int32_t>(fl, "pore_c"))}};
-      for (const char* c : {"pressure", "liquid_fraction", "vapour_fraction", "velocity_x",
-                            "velocity_y", "volume"})
-        pores[c] = compact(pore_column(fl, c, pa.size()));
-      pores["x"] = compact(hdf5::read_array<double>(fl, "pore_x"));
-      pores["y"] = compact(hdf5::read_array<double>(fl, "pore_y"));
-      const auto ca = hdf5::read_array<std::int32_t>(fl, "channel_pore_a");
-      nlohmann::json channels = {
-          {"count", ca.size()},
-          {"pore_a", ints(ca)},
-          {"pore_b", ints(hdf5::read_array<std::int32_t>(fl, "channel_pore_b"))},
-          {"aperture", compact(hdf5::read_array<double>(fl, "channel_aperture"))},
-          {"type", ints(hdf5::read_array<std::uint8_t>(fl, "channel_type"))}};
+      const auto& fluid = result_layout::fluid_datasets();
+      const size_t count = hdf5::dataset_shape(fl, "pore_a").first;
+      nlohmann::json pores = {{"count", count}};
+      add_columns(pores, fl, fluid,
+                  {{"a", "pore_a"}, {"b", "pore_b"}, {"c", "pore_c"}, {"x", "pore_x"},
+                   {"y", "pore_y"}},
+                  Digits::float7);
+      add_columns(pores, fl, fluid,
+                  {"pressure", "liquid_fraction", "vapour_fraction", "velocity_x", "velocity_y",
+                   "volume"},
+                  Digits::float7, count);
+      nlohmann::json channels = {{"count", hdf5::dataset_shape(fl, "channel_pore_a").first}};
+      add_columns(channels, fl, fluid,
+                  {{"pore_a", "channel_pore_a"}, {"pore_b", "channel_pore_b"},
+                   {"aperture", "channel_aperture"}, {"type", "channel_type"}},
+                  Digits::float7);
       j["fluid"] = {{"pores", std::move(pores)}, {"channels", std::move(channels)}};
     }
     return j;
@@ -356,16 +381,13 @@ nlohmann::json ResultFile::force_network() const {
       throw ResultFileError(Reason::not_found, "no force network in " + impl_->path);
     Handle g = hdf5::open_group(f, "force_network");
     const hid_t n = g.get();
-    const auto a = hdf5::read_array<std::int32_t>(n, "particle_a");
-    return nlohmann::json{
-        {"time", hdf5::read_attribute_double(n, "time")},
-        {"strain", hdf5::read_attribute_double(n, "strain")},
-        {"count", a.size()},
-        {"particle_a", ints(a)},
-        {"particle_b", ints(hdf5::read_array<std::int32_t>(n, "particle_b"))},
-        {"normal_force", compact(hdf5::read_array<double>(n, "normal_force"))},
-        {"shear_force", compact(hdf5::read_array<double>(n, "shear_force"))},
-        {"bonded", ints(hdf5::read_array<std::uint8_t>(n, "bonded"))}};
+    nlohmann::json j = {{"time", hdf5::read_attribute_double(n, "time")},
+                        {"strain", hdf5::read_attribute_double(n, "strain")},
+                        {"count", hdf5::dataset_shape(n, "particle_a").first}};
+    add_columns(j, n, result_layout::force_network_datasets(),
+                {"particle_a", "particle_b", "normal_force", "shear_force", "bonded"},
+                Digits::float7);
+    return j;
   });
 }
 
@@ -373,28 +395,20 @@ nlohmann::json ResultFile::specimen() const {
   return guarded(impl_->path, [&] {
     Handle g = hdf5::open_group(impl_->file.get(), "specimen");
     const hid_t s = g.get();
-    const auto x = hdf5::read_array<double>(s, "x");
-    const auto a = hdf5::read_array<std::int32_t>(s, "bonds/a");
-    return nlohmann::json{
-        {"width", hdf5::read_attribute_double(s, "width")},
-        {"height", hdf5::read_attribute_double(s, "height")},
-        {"thickness", hdf5::read_attribute_double(s, "thickness")},
-        {"dt", hdf5::read_attribute_double(s, "dt")},
-        {"dt_fluid", hdf5::read_attribute_double(s, "dt_fluid")},
-        {"particles",
-         {{"count", x.size()},
-          {"x", exact(x)},
-          {"y", exact(hdf5::read_array<double>(s, "y"))},
-          {"radius", exact(hdf5::read_array<double>(s, "radius"))},
-          {"weak", ints(hdf5::read_array<std::uint8_t>(s, "weak"))},
-          {"role", ints(hdf5::read_array<std::uint8_t>(s, "role"))}}},
-        {"bonds",
-         {{"count", a.size()},
-          {"a", ints(a)},
-          {"b", ints(hdf5::read_array<std::int32_t>(s, "bonds/b"))},
-          {"u0", exact(hdf5::read_array<double>(s, "bonds/u0"))},
-          {"tensile_limit", exact(hdf5::read_array<double>(s, "bonds/tensile_limit"))},
-          {"shear_limit", exact(hdf5::read_array<double>(s, "bonds/shear_limit"))}}}};
+    nlohmann::json particles = {{"count", hdf5::dataset_shape(s, "x").first}};
+    add_columns(particles, s, result_layout::specimen_datasets(),
+                {"x", "y", "radius", "weak", "role"}, Digits::full);
+    Handle b = hdf5::open_group(s, "bonds");
+    nlohmann::json bonds = {{"count", hdf5::dataset_shape(b.get(), "a").first}};
+    add_columns(bonds, b.get(), result_layout::specimen_bond_datasets(),
+                {"a", "b", "u0", "tensile_limit", "shear_limit"}, Digits::full);
+    return nlohmann::json{{"width", hdf5::read_attribute_double(s, "width")},
+                          {"height", hdf5::read_attribute_double(s, "height")},
+                          {"thickness", hdf5::read_attribute_double(s, "thickness")},
+                          {"dt", hdf5::read_attribute_double(s, "dt")},
+                          {"dt_fluid", hdf5::read_attribute_double(s, "dt_fluid")},
+                          {"particles", std::move(particles)},
+                          {"bonds", std::move(bonds)}};
   });
 }
 

@@ -8,12 +8,14 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <thread>
 
 #include "jobs/hdf5_support.hpp"
 #include "jobs/result_file.hpp"
+#include "jobs/result_layout.hpp"
 #include "jobs/synthetic_run.hpp"
 
 namespace porodem {
@@ -261,6 +263,95 @@ TEST_F(Hdf5ResultLayout, GroupsDatasetsAndAttributes) {
   for (const auto& [key, value] : expected.items())
     EXPECT_TRUE(hdf5::has_attribute(sum.get(), key)) << key;
   EXPECT_EQ(nlohmann::json::parse(hdf5::read_string_dataset(id, "summary/json")), expected);
+}
+
+// What a dataset is, as the layout declares it or as the file holds it, in one comparable
+// line: "float64 [x3] unit=m meaning=...".
+std::string declared(const result_layout::Dataset& d) {
+  static const char* const types[] = {"float64", "int64", "int32", "uint8", "text"};
+  std::string s = types[static_cast<int>(d.type)];
+  if (d.components > 1) s += " x" + std::to_string(d.components);
+  if (d.unit[0] != '\0') s += std::string(" unit=") + d.unit;
+  if (d.meaning != nullptr) s += std::string(" meaning=") + d.meaning;
+  return s;
+}
+
+std::string stored(hid_t dataset) {
+  hdf5::Handle type(H5Dget_type(dataset), H5Tclose);
+  const H5T_class_t cls = H5Tget_class(type.get());
+  const size_t size = H5Tget_size(type.get());
+  std::string s = cls == H5T_STRING ? "text"
+                  : cls == H5T_FLOAT && size == 8 ? "float64"
+                  : cls != H5T_INTEGER            ? "unknown"
+                  : H5Tget_sign(type.get()) == H5T_SGN_NONE ? "uint" + std::to_string(8 * size)
+                                                           : "int" + std::to_string(8 * size);
+  hdf5::Handle space(H5Dget_space(dataset), H5Sclose);
+  if (H5Sget_simple_extent_ndims(space.get()) == 2) {
+    hsize_t dims[2] = {0, 0};
+    H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+    s += " x" + std::to_string(dims[1]);
+  }
+  for (const char* attribute : {"unit", "meaning"})
+    if (hdf5::has_attribute(dataset, attribute))
+      s += std::string(" ") + attribute + "=" + hdf5::read_attribute_string(dataset, attribute);
+  return s;
+}
+
+// Every dataset under `path`, by its full path.
+void collect(hid_t loc, const std::string& path, std::map<std::string, std::string>& out) {
+  for (const std::string& name : hdf5::list_group(loc)) {
+    hdf5::Handle object(H5Oopen(loc, name.c_str(), H5P_DEFAULT), H5Oclose);
+    ASSERT_TRUE(object.valid()) << path << name;
+    if (H5Iget_type(object.get()) == H5I_GROUP)
+      collect(object.get(), path + name + "/", out);
+    else
+      out[path + name] = stored(object.get());
+  }
+}
+
+template <class Table>
+void expect_table(std::map<std::string, std::string>& out, const std::string& group,
+                  const Table& table) {
+  for (const auto& d : table) out[group + d.name] = declared(d);
+}
+
+// The writer writes exactly the layout's datasets, of its types, shapes and attributes:
+// one the layout does not list, or one it lists that the writer leaves out, fails here.
+TEST_F(Hdf5ResultLayout, DatasetsAreExactlyTheLayouts) {
+  std::map<std::string, std::string> expected;
+  expect_table(expected, "/inputs/", result_layout::input_datasets());
+  expect_table(expected, "/specimen/", result_layout::specimen_datasets());
+  expect_table(expected, "/specimen/bonds/", result_layout::specimen_bond_datasets());
+  expect_table(expected, "/curve/", result_layout::curve_columns());
+  expect_table(expected, "/breaks/", result_layout::break_columns());
+  expect_table(expected, "/force_network/", result_layout::force_network_datasets());
+  expect_table(expected, "/summary/", result_layout::summary_datasets());
+  expect_table(expected, "/crack/", result_layout::crack_datasets());
+  const char* const snapshots[] = {"000_initial", "001_peak", "002_strain_0.0050pct"};
+  ASSERT_EQ(run_->snapshots.size(), std::size(snapshots));
+  for (size_t k = 0; k < std::size(snapshots); ++k) {
+    const std::string group = std::string("/snapshots/") + snapshots[k] + "/";
+    expect_table(expected, group, result_layout::snapshot_datasets());
+    if (!run_->snapshots[k].fluid.pore_a.empty())
+      expect_table(expected, group + "fluid/", result_layout::fluid_datasets());
+  }
+
+  std::map<std::string, std::string> written;
+  {
+    hdf5::Lock lock;
+    hdf5::Handle f(H5Fopen(path_->c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    ASSERT_TRUE(f.valid());
+    collect(f.get(), "/", written);
+  }
+  for (const auto& [path, what] : written) {
+    const auto it = expected.find(path);
+    if (it == expected.end())
+      ADD_FAILURE() << path << " (" << what << ") is written but not in the layout";
+    else
+      EXPECT_EQ(what, it->second) << path;
+  }
+  for (const auto& [path, what] : expected)
+    EXPECT_TRUE(written.contains(path)) << path << " (" << what << ") is in the layout, not written";
 }
 
 // A small well-formedness check: every opening tag is closed in order.

@@ -187,6 +187,30 @@ TEST_F(ResultFileTest, BreaksAllAndFilteredByStrain) {
   EXPECT_EQ(f.breaks(1.0, 2.0)["count"].get<int>(), 0);
 }
 
+// Files written before the break columns' units were settled have no unit attribute on
+// bond, particle_a, particle_b and mode: the reader answers them the same, units included.
+TEST(ResultFileErrors, BreaksReadAlikeWithoutUnitAttributes) {
+  const auto dir = testing::fresh_test_folder();
+  const std::string path = (dir / "older.h5").string();
+  const SyntheticRun r = testing::make_synthetic_run(40, 30);
+  {
+    Hdf5ResultWriter w(path);
+    r.play(w);
+    w.finish(r.summary);
+  }
+  const nlohmann::json now = ResultFile::open(path).breaks();
+  EXPECT_EQ(now["units"], nlohmann::json({"s", "1", "1", "1", "1", "m", "m", "tension|shear",
+                                          "true|false"}));
+  {
+    hdf5::Lock lock;
+    hdf5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    ASSERT_TRUE(f.valid());
+    for (const char* d : {"breaks/bond", "breaks/particle_a", "breaks/particle_b", "breaks/mode"})
+      ASSERT_GE(H5Adelete_by_name(f.get(), d, "unit", H5P_DEFAULT), 0) << d;
+  }
+  EXPECT_EQ(ResultFile::open(path).breaks(), now);
+}
+
 TEST_F(ResultFileTest, SnapshotListInOrder) {
   const nlohmann::json list = file().snapshot_list();
   ASSERT_EQ(list.size(), 3u);
