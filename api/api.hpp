@@ -53,12 +53,16 @@ class Api {
   Response events(const Target& t);
   Response metrics();
   Response health();
+  // The field table, presets, calibration table and limits the browser builds its forms from.
+  Response parameters();
   // A job as every route shows it, with the wall-time limit that applies to it.
   nlohmann::json job_json(const JobRecord& job) const;
   ResultFile result_of(const JobRecord& job);
   // A rendered answer from a complete result file (immutable): built once, then served.
   std::shared_ptr<const std::string> cached(const std::string& key,
                                             const std::function<std::string()>& render);
+  // Drops the open file and the rendered bodies of a result file that was deleted (purged).
+  void forget_result(const std::string& path);
 
   JobService& service_;
   ApiOptions options_;
