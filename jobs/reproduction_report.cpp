@@ -333,6 +333,155 @@ svg text{font-family:system-ui,sans-serif}.ptitle{font-size:13px;font-weight:600
 .summary span{display:inline-block;margin-right:12px;padding:2px 8px;border-radius:3px}
 )css";
 
+// ---- the report's sections, in page order -------------------------------------------------
+
+// The document head with the CSS, the title, the status and verdict counts, and what a quick
+// reproduction is not.
+std::string head_html(const json& r, const std::string& id) {
+  const bool quick = r.value("quick", false);
+  std::string h = "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>PoroDEM reproduction " + markup_escape(id) +
+       "</title><style>" + std::string(kCss) + "</style></head><body>\n";
+  h += "<h1>Reproduction " + markup_escape(id) + (quick ? " (quick)" : " (full)") +
+       ": Krzaczek, Tejchman and Nitka, wet concrete in tension</h1>\n";
+  const json& progress = r.value("progress", json::object());
+  const json& verdicts = r.value("verdicts", json::object());
+  h += "<p class=\"summary\"><span>status: <b>" + markup_escape(text_of(r, "status")) + "</b></span><span>jobs " +
+       text_of(progress, "jobs_done") + " of " + text_of(progress, "jobs_total") + " done</span>";
+  for (const char* v : {"agrees", "differs", "pending", "not_run", "no_result"})
+    h += "<span class=\"" + verdict_class(v) + "\">" + std::string(v) + ": " + text_of(verdicts, v) + "</span>";
+  h += "</p>\n";
+  if (quick)
+    h += "<p><b>Quick reproduction</b>: a smoke check on small specimens (25 x 25 mm instead of the paper's 50 x 50 "
+         "mm), the dynamic rate only and one seed by default. Its figures are not the paper's cases; the rows it did "
+         "not run say <code>not_run</code>. The full reproduction is the comparison.</p>\n";
+  return h;
+}
+
+// The facts a reader needs to trust the numbers: model, versions and solver identities, seeds,
+// the studies that ran.
+std::string model_and_solver_html(const json& r) {
+  const json& solver = r.value("solver", json::object());
+  auto list_text = [](const json& a) {
+    std::string s;
+    for (const auto& v : a) s += (s.empty() ? "" : ", ") + (v.is_string() ? v.get<std::string>() : v.dump());
+    return s.empty() ? std::string("-") : s;
+  };
+  std::string h = "<h2>Model and solver</h2>\n<table class=\"facts\">";
+  h += "<tr><td>model</td><td>coupled DEM/CFD of Krzaczek, Tejchman and Nitka as implemented in PoroDEM (docs/MODEL.md), "
+       "paper constants (Table 1), nothing fitted to these figures</td></tr>";
+  h += "<tr><td>version of the service that built this report</td><td><code>" + markup_escape(text_of(solver, "code_version")) +
+       "</code></td></tr>";
+  h += "<tr><td>solver identity of this build</td><td><code>" + markup_escape(text_of(solver, "solver_id")) + "</code></td></tr>";
+  h += "<tr><td>solver identities of the jobs</td><td><code>" + markup_escape(list_text(solver.value("job_solver_ids", json::array()))) +
+       "</code></td></tr>";
+  h += "<tr><td>versions of the jobs</td><td><code>" + markup_escape(list_text(solver.value("job_code_versions", json::array()))) +
+       "</code></td></tr>";
+  h += "<tr><td>seeds</td><td>" + markup_escape(list_text(r.value("seeds", json::array()))) + "</td></tr>";
+  h += "<tr><td>created</td><td>" + markup_escape(text_of(r, "created_at")) + "</td></tr>";
+  std::string studies;
+  const json study_ids = r.value("studies", json::object());  // named: items() of a temporary dangles
+  std::vector<std::string> names = {"tension", "halved_viscosity", "permeability"};  // plan order
+  for (const auto& [name, sid] : study_ids.items())
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  for (const auto& name : names) {
+    if (!study_ids.contains(name)) continue;
+    const std::string sid = study_ids[name].dump();
+    studies += (studies.empty() ? "" : ", ") + markup_escape(name) + ": study <a href=\"/#/studies/" + sid + "\">" + sid + "</a>";
+  }
+  h += "<tr><td>studies</td><td>" + studies + "</td></tr></table>\n";
+  return h;
+}
+
+std::string verdict_rule_html(const json& ref) {
+  return "<h2>Verdict rule</h2>\n<p>" + markup_escape(text_of(ref.value("verdict_rule", json::object()), "text")) + "</p><p><small>" +
+       markup_escape(text_of(ref.value("verdict_rule", json::object()), "source")) +
+       ". A row whose jobs have not all finished is <code>pending</code>; one not in this reproduction's cases "
+       "<code>not_run</code>; one without a succeeded job <code>no_result</code>. The paper's values come from "
+       "docs/paper_reference.json, each with the figure or section it is read from.</small></p>\n";
+}
+
+// The rows this reproduction ran, then (folded, no script needed) the ones it did not.
+std::string rows_html(const json& r) {
+  const std::string head = "<table><thead><tr><th>figure</th><th>case</th><th>paper</th>"
+                           "<th>ours (mean &plusmn; sd over seeds)</th><th>rule</th><th>difference</th><th>verdict</th>"
+                           "<th>jobs</th></tr></thead><tbody>\n";
+  auto row_html = [&](const json& row) {
+    const std::string v = text_of(row, "verdict");
+    return "<tr id=\"row-" + markup_escape(text_of(row, "id")) + "\"><td>" + markup_escape(text_of(row, "figure")) + "<br><small>" +
+           markup_escape(text_of(row, "quantity")) + "</small></td><td>" + markup_escape(text_of(row, "case_text")) + "</td><td>" +
+           paper_cell(row) + "</td><td>" + ours_cell(row) + "</td><td>" + markup_escape(text_of(row, "rule")) + "</td><td>" +
+           markup_escape(text_of(row, "difference_text")) + "</td><td class=\"" + verdict_class(v) + "\">" + markup_escape(v) + "</td><td>" +
+           jobs_cell(row) + "</td></tr>\n";
+  };
+  std::string ran, not_ran;
+  std::size_t n_not_ran = 0;
+  for (const auto& row : r.value("rows", json::array())) {
+    if (text_of(row, "verdict") == "not_run") {
+      not_ran += row_html(row);
+      ++n_not_ran;
+    } else {
+      ran += row_html(row);
+    }
+  }
+  std::string h = "<h2>Rows: the paper's numbers beside ours</h2>\n";
+  h += ran.empty() ? "<p>No row of this reproduction has run.</p>\n" : head + ran + "</tbody></table>\n";
+  if (n_not_ran)
+    h += "<details><summary>" + std::to_string(n_not_ran) +
+         " rows whose cases this reproduction did not run (the paper's value shown)</summary>" + head + not_ran +
+         "</tbody></table></details>\n";
+  return h;
+}
+
+// The five figures (reproduction_report.hpp lists them), then the results that could not be drawn.
+std::string figures_html(const json& r, const json& figures, const json& ref) {
+  std::string h = "<h2>Figures</h2>\n<p>The paper's curves are not digitised: each plot draws the paper's stated numbers "
+       "(dark red) over our curves, so a reader compares shapes with the paper's figures beside this page. Curves are "
+       "of the first seed, thinned to at most 400 points each.</p>\n";
+  h += "<figure id=\"fig-stress-strain\">" + stress_strain_svg(figures, ref) +
+       "<figcaption>Stress against strain (the paper's Figs. 2 and 9), one curve per saturation; dashed: mu_q "
+       "halved.</figcaption></figure>\n";
+  h += "<figure id=\"fig-strength\">" + strength_svg(r, ref) +
+       "<figcaption>Tensile strength against the initial fluid volume fraction (the paper's Fig. 10): our mean with the "
+       "seed range, every seed, and the paper's dry and saturated strengths (its change at alpha_q = 1 applied to "
+       "2.70 MPa).</figcaption></figure>\n";
+  h += "<figure id=\"fig-pressure\">" + pressure_svg(figures, ref) +
+       "<figcaption>Volume-weighted mean pore pressure against strain (the paper's Fig. 16), every wet case.</figcaption>"
+       "</figure>\n";
+  h += "<figure id=\"fig-cracks\">" + cracks_svg(figures) +
+       "<figcaption>Crack patterns (the paper's Figs. 3-6 and 11-14): every broken bond as a line between its "
+       "particles' initial centres; dark red: the macro-crack cluster. The paper: &quot;a single macrocrack of a "
+       "sinusoidal shape between two opposing material flaws&quot; (section 4).</figcaption></figure>\n";
+  h += "<figure id=\"fig-spread\">" + spread_svg(r, ref) +
+       "<figcaption>Seed spread: the tensile strength of every seed per case (QS: 0.01 1/s, dyn: 1.0 1/s; a: "
+       "alpha_q).</figcaption></figure>\n";
+  const json& missing = figures.value("missing", json::array());
+  if (!missing.empty()) {
+    h += "<h2>Results not drawn</h2><ul>";
+    for (const auto& m : missing) h += "<li>" + markup_escape(m.is_string() ? m.get<std::string>() : m.dump()) + "</li>";
+    h += "</ul>\n";
+  }
+  return h;
+}
+
+// Every job of the reproduction with its parameters and the figures its summary gives.
+std::string jobs_html(const json& r) {
+  std::string h = "<h2>Every job</h2>\n<table><thead><tr><th>job</th><th>study</th><th>status</th><th>seed</th><th>alpha_q</th>"
+       "<th>rate 1/s</th><th>mu_q Pa s</th><th>f_t MPa</th><th>strain at peak %</th><th>E GPa</th><th>largest mean "
+       "pore pressure MPa</th><th>permeability m2</th></tr></thead><tbody>\n";
+  for (const auto& j : r.value("jobs", json::array())) {
+    const bool perm = text_of(j, "study") == "permeability";
+    auto cell = [&](const char* k) { return num(number_of(j, k)); };
+    h += "<tr><td><a href=\"/#/jobs/" + text_of(j, "job_id") + "\">" + text_of(j, "job_id") + "</a></td><td>" +
+         markup_escape(text_of(j, "study")) + "</td><td>" + markup_escape(text_of(j, "status")) + "</td><td>" + markup_escape(text_of(j, "seed")) +
+         "</td><td>" + (perm ? "-" : cell("saturation")) + "</td><td>" + (perm ? "-" : cell("strain_rate_per_s")) +
+         "</td><td>" + (perm ? "-" : cell("liquid_viscosity_pa_s")) + "</td><td>" + cell("tensile_strength_mpa") +
+         "</td><td>" + cell("strain_at_peak_percent") + "</td><td>" + cell("elastic_modulus_gpa") + "</td><td>" +
+         cell("mean_pressure_max_mpa") + "</td><td>" + cell("permeability_m2") + "</td></tr>\n";
+  }
+  h += "</tbody></table>\n";
+  return h;
+}
+
 // A Markdown table cell: no line breaks, pipes escaped.
 std::string md(const std::string& s) {
   std::string out;
@@ -380,131 +529,15 @@ std::string reproduction_rows_markdown(const json& r) {
 
 std::string reproduction_report_html(const json& r, const json& figures, const json& ref) {
   const std::string id = text_of(r, "id");
-  const bool quick = r.value("quick", false);
   std::string h;
   h.reserve(200000);
-  h += "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>PoroDEM reproduction " + markup_escape(id) +
-       "</title><style>" + std::string(kCss) + "</style></head><body>\n";
-  h += "<h1>Reproduction " + markup_escape(id) + (quick ? " (quick)" : " (full)") +
-       ": Krzaczek, Tejchman and Nitka, wet concrete in tension</h1>\n";
-  const json& progress = r.value("progress", json::object());
-  const json& verdicts = r.value("verdicts", json::object());
-  h += "<p class=\"summary\"><span>status: <b>" + markup_escape(text_of(r, "status")) + "</b></span><span>jobs " +
-       text_of(progress, "jobs_done") + " of " + text_of(progress, "jobs_total") + " done</span>";
-  for (const char* v : {"agrees", "differs", "pending", "not_run", "no_result"})
-    h += "<span class=\"" + verdict_class(v) + "\">" + std::string(v) + ": " + text_of(verdicts, v) + "</span>";
-  h += "</p>\n";
-  if (quick)
-    h += "<p><b>Quick reproduction</b>: a smoke check on small specimens (25 x 25 mm instead of the paper's 50 x 50 "
-         "mm), the dynamic rate only and one seed by default. Its figures are not the paper's cases; the rows it did "
-         "not run say <code>not_run</code>. The full reproduction is the comparison.</p>\n";
-
-  const json& solver = r.value("solver", json::object());
-  auto list_text = [](const json& a) {
-    std::string s;
-    for (const auto& v : a) s += (s.empty() ? "" : ", ") + (v.is_string() ? v.get<std::string>() : v.dump());
-    return s.empty() ? std::string("-") : s;
-  };
-  h += "<h2>Model and solver</h2>\n<table class=\"facts\">";
-  h += "<tr><td>model</td><td>coupled DEM/CFD of Krzaczek, Tejchman and Nitka as implemented in PoroDEM (docs/MODEL.md), "
-       "paper constants (Table 1), nothing fitted to these figures</td></tr>";
-  h += "<tr><td>version of the service that built this report</td><td><code>" + markup_escape(text_of(solver, "code_version")) +
-       "</code></td></tr>";
-  h += "<tr><td>solver identity of this build</td><td><code>" + markup_escape(text_of(solver, "solver_id")) + "</code></td></tr>";
-  h += "<tr><td>solver identities of the jobs</td><td><code>" + markup_escape(list_text(solver.value("job_solver_ids", json::array()))) +
-       "</code></td></tr>";
-  h += "<tr><td>versions of the jobs</td><td><code>" + markup_escape(list_text(solver.value("job_code_versions", json::array()))) +
-       "</code></td></tr>";
-  h += "<tr><td>seeds</td><td>" + markup_escape(list_text(r.value("seeds", json::array()))) + "</td></tr>";
-  h += "<tr><td>created</td><td>" + markup_escape(text_of(r, "created_at")) + "</td></tr>";
-  std::string studies;
-  const json study_ids = r.value("studies", json::object());  // named: items() of a temporary dangles
-  std::vector<std::string> names = {"tension", "halved_viscosity", "permeability"};  // plan order
-  for (const auto& [name, sid] : study_ids.items())
-    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-  for (const auto& name : names) {
-    if (!study_ids.contains(name)) continue;
-    const std::string sid = study_ids[name].dump();
-    studies += (studies.empty() ? "" : ", ") + markup_escape(name) + ": study <a href=\"/#/studies/" + sid + "\">" + sid + "</a>";
-  }
-  h += "<tr><td>studies</td><td>" + studies + "</td></tr></table>\n";
-
-  h += "<h2>Verdict rule</h2>\n<p>" + markup_escape(text_of(ref.value("verdict_rule", json::object()), "text")) + "</p><p><small>" +
-       markup_escape(text_of(ref.value("verdict_rule", json::object()), "source")) +
-       ". A row whose jobs have not all finished is <code>pending</code>; one not in this reproduction's cases "
-       "<code>not_run</code>; one without a succeeded job <code>no_result</code>. The paper's values come from "
-       "docs/paper_reference.json, each with the figure or section it is read from.</small></p>\n";
-
-  // The rows this reproduction ran, then (folded, no script needed) the ones it did not.
-  const std::string head = "<table><thead><tr><th>figure</th><th>case</th><th>paper</th>"
-                           "<th>ours (mean &plusmn; sd over seeds)</th><th>rule</th><th>difference</th><th>verdict</th>"
-                           "<th>jobs</th></tr></thead><tbody>\n";
-  auto row_html = [&](const json& row) {
-    const std::string v = text_of(row, "verdict");
-    return "<tr id=\"row-" + markup_escape(text_of(row, "id")) + "\"><td>" + markup_escape(text_of(row, "figure")) + "<br><small>" +
-           markup_escape(text_of(row, "quantity")) + "</small></td><td>" + markup_escape(text_of(row, "case_text")) + "</td><td>" +
-           paper_cell(row) + "</td><td>" + ours_cell(row) + "</td><td>" + markup_escape(text_of(row, "rule")) + "</td><td>" +
-           markup_escape(text_of(row, "difference_text")) + "</td><td class=\"" + verdict_class(v) + "\">" + markup_escape(v) + "</td><td>" +
-           jobs_cell(row) + "</td></tr>\n";
-  };
-  std::string ran, not_ran;
-  std::size_t n_not_ran = 0;
-  for (const auto& row : r.value("rows", json::array())) {
-    if (text_of(row, "verdict") == "not_run") {
-      not_ran += row_html(row);
-      ++n_not_ran;
-    } else {
-      ran += row_html(row);
-    }
-  }
-  h += "<h2>Rows: the paper's numbers beside ours</h2>\n";
-  h += ran.empty() ? "<p>No row of this reproduction has run.</p>\n" : head + ran + "</tbody></table>\n";
-  if (n_not_ran)
-    h += "<details><summary>" + std::to_string(n_not_ran) +
-         " rows whose cases this reproduction did not run (the paper's value shown)</summary>" + head + not_ran +
-         "</tbody></table></details>\n";
-
-  h += "<h2>Figures</h2>\n<p>The paper's curves are not digitised: each plot draws the paper's stated numbers "
-       "(dark red) over our curves, so a reader compares shapes with the paper's figures beside this page. Curves are "
-       "of the first seed, thinned to at most 400 points each.</p>\n";
-  h += "<figure id=\"fig-stress-strain\">" + stress_strain_svg(figures, ref) +
-       "<figcaption>Stress against strain (the paper's Figs. 2 and 9), one curve per saturation; dashed: mu_q "
-       "halved.</figcaption></figure>\n";
-  h += "<figure id=\"fig-strength\">" + strength_svg(r, ref) +
-       "<figcaption>Tensile strength against the initial fluid volume fraction (the paper's Fig. 10): our mean with the "
-       "seed range, every seed, and the paper's dry and saturated strengths (its change at alpha_q = 1 applied to "
-       "2.70 MPa).</figcaption></figure>\n";
-  h += "<figure id=\"fig-pressure\">" + pressure_svg(figures, ref) +
-       "<figcaption>Volume-weighted mean pore pressure against strain (the paper's Fig. 16), every wet case.</figcaption>"
-       "</figure>\n";
-  h += "<figure id=\"fig-cracks\">" + cracks_svg(figures) +
-       "<figcaption>Crack patterns (the paper's Figs. 3-6 and 11-14): every broken bond as a line between its "
-       "particles' initial centres; dark red: the macro-crack cluster. The paper: &quot;a single macrocrack of a "
-       "sinusoidal shape between two opposing material flaws&quot; (section 4).</figcaption></figure>\n";
-  h += "<figure id=\"fig-spread\">" + spread_svg(r, ref) +
-       "<figcaption>Seed spread: the tensile strength of every seed per case (QS: 0.01 1/s, dyn: 1.0 1/s; a: "
-       "alpha_q).</figcaption></figure>\n";
-  const json& missing = figures.value("missing", json::array());
-  if (!missing.empty()) {
-    h += "<h2>Results not drawn</h2><ul>";
-    for (const auto& m : missing) h += "<li>" + markup_escape(m.is_string() ? m.get<std::string>() : m.dump()) + "</li>";
-    h += "</ul>\n";
-  }
-
-  h += "<h2>Every job</h2>\n<table><thead><tr><th>job</th><th>study</th><th>status</th><th>seed</th><th>alpha_q</th>"
-       "<th>rate 1/s</th><th>mu_q Pa s</th><th>f_t MPa</th><th>strain at peak %</th><th>E GPa</th><th>largest mean "
-       "pore pressure MPa</th><th>permeability m2</th></tr></thead><tbody>\n";
-  for (const auto& j : r.value("jobs", json::array())) {
-    const bool perm = text_of(j, "study") == "permeability";
-    auto cell = [&](const char* k) { return num(number_of(j, k)); };
-    h += "<tr><td><a href=\"/#/jobs/" + text_of(j, "job_id") + "\">" + text_of(j, "job_id") + "</a></td><td>" +
-         markup_escape(text_of(j, "study")) + "</td><td>" + markup_escape(text_of(j, "status")) + "</td><td>" + markup_escape(text_of(j, "seed")) +
-         "</td><td>" + (perm ? "-" : cell("saturation")) + "</td><td>" + (perm ? "-" : cell("strain_rate_per_s")) +
-         "</td><td>" + (perm ? "-" : cell("liquid_viscosity_pa_s")) + "</td><td>" + cell("tensile_strength_mpa") +
-         "</td><td>" + cell("strain_at_peak_percent") + "</td><td>" + cell("elastic_modulus_gpa") + "</td><td>" +
-         cell("mean_pressure_max_mpa") + "</td><td>" + cell("permeability_m2") + "</td></tr>\n";
-  }
-  h += "</tbody></table>\n<p><small>Built by PoroDEM from the stored results (GET /api/v1/reproductions/" + markup_escape(id) +
+  h += head_html(r, id);
+  h += model_and_solver_html(r);
+  h += verdict_rule_html(ref);
+  h += rows_html(r);
+  h += figures_html(r, figures, ref);
+  h += jobs_html(r);
+  h += "<p><small>Built by PoroDEM from the stored results (GET /api/v1/reproductions/" + markup_escape(id) +
        "/report.html or <code>porodem reproduce</code>). Links to jobs open in the service's browser front end.</small>"
        "</p>\n</body></html>\n";
   return h;
