@@ -4,12 +4,11 @@
 #   bench/api_load.sh [BUILD_DIR] [DURATION_S]      (needs wrk: apt-get install wrk)
 # Starts its own `porodem serve --workers 2` on a free port with a temporary data folder.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$root/build}"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_build "${1:-}"
 duration="${2:-10}"
-porodem="$build/porodem"
 command -v wrk >/dev/null || { echo "api_load: wrk is not installed (apt-get install wrk)" >&2; exit 2; }
-[[ -x "$porodem" ]] || { echo "api_load: no $porodem (build first)" >&2; exit 2; }
 
 data="$(mktemp -d)"
 out="$data/serve.out"

@@ -11,17 +11,15 @@
 #      checkpoints (goal under 2 %). QS=0 skips it (it takes about 10 minutes).
 # Prints one JSON line per figure, then a table.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$root/build}"
-out="${2:-$build/checkpoint-bench}"
-porodem="$build/porodem"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_dirs "${1:-}" "${2:-}" checkpoint-bench
 cache="$build/bench/specimens"
 SIZES="${SIZES:-50 200 500}"
 STEPS="${STEPS:-1024}"
 REPEATS="${REPEATS:-3}"
 QS="${QS:-1}"
-mkdir -p "$cache" "$out"
-[[ -x "$porodem" ]] || { echo "missing $porodem (cmake --build $build --target porodem)" >&2; exit 2; }
+mkdir -p "$cache"
 results="$out/results.jsonl"
 : >"$results"
 

@@ -14,10 +14,10 @@
 # (default fluid_pore_evaluations) as the candidate's column. JOBS (default 2) runs at a
 # time; finished runs are kept, so it resumes.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 reference="${1:?usage: bench/code_guard.sh REFERENCE_PORODEM [BUILD_DIR] [OUT_DIR]}"
-build="${2:-$root/build}"
-top="${3:-$build/code_guard}"
+bench_dirs "${2:-}" "${3:-}" code_guard
 RATES="${RATES:-1.0}"
 SEEDS="${SEEDS:-1 2 3}"
 SATS="${SATS:-0 0.5 1.0}"
@@ -25,37 +25,15 @@ BOUNDARIES="${BOUNDARIES:-sealed drained}"
 JOBS="${JOBS:-2}"
 HALF_DT="${HALF_DT:-1}"
 KEY="${KEY:-fluid_pore_evaluations}"
-mkdir -p "$top"
-out="$top"
 # shellcheck source=bench/guard_runs.sh
 source "$root/bench/guard_runs.sh"
 cp "$reference" "$out/porodem_reference.new" && mv "$out/porodem_reference.new" "$out/porodem_reference"
-first_boundary="${BOUNDARIES%% *}"
-jobs_list=()
-for rate in $RATES; do
-  mkdir -p "$top/rate$rate"
-  for boundary in $BOUNDARIES; do
-    for sat in $SATS; do
-      [[ "$sat" == 0 && "$boundary" != "$first_boundary" ]] && continue
-      for seed in $SEEDS; do
-        base="rate$rate/sat${sat}_${boundary}_seed${seed}"
-        common="--seed $seed --strain_rate_per_s $rate --saturation $sat --boundary $boundary --threads 1"
-        jobs_list+=("bin=$out/porodem_reference run ${base}_unscaled $common")
-        jobs_list+=("run ${base}_candidate $common")
-        [[ "$HALF_DT" == 1 ]] &&
-          jobs_list+=("bin=$out/porodem_reference run ${base}_unscaled_half $common --time_step_safety 0.1")
-      done
-    done
-  done
-done
-printf '%s\n' "${jobs_list[@]}" | xargs -P "$JOBS" -I{} bash -c '{}'
-status=0
-last_sat="${SATS##* }"
-first_seed="${SEEDS%% *}"
-for rate in $RATES; do
-  run "rate$rate/sat${last_sat}_${first_boundary}_seed${first_seed}_candidate_t2" --seed "$first_seed" \
-    --strain_rate_per_s "$rate" --saturation "$last_sat" --boundary "$first_boundary" --threads 2
-  echo "## strain rate $rate 1/s, this build against $reference"
-  python3 "$root/bench/compare_guard.py" "$top/rate$rate" candidate "$KEY" || status=1
-done
-exit "$status"
+# shellcheck disable=SC2317  # called by guard_cases
+code_case() {
+  jobs_list+=("bin=$out/porodem_reference run ${base}_unscaled $common")
+  jobs_list+=("run ${base}_candidate $common")
+  guard_half_dt "--time_step_safety 0.1" "bin=$out/porodem_reference "
+}
+guard_cases code_case "$RATES" "--threads 1"
+guard_run_jobs
+guard_check candidate "$KEY" "this build against $reference" --threads 2

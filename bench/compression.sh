@@ -15,13 +15,10 @@
 # extra porodem flags in PORODEM_FLAGS (e.g. "--threads 2"). The table: python3
 # bench/tabulate_compression.py OUT_DIR.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 part="${1:-dry}"
-build="${2:-$root/build}"
-out="${3:-$build/compression}"
-porodem="$build/porodem"
-[[ -x "$porodem" ]] || { echo "missing $porodem: cmake --build $build --target porodem" >&2; exit 2; }
-mkdir -p "$out"
+bench_dirs "${2:-}" "${3:-}" compression
 rates="${RATES:-0.01 1.0}"
 # A compression run reaches its softening stop near 0.3 % (1.0 1/s); 1 % bounds it.
 compression_strain=1.0

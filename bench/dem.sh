@@ -5,15 +5,13 @@
 # Usage: bench/dem.sh [BUILD_DIR]   (default: build; needs the porodem and dem_step_bench targets)
 # Specimens are generated once with `porodem specimen` and cached in BUILD_DIR/bench/specimens.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$root/build}"
-porodem="$build/porodem"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_build "${1:-}"
 bench="$build/bench/dem_step_bench"
 cache="$build/bench/specimens"
 mkdir -p "$cache"
-for exe in "$porodem" "$bench"; do
-  [[ -x "$exe" ]] || { echo "missing $exe: cmake --build $build --target porodem dem_step_bench" >&2; exit 2; }
-done
+[[ -x "$bench" ]] || { echo "missing $bench: cmake --build $build --target porodem dem_step_bench" >&2; exit 2; }
 
 specimen() {  # size_mm -> cached CSV path (seed 1, default specimen parameters otherwise)
   local size="$1" csv="$cache/seed1_${1}mm.csv"

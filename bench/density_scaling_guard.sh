@@ -18,35 +18,24 @@
 # JOBS (default 2) one-thread runs at a time, the two-thread run alone afterwards. Finished
 # runs are kept, so it resumes.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
-build="${1:-$root/build}"
-out="${2:-$build/density_scaling_guard}"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_dirs "${1:-}" "${2:-}" density_scaling_guard
 SEEDS="${SEEDS:-1 2 3}"
 SATS="${SATS:-0 0.5 1.0}"
 BOUNDARIES="${BOUNDARIES:-sealed}"
 JOBS="${JOBS:-2}"
 HALF_DT="${HALF_DT:-1}"
-mkdir -p "$out"
 # shellcheck source=bench/guard_runs.sh
 source "$root/bench/guard_runs.sh"
-jobs_list=()
-last_sat="${SATS##* }"
-first_seed="${SEEDS%% *}"
-for boundary in $BOUNDARIES; do
-  for sat in $SATS; do
-    for seed in $SEEDS; do
-      base="sat${sat}_${boundary}_seed${seed}"
-      common="--seed $seed --strain_rate_per_s 0.01 --saturation $sat --boundary $boundary"
-      # The unscaled runs first: they are the long ones.
-      jobs_list=("run ${base}_unscaled $common --density_scaling 1 --threads 1" "${jobs_list[@]}")
-      jobs_list+=("run ${base}_auto $common --density_scaling auto --threads 1")
-      [[ "$HALF_DT" == 1 ]] &&
-        jobs_list+=("run ${base}_unscaled_half $common --density_scaling 1 --time_step_safety 0.1 --threads 1")
-    done
-  done
-done
-printf '%s\n' "${jobs_list[@]}" | xargs -P "$JOBS" -I{} bash -c '{}'
-base="sat${last_sat}_${BOUNDARIES%% *}_seed${first_seed}"
-run "${base}_auto_t2" --seed "$first_seed" --strain_rate_per_s 0.01 --saturation "$last_sat" \
-  --boundary "${BOUNDARIES%% *}" --density_scaling auto --threads 2
-python3 "$root/bench/compare_guard.py" "$out" auto density_scaling
+# shellcheck disable=SC2317  # called by guard_cases
+density_case() {
+  # The unscaled runs first: they are the long ones.
+  jobs_list=("run ${base}_unscaled $common --density_scaling 1 --threads 1" "${jobs_list[@]}")
+  jobs_list+=("run ${base}_auto $common --density_scaling auto --threads 1")
+  guard_half_dt "--density_scaling 1 --time_step_safety 0.1 --threads 1"
+}
+guard_layout=flat
+guard_cases density_case 0.01
+guard_run_jobs
+guard_check auto density_scaling "" --density_scaling auto --threads 2

@@ -6,13 +6,10 @@
 # Extra porodem flags can be passed in PORODEM_FLAGS (e.g. "--threads 2"); SEEDS (default
 # "1 2 3") picks other seeds, e.g. SEEDS="301 302 303 304 305", the notch rule's seeds.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$root/build}"
-out="${2:-$build/acceptance}"
-porodem="$build/porodem"
-[[ -x "$porodem" ]] || { echo "missing $porodem: cmake --build $build --target porodem" >&2; exit 2; }
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_dirs "${1:-}" "${2:-}" acceptance
 command -v python3 >/dev/null || { echo "dry_acceptance.sh needs python3 for the table" >&2; exit 2; }
-mkdir -p "$out"
 seeds="${SEEDS:-1 2 3}"
 for rate in 0.01 1.0; do
   for seed in $seeds; do

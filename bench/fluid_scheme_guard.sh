@@ -21,16 +21,15 @@
 # would oversubscribe them: every OpenMP barrier then waits for a descheduled thread and a
 # run slows down tens of times). Finished runs are kept, so it resumes.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
-build="${1:-$root/build}"
-out="${2:-$build/fluid_scheme_guard}"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_dirs "${1:-}" "${2:-}" fluid_scheme_guard
 RATES="${RATES:-0.01 1.0}"
 SATS="${SATS:-1.0 0.5}"
 JOBS="${JOBS:-2}"
 SEEDS="${SEEDS:-1 2 3}"
 QS_SEEDS="${QS_SEEDS:-1}"
 HALF_RATES="${HALF_RATES:-1.0}"
-mkdir -p "$out"
 # shellcheck source=bench/guard_runs.sh
 source "$root/bench/guard_runs.sh"
 jobs_list=()

@@ -16,12 +16,9 @@
 # Finished runs (their JSON exists) are skipped, so an interrupted study resumes. The
 # tables: bench/tabulate_initial_state.py OUT_DIR.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$root/build}"
-out="${2:-$root/bench/results/initial_state}"
-porodem="$build/porodem"
-[[ -x "$porodem" ]] || { echo "missing $porodem: cmake --build $build --target porodem" >&2; exit 2; }
-mkdir -p "$out"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_dirs "${1:-}" "${2:-$root/bench/results/initial_state}"
 stresses="${STRESSES:-0 1 2 5 10 15 20}"
 seeds="${SEEDS:-111 112 113 114 115}"
 rates="${RATES:-0.01 1.0}"

@@ -12,10 +12,11 @@
 # The dynamic runs of a candidate go first: a candidate failing there needs no quasi-static
 # run. Finished runs (their JSON exists) are skipped. Tables: bench/tabulate_notch_selection.py.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 porodem="${1:-$root/build/porodem}"
 out="${2:-$root/bench/results/notch_selection}"
-[[ -x "$porodem" ]] || { echo "missing $porodem: cmake --build build --target porodem" >&2; exit 2; }
+bench_check_porodem
 mkdir -p "$out"
 default_candidates="1:1.4"
 for n in 2 3 4 5 6 7 8; do default_candidates+=" $n:1.4 $n:2.8"; done

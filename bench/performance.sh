@@ -22,10 +22,9 @@
 #      SCALE_SIZES (default "200 500") selects.
 # FLAGS adds porodem flags to every coupled run (e.g. FLAGS="--fluid_scheme explicit").
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$root/build}"
-out="${2:-$build/performance}"
-porodem="$build/porodem"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_dirs "${1:-}" "${2:-}" performance
 bench="$build/bench/dem_step_bench"
 cache="$build/bench/specimens"
 REPEATS="${REPEATS:-3}"
@@ -33,8 +32,8 @@ QS="${QS:-1}"
 SCALE_SIZES="${SCALE_SIZES:-200 500}"
 SCALE_STEPS="${SCALE_STEPS:-400}"
 FLAGS="${FLAGS:-}"
-mkdir -p "$cache" "$out"
-for exe in "$porodem" "$bench" /usr/bin/time; do
+mkdir -p "$cache"
+for exe in "$bench" /usr/bin/time; do
   [[ -x "$exe" ]] || { echo "missing $exe (cmake --build $build --target porodem dem_step_bench; apt install time)" >&2; exit 2; }
 done
 results="$out/results.jsonl"

@@ -8,14 +8,14 @@
 #   env: SEEDS="20 21 ... 29", SATS="0.9 0.95 0.99 1.0", RATE=1.0, JOBS=1,
 #        FLUID_SCHEME (default: the solver's default, implicit)
 set -euo pipefail
-build="${1:-build}"
-out="${2:-bench/results/saturated_robustness}"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_dirs "${1:-build}" "${2:-bench/results/saturated_robustness}"  # relative to the working folder
 seeds="${SEEDS:-20 21 22 23 24 25 26 27 28 29}"
 sats="${SATS:-0.9 0.95 0.99 1.0}"
 rate="${RATE:-1.0}"
 jobs="${JOBS:-1}"
 fluid_scheme="${FLUID_SCHEME:-implicit}"
-mkdir -p "$out"
 porodem="$(cd "$build" && pwd)/porodem"
 
 run_case() {

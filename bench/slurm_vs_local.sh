@@ -12,7 +12,8 @@
 # gives noisy times); KEEP=1 keeps the work folder. Exit status 1 when the summaries differ
 # or a job fails.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 bin="$(realpath "${1:-$root/build/porodem}")"
 workers="${WORKERS:-2}"
 width="${WIDTH_MM:-10}"

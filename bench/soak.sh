@@ -15,9 +15,9 @@
 # progress may lag).
 # Needs curl, python3 and sqlite3.
 set -uo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$root/build}"
-porodem="$build/porodem"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_build "${1:-}"
 minutes="${SOAK_MINUTES:-20}"
 clients="${SOAK_CLIENTS:-4}"
 max_submits="${SOAK_MAX_SUBMITS:-$((minutes * 60))}"
@@ -26,7 +26,6 @@ max_queued="${SOAK_MAX_QUEUED:-8}"
 drain_s="${SOAK_DRAIN_S:-300}"
 long_every="${SOAK_LONG_EVERY:-4}"
 checkpoint_s="${SOAK_CHECKPOINT_S:-3}"
-[[ -x "$porodem" ]] || { echo "soak: no $porodem (build first)" >&2; exit 2; }
 for tool in curl python3 sqlite3 shuf; do
   command -v "$tool" >/dev/null || { echo "soak: needs $tool" >&2; exit 2; }
 done

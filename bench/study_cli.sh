@@ -5,11 +5,10 @@
 # `porodem study FILE --wait` (5 strain rates x 4 seeds, 16 x 16 mm, dry: the pore fluid
 # is swept once the coupled model is in the build).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$root/build}"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_build "${1:-}"
 workers="${2:-2}"
-porodem="$build/porodem"
-[[ -x "$porodem" ]] || { echo "study_cli: no $porodem (build first)" >&2; exit 2; }
 
 data="$(mktemp -d)"
 "$porodem" serve --port 0 --data "$data" --workers "$workers" >"$data/serve.out" 2>"$data/serve.err" &

@@ -19,8 +19,9 @@
 # Each run is `porodem run --json` on the default 50 x 50 mm specimen; runs already in
 # OUT_DIR are kept, so the script can be resumed.
 set -euo pipefail
-build="${1:-build}"
-out="${2:-bench/results/wet_study}"
+# shellcheck source=bench/bench_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
+bench_dirs "${1:-build}" "${2:-bench/results/wet_study}"  # relative to the working folder
 seeds="${SEEDS:-1 2 3}"
 rates="${RATES:-1.0 0.01}"
 jobs="${JOBS:-2}"
@@ -34,7 +35,6 @@ flow_solve_steps="${FLOW_SOLVE_STEPS:-}"
 serve="${SERVE:-0}"
 serve_port="${SERVE_PORT:-18123}"
 reproduce="${REPRODUCE:-1}"
-mkdir -p "$out"
 porodem="$(cd "$build" && pwd)/porodem"
 
 cases=()
