@@ -136,6 +136,16 @@ class SlurmServeTest : public ::testing::Test {
       return status != "queued" && status != "running";
     }, limit);
   }
+  // Submits `params` and waits until it runs; its id, or 0 with a test failure.
+  std::int64_t submit_running(const Service& s, const char* params) {
+    const Reply created = http("POST", s.url() + "/api/v1/jobs", params);
+    EXPECT_EQ(created.status, 201) << created.body;
+    if (created.status != 201) return 0;
+    const auto id = created.data()["id"].get<std::int64_t>();
+    if (wait_for([&] { return job(s, id).value("status", "") == "running"; }, 60s)) return id;
+    ADD_FAILURE() << "job " << id << " did not start running: " << job(s, id).dump();
+    return 0;
+  }
   static std::string slurm_state(const std::string& slurm_id) {
     const auto r = run_process({"squeue", "-h", "-r", "-t", "all", "-j", slurm_id, "-o", "%T"}, 30);
     return r.out.substr(0, r.out.find('\n'));
@@ -210,10 +220,8 @@ const char* kLongJob = R"({"seed": 5})";
 TEST_F(SlurmServeTest, CancelThroughTheApiReachesScancel) {
   Service s(dir_ / "data", dir_ / "serve.log");
   ASSERT_FALSE(s.url().empty());
-  const Reply created = http("POST", s.url() + "/api/v1/jobs", kLongJob);
-  ASSERT_EQ(created.status, 201) << created.body;
-  const auto id = created.data()["id"].get<std::int64_t>();
-  ASSERT_TRUE(wait_for([&] { return job(s, id).value("status", "") == "running"; }, 60s));
+  const std::int64_t id = submit_running(s, kLongJob);
+  ASSERT_GT(id, 0);
   const std::string task = slurm_id(id);
   ASSERT_EQ(slurm_state(task), "RUNNING");
   const Reply cancelled = http("DELETE", s.url() + "/api/v1/jobs/" + std::to_string(id));
@@ -225,10 +233,8 @@ TEST_F(SlurmServeTest, CancelThroughTheApiReachesScancel) {
 TEST_F(SlurmServeTest, TaskKilledOnTheClusterShowsAsFailedWithItsReason) {
   Service s(dir_ / "data", dir_ / "serve.log");
   ASSERT_FALSE(s.url().empty());
-  const Reply created = http("POST", s.url() + "/api/v1/jobs", kLongJob);
-  ASSERT_EQ(created.status, 201) << created.body;
-  const auto id = created.data()["id"].get<std::int64_t>();
-  ASSERT_TRUE(wait_for([&] { return job(s, id).value("status", "") == "running"; }, 60s));
+  const std::int64_t id = submit_running(s, kLongJob);
+  ASSERT_GT(id, 0);
   // The OOM killer, or an administrator on the node: SIGKILL to every process of the task.
   const fs::path started = dir_ / "data" / "shared-results" / ("job-" + std::to_string(id)) / "started";
   ASSERT_TRUE(wait_for([&] { return fs::exists(started); }, 10s));

@@ -100,21 +100,31 @@ TEST(UndrainedPressure, StretchedPastTheCavitationPressureItStaysThere) {
   EXPECT_NEAR(t.pressure_change[0], -2e5, 1e-6 * 2e5);
 }
 
-TEST(UndrainedPressure, CavitySqueezedPastItsVapourClosesWithinTheStep) {
-  OnePore c;
-  c.make_cavity();
-  UndrainedTracking t;
-  const double vapour = 1e-12;  // [m3]
-  c.start(t, vapour);
-  ASSERT_EQ(t.cells.size(), 1u);
-  // Half the vapour volume squeezed out: still a cavity at p_cav.
-  c.x[1] -= 0.5 * vapour / 3e-4;
-  ASSERT_TRUE(c.follow(t));
-  EXPECT_EQ(t.pressure_change[0], 0.0);
-  // Twice the vapour volume: the cavity has closed and the water is compressed by the rest.
-  c.x[1] -= 1.5 * vapour / 3e-4;
-  ASSERT_TRUE(c.follow(t));
-  EXPECT_NEAR(t.pressure_change[0], vapour / (kVolume * kCompliance), 1e-6 * vapour / (kVolume * kCompliance));
+// A cavity squeezed past its vapour volume closes within the step: without air the water
+// is then compressed by the rest; with air, how stiff it is is the solve's to say.
+TEST(UndrainedPressure, CavitySqueezedPastItsVapourClosesOrAsksForASolveWithAir) {
+  for (const double air : {0.0, 1e-18}) {
+    SCOPED_TRACE(air > 0 ? "with air" : "without air");
+    OnePore c;
+    c.make_cavity(air);
+    UndrainedTracking t;
+    const double vapour = 1e-12;  // [m3]
+    c.start(t, vapour);
+    ASSERT_EQ(t.cells.size(), 1u);
+    // Half the vapour volume squeezed out: still a cavity at p_cav.
+    c.x[1] -= 0.5 * vapour / 3e-4;
+    ASSERT_TRUE(c.follow(t));
+    EXPECT_EQ(t.pressure_change[0], 0.0);
+    // Twice the vapour volume.
+    c.x[1] -= 1.5 * vapour / 3e-4;
+    if (air > 0) {
+      EXPECT_EQ(c.follow_result(t), UndrainedFollow::cavity_closed);
+    } else {
+      ASSERT_TRUE(c.follow(t));
+      const double dp = vapour / (kVolume * kCompliance);
+      EXPECT_NEAR(t.pressure_change[0], dp, 1e-6 * dp);
+    }
+  }
 }
 
 TEST(UndrainedPressure, VolumeChangeBeyondTheLinearBoundAsksForASolve) {
@@ -160,20 +170,6 @@ TEST(UndrainedPressure, CompliantOrHeldCellsKeepTheirSolvedPressure) {
   c.cells.vapour_mass[0] = 1e-15;  // every cavity follows: at p_cav until it closes
   c.cells.compliance[0] = 1e-5;
   EXPECT_TRUE(follows_undrained(c.cells, 0, kStiff));
-}
-
-TEST(UndrainedPressure, CavityWithAirThatClosesAsksForASolve) {
-  OnePore c;
-  c.make_cavity(1e-18);
-  UndrainedTracking t;
-  const double vapour = 1e-12;  // [m3]
-  c.start(t, vapour);
-  ASSERT_EQ(t.cells.size(), 1u);
-  c.x[1] -= 0.5 * vapour / 3e-4;
-  ASSERT_TRUE(c.follow(t));
-  EXPECT_EQ(t.pressure_change[0], 0.0);
-  c.x[1] -= 1.0 * vapour / 3e-4;
-  EXPECT_EQ(c.follow_result(t), UndrainedFollow::cavity_closed);
 }
 
 TEST(UndrainedPressure, StiffnessBoundIsGershgorinsRowSum) {
