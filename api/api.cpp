@@ -353,7 +353,8 @@ nlohmann::json study_to_json(const StudyRecord& s, const StatusCounts& c,
   return out;
 }
 
-Api::Api(JobService& service, ApiOptions options) : service_(service), options_(std::move(options)) {}
+Api::Api(JobService& service, CalibrationService& calibrations, ApiOptions options)
+    : service_(service), calibrations_(calibrations), options_(std::move(options)) {}
 
 Response Api::dispatch(const Request& request) {
   Response r;
@@ -755,9 +756,9 @@ Response Api::calibrations_collection(const Request& r, const Target& t) {
   if (is_get(r)) {
     const auto limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
     const auto offset = query_count(t, "offset", 0, INT64_MAX / 2);
-    return Response::json(200, service_.calibrations().list(limit, offset));
+    return Response::json(200, calibrations_.list(limit, offset));
   }
-  const nlohmann::json created = service_.calibrations().submit(parse_body(r));
+  const nlohmann::json created = calibrations_.submit(parse_body(r));
   Response resp = Response::json(201, created);
   resp.headers["Location"] = "/api/v1/calibrations/" + std::to_string(created["id"].get<std::int64_t>());
   return resp;
@@ -769,18 +770,18 @@ Response Api::calibration_resource(const Request& r, const Target& t, const std:
   allow(r, {"GET", "DELETE"});
   const std::string missing = "no calibration " + std::to_string(id);
   if (is_get(r)) {
-    auto c = service_.calibrations().get(id);
+    auto c = calibrations_.get(id);
     if (!c) refuse(404, "calibration_not_found", missing);
     return Response::json(200, *c);
   }
-  switch (service_.calibrations().cancel(id)) {
+  switch (calibrations_.cancel(id)) {
     case CancelOutcome::not_found: refuse(404, "calibration_not_found", missing);
     case CancelOutcome::already_finished:
       refuse(409, "already_finished", "calibration " + std::to_string(id) + " has already " +
-                                          service_.calibrations().get(id)->value("status", ""));
+                                          calibrations_.get(id)->value("status", ""));
     case CancelOutcome::cancelled: break;
   }
-  return Response::json(200, *service_.calibrations().get(id));
+  return Response::json(200, *calibrations_.get(id));
 }
 
 Response Api::reproductions_collection(const Request& r, const Target& t) {
@@ -843,7 +844,7 @@ Response Api::events(const Target& t) {
     JobEvent e;
     e.type = "calibration";
     e.calibration_id = calibration;
-    e.data = *service_.calibrations().get(*calibration);
+    e.data = *calibrations_.get(*calibration);
     initial.push_back(std::move(e));
   } else if (job) {
     initial.push_back(service_.status_event(*service_.job(*job)));

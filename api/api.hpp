@@ -14,6 +14,7 @@
 
 #include "api/http_message.hpp"
 #include "api/site_guard.hpp"
+#include "jobs/calibration_service.hpp"
 #include "jobs/job_service.hpp"
 #include "jobs/result_file.hpp"
 
@@ -29,7 +30,8 @@ struct ApiOptions {
 
 class Api {
  public:
-  Api(JobService& service, ApiOptions options);
+  // The two services it answers for: the jobs and, a client of those, the calibrations.
+  Api(JobService& service, CalibrationService& calibrations, ApiOptions options);
 
   Response dispatch(const Request& request);
 
@@ -61,6 +63,7 @@ class Api {
                                             const std::function<std::string()>& render);
 
   JobService& service_;
+  CalibrationService& calibrations_;
   ApiOptions options_;
   // Opened result files (immutable once complete): a curve request skips the HDF5 open.
   std::mutex results_mutex_;

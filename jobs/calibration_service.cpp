@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "jobs/calibration.hpp"
 #include "jobs/job_service.hpp"
@@ -55,7 +56,52 @@ json new_iteration(std::size_t index, std::optional<std::size_t> from, const jso
           {"max_error", nullptr}};
 }
 
+// A job's status event that ends it: it may have been the last of an iteration.
+bool ends_a_job(const JobEvent& e) {
+  if (e.type != "status" || e.job_id == 0 || !e.data.is_object()) return false;
+  const auto status = parse_job_status(e.data.value("status", std::string()));
+  return status && is_finished(*status);
+}
+
 }  // namespace
+
+std::string_view to_string(CalibrationPhase phase) {
+  switch (phase) {
+    case CalibrationPhase::submitting: return "submitting";
+    case CalibrationPhase::running: return "running";
+    case CalibrationPhase::measured: return "measured";
+    case CalibrationPhase::finished: return "finished";
+  }
+  return "?";
+}
+
+CalibrationPhase calibration_phase(const CalibrationRecord& r) {
+  if (r.status != JobStatus::running) return CalibrationPhase::finished;
+  try {
+    const json& iterations = r.state.at("iterations");
+    if (!iterations.is_array() || iterations.empty()) return CalibrationPhase::running;
+    const json& current = iterations.back();
+    if (current.value("status", std::string()) == "measured") return CalibrationPhase::measured;
+    // The kinds the targets need, as CalibrationRequest::kinds() counts them.
+    std::set<JobKind> kinds;
+    for (const auto& t : calibration_targets())
+      if (r.request.value("targets", json::object()).contains(std::string(t.name))) kinds.insert(t.kind);
+    return current.at("studies").size() < kinds.size() ? CalibrationPhase::submitting : CalibrationPhase::running;
+  } catch (const json::exception&) {
+    return CalibrationPhase::running;
+  }
+}
+
+// What one step of one calibration works on: its request, and its state as it changes.
+struct CalibrationService::Pass {
+  std::int64_t id = 0;
+  json stored_request;
+  CalibrationRequest request;
+  json state;
+  CalibrationPhase phase = CalibrationPhase::running;
+  json& current() { return state["iterations"].back(); }
+  std::string where() { return "iteration " + std::to_string(current()["index"].get<int>()); }
+};
 
 CalibrationService::CalibrationService(JobService& jobs) : jobs_(jobs) {}
 
@@ -64,31 +110,38 @@ CalibrationService::~CalibrationService() { stop(); }
 void CalibrationService::start() {
   if (thread_.joinable()) return;
   stopping_ = false;
+  listener_ = jobs_.events().listen([wakeup = wakeup_](const JobEvent& e) {
+    if (ends_a_job(e)) wakeup->wake();
+  });
   thread_ = std::thread([this] { run(); });
 }
 
 void CalibrationService::stop() {
+  listener_.reset();
   stopping_ = true;
   wake();
   if (thread_.joinable()) thread_.join();
 }
 
-void CalibrationService::wake() {
+void CalibrationService::Wakeup::wake() {
   {
-    std::lock_guard lock(wake_mutex_);
-    woken_ = true;
+    std::lock_guard lock(mutex);
+    woken = true;
   }
-  wake_cv_.notify_one();
+  cv.notify_one();
 }
+
+void CalibrationService::wake() { wakeup_->wake(); }
 
 void CalibrationService::run() {
   // The timeout covers what no job's end announces: an iteration waiting for room in the
   // queue, a study cancelled by hand, a restart.
   while (!stopping_) {
     {
-      std::unique_lock lock(wake_mutex_);
-      wake_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] { return woken_ || stopping_.load(); });
-      woken_ = false;
+      std::unique_lock lock(wakeup_->mutex);
+      wakeup_->cv.wait_for(lock, std::chrono::milliseconds(500),
+                           [&] { return wakeup_->woken || stopping_.load(); });
+      wakeup_->woken = false;
     }
     if (stopping_) return;
     try {
@@ -102,17 +155,7 @@ void CalibrationService::run() {
 void CalibrationService::advance_all() {
   for (const auto& record : jobs_.store().running_calibrations()) {
     if (stopping_) return;
-    try {
-      advance(record);
-    } catch (const InputError& e) {
-      // A stored request this version no longer accepts, or a guess it refuses: it would
-      // fail the same way on every pass.
-      std::lock_guard lock(mutex_);
-      finish(record.id, JobStatus::failed, "invalid_request", e.what(), record.state);
-    } catch (const nlohmann::json::exception& e) {
-      std::lock_guard lock(mutex_);
-      finish(record.id, JobStatus::failed, "invalid_request", std::string("unreadable state: ") + e.what(), record.state);
-    }
+    advance(record);
   }
 }
 
@@ -131,10 +174,12 @@ json CalibrationService::submit(const json& body) {
     submit_missing_studies(id, request.to_json(), state["iterations"][0]);
   } catch (const InputError& e) {
     // The first iteration cannot be queued (queue full): the calibration is not started.
-    jobs_.store().finish_calibration(id, JobStatus::failed, "jobs_failed", e.what(), state);
+    if (jobs_.store().finish_calibration(id, JobStatus::failed, "jobs_failed", e.what(), state))
+      change_phase(id, CalibrationPhase::submitting, CalibrationPhase::finished);
     throw;
   }
   jobs_.store().update_calibration_state(id, state);
+  change_phase(id, CalibrationPhase::submitting, CalibrationPhase::running);
   publish(id);
   return view(*jobs_.store().calibration(id));
 }
@@ -158,60 +203,93 @@ void CalibrationService::submit_missing_studies(std::int64_t id, const json& sto
   }
 }
 
-void CalibrationService::finish(std::int64_t id, JobStatus status, const std::string& reason,
+void CalibrationService::change_phase(std::int64_t id, CalibrationPhase from, CalibrationPhase to) {
+  if (phase_observer_) phase_observer_(id, from, to);  // first: a test sees a refused change too
+  if (!can_transition(from, to))
+    throw std::logic_error("calibration " + std::to_string(id) + " cannot go from " +
+                           std::string(to_string(from)) + " to " + std::string(to_string(to)));
+}
+
+void CalibrationService::enter(Pass& pass, CalibrationPhase to) {
+  change_phase(pass.id, pass.phase, to);
+  pass.phase = to;
+}
+
+void CalibrationService::finish(Pass& pass, JobStatus status, const std::string& reason,
                                 const std::string& message, const json& state) {
-  jobs_.store().finish_calibration(id, status, reason, message, state);
-  publish(id);
+  if (jobs_.store().finish_calibration(pass.id, status, reason, message, state))
+    enter(pass, CalibrationPhase::finished);
+  publish(pass.id);
 }
 
 void CalibrationService::advance(const CalibrationRecord& stale) {
   std::lock_guard lock(mutex_);
   const auto record = jobs_.store().calibration(stale.id);
   if (!record || record->status != JobStatus::running) return;
-  const std::int64_t id = record->id;
-  const CalibrationRequest request = parse_calibration_request(record->request);
-  json state = record->state;
-  json& current = state["iterations"].back();
-
-  if (current["studies"].size() < request.kinds().size()) {
-    try {
-      submit_missing_studies(id, record->request, current);
-    } catch (const InputError& e) {
-      if (e.code() == "queue_full") return;  // retried on the next pass
-      finish(id, JobStatus::failed, "jobs_failed",
-             "iteration " + std::to_string(current["index"].get<int>()) + " could not be submitted: " + e.what(),
-             state);
-      return;
+  Pass pass{record->id, record->request, {}, record->state, calibration_phase(*record)};
+  try {
+    pass.request = parse_calibration_request(record->request);
+    switch (pass.phase) {
+      case CalibrationPhase::submitting: return submit_iteration(pass);
+      case CalibrationPhase::running: return await_jobs(pass);
+      case CalibrationPhase::measured: return decide(pass);  // not stored so; kept for completeness
+      case CalibrationPhase::finished: return;
     }
-    publish(id);
+  } catch (const InputError& e) {
+    // A stored request this version no longer accepts, or a guess it refuses: it would
+    // fail the same way on every pass.
+    finish(pass, JobStatus::failed, "invalid_request", e.what(), stale.state);
+  } catch (const nlohmann::json::exception& e) {
+    finish(pass, JobStatus::failed, "invalid_request", std::string("unreadable state: ") + e.what(), stale.state);
+  }
+}
+
+// submitting: queue the iteration's missing studies; a full queue is retried on the next pass.
+void CalibrationService::submit_iteration(Pass& pass) {
+  try {
+    submit_missing_studies(pass.id, pass.stored_request, pass.current());
+  } catch (const InputError& e) {
+    if (e.code() == "queue_full") return;
+    finish(pass, JobStatus::failed, "jobs_failed", pass.where() + " could not be submitted: " + e.what(), pass.state);
     return;
   }
+  enter(pass, CalibrationPhase::running);
+  publish(pass.id);
+}
 
-  // Finished? Measure each target over the seeds.
+// running: when every job of the iteration has ended, a failed or cancelled one stops the
+// calibration; else the targets are measured and the next step decided.
+void CalibrationService::await_jobs(Pass& pass) {
   std::vector<JobRecord> jobs;
-  for (const auto& [kind, study] : current["studies"].items()) {
+  for (const auto& [kind, study] : pass.current()["studies"].items()) {
     const auto counts = jobs_.store().status_counts(study.get<std::int64_t>());
     if (counts.queued + counts.running > 0) {
-      publish(id);  // progress within the iteration
+      publish(pass.id);  // progress within the iteration
       return;
     }
     for (auto& j : jobs_.jobs(JobFilter{std::nullopt, study.get<std::int64_t>(), INT64_MAX, 0}))
       jobs.push_back(std::move(j));
   }
-  const std::string where = "iteration " + std::to_string(current["index"].get<int>());
+  const std::string where = pass.where();
   for (const auto& j : jobs) {
     const std::string which = "job " + std::to_string(j.id) + " (seed " + std::to_string(j.seed) + ", " + where + ")";
-    if (j.status == JobStatus::failed) {
-      finish(id, JobStatus::failed, "jobs_failed", which + " failed: " + j.error, state);
-      return;
-    }
-    if (j.status == JobStatus::cancelled) {
-      finish(id, JobStatus::cancelled, "cancelled", which + " was cancelled", state);
-      return;
-    }
+    if (j.status == JobStatus::failed)
+      return finish(pass, JobStatus::failed, "jobs_failed", which + " failed: " + j.error, pass.state);
+    if (j.status == JobStatus::cancelled)
+      return finish(pass, JobStatus::cancelled, "cancelled", which + " was cancelled", pass.state);
   }
+  if (!measure(pass, jobs)) return;
+  enter(pass, CalibrationPhase::measured);
+  decide(pass);
+}
+
+// Each target's mean, spread and values over the seeds into the iteration; false (and the
+// calibration failed) when a job measured a figure that is not above 0.
+bool CalibrationService::measure(Pass& pass, const std::vector<JobRecord>& jobs) {
+  json& current = pass.current();
+  const std::string where = pass.where();
   double max_error = 0;
-  for (const auto& [name, target] : request.targets) {
+  for (const auto& [name, target] : pass.request.targets) {
     const auto& spec = *std::find_if(calibration_targets().begin(), calibration_targets().end(),
                                      [&](const CalibrationTarget& t) { return t.name == name; });
     json values = json::array();
@@ -220,11 +298,11 @@ void CalibrationService::advance(const CalibrationRecord& stale) {
       if (j.kind != spec.kind) continue;
       const json x = j.summary.is_object() ? j.summary.value(name, json()) : json();
       if (!x.is_number() || !(x.get<double>() > 0)) {
-        finish(id, JobStatus::failed, "jobs_failed",
+        finish(pass, JobStatus::failed, "jobs_failed",
                "job " + std::to_string(j.id) + " (seed " + std::to_string(j.seed) + ", " + where + ") measured " + name +
                    " = " + x.dump() + ": a calibration needs it above 0",
-               state);
-        return;
+               pass.state);
+        return false;
       }
       v.push_back(x.get<double>());
       values.push_back({{"seed", j.seed}, {"job_id", j.id}, {"value", x.get<double>()}});
@@ -246,38 +324,50 @@ void CalibrationService::advance(const CalibrationRecord& stale) {
   }
   current["status"] = "measured";
   current["max_error"] = max_error;
-  const std::size_t index = current["index"].get<std::size_t>();
+  return true;
+}
+
+// measured: the best iteration so far; stop (converged, iteration limit, no progress for
+// kStallIterations) or go on with the next guess.
+void CalibrationService::decide(Pass& pass) {
+  json& state = pass.state;
+  const CalibrationRequest& request = pass.request;
+  const double max_error = pass.current()["max_error"].get<double>();
+  const std::size_t index = pass.current()["index"].get<std::size_t>();
   const bool improved = state["best"].is_null() ||
                         max_error < state["iterations"][state["best"].get<std::size_t>()]["max_error"].get<double>();
   if (improved) state["best"] = index;
   const std::size_t best = state["best"].get<std::size_t>();
-  const json& best_it = state["iterations"][best];
   const std::string best_text = "best: iteration " + std::to_string(best) + ", largest error " +
-                                percent(best_it["max_error"].get<double>());
+                                percent(state["iterations"][best]["max_error"].get<double>());
 
-  if (max_error <= request.tolerance) {
-    finish(id, JobStatus::succeeded, "converged",
-           "every target within " + percent(request.tolerance) + " after " + std::to_string(index + 1) +
-               " iterations (largest error " + percent(max_error) + ")",
-           state);
-    return;
-  }
-  if (static_cast<std::int64_t>(index + 1) >= request.max_iterations) {
-    finish(id, JobStatus::failed, "iteration_limit",
-           "not within " + percent(request.tolerance) + " after " + std::to_string(index + 1) +
-               " iterations (max_iterations); " + best_text,
-           state);
-    return;
-  }
-  if (index >= best + kStallIterations) {
-    finish(id, JobStatus::failed, "unreachable",
-           "the targets are out of reach together: " + std::to_string(kStallIterations) +
-               " iterations brought them no closer (" + best_text +
-               "); check that they are consistent, or that the seed scatter is below the tolerance",
-           state);
-    return;
-  }
+  if (max_error <= request.tolerance)
+    return finish(pass, JobStatus::succeeded, "converged",
+                  "every target within " + percent(request.tolerance) + " after " + std::to_string(index + 1) +
+                      " iterations (largest error " + percent(max_error) + ")",
+                  state);
+  if (static_cast<std::int64_t>(index + 1) >= request.max_iterations)
+    return finish(pass, JobStatus::failed, "iteration_limit",
+                  "not within " + percent(request.tolerance) + " after " + std::to_string(index + 1) +
+                      " iterations (max_iterations); " + best_text,
+                  state);
+  if (index >= best + kStallIterations)
+    return finish(pass, JobStatus::failed, "unreachable",
+                  "the targets are out of reach together: " + std::to_string(kStallIterations) +
+                      " iterations brought them no closer (" + best_text +
+                      "); check that they are consistent, or that the seed scatter is below the tolerance",
+                  state);
+  next_iteration(pass, best_text);
+}
 
+// The next guess from the best iteration so far (calibration.hpp), stored, then submitted.
+void CalibrationService::next_iteration(Pass& pass, const std::string& best_text) {
+  json& state = pass.state;
+  const CalibrationRequest& request = pass.request;
+  const json& current = pass.current();
+  const std::size_t index = current["index"].get<std::size_t>();
+  const std::size_t best = state["best"].get<std::size_t>();
+  const json& best_it = state["iterations"][best];
   // The Broyden update uses the step that led here: from iteration `from` to this one.
   std::vector<double> u_prev, r_prev;
   const bool has_prev = !current["from"].is_null();
@@ -292,23 +382,14 @@ void CalibrationService::advance(const CalibrationRecord& stale) {
       log_values(request, current["parameters"]), residuals(request, current),
       log_values(request, best_it["parameters"]), residuals(request, best_it));
   state["jacobian"] = step.jacobian;
-  if (step.unreachable) {
-    finish(id, JobStatus::failed, "unreachable", *step.unreachable + "; " + best_text, state);
-    return;
-  }
+  if (step.unreachable)
+    return finish(pass, JobStatus::failed, "unreachable", *step.unreachable + "; " + best_text, state);
   json parameters = json::object();
   for (std::size_t k = 0; k < request.free.size(); ++k) parameters[request.free[k]] = std::exp(step.u[k]);
   state["iterations"].push_back(new_iteration(index + 1, best, parameters));
-  if (!jobs_.store().update_calibration_state(id, state)) return;  // cancelled meanwhile
-  try {
-    submit_missing_studies(id, record->request, state["iterations"].back());
-  } catch (const InputError& e) {
-    if (e.code() == "queue_full") return;
-    finish(id, JobStatus::failed, "jobs_failed",
-           "iteration " + std::to_string(index + 1) + " could not be submitted: " + e.what(), state);
-    return;
-  }
-  publish(id);
+  if (!jobs_.store().update_calibration_state(pass.id, state)) return;  // cancelled meanwhile
+  enter(pass, CalibrationPhase::submitting);
+  submit_iteration(pass);
 }
 
 CancelOutcome CalibrationService::cancel(std::int64_t id) {
@@ -318,6 +399,7 @@ CancelOutcome CalibrationService::cancel(std::int64_t id) {
   if (record->status != JobStatus::running ||
       !jobs_.store().finish_calibration(id, JobStatus::cancelled, "cancelled", "cancelled by request", record->state))
     return CancelOutcome::already_finished;
+  change_phase(id, calibration_phase(*record), CalibrationPhase::finished);
   for (const auto& [kind, study] : record->state["iterations"].back()["studies"].items())
     jobs_.cancel_study(study.get<std::int64_t>());
   publish(id);

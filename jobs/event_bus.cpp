@@ -57,16 +57,28 @@ std::shared_ptr<EventSubscription> EventBus::subscribe(std::optional<std::int64_
   return s;
 }
 
+std::shared_ptr<const EventBus::Listener> EventBus::listen(Listener listener) {
+  auto l = std::make_shared<const Listener>(std::move(listener));
+  std::lock_guard lock(mutex_);
+  listeners_.push_back(l);
+  return l;
+}
+
 void EventBus::publish(JobEvent e) {
   std::vector<std::shared_ptr<EventSubscription>> targets;
+  std::vector<std::shared_ptr<const Listener>> listeners;
   {
     std::lock_guard lock(mutex_);
     e.seq = next_seq_++;
     std::erase_if(subscribers_, [](const auto& w) { return w.expired(); });
     for (const auto& w : subscribers_)
       if (auto s = w.lock(); s && s->matches(e)) targets.push_back(std::move(s));
+    std::erase_if(listeners_, [](const auto& w) { return w.expired(); });
+    for (const auto& w : listeners_)
+      if (auto l = w.lock()) listeners.push_back(std::move(l));
   }
   for (const auto& s : targets) s->push(e);
+  for (const auto& l : listeners) (*l)(e);
 }
 
 std::size_t EventBus::subscribers() {

@@ -1,7 +1,8 @@
 // Job events for live followers (the API's Server-Sent Events): a status change or a
 // progress report of one job, or a change of a calibration. Subscribers filter by job,
 // study or calibration and read from a bounded queue of their own, so a slow reader never
-// holds up a worker.
+// holds up a worker. Listeners are clients inside the process (the calibrations follow job
+// ends): a callback on the publishing thread, no queue, not counted as subscribers.
 #pragma once
 
 #include <chrono>
@@ -63,14 +64,23 @@ class EventBus {
   std::shared_ptr<EventSubscription> subscribe(std::optional<std::int64_t> job,
                                                std::optional<std::int64_t> study,
                                                std::optional<std::int64_t> calibration = std::nullopt);
-  // Gives the event its sequence number and queues it for every matching subscriber.
+  using Listener = std::function<void(const JobEvent&)>;
+  // Calls `listener` with every event published from now on (after the subscribers have
+  // it), on the publishing thread: keep it short, publish nothing from it. It is called
+  // until the returned handle is dropped; a call already under way may still finish after
+  // that, so it must own what it touches.
+  std::shared_ptr<const Listener> listen(Listener listener);
+  // Gives the event its sequence number, queues it for every matching subscriber, then
+  // tells every listener.
   void publish(JobEvent e);
+  // Followers (subscriptions) alive; listeners are not counted.
   std::size_t subscribers();
 
  private:
   std::mutex mutex_;
   std::uint64_t next_seq_ = 1;
   std::vector<std::weak_ptr<EventSubscription>> subscribers_;
+  std::vector<std::weak_ptr<const Listener>> listeners_;
 };
 
 }  // namespace porodem

@@ -6,7 +6,6 @@
 
 #include <sys/statvfs.h>
 
-#include "jobs/calibration_service.hpp"
 #include "jobs/checkpoint_file.hpp"
 #include "jobs/hdf5_result_writer.hpp"
 #include "jobs/study.hpp"
@@ -30,7 +29,6 @@ JobService::JobService(ServiceOptions options, std::unique_ptr<Executor> executo
   lock_ = std::make_unique<DataFolderLock>(options_.data_dir);
   fs::create_directories(fs::path(options_.data_dir) / "results");
   store_ = std::make_unique<JobStore>((fs::path(options_.data_dir) / "porodem.db").string());
-  calibrations_ = std::make_unique<CalibrationService>(*this);
 }
 
 JobService::~JobService() { stop(); }
@@ -76,7 +74,6 @@ void JobService::start() {
     watch_stop_ = false;
   }
   watcher_ = std::thread([this] { watch(); });
-  calibrations_->start();
 }
 
 void JobService::stop() {
@@ -88,7 +85,6 @@ void JobService::stop() {
   }
   watch_wake_.notify_all();
   if (watcher_.joinable()) watcher_.join();
-  calibrations_->stop();
   executor_->stop();
 }
 
@@ -574,8 +570,7 @@ void JobService::finished(std::int64_t id) {
     std::lock_guard lock(live_mutex_);
     live_.erase(id);
   }
-  publish_status(id);
-  calibrations_->wake();  // it may have been the last job of an iteration
+  publish_status(id);  // its end may be the last of a calibration's iteration
 }
 
 void JobService::on_success(std::int64_t id, const nlohmann::json& summary) {

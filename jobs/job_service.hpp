@@ -25,8 +25,6 @@
 
 namespace porodem {
 
-class CalibrationService;
-
 struct ServiceOptions {
   std::string data_dir = "data";          // holds porodem.db and results/
   std::size_t max_queue = 5000;           // queued jobs beyond which submissions are refused
@@ -100,11 +98,10 @@ class JobService final : public ExecutionListener {
   JobService(const JobService&) = delete;
   JobService& operator=(const JobService&) = delete;
 
-  // Re-queues interrupted jobs, hands every queued job to the executor, starts it; then
-  // the calibrations carry on where they were.
+  // Re-queues interrupted jobs, hands every queued job to the executor, starts it. Clients
+  // driven by the events (the calibrations) start after it and stop before it.
   void start();
-  // Stops the calibrations' thread, interrupts running jobs (they stay queued in the
-  // store) and joins the workers.
+  // Interrupts running jobs (they stay queued in the store) and joins the workers.
   void stop();
 
   // Throws InputError. A job whose inputs match a succeeded one shares its result unless
@@ -161,8 +158,6 @@ class JobService final : public ExecutionListener {
   std::optional<std::size_t> cancel_study(std::int64_t id);
 
   JobStore& store() { return *store_; }
-  // Calibrations: iterations of studies driven from the job events (calibration_service.hpp).
-  CalibrationService& calibrations() { return *calibrations_; }
   EventBus& events() { return events_; }
   const Executor& executor() const { return *executor_; }
   const ServiceOptions& options() const { return options_; }
@@ -215,8 +210,6 @@ class JobService final : public ExecutionListener {
   Clock::time_point last_sweep_{};
   std::mutex live_mutex_;
   std::map<std::int64_t, Live> live_;
-  // Last: it submits through this service, so it goes first.
-  std::unique_ptr<CalibrationService> calibrations_;
   bool started_ = false;
   std::mutex watch_mutex_;
   std::condition_variable watch_wake_;

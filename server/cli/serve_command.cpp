@@ -15,6 +15,7 @@
 #include "cli/commands.hpp"
 #include "cli/parameter_flags.hpp"
 #include "http/http_server.hpp"
+#include "jobs/calibration_service.hpp"
 #include "jobs/local_executor.hpp"
 #include "jobs/slurm_executor.hpp"
 #include "jobs/slurm_settings.hpp"
@@ -184,10 +185,11 @@ int serve_command(const Args& args) {
     service_options.retention_days = static_cast<double>(
         whole_number(setting(flags, "retention-days", "PORODEM_RETENTION_DAYS", "0"), "--retention-days", 0, 36500));
     JobService service(service_options, std::move(executor));
+    CalibrationService calibrations(service);  // a client of the job service: stops first
     api::ApiOptions api_options;
     api_options.token = token;
     api_options.site = site;
-    api::Api api(service, api_options);
+    api::Api api(service, calibrations, api_options);
 
     server::ServerOptions server_options;
     server_options.host = host;
@@ -199,6 +201,7 @@ int serve_command(const Args& args) {
                             [&api](const api::Request& r) { return api.dispatch(r); });
     http.start();
     service.start();
+    calibrations.start();
 
     const bool has_web = !web.empty() && std::filesystem::exists(std::filesystem::path(web) / "index.html");
     std::cout << "porodem " << code_version() << ": listening on http://"
@@ -217,6 +220,7 @@ int serve_command(const Args& args) {
     std::cout << "porodem: " << (signal == SIGINT ? "SIGINT" : "SIGTERM")
               << ", stopping (running jobs will run again on the next start)" << std::endl;
     http.stop();
+    calibrations.stop();
     service.stop();
     return 0;
   });

@@ -29,11 +29,14 @@ class Dispatch : public ::testing::Test {
   void open(ApiOptions options, ServiceOptions service_options = {},
             JobRunner runner = porodem::testing::fake_runner()) {
     api_.reset();
+    calibrations_.reset();
     service_.reset();
     service_ = porodem::testing::make_service(porodem::testing::fresh_dir("api"), 2, std::move(runner),
                                               service_options);
+    calibrations_ = std::make_unique<CalibrationService>(*service_);
     service_->start();
-    api_ = std::make_unique<Api>(*service_, options);
+    calibrations_->start();
+    api_ = std::make_unique<Api>(*service_, *calibrations_, options);
   }
 
   Response call(const std::string& method, const std::string& target, const std::string& body = "",
@@ -77,6 +80,7 @@ class Dispatch : public ::testing::Test {
   }
 
   std::unique_ptr<JobService> service_;
+  std::unique_ptr<CalibrationService> calibrations_;  // a client of service_: goes first
   std::unique_ptr<Api> api_;
 };
 

@@ -6,6 +6,9 @@
 #include "jobs/calibration_service.hpp"
 
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -50,21 +53,64 @@ const json kTiny = {{"width_mm", 8}, {"height_mm", 8}, {"strain_rate_per_s", 1.0
 class Calibrations : public ::testing::Test {
  protected:
   void open(JobRunner runner, const std::string& dir = "") {
+    calibrations_.reset();
     service_.reset();
     dir_ = dir.empty() ? testing::fresh_dir("calibration") : dir;
     service_ = make_service(dir_, 2, std::move(runner));
+    calibrations_ = std::make_unique<CalibrationService>(*service_);
+    calibrations_->observe_phases([this](std::int64_t id, CalibrationPhase from, CalibrationPhase to) {
+      std::lock_guard lock(phases_mutex_);
+      phases_.push_back({id, from, to});
+    });
     service_->start();
+    calibrations_->start();
+  }
+  // Stops as serve does: the calibrations' thread before the job service.
+  void stop() {
+    calibrations_->stop();
+    service_->stop();
+  }
+  // Every change of phase the service made so far is in the table, and each calibration's
+  // path is unbroken (each change leaves the phase the last one entered).
+  void TearDown() override {
+    if (calibrations_) calibrations_->stop();
+    std::lock_guard lock(phases_mutex_);
+    std::map<std::int64_t, CalibrationPhase> at;
+    for (const auto& [id, from, to] : phases_) {
+      EXPECT_TRUE(can_transition(from, to)) << "calibration " << id << ": " << to_string(from) << " -> " << to_string(to);
+      if (auto it = at.find(id); it != at.end()) {
+        EXPECT_EQ(to_string(it->second), to_string(from)) << "calibration " << id;
+      }
+      at[id] = to;
+    }
+  }
+  std::vector<CalibrationPhase> path_of(std::int64_t id) {
+    std::lock_guard lock(phases_mutex_);
+    std::vector<CalibrationPhase> path;
+    for (const auto& [c, from, to] : phases_) {
+      if (c != id) continue;
+      if (path.empty()) path.push_back(from);
+      path.push_back(to);
+    }
+    return path;
   }
   json wait_stopped(std::int64_t id, double timeout_s = 60) {
     json c;
     EXPECT_TRUE(wait_until([&] {
-      c = *service_->calibrations().get(id);
+      c = *calibrations_->get(id);
       return c["status"] != "running";
     }, timeout_s)) << c.dump(2);
     return c;
   }
+  struct PhaseChange {
+    std::int64_t id;
+    CalibrationPhase from, to;
+  };
   std::string dir_;
   std::unique_ptr<JobService> service_;
+  std::unique_ptr<CalibrationService> calibrations_;  // a client of service_: goes first
+  std::mutex phases_mutex_;
+  std::vector<PhaseChange> phases_;
 };
 
 TEST_F(Calibrations, RecoversTheParametersBehindKnownTargets) {
@@ -83,7 +129,7 @@ TEST_F(Calibrations, RecoversTheParametersBehindKnownTargets) {
   const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa", "contact_tensile_strength_mpa"}},
                      {"targets", {{"elastic_modulus_gpa", E}, {"tensile_strength_mpa", ft}}},
                      {"seeds", {1, 2, 3}}, {"tolerance", 0.01}};
-  const json created = service_->calibrations().submit(body);
+  const json created = calibrations_->submit(body);
   EXPECT_EQ(created["status"], "running");
   EXPECT_EQ(created["iterations"].size(), 1u);
   EXPECT_EQ(created["iterations"][0]["studies"].size(), 1u);
@@ -105,13 +151,37 @@ TEST_F(Calibrations, RecoversTheParametersBehindKnownTargets) {
   EXPECT_EQ(best["targets"]["elastic_modulus_gpa"]["values"].size(), 3u);
   EXPECT_EQ(c["seed_scatter"]["tensile_strength_mpa"].size(), 3u);
   EXPECT_EQ(c["progress"]["fraction"], 1.0);
+  // Born submitting; each iteration submitted, run, measured; the last one finishes it.
+  const auto path = path_of(created["id"].get<std::int64_t>());
+  using P = CalibrationPhase;
+  std::vector<P> expected;
+  for (std::size_t i = 0; i < c["iterations"].size(); ++i)
+    for (P p : {P::submitting, P::running, P::measured}) expected.push_back(p);
+  expected.push_back(P::finished);
+  ASSERT_EQ(path.size(), expected.size());
+  for (std::size_t i = 0; i < path.size(); ++i) EXPECT_EQ(to_string(path[i]), to_string(expected[i])) << i;
+}
+
+// The phase table itself: no phase goes to itself, nothing leaves finished, a calibration is
+// measured only from its running jobs and goes on only after a measurement.
+TEST(CalibrationPhases, TheTableRefusesWhatNoCodePathMay) {
+  using P = CalibrationPhase;
+  constexpr P all[] = {P::submitting, P::running, P::measured, P::finished};
+  for (P p : all) EXPECT_FALSE(can_transition(p, p)) << to_string(p);
+  for (P p : all) EXPECT_FALSE(can_transition(P::finished, p)) << to_string(p);
+  for (P p : {P::submitting, P::running, P::measured}) EXPECT_TRUE(can_transition(p, P::finished)) << to_string(p);
+  EXPECT_FALSE(can_transition(P::submitting, P::measured));
+  EXPECT_FALSE(can_transition(P::running, P::submitting));
+  EXPECT_FALSE(can_transition(P::measured, P::running));
+  EXPECT_TRUE(can_transition(P::running, P::measured));
+  EXPECT_TRUE(can_transition(P::measured, P::submitting));
 }
 
 TEST_F(Calibrations, PermeabilityRunsPermeabilityJobs) {
   open(model_runner(Model{}));
   const json body = {{"base", kTiny}, {"free", {"aperture_h0_m"}},
                      {"targets", {{"permeability_m2", 0.02 * std::pow(5e-6, 3.0)}}}, {"seeds", {2}}};
-  const json c = wait_stopped(service_->calibrations().submit(body)["id"].get<std::int64_t>());
+  const json c = wait_stopped(calibrations_->submit(body)["id"].get<std::int64_t>());
   ASSERT_EQ(c["status"], "succeeded") << c.dump(2);
   EXPECT_NEAR(c["parameters"]["aperture_h0_m"].get<double>(), 5e-6, 5e-6 * 0.01);
   const auto study = c["iterations"][0]["studies"]["permeability"].get<std::int64_t>();
@@ -122,7 +192,7 @@ TEST_F(Calibrations, AnUnreachableTargetStopsWithItsReason) {
   open(model_runner(Model{.ft_cap = 3.0}));
   const json body = {{"base", kTiny}, {"free", {"contact_tensile_strength_mpa"}},
                      {"targets", {{"tensile_strength_mpa", 5.0}}}, {"seeds", {2}}};
-  const json c = wait_stopped(service_->calibrations().submit(body)["id"].get<std::int64_t>());
+  const json c = wait_stopped(calibrations_->submit(body)["id"].get<std::int64_t>());
   EXPECT_EQ(c["status"], "failed");
   EXPECT_EQ(c["stop_reason"], "unreachable");
   const std::string message = c["message"];
@@ -135,7 +205,7 @@ TEST_F(Calibrations, StopsAtTheIterationLimit) {
   open(model_runner(Model{}));
   const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
                      {"targets", {{"elastic_modulus_gpa", 300.0}}}, {"seeds", {2}}, {"max_iterations", 2}};
-  const json c = wait_stopped(service_->calibrations().submit(body)["id"].get<std::int64_t>());
+  const json c = wait_stopped(calibrations_->submit(body)["id"].get<std::int64_t>());
   EXPECT_EQ(c["status"], "failed");
   EXPECT_EQ(c["stop_reason"], "iteration_limit");
   EXPECT_EQ(c["iterations"].size(), 2u);
@@ -148,7 +218,7 @@ TEST_F(Calibrations, AFailedJobStopsItWithTheJobsError) {
   base["damping"] = 0.99;  // the fake solver "diverges"
   const json body = {{"base", base}, {"free", {"contact_modulus_gpa"}},
                      {"targets", {{"elastic_modulus_gpa", 20.0}}}, {"seeds", {2}}};
-  const json c = wait_stopped(service_->calibrations().submit(body)["id"].get<std::int64_t>());
+  const json c = wait_stopped(calibrations_->submit(body)["id"].get<std::int64_t>());
   EXPECT_EQ(c["status"], "failed");
   EXPECT_EQ(c["stop_reason"], "jobs_failed");
   EXPECT_NE(c["message"].get<std::string>().find("diverged"), std::string::npos) << c["message"];
@@ -159,14 +229,14 @@ TEST_F(Calibrations, SurvivesARestartMidRun) {
   open(model_runner(Model{}, 200, 10));
   const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
                      {"targets", {{"elastic_modulus_gpa", 30.0}}}, {"seeds", {1, 2}}, {"tolerance", 0.005}};
-  const auto id = service_->calibrations().submit(body)["id"].get<std::int64_t>();
+  const auto id = calibrations_->submit(body)["id"].get<std::int64_t>();
   ASSERT_TRUE(wait_until([&] {
-    const json its = service_->calibrations().get(id)->at("iterations");
+    const json its = calibrations_->get(id)->at("iterations");
     return its.size() >= 2 && its[1]["studies"].contains("tension");
   }, 60));
-  const auto second_study = service_->calibrations().get(id)->at("iterations")[1]["studies"]["tension"];
+  const auto second_study = calibrations_->get(id)->at("iterations")[1]["studies"]["tension"];
   const std::string dir = dir_;
-  service_->stop();
+  stop();
   open(model_runner(Model{}), dir);  // the same data folder, fast jobs
   const json c = wait_stopped(id);
   ASSERT_EQ(c["status"], "succeeded") << c.dump(2);
@@ -179,15 +249,15 @@ TEST_F(Calibrations, CancelStopsItsJobsAndEventsFollowIt) {
   open(model_runner(Model{}, 500, 10));
   const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
                      {"targets", {{"elastic_modulus_gpa", 30.0}}}, {"seeds", {1, 2}}};
-  const auto id = service_->calibrations().submit(body)["id"].get<std::int64_t>();
+  const auto id = calibrations_->submit(body)["id"].get<std::int64_t>();
   auto events = service_->events().subscribe(std::nullopt, std::nullopt, id);
   ASSERT_TRUE(wait_until([&] {
     return service_->store().status_counts(std::nullopt).running > 0;
   }));
-  EXPECT_EQ(service_->calibrations().cancel(id), CancelOutcome::cancelled);
-  EXPECT_EQ(service_->calibrations().cancel(id), CancelOutcome::already_finished);
-  EXPECT_EQ(service_->calibrations().cancel(id + 1), CancelOutcome::not_found);
-  const json c = *service_->calibrations().get(id);
+  EXPECT_EQ(calibrations_->cancel(id), CancelOutcome::cancelled);
+  EXPECT_EQ(calibrations_->cancel(id), CancelOutcome::already_finished);
+  EXPECT_EQ(calibrations_->cancel(id + 1), CancelOutcome::not_found);
+  const json c = *calibrations_->get(id);
   EXPECT_EQ(c["status"], "cancelled");
   EXPECT_EQ(c["stop_reason"], "cancelled");
   ASSERT_TRUE(wait_until([&] {
@@ -223,9 +293,9 @@ TEST_F(Calibrations, AtMostAFewRunAtOnce) {
   open(model_runner(Model{}, 500, 10));
   const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
                      {"targets", {{"elastic_modulus_gpa", 30.0}}}, {"seeds", {1}}};
-  for (std::size_t i = 0; i < kMaxRunningCalibrations; ++i) service_->calibrations().submit(body);
+  for (std::size_t i = 0; i < kMaxRunningCalibrations; ++i) calibrations_->submit(body);
   try {
-    service_->calibrations().submit(body);
+    calibrations_->submit(body);
     ADD_FAILURE() << "a fifth calibration was accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.code(), "too_many_calibrations");

@@ -45,8 +45,10 @@ class Loopback : public ::testing::Test {
     fs::create_symlink(dir_ + "/secret.txt", web_ + "/link.txt");
 
     service_ = porodem::testing::make_service(dir_ + "/data", 2);
+    calibrations_ = std::make_unique<CalibrationService>(*service_);
     service_->start();
-    api_ = std::make_unique<api::Api>(*service_, api::ApiOptions{});
+    calibrations_->start();
+    api_ = std::make_unique<api::Api>(*service_, *calibrations_, api::ApiOptions{});
     ServerOptions options;
     options.host = "127.0.0.1";
     options.port = 0;
@@ -58,6 +60,7 @@ class Loopback : public ::testing::Test {
   }
   void TearDown() override {
     server_->stop();
+    calibrations_->stop();
     service_->stop();
   }
 
@@ -87,6 +90,7 @@ class Loopback : public ::testing::Test {
 
   std::string dir_, web_;
   std::unique_ptr<JobService> service_;
+  std::unique_ptr<CalibrationService> calibrations_;
   std::unique_ptr<api::Api> api_;
   std::unique_ptr<HttpServer> server_;
   std::unique_ptr<HttpClient> client_;
