@@ -15,7 +15,6 @@
 #include <boost/beast/http.hpp>
 
 #include "api/event_stream.hpp"
-#include "http/static_files.hpp"
 
 namespace porodem::server {
 
@@ -25,18 +24,6 @@ namespace net = boost::asio;
 using tcp = net::ip::tcp;
 
 namespace {
-
-// The API reference page (web/api-docs.html, Redoc over /api/v1/openapi.json): a static
-// file under the API's prefix.
-bool is_api_docs_path(std::string_view target) {
-  const auto path = target.substr(0, target.find('?'));
-  return path == "/api/docs" || path == "/api/docs/";
-}
-
-bool is_api_path(std::string_view target) {
-  const auto path = target.substr(0, target.find('?'));
-  return path.rfind("/api/", 0) == 0 || path == "/api" || path == "/healthz" || path == "/metrics";
-}
 
 template <class Message>
 void set_common_headers(Message& m, const api::Response& r) {
@@ -78,13 +65,13 @@ class Session : public std::enable_shared_from_this<Session> {
     if (ec == http::error::body_limit) {
       keep_alive_ = false;
       version_ = parser_->get().version();
-      return answer(api::error_response(413, "body_too_large",
-                               "the body is larger than " +
-                                   std::to_string(server_.options().max_body_bytes) + " bytes"));
+      return do_answer(api::error_response(413, "body_too_large",
+                                           "the body is larger than " +
+                                               std::to_string(server_.options().max_body_bytes) + " bytes"));
     }
     if (ec && ec.category() == http::make_error_code(http::error::bad_target).category()) {
       keep_alive_ = false;
-      return answer(api::error_response(400, "bad_request", "malformed HTTP request: " + ec.message()));
+      return do_answer(api::error_response(400, "bad_request", "malformed HTTP request: " + ec.message()));
     }
     if (ec) return do_close();
 
@@ -98,39 +85,24 @@ class Session : public std::enable_shared_from_this<Session> {
     for (const auto& f : req) request.headers[std::string(f.name_string())] = std::string(f.value());
     request.body = std::move(req.body());
 
-    // The answer is computed off the I/O threads and posted back to this session's strand.
+    do_handle(std::move(request));
+  }
+
+  // The answer is computed off the I/O threads (the handler may be slow) and posted back
+  // to this session's strand.
+  void do_handle(api::Request request) {
     net::post(server_.handlers(), [self = shared_from_this(), request = std::move(request)] {
-      api::Response r = self->compute(request);
+      api::Response r = self->server_.handle(request);
       net::post(self->stream_.get_executor(),
-                [self, r = std::move(r)]() mutable { self->answer(std::move(r)); });
+                [self, r = std::move(r)]() mutable { self->on_handle(std::move(r)); });
     });
   }
 
-  api::Response compute(const api::Request& request) {
-    try {
-      const bool docs = is_api_docs_path(request.target);
-      if (!docs && is_api_path(request.target)) return server_.handler()(request);
-      if (auto refused = server_.options().site.check(request)) return std::move(*refused);
-      if (request.method != "GET" && request.method != "HEAD") {
-        auto r = api::error_response(405, "method_not_allowed", "static files answer GET and HEAD only");
-        r.headers["Allow"] = "GET, HEAD";
-        return r;
-      }
-      const StaticLookup found =
-          find_static_file(server_.options().web_dir, docs ? "/api-docs.html" : request.target);
-      if (found.status == 403) return api::error_response(403, "forbidden", "path refused");
-      if (found.status != 200) return api::error_response(404, "not_found", "no file " + request.target);
-      api::Response r;
-      r.file_path = found.file;
-      r.content_type = found.content_type;
-      return r;
-    } catch (const std::exception& e) {
-      return api::internal_error(request.method + " " + request.target + ": " + e.what());
-    }
-  }
+  void on_handle(api::Response r) { do_answer(std::move(r)); }
 
-  void answer(api::Response r) {
-    if (r.events && !head_) return start_events(std::move(r));
+  // A buffered body, a streamed file, or (not for HEAD) an event stream.
+  void do_answer(api::Response r) {
+    if (r.events && !head_) return do_events_header(std::move(r));
     if (!r.file_path.empty()) {
       beast::error_code ec;
       http::file_body::value_type file;
@@ -206,7 +178,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
   // Server-Sent Events: a chunked response that stays open; each chunk is one or more
   // events, or a keep-alive comment when nothing happened for a while.
-  void start_events(api::Response r) {
+  void do_events_header(api::Response r) {
     events_ = r.events;
     keep_alive_ = false;
     sse_header_ = std::make_shared<http::response<http::empty_body>>(http::status::ok, version_);
@@ -316,6 +288,14 @@ HttpServer::HttpServer(ServerOptions options, Handler handler)
       handlers_(std::max<std::size_t>(1, options_.handler_threads)) {}
 
 HttpServer::~HttpServer() { stop(); }
+
+api::Response HttpServer::handle(const api::Request& request) const {
+  try {
+    return handler_(request);
+  } catch (const std::exception& e) {
+    return api::internal_error(request.method + " " + request.target + ": " + e.what());
+  }
+}
 
 void HttpServer::start() {
   beast::error_code ec;

@@ -2,7 +2,7 @@
 // the handler on a thread pool (a slow route never holds up the I/O threads or the
 // accept loop), and writes the answer back: a buffered body, a streamed file, or a
 // Server-Sent Events stream that stays open. Sessions only move bytes; what to answer is
-// the handler's business (api::Api::dispatch) and the web folder's (static files).
+// the handler's business (the site: http/site_handler.hpp, the API and the web folder).
 #pragma once
 
 #include <atomic>
@@ -19,21 +19,18 @@
 #include <boost/asio/thread_pool.hpp>
 
 #include "api/http_message.hpp"
-#include "api/site_guard.hpp"
 
 namespace porodem::server {
 
 struct ServerOptions {
   std::string host = "127.0.0.1";
   unsigned short port = 8080;          // 0: any free port (see HttpServer::port())
-  std::string web_dir;                 // static files; empty: none
   std::size_t io_threads = 2;
   std::size_t handler_threads = 4;
   std::size_t max_body_bytes = 1 << 20;
   std::size_t max_connections = 1024;  // beyond this, new connections are closed at once
   int request_timeout_s = 30;          // reading a request, writing an answer
   int keep_alive_s = 15;               // SSE comment lines at this interval
-  api::SiteGuard site;                 // Host rules for the static files (the API applies its own)
 };
 
 using Handler = std::function<api::Response(const api::Request&)>;
@@ -61,7 +58,8 @@ class HttpServer {
 
   // Used by sessions.
   const ServerOptions& options() const { return options_; }
-  const Handler& handler() const { return handler_; }
+  // The handler's answer; one that throws answers 500 (api::internal_error).
+  api::Response handle(const api::Request& request) const;
   boost::asio::thread_pool& handlers() { return handlers_; }
   std::atomic<std::size_t>& connection_count() { return connections_; }
   const std::shared_ptr<struct NotifyGate>& gate() const { return gate_; }

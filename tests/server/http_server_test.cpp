@@ -19,6 +19,7 @@
 
 #include "api/api.hpp"
 #include "http/http_client.hpp"
+#include "http/site_handler.hpp"
 #include "jobs/result_file.hpp"
 #include "jobs/service_fixture.hpp"
 
@@ -52,9 +53,11 @@ class Loopback : public ::testing::Test {
     ServerOptions options;
     options.host = "127.0.0.1";
     options.port = 0;
-    options.web_dir = web_;
     options.keep_alive_s = 1;
-    server_ = std::make_unique<HttpServer>(options, [this](const api::Request& r) { return api_->dispatch(r); });
+    SiteOptions site;
+    site.web_dir = web_;
+    server_ = std::make_unique<HttpServer>(
+        options, SiteHandler([this](const api::Request& r) { return api_->dispatch(r); }, site));
     server_->start();
     client_ = std::make_unique<HttpClient>(ServerUrl::parse("http://127.0.0.1:" + std::to_string(server_->port())));
   }
