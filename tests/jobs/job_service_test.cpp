@@ -241,6 +241,30 @@ TEST(JobService, EventsFollowAJob) {
         << to_string(statuses[k - 1]) << " -> " << to_string(statuses[k]);
 }
 
+// The bus's listeners, clients inside the process (the calibrations follow job ends so):
+// every event, after the followers have it; not counted as followers; none once the
+// handle is dropped.
+TEST(JobService, EventListenersHearEveryEventAndAreNotFollowers) {
+  EventBus bus;
+  std::vector<std::string> heard;
+  auto handle = bus.listen([&](const JobEvent& e) { heard.push_back(e.type); });
+  auto follower = bus.subscribe(7, std::nullopt);
+  JobEvent e;
+  e.type = "status";
+  e.job_id = 7;
+  bus.publish(e);
+  e.type = "calibration";
+  e.job_id = 0;
+  e.calibration_id = 3;
+  bus.publish(e);
+  EXPECT_EQ(heard, (std::vector<std::string>{"status", "calibration"}));
+  EXPECT_EQ(bus.subscribers(), 1u);
+  EXPECT_EQ(follower->drain().size(), 1u);
+  handle.reset();
+  bus.publish(e);
+  EXPECT_EQ(heard.size(), 2u);
+}
+
 TEST(JobService, StalledRunIsShownThenFailsAtItsTimeLimitAndFreesTheWorker) {
   ServiceOptions options;
   options.stall_after_s = 0.3;
