@@ -35,7 +35,8 @@ bool constant_time_equal(std::string_view a, std::string_view b) {
 
 }  // namespace
 
-Api::Api(JobService& service, ApiOptions options) : service_(service), options_(std::move(options)) {}
+Api::Api(JobService& service, CalibrationService& calibrations, ApiOptions options)
+    : service_(service), calibrations_(calibrations), options_(std::move(options)) {}
 
 Response Api::dispatch(const Request& request) {
   Response r;

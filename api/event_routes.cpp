@@ -24,7 +24,7 @@ Response Api::events(const Target& t) {
     JobEvent e;
     e.type = "calibration";
     e.calibration_id = calibration;
-    e.data = *service_.calibrations().get(*calibration);
+    e.data = *calibrations_.get(*calibration);
     initial.push_back(std::move(e));
   } else if (job) {
     initial.push_back(service_.status_event(*service_.job(*job)));

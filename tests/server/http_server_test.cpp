@@ -19,6 +19,7 @@
 
 #include "api/api.hpp"
 #include "http/http_client.hpp"
+#include "http/site_handler.hpp"
 #include "jobs/result_file.hpp"
 #include "jobs/service_fixture.hpp"
 
@@ -45,19 +46,24 @@ class Loopback : public ::testing::Test {
     fs::create_symlink(dir_ + "/secret.txt", web_ + "/link.txt");
 
     service_ = porodem::testing::make_service(dir_ + "/data", 2);
+    calibrations_ = std::make_unique<CalibrationService>(*service_);
     service_->start();
-    api_ = std::make_unique<api::Api>(*service_, api::ApiOptions{});
+    calibrations_->start();
+    api_ = std::make_unique<api::Api>(*service_, *calibrations_, api::ApiOptions{});
     ServerOptions options;
     options.host = "127.0.0.1";
     options.port = 0;
-    options.web_dir = web_;
     options.keep_alive_s = 1;
-    server_ = std::make_unique<HttpServer>(options, [this](const api::Request& r) { return api_->dispatch(r); });
+    SiteOptions site;
+    site.web_dir = web_;
+    server_ = std::make_unique<HttpServer>(
+        options, SiteHandler([this](const api::Request& r) { return api_->dispatch(r); }, site));
     server_->start();
     client_ = std::make_unique<HttpClient>(ServerUrl::parse("http://127.0.0.1:" + std::to_string(server_->port())));
   }
   void TearDown() override {
     server_->stop();
+    calibrations_->stop();
     service_->stop();
   }
 
@@ -87,6 +93,7 @@ class Loopback : public ::testing::Test {
 
   std::string dir_, web_;
   std::unique_ptr<JobService> service_;
+  std::unique_ptr<CalibrationService> calibrations_;
   std::unique_ptr<api::Api> api_;
   std::unique_ptr<HttpServer> server_;
   std::unique_ptr<HttpClient> client_;
