@@ -58,7 +58,11 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
     t.cells.push_back(static_cast<std::int32_t>(c));
     t.compliance.push_back(compliance);
     t.vapour_volume.push_back(cavity ? vapour_volume[c] : 0.0);
-    t.holds_air.push_back(cells.air_mass[c] + cells.air_mass_carry[c] > 0 ? 1 : 0);
+    // Air that, squeezed into the water, would move the closed cell's pressure by less than
+    // kTraceAirPressure is a trace: the closed cell is then the water's spring.
+    const double air = cells.air_mass[c] + cells.air_mass_carry[c];
+    const double air_volume = air > 0 ? air / cavitation.air_density : 0.0;  // at p_cav [m3]
+    t.holds_air.push_back(air_volume > kTraceAirPressure * cells.volume[c] * compliance ? 1 : 0);
   }
   const std::size_t n = p.x.size();
   t.position_solve.resize(2 * n);

@@ -34,7 +34,9 @@
 // follow_undrained() then asks for a flow solve at once instead of waiting for the next one:
 // a followed cell's volume changes by more than kLinearVolumeChange x V_s (the
 // linearisation's range), or a cavity holding air closes (how stiff it then is, is the
-// air's: the solve's business). A growing cavity has no linear range to leave: its pressure
+// air's: the solve's business; a trace of air, whose whole volume at p_cav squeezed into the
+// water would change the pressure by less than kTraceAirPressure, leaves the closed cavity
+// the water's spring, as the pores a drained boundary feeds hold). A growing cavity has no linear range to leave: its pressure
 // is p_cav however far it opens, and only its compression (toward closing) is bounded.
 #pragma once
 
@@ -49,6 +51,7 @@
 namespace porodem {
 
 inline constexpr double kLinearVolumeChange = 1e-3;  // [-]
+inline constexpr double kTraceAirPressure = 1e3;     // [Pa], 1 % of P0
 
 // Each cell's volume gradient per particle, its pores' gradients summed where they share a
 // particle (dV/dx, dV/dy of the cell) [m3/m]: cell c's entries are start[c] .. start[c + 1],

@@ -40,6 +40,7 @@ struct OnePore {
     cav.enabled = true;
     cav.pressure = kPcav;
     cav.liquid_compliance = kCompliance;
+    cav.air_density = 0.028;  // air at p_cav, 20 C [kg/m3]
   }
   ParticleCoordinates coordinates() const { return {x, y, r}; }
   // The cell as a cavity at p_cav holding vapour (and `air` [kg] of air).
@@ -100,11 +101,12 @@ TEST(UndrainedPressure, StretchedPastTheCavitationPressureItStaysThere) {
   EXPECT_NEAR(t.pressure_change[0], -2e5, 1e-6 * 2e5);
 }
 
-// A cavity squeezed past its vapour volume closes within the step: without air the water
-// is then compressed by the rest; with air, how stiff it is is the solve's to say.
+// A cavity squeezed past its vapour volume closes within the step: without air, or with a
+// trace (1e-18 kg: 3.6e-17 m3 at p_cav, 7 Pa squeezed into the water), the water is then
+// compressed by the rest; with air (1e-15 kg: 7.1 kPa), how stiff it is is the solve's to say.
 TEST(UndrainedPressure, CavitySqueezedPastItsVapourClosesOrAsksForASolveWithAir) {
-  for (const double air : {0.0, 1e-18}) {
-    SCOPED_TRACE(air > 0 ? "with air" : "without air");
+  for (const double air : {0.0, 1e-18, 1e-15}) {
+    SCOPED_TRACE(air);
     OnePore c;
     c.make_cavity(air);
     UndrainedTracking t;
@@ -117,7 +119,7 @@ TEST(UndrainedPressure, CavitySqueezedPastItsVapourClosesOrAsksForASolveWithAir)
     EXPECT_EQ(t.pressure_change[0], 0.0);
     // Twice the vapour volume.
     c.x[1] -= 1.5 * vapour / 3e-4;
-    if (air > 0) {
+    if (air > 1e-16) {
       EXPECT_EQ(c.follow_result(t), UndrainedFollow::cavity_closed);
     } else {
       ASSERT_TRUE(c.follow(t));
