@@ -17,7 +17,7 @@ include(ProjectOptions)
 include(CTest)
 
 # Eigen: the sparse Cholesky of the implicit fluid step (solver/flow/implicit_pressure.cpp)
-# and the damped least-squares step of the calibrations (jobs/calibration.cpp).
+# and the damped least-squares step of the calibrations (jobs/calibration/calibration.cpp).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -14,9 +14,9 @@
 
 #include "api/http_message.hpp"
 #include "api/site_guard.hpp"
-#include "jobs/calibration_service.hpp"
+#include "jobs/calibration/calibration_service.hpp"
 #include "jobs/job_service.hpp"
-#include "jobs/result_file.hpp"
+#include "jobs/results/result_file.hpp"
 
 namespace porodem::api {
 
@@ -49,7 +49,7 @@ class Api {
   Response study_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
   Response calibrations_collection(const Request& r, const Target& t);
   Response calibration_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
-  // The paper's cases as studies, with rows, verdicts and the HTML report (jobs/reproduction.hpp).
+  // The paper's cases as studies, with rows, verdicts and the HTML report (jobs/reproduction/reproduction.hpp).
   Response reproductions_collection(const Request& r, const Target& t);
   Response reproduction_resource(const Request& r, const Target& t, const std::vector<std::string>& seg);
   Response events(const Target& t);

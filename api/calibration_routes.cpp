@@ -1,9 +1,9 @@
 // The calibration routes: /api/v1/calibrations (list, submit) and /api/v1/calibrations/{id}
-// (get, cancel); the runs themselves are jobs/calibration_service.hpp's.
+// (get, cancel); the runs themselves are jobs/calibration/calibration_service.hpp's.
 #include "api/api.hpp"
 
 #include "api/route_input.hpp"
-#include "jobs/calibration_service.hpp"
+#include "jobs/calibration/calibration_service.hpp"
 
 namespace porodem::api {
 

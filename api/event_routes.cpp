@@ -4,7 +4,7 @@
 
 #include "api/event_stream.hpp"
 #include "api/route_input.hpp"
-#include "jobs/calibration_service.hpp"
+#include "jobs/calibration/calibration_service.hpp"
 
 namespace porodem::api {
 

@@ -7,9 +7,9 @@
 #include <string_view>
 #include <utility>
 
-#include "jobs/calibration.hpp"
-#include "jobs/reproduction.hpp"
-#include "jobs/result_layout.hpp"
+#include "jobs/calibration/calibration.hpp"
+#include "jobs/reproduction/reproduction.hpp"
+#include "jobs/results/result_layout.hpp"
 #include "solver/parameters.hpp"
 
 namespace porodem::api {

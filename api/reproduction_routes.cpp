@@ -1,11 +1,11 @@
 // The reproduction routes: /api/v1/reproductions (list, start one of the paper's plans),
 // /api/v1/reproductions/{id} with its rows and verdicts, and its HTML report (built by
-// jobs/reproduction_report.hpp, cached once every job has finished).
+// jobs/reproduction/reproduction_report.hpp, cached once every job has finished).
 #include "api/api.hpp"
 
 #include "api/route_input.hpp"
-#include "jobs/reproduction.hpp"
-#include "jobs/reproduction_report.hpp"
+#include "jobs/reproduction/reproduction.hpp"
+#include "jobs/reproduction/reproduction_report.hpp"
 
 namespace porodem::api {
 

@@ -5,8 +5,8 @@
 
 #include <cstdio>
 
-#include "jobs/calibration.hpp"
-#include "jobs/calibration_service.hpp"
+#include "jobs/calibration/calibration.hpp"
+#include "jobs/calibration/calibration_service.hpp"
 #include "solver/parameters.hpp"
 #include "solver/simulation.hpp"
 

@@ -11,6 +11,6 @@ target_link_libraries(porodem_jobs PUBLIC porodem_solver SQLite::SQLite3 ${HDF5_
 set(PORODEM_PAPER_REFERENCE ${PROJECT_SOURCE_DIR}/docs/paper_reference.json)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PORODEM_PAPER_REFERENCE})
 file(READ ${PORODEM_PAPER_REFERENCE} PORODEM_PAPER_REFERENCE_JSON)
-configure_file(${CMAKE_CURRENT_SOURCE_DIR}/paper_reference.cpp.in
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/reproduction/paper_reference.cpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/paper_reference.cpp @ONLY)
 target_sources(porodem_jobs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/paper_reference.cpp)

@@ -1,4 +1,4 @@
-#include "event_bus.hpp"
+#include "jobs/event_bus.hpp"
 
 #include <algorithm>
 

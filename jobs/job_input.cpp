@@ -1,4 +1,4 @@
-#include "job_input.hpp"
+#include "jobs/job_input.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -88,7 +88,7 @@ struct JobRecord {
   // When its result files were deleted (purge or retention); the row and summary stay.
   std::string purged_at;
   bool purged() const { return !purged_at.empty(); }
-  // Checkpoints (jobs/checkpoint_file.hpp): the job's own interval (else the service's), its
+  // Checkpoints (jobs/execution/checkpoint_file.hpp): the job's own interval (else the service's), its
   // final state kept for a continuation, the job it continues; the step its latest run
   // resumed from and how many runs resumed.
   std::optional<double> checkpoint_interval_s;
@@ -111,7 +111,7 @@ struct StudyRecord {
   std::string created_at;
 };
 
-// A calibration: its request and its iteration state (jobs/calibration_service.cpp says
+// A calibration: its request and its iteration state (jobs/calibration/calibration_service.cpp says
 // what the state holds), both JSON. Running until it stops; then `stop_reason` says why.
 struct CalibrationRecord {
   std::int64_t id = 0;
@@ -123,7 +123,7 @@ struct CalibrationRecord {
   std::string created_at, finished_at;
 };
 
-// A reproduction of the paper (jobs/reproduction.hpp): its request and the studies it
+// A reproduction of the paper (jobs/reproduction/reproduction.hpp): its request and the studies it
 // submitted, by name ("tension", "halved_viscosity", "permeability"); its state is theirs.
 struct ReproductionRecord {
   std::int64_t id = 0;

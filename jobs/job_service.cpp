@@ -1,4 +1,4 @@
-#include "job_service.hpp"
+#include "jobs/job_service.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -6,8 +6,8 @@
 
 #include <sys/statvfs.h>
 
-#include "jobs/checkpoint_file.hpp"
-#include "jobs/hdf5_result_writer.hpp"
+#include "jobs/execution/checkpoint_file.hpp"
+#include "jobs/results/hdf5_result_writer.hpp"
 #include "jobs/study.hpp"
 #include "solver/simulation.hpp"
 

@@ -17,11 +17,11 @@
 #include <thread>
 #include <vector>
 
-#include "jobs/data_folder_lock.hpp"
+#include "jobs/store/data_folder_lock.hpp"
 #include "jobs/event_bus.hpp"
-#include "jobs/executor.hpp"
+#include "jobs/execution/executor.hpp"
 #include "jobs/job_input.hpp"
-#include "jobs/job_store.hpp"
+#include "jobs/store/job_store.hpp"
 
 namespace porodem {
 
@@ -65,7 +65,7 @@ struct SubmitOptions {
   bool keep_final_state = false;  // keep the end state for POST /jobs/{id}/continue (never reuses)
 };
 
-// A continuation of a finished job to a later end (jobs/checkpointed_run.hpp): the new end
+// A continuation of a finished job to a later end (jobs/execution/checkpointed_run.hpp): the new end
 // condition, each unset one kept.
 struct ContinueRequest {
   std::optional<double> max_strain_percent;

@@ -1,4 +1,4 @@
-#include "study.hpp"
+#include "jobs/study.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "text_utilities.hpp"
+#include "jobs/text_utilities.hpp"
 
 #include <fstream>
 #include <sstream>

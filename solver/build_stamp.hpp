@@ -8,7 +8,7 @@ namespace porodem {
 const char* code_version();
 
 // SHA-256 (16 hex digits) of the solver sources and their build settings: two builds
-// share results only when this is equal (jobs/job_store.cpp).
+// share results only when this is equal (jobs/store/job_store.cpp).
 const char* solver_identity();
 
 }  // namespace porodem

@@ -1,5 +1,5 @@
 // What a run reports, and the interface it reports through. The solver does no I/O of its
-// own: jobs/hdf5_result_writer implements ResultSink (and XDMF beside it); tests implement
+// own: jobs/results/hdf5_result_writer implements ResultSink (and XDMF beside it); tests implement
 // it in memory. Every quantity is SI; stress is positive in tension.
 #pragma once
 

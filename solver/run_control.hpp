@@ -30,7 +30,7 @@ class RunCancelled : public std::runtime_error {
 
 // A run's whole state at the end of one step: what a bit-identical continuation needs
 // (tension_simulation.cpp). `state` is its StateWriter encoding (state_archive.hpp), which
-// also names the solver and the run's inputs; the caller stores it (jobs/checkpoint_file.hpp).
+// also names the solver and the run's inputs; the caller stores it (jobs/execution/checkpoint_file.hpp).
 struct RunCheckpoint {
   std::int64_t step = 0;        // the last step done
   double time = 0, strain = 0;  // [s], [-] at that step

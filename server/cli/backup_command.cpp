@@ -7,7 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/parameter_flags.hpp"
-#include "jobs/sqlite_database.hpp"
+#include "jobs/store/sqlite_database.hpp"
 
 namespace porodem::cli {
 namespace {

@@ -17,8 +17,8 @@
 #include "cli/commands.hpp"
 #include "cli/parameter_flags.hpp"
 #include "http/http_client.hpp"
-#include "jobs/reproduction.hpp"
-#include "jobs/reproduction_report.hpp"
+#include "jobs/reproduction/reproduction.hpp"
+#include "jobs/reproduction/reproduction_report.hpp"
 
 namespace porodem::cli {
 namespace {

@@ -9,9 +9,9 @@
 
 #include "cli/commands.hpp"
 #include "cli/parameter_flags.hpp"
-#include "jobs/checkpoint_file.hpp"
-#include "jobs/checkpointed_run.hpp"
-#include "jobs/hdf5_result_writer.hpp"
+#include "jobs/execution/checkpoint_file.hpp"
+#include "jobs/execution/checkpointed_run.hpp"
+#include "jobs/results/hdf5_result_writer.hpp"
 #include "model_parameters.hpp"
 #include "parameters.hpp"
 #include "simulation.hpp"

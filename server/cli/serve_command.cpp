@@ -17,11 +17,11 @@
 #include "cli/parameter_flags.hpp"
 #include "http/http_server.hpp"
 #include "http/site_handler.hpp"
-#include "jobs/calibration_service.hpp"
-#include "jobs/local_executor.hpp"
-#include "jobs/slurm_executor.hpp"
-#include "jobs/slurm_settings.hpp"
-#include "jobs/solver_runner.hpp"
+#include "jobs/calibration/calibration_service.hpp"
+#include "jobs/execution/local_executor.hpp"
+#include "jobs/execution/slurm_executor.hpp"
+#include "jobs/execution/slurm_settings.hpp"
+#include "jobs/execution/solver_runner.hpp"
 #include "solver/simulation.hpp"
 
 #ifndef PORODEM_WEB_DIR

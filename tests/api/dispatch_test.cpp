@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "api/dispatch_fixture.hpp"
-#include "jobs/sqlite_database.hpp"
+#include "jobs/store/sqlite_database.hpp"
 
 namespace porodem::api {
 namespace {

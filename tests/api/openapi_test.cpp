@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "api/dispatch_fixture.hpp"
-#include "jobs/result_layout.hpp"
+#include "jobs/results/result_layout.hpp"
 
 namespace porodem::api {
 namespace {

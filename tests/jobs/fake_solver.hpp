@@ -9,7 +9,7 @@
 #include <chrono>
 #include <thread>
 
-#include "jobs/executor.hpp"
+#include "jobs/execution/executor.hpp"
 #include "solver/result_sink.hpp"
 #include "solver/run_control.hpp"
 

@@ -1,4 +1,4 @@
-// Checkpoints through the job service with the real solver (jobs/solver_runner.cpp): a
+// Checkpoints through the job service with the real solver (jobs/execution/solver_runner.cpp): a
 // stopped service's running job resumes from its checkpoint on the next start (recorded as
 // resumed_from_step and resumes); a cancelled job leaves no checkpoint; a finished job that
 // kept its final state continues to a larger strain as one longer run; continuations that
@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "jobs/checkpoint_file.hpp"
+#include "jobs/execution/checkpoint_file.hpp"
 #include "jobs/job_input.hpp"
-#include "jobs/result_file.hpp"
+#include "jobs/results/result_file.hpp"
 #include "jobs/service_fixture.hpp"
-#include "jobs/solver_runner.hpp"
+#include "jobs/execution/solver_runner.hpp"
 #include "simulation.hpp"
 
 namespace porodem {

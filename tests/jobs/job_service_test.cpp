@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include "jobs/hdf5_result_writer.hpp"
-#include "jobs/result_file.hpp"
-#include "jobs/sqlite_database.hpp"
+#include "jobs/results/hdf5_result_writer.hpp"
+#include "jobs/results/result_file.hpp"
+#include "jobs/store/sqlite_database.hpp"
 #include "jobs/service_fixture.hpp"
 #include "jobs/study.hpp"
 

@@ -8,9 +8,9 @@
 #include <thread>
 
 #include "jobs/fake_solver.hpp"
-#include "jobs/hdf5_result_writer.hpp"
+#include "jobs/results/hdf5_result_writer.hpp"
 #include "jobs/job_service.hpp"
-#include "jobs/local_executor.hpp"
+#include "jobs/execution/local_executor.hpp"
 #include "jobs/temp_dir.hpp"
 
 namespace porodem::testing {

@@ -29,8 +29,8 @@
 
 #include <gtest/gtest.h>
 
-#include "jobs/process.hpp"
-#include "jobs/slurm_executor.hpp"
+#include "jobs/execution/process.hpp"
+#include "jobs/execution/slurm_executor.hpp"
 #include "jobs/slurm_test_cluster.hpp"
 
 namespace porodem::testing {

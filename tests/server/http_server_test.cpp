@@ -20,7 +20,7 @@
 #include "api/api.hpp"
 #include "http/http_client.hpp"
 #include "http/site_handler.hpp"
-#include "jobs/result_file.hpp"
+#include "jobs/results/result_file.hpp"
 #include "jobs/service_fixture.hpp"
 
 namespace porodem::server {

@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "http/http_client.hpp"
-#include "jobs/result_file.hpp"
-#include "jobs/sqlite_database.hpp"
+#include "jobs/results/result_file.hpp"
+#include "jobs/store/sqlite_database.hpp"
 #include "jobs/service_fixture.hpp"
 #include "server/serve_process.hpp"
 

@@ -22,8 +22,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "jobs/process.hpp"
-#include "jobs/slurm_executor.hpp"
+#include "jobs/execution/process.hpp"
+#include "jobs/execution/slurm_executor.hpp"
 #include "jobs/slurm_test_cluster.hpp"
 
 extern char** environ;

@@ -1,5 +1,5 @@
 // A stand-in for `porodem serve` while developing the front end: serves web/dist and the
-// REST routes with synthetic results in the shapes of api/api.cpp and jobs/result_file.hpp
+// REST routes with synthetic results in the shapes of api/api.cpp and jobs/results/result_file.hpp
 // (SI units, column arrays). Jobs "run" for a few seconds and report progress by SSE.
 // A job of seed 0 answers like a result written before the crack pattern was recorded: no
 // crack keys in its summary, no macro_crack in its breaks.
@@ -61,7 +61,7 @@ function cracksOf(sp) {
   return { macro, stray };
 }
 
-// GET /jobs/{id}/breaks as jobs/result_file.cpp answers: the macro-crack's bonds break at the
+// GET /jobs/{id}/breaks as jobs/results/result_file.cpp answers: the macro-crack's bonds break at the
 // peak, the stray ones after it; macro_crack flags each (left out for seed 0, an older result).
 function breaksOf(job) {
   const p = job.params, sp = specimen(p), { macro, stray } = cracksOf(sp);

@@ -1,4 +1,4 @@
-// The one place that knows the JSON shapes of the API (api/*_routes.cpp, jobs/result_file.cpp;
+// The one place that knows the JSON shapes of the API (api/*_routes.cpp, jobs/results/result_file.cpp;
 // schemas in /api/v1/openapi.json, checked by tests/web/contract.test.mjs). Every response
 // is turned here into the plain shapes the pages draw: lengths in m, stress in MPa, strain
 // in %. Only the shapes the service sends are read; a changed route is a change here.

@@ -1,4 +1,4 @@
-// adapt.js on the shapes the service sends (api/api.cpp, jobs/result_file.cpp).
+// adapt.js on the shapes the service sends (api/api.cpp, jobs/results/result_file.cpp).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import * as adapt from '../../../web/src/adapt.js';
