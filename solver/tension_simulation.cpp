@@ -58,6 +58,7 @@
 #include "model_parameters.hpp"
 #include "parameters.hpp"
 #include "platen_friction.hpp"
+#include "run_housekeeping.hpp"
 #include "simulation.hpp"
 #include "specimen/initial_state.hpp"
 #include "specimen/specimen.hpp"
@@ -446,6 +447,129 @@ void check_identity(StateReader& a, const Parameters& params) {
     throw CheckpointError("checkpoint: written for other inputs (" + field + " differs)");
 }
 
+// The parts of a run's state that its checkpoints save, in the order they are saved.
+struct RunParts {
+  DemModel& dem;
+  FluidCoupling& coupling;
+  BreakTally& breaks;
+  CurveRecorder& curve;
+  PeakStates& peaks;
+  Peak& peak;
+  LoopState& loop;
+
+  template <class Archive>
+  void describe(Archive& a) {
+    a("dem", dem), a("coupling", coupling), a("breaks", breaks), a("curve", curve);
+    a("peaks", peaks), a("peak", peak), a("loop", loop);
+  }
+};
+
+// The curve's recorder with its gauges: about one row of particles on each gauge line,
+// half the mean diameter either side.
+CurveRecorder make_curve_recorder(ResultSink& sink, const DemModel& dem, const PoreFluid* fluid,
+                                  const Specimen& spec, double gauge_length, double thickness, double sense) {
+  const double height = spec.height;
+  return CurveRecorder(sink, dem, fluid,
+                       place_extensometer(spec.y.data(), spec.size(), height, gauge_length,
+                                          0.5 * specimen_diameters(spec).mean),
+                       bottom_row(spec), spec.width * thickness, sense,
+                       place_lateral_gauge(spec.x.data(), spec.y.data(), spec.role.data(), spec.size(), height,
+                                           gauge_length, false),
+                       place_lateral_gauge(spec.x.data(), spec.y.data(), spec.role.data(), spec.size(), height,
+                                           gauge_length, true));
+}
+
+// The specimen of a fresh run, or the one a checkpoint (`saved`, checked first) holds.
+LoadedSpecimen load_specimen(const Parameters& params, const ModelParameters& m, const Specimen* given,
+                             const RunControl& control, StateReader* saved) {
+  LoadedSpecimen loaded;
+  if (!saved) return prepare_specimen(m, given, control);
+  check_identity(*saved, params);
+  (*saved)("loaded_specimen", loaded);
+  return loaded;
+}
+
+// The whole state at the end of the step `parts.loop.step`, before its integration.
+RunCheckpoint make_checkpoint(const Parameters& params, const LoadedSpecimen& loaded, RunParts& parts,
+                              double time, double strain, bool final, double wall_time) {
+  const auto t0 = Clock::now();
+  StateWriter out;
+  describe_identity(out, params);
+  out("loaded_specimen", loaded);
+  parts.describe(out);
+  RunCheckpoint c;
+  c.step = parts.loop.step;
+  c.time = time;
+  c.strain = strain;
+  c.wall_time = wall_time;
+  c.final = final;
+  c.state = out.take();
+  c.encode_s = seconds_since(t0);
+  return c;
+}
+
+// A resumed run: its state read whole (the sink untouched until then), then what the run had
+// reported before its checkpoint, so that the result is whole; then the checkpoint's step
+// integrated. `rate`: the strain rate [1/s].
+void restore_run(StateReader& in, RunParts& parts, const RunCheckpoint& resume, ResultSink& sink,
+                 const RunHeader& header, bool checkpoints, double rate, double max_strain) {
+  parts.describe(in);
+  in.finish();
+  const double reached = rate * static_cast<double>(parts.loop.step) * header.dt;
+  if (resume.final && reached >= max_strain)
+    throw ParameterError(ParameterError::Code::out_of_range, "max_strain_percent",
+                         "a finished run continues only to a larger strain than the " +
+                             std::to_string(reached * 100.0) + " % it ended at");
+  sink.begin(header);
+  for (const Snapshot& snap : parts.loop.snapshots) sink.snapshot(snap);
+  for (const CurvePoint& c : parts.curve.curve()) sink.curve_point(c);
+  for (const BondBreak& e : parts.breaks.breaks()) sink.bond_break(e);
+  if (!checkpoints) parts.loop.snapshots.clear();
+  parts.dem.advance(header.dt);
+}
+
+// The curve point due at this step, after the peak held back for it.
+void emit_curve_point(RunParts& parts, double curve_step, double time, double strain, double stress) {
+  parts.curve.release_peak_before(time, stress);
+  parts.curve.emit(parts.curve.make_point(time, strain, stress, parts.breaks.tension, parts.breaks.shear));
+  while (parts.loop.next_curve * curve_step <= strain) parts.loop.next_curve += 1;
+}
+
+// A snapshot to the sink, kept in the loop's state when the run writes checkpoints.
+void emit_snapshot(ResultSink& sink, LoopState& loop, bool keep, const Snapshot& snap) {
+  sink.snapshot(snap);
+  if (keep) loop.snapshots.push_back(snap);
+}
+
+// The snapshot due at this strain.
+void emit_snapshot_due(ResultSink& sink, RunParts& parts, const PoreFluid* fluid, const Specimen& spec,
+                       RunState& now, bool keep, double snap_step, double time, double strain, double stress) {
+  LoopState& loop = parts.loop;
+  capture(now, parts.dem, fluid, spec, time, strain, stress, false);
+  now.snapshot.label = strain_label(loop.next_snap * snap_step);
+  emit_snapshot(sink, loop, keep, now.snapshot);
+  while (loop.next_snap * snap_step <= strain) loop.next_snap += 1;
+}
+
+// The stop rule: past the peak (10 % beyond its strain, full-strength bonds broken) and
+// below stop_fraction of it.
+bool has_softened(const Peak& peak, const BreakTally& breaks, double stop_fraction, double strain, double stress) {
+  return stop_fraction > 0 && peak.stress > 0 && breaks.strong_broken > 0 && strain > 1.1 * peak.strain &&
+         stress < stop_fraction * peak.stress;
+}
+
+// The run is over, the peak known: the last curve point, the states at the peak and the end.
+void emit_end(ResultSink& sink, RunParts& parts, const PoreFluid* fluid, const Specimen& spec, RunState& now,
+              double time, double strain, double stress) {
+  CurveRecorder& curve = parts.curve;
+  curve.flush_peak_before(time);
+  curve.emit(curve.make_point(time, strain, stress, parts.breaks.tension, parts.breaks.shear));
+  capture(now, parts.dem, fluid, spec, time, strain, stress, false);
+  parts.peaks.emit(sink, parts.peak.stress, now);
+  now.snapshot.label = "final";
+  sink.snapshot(now.snapshot);
+}
+
 }  // namespace
 
 Summary run_tension_test(const Parameters& params, const Specimen* given, ResultSink& sink,
@@ -454,14 +578,8 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   const ModelParameters m = to_model(params);
   const RunCheckpoint* resume = control.resume;
   std::optional<StateReader> saved;
-  LoadedSpecimen loaded;
-  if (resume) {
-    saved.emplace(resume->state);
-    check_identity(*saved, params);
-    (*saved)("loaded_specimen", loaded);
-  } else {
-    loaded = prepare_specimen(m, given, control);
-  }
+  if (resume) saved.emplace(resume->state);
+  LoadedSpecimen loaded = load_specimen(params, m, given, control, saved ? &*saved : nullptr);
   const Specimen& spec = loaded.specimen;
   const double dt = loaded.dt;
   const double width = spec.width, height = spec.height, thickness = m.specimen.thickness;
@@ -472,9 +590,9 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   const bool compression = m.loading.test == LoadingTest::compression;
   const double sense = compression ? -1.0 : 1.0;  // the top row's direction
   const double platen_friction = m.loading.platen_friction;
-  EndRows ends;
-  if (compression) ends = apply_compression_boundary(p, spec, rate * height);
-  const std::vector<std::int32_t> top = compression ? ends.top : apply_tension_boundary(p, spec, rate * height);
+  const EndRows ends = compression ? apply_compression_boundary(p, spec, rate * height)
+                                  : EndRows{apply_tension_boundary(p, spec, rate * height), {}};
+  const std::vector<std::int32_t>& top = ends.top;
   if (top.empty()) throw ParameterError(ParameterError::Code::invalid_value, "specimen", "the specimen has no top-row particle (role 2)");
   const Interactions& it = dem.interactions();
 
@@ -485,24 +603,13 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   // begins once the state has been read whole, so that a refused state leaves it untouched.
   const RunHeader header = make_header(params, spec, it, thickness, dt, coupling.dt_fluid_initial());
 
-  // About one row of particles on each gauge line: half the mean diameter either side.
-  CurveRecorder curve(sink, dem, fluid,
-                      place_extensometer(spec.y.data(), spec.size(), height, m.loading.gauge_length,
-                                         0.5 * specimen_diameters(spec).mean),
-                      bottom_row(spec), width * thickness, sense,
-                      place_lateral_gauge(spec.x.data(), spec.y.data(), spec.role.data(), spec.size(), height,
-                                          m.loading.gauge_length, false),
-                      place_lateral_gauge(spec.x.data(), spec.y.data(), spec.role.data(), spec.size(), height,
-                                          m.loading.gauge_length, true));
+  CurveRecorder curve = make_curve_recorder(sink, dem, fluid, spec, m.loading.gauge_length, thickness, sense);
   PeakStates peaks;
   Peak peak;
   LoopState loop;
+  RunParts parts{dem, coupling, breaks, curve, peaks, peak, loop};
   const bool checkpoints = static_cast<bool>(control.checkpoint);
   RunState now;
-  auto emit_snapshot = [&](const Snapshot& snap) {
-    sink.snapshot(snap);
-    if (checkpoints) loop.snapshots.push_back(snap);
-  };
   double wall_before = 0;  // wall seconds of the segments before this one
 
   std::string stop_reason = "max_strain";
@@ -511,69 +618,27 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
   const double max_strain = m.loading.max_strain;
   const double stop_fraction = m.loading.stop_stress_fraction;
 
-  // The whole state at the end of the step `loop.step`, before its integration.
   auto state_of = [&](double time, double strain, bool final) {
-    const auto t0 = Clock::now();
-    StateWriter out;
-    describe_identity(out, params);
-    out("loaded_specimen", loaded);
-    out("dem", dem), out("coupling", coupling), out("breaks", breaks), out("curve", curve);
-    out("peaks", peaks), out("peak", peak), out("loop", loop);
-    RunCheckpoint c;
-    c.step = loop.step;
-    c.time = time;
-    c.strain = strain;
-    c.wall_time = wall_before + seconds_since(wall0);
-    c.final = final;
-    c.state = out.take();
-    c.encode_s = seconds_since(t0);
-    return c;
+    return make_checkpoint(params, loaded, parts, time, strain, final, wall_before + seconds_since(wall0));
   };
 
   std::int64_t step = 0;
   if (resume) {
-    auto& in = *saved;
-    in("dem", dem), in("coupling", coupling), in("breaks", breaks), in("curve", curve);
-    in("peaks", peaks), in("peak", peak), in("loop", loop);
-    in.finish();
-    if (resume->final && rate * static_cast<double>(loop.step) * dt >= max_strain)
-      throw ParameterError(ParameterError::Code::out_of_range, "max_strain_percent",
-                           "a finished run continues only to a larger strain than the " +
-                               std::to_string(rate * static_cast<double>(loop.step) * dt * 100.0) +
-                               " % it ended at");
+    restore_run(*saved, parts, *resume, sink, header, checkpoints, rate, max_strain);
     wall_before = resume->wall_time;
-    sink.begin(header);
-    // What the run had reported before its checkpoint, so that the result is whole.
-    for (const Snapshot& snap : loop.snapshots) sink.snapshot(snap);
-    for (const CurvePoint& c : curve.curve()) sink.curve_point(c);
-    for (const BondBreak& e : breaks.breaks()) sink.bond_break(e);
-    if (!checkpoints) loop.snapshots.clear();
-    dem.advance(dt);
     step = loop.step + 1;
   } else {
     sink.begin(header);
     capture(now, dem, fluid, spec, 0.0, 0.0, 0.0, false);
     now.snapshot.label = "initial";
-    emit_snapshot(now.snapshot);
+    emit_snapshot(sink, loop, checkpoints, now.snapshot);
   }
   const std::int64_t first_step = step;
   // The step of the interrupted run's checkpoint this one continues; a finished run's final
   // state (a continuation to a later end) is not a resume.
   const std::int64_t resumed_from = resume && !resume->final ? resume->step : -1;
-  // A resumed run says so at once, not at its first report: it may end before that.
-  if (resumed_from >= 0 && control.report) {
-    Progress pr;
-    pr.strain = rate * static_cast<double>(loop.step) * dt;
-    pr.fraction = std::min(1.0, pr.strain / max_strain);
-    pr.stress = curve.curve().empty() ? 0.0 : curve.curve().back().stress;
-    pr.steps = loop.step;
-    pr.resumed_from_step = resumed_from;
-    control.report(pr);
-  }
-
-  auto last_report = Clock::now();
-  auto last_checkpoint = Clock::now();
-  double checkpoint_cost = 0;  // wall seconds the last checkpoint took
+  RunHousekeeping housekeeping(control, wall0, first_step, resumed_from, rate, dt, max_strain);
+  housekeeping.report_resumed(loop.step, curve.curve().empty() ? 0.0 : curve.curve().back().stress);
   double time = 0, strain = 0, stress = 0;
   for (;; ++step) {
     time = static_cast<double>(step) * dt;
@@ -597,70 +662,24 @@ Summary run_tension_test(const Parameters& params, const Specimen* given, Result
     }
     peaks.observe(new_peak, peak.stress, dem, fluid, spec, time, strain, stress);
 
-    if (strain >= loop.next_curve * curve_step) {
-      curve.release_peak_before(time, stress);
-      curve.emit(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
-      while (loop.next_curve * curve_step <= strain) loop.next_curve += 1;
-    }
-    if (strain >= loop.next_snap * snap_step) {
-      capture(now, dem, fluid, spec, time, strain, stress, false);
-      now.snapshot.label = strain_label(loop.next_snap * snap_step);
-      emit_snapshot(now.snapshot);
-      while (loop.next_snap * snap_step <= strain) loop.next_snap += 1;
-    }
+    if (strain >= loop.next_curve * curve_step) emit_curve_point(parts, curve_step, time, strain, stress);
+    if (strain >= loop.next_snap * snap_step)
+      emit_snapshot_due(sink, parts, fluid, spec, now, checkpoints, snap_step, time, strain, stress);
     loop.step = step;
 
     if (strain >= max_strain) break;
-    if (stop_fraction > 0 && peak.stress > 0 && breaks.strong_broken > 0 &&
-        strain > 1.1 * peak.strain && stress < stop_fraction * peak.stress) {
+    if (has_softened(peak, breaks, stop_fraction, strain, stress)) {
       stop_reason = "softened";
       break;
     }
 
-    if ((step & 255) == 0) {
-      if (control.cancelled()) {
-        if (checkpoints) control.checkpoint(state_of(time, strain, false));
-        throw RunCancelled();
-      }
-      // Never more than 1/kCheckpointCostRatio of the wall time in checkpoints, whatever the
-      // interval: a large specimen's state takes seconds to write.
-      constexpr double kCheckpointCostRatio = 50;
-      const bool at_step = control.checkpoint_every_steps > 0 && step > 0 && step % control.checkpoint_every_steps == 0;
-      if (checkpoints && (at_step || (control.checkpoint_interval_s > 0 &&
-                                      seconds_since(last_checkpoint) >=
-                                          std::max(control.checkpoint_interval_s, kCheckpointCostRatio * checkpoint_cost)))) {
-        const auto t0 = Clock::now();
-        control.checkpoint(state_of(time, strain, false));
-        checkpoint_cost = seconds_since(t0);
-        last_checkpoint = Clock::now();
-      }
-      if (control.report && seconds_since(last_report) >= control.report_interval_s) {
-        last_report = Clock::now();
-        Progress pr;
-        pr.fraction = std::min(1.0, strain / max_strain);
-        pr.strain = strain;
-        pr.stress = stress;
-        pr.steps = step;
-        pr.resumed_from_step = resumed_from;
-        const double elapsed = seconds_since(wall0);
-        pr.steps_per_s = elapsed > 0 ? static_cast<double>(step - first_step) / elapsed : 0.0;
-        const double rate_of_strain = elapsed > 0 ? (strain - rate * static_cast<double>(first_step) * dt) / elapsed : 0.0;
-        pr.eta_s = rate_of_strain > 0 ? (max_strain - strain) / rate_of_strain : 0.0;
-        control.report(pr);
-      }
-    }
+    if ((step & 255) == 0) housekeeping.tend(step, strain, stress, [&] { return state_of(time, strain, false); });
     dem.advance(dt);
   }
   // Kept for a continuation to a larger strain: the state before the end's outputs.
   if (checkpoints && control.keep_final_state) control.checkpoint(state_of(time, strain, true));
 
-  // The run is over: the peak is known.
-  curve.flush_peak_before(time);
-  curve.emit(curve.make_point(time, strain, stress, breaks.tension, breaks.shear));
-  capture(now, dem, fluid, spec, time, strain, stress, false);
-  peaks.emit(sink, peak.stress, now);
-  now.snapshot.label = "final";
-  sink.snapshot(now.snapshot);
+  emit_end(sink, parts, fluid, spec, now, time, strain, stress);
 
   Summary s = summarize(loaded, dem, coupling, curve, breaks, peak, peaks, step, dt, given != nullptr,
                         stop_reason, m.contact.density_scaling, compression);

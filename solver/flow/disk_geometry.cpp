@@ -113,6 +113,97 @@ double segment_distance2(double x, double y, double ax, double ay, double bx, do
 
 }  // namespace
 
+namespace {
+
+constexpr int kMaxDisks = 16;  // disks that reach into one triangle, at most
+
+// Disk k's arcs inside the triangle and outside every other disk (CCW) added to
+// `covered`, and their motion with disk_index[k]'s centre to `gradient`.
+void add_arc_coverage(int k, const Edge edges[3], const Disk* d, const int* disk_index, int m,
+                      double& covered, double* gradient) {
+  const Disk& c = d[k];
+  IntervalList ex;
+  for (int e = 0; e < 3 && !ex.full; ++e) exclude_outside_edge(ex, 0.0, c, edges[e]);
+  for (int j = 0; j < m && !ex.full; ++j)
+    if (j != k) exclude_disk(ex, 0.0, c, d[j], j < k);
+  for_each_included(ex, kTwoPi, [&](double a, double b) {
+    const double sa = std::sin(a), sb = std::sin(b), ca = std::cos(a), cb = std::cos(b);
+    covered += 0.5 * (c.r * c.r * (b - a) + c.r * c.x * (sb - sa) - c.r * c.y * (cb - ca));
+    if (gradient) {
+      // The void's outward normal on this arc points into the disk: -(cos, sin).
+      gradient[2 * disk_index[k]] -= c.r * (sb - sa);
+      gradient[2 * disk_index[k] + 1] -= -c.r * (cb - ca);
+    }
+  });
+}
+
+// Edge e's pieces inside the union of the disks d[0..m) (CCW) added to `covered` (in order,
+// as the caller's sum goes), and the void pieces' motion with the edge's ends to `gradient`.
+void add_edge_coverage(int e, const double px[3], const double py[3], const Edge edges[3],
+                       const int vertex_index[3], const Disk* d, int m, int n, double& covered,
+                       double* gradient) {
+  const double ax = px[e], ay = py[e], bx = px[(e + 1) % 3], by = py[(e + 1) % 3];
+  const double dx = bx - ax, dy = by - ay;
+  const double A = dx * dx + dy * dy;
+  std::array<Interval, kMaxDisks> in;
+  int ni = 0;
+  for (int k = 0; k < m; ++k) {
+    const double fx = ax - d[k].x, fy = ay - d[k].y;
+    const double B = 2.0 * (dx * fx + dy * fy);
+    const double C = fx * fx + fy * fy - d[k].r * d[k].r;
+    const double disc = B * B - 4.0 * A * C;
+    if (disc <= 0) continue;
+    const double s = std::sqrt(disc);
+    // Numerically stable pair of roots.
+    const double q = -0.5 * (B + std::copysign(s, B));
+    double t1 = q / A, t2 = (q != 0) ? C / q : -t1;
+    if (t1 > t2) std::swap(t1, t2);
+    t1 = std::max(t1, 0.0);
+    t2 = std::min(t2, 1.0);
+    if (t2 > t1) in[ni++] = {t1, t2};
+  }
+  std::sort(in.begin(), in.begin() + ni,
+            [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
+  auto piece = [&](double t1, double t2) {
+    const double x1 = ax + t1 * dx, y1 = ay + t1 * dy, x2 = ax + t2 * dx, y2 = ay + t2 * dy;
+    covered += 0.5 * (x1 * y2 - x2 * y1);
+  };
+  // Void pieces of the edge (the complement of the covered ones) move with the edge's
+  // ends: weight 1 - t for vertex e, t for vertex e + 1; outward normal -n_in.
+  const double len = std::sqrt(A);
+  auto void_piece = [&](double t1, double t2) {
+    if (!gradient || t2 <= t1) return;
+    const double w_end = 0.5 * (t2 * t2 - t1 * t1) * len, w_start = (t2 - t1) * len - w_end;
+    const int vs = vertex_index[e], ve = vertex_index[(e + 1) % 3];
+    gradient[2 * n + 2 * vs] -= w_start * edges[e].nx;
+    gradient[2 * n + 2 * vs + 1] -= w_start * edges[e].ny;
+    gradient[2 * n + 2 * ve] -= w_end * edges[e].nx;
+    gradient[2 * n + 2 * ve + 1] -= w_end * edges[e].ny;
+  };
+  double lo = 0, hi = -1, free_from = 0;
+  for (int k = 0; k < ni; ++k) {
+    if (in[k].lo > hi) {
+      if (hi > lo) {
+        piece(lo, hi);
+        void_piece(free_from, lo);
+        free_from = hi;
+      }
+      lo = in[k].lo;
+      hi = in[k].hi;
+    } else {
+      hi = std::max(hi, in[k].hi);
+    }
+  }
+  if (hi > lo) {
+    piece(lo, hi);
+    void_piece(free_from, lo);
+    free_from = hi;
+  }
+  void_piece(free_from, 1.0);
+}
+
+}  // namespace
+
 double triangle_void_area(const double px_in[3], const double py_in[3], const Disk* disks, int n,
                           double* gradient) {
   // Work relative to the centroid (round-off) and in CCW order.
@@ -144,7 +235,6 @@ double triangle_void_area(const double px_in[3], const double py_in[3], const Di
   }
 
   // Only the disks that reach into the triangle matter.
-  constexpr int kMaxDisks = 16;
   std::array<Disk, kMaxDisks> d;
   std::array<int, kMaxDisks> disk_index{};  // input index of each kept disk
   int m = 0;
@@ -165,84 +255,8 @@ double triangle_void_area(const double px_in[3], const double py_in[3], const Di
   }
 
   double covered = 0;
-  // Arcs: circle k inside the triangle and outside every other disk (CCW).
-  for (int k = 0; k < m; ++k) {
-    const Disk& c = d[k];
-    IntervalList ex;
-    for (int e = 0; e < 3 && !ex.full; ++e) exclude_outside_edge(ex, 0.0, c, edges[e]);
-    for (int j = 0; j < m && !ex.full; ++j)
-      if (j != k) exclude_disk(ex, 0.0, c, d[j], j < k);
-    for_each_included(ex, kTwoPi, [&](double a, double b) {
-      const double sa = std::sin(a), sb = std::sin(b), ca = std::cos(a), cb = std::cos(b);
-      covered += 0.5 * (c.r * c.r * (b - a) + c.r * c.x * (sb - sa) - c.r * c.y * (cb - ca));
-      if (gradient) {
-        // The void's outward normal on this arc points into the disk: -(cos, sin).
-        gradient[2 * disk_index[k]] -= c.r * (sb - sa);
-        gradient[2 * disk_index[k] + 1] -= -c.r * (cb - ca);
-      }
-    });
-  }
-  // Edges: the pieces of each edge inside the union of the disks (CCW).
-  for (int e = 0; e < 3; ++e) {
-    const double ax = px[e], ay = py[e], bx = px[(e + 1) % 3], by = py[(e + 1) % 3];
-    const double dx = bx - ax, dy = by - ay;
-    const double A = dx * dx + dy * dy;
-    std::array<Interval, kMaxDisks> in;
-    int ni = 0;
-    for (int k = 0; k < m; ++k) {
-      const double fx = ax - d[k].x, fy = ay - d[k].y;
-      const double B = 2.0 * (dx * fx + dy * fy);
-      const double C = fx * fx + fy * fy - d[k].r * d[k].r;
-      const double disc = B * B - 4.0 * A * C;
-      if (disc <= 0) continue;
-      const double s = std::sqrt(disc);
-      // Numerically stable pair of roots.
-      const double q = -0.5 * (B + std::copysign(s, B));
-      double t1 = q / A, t2 = (q != 0) ? C / q : -t1;
-      if (t1 > t2) std::swap(t1, t2);
-      t1 = std::max(t1, 0.0);
-      t2 = std::min(t2, 1.0);
-      if (t2 > t1) in[ni++] = {t1, t2};
-    }
-    std::sort(in.begin(), in.begin() + ni,
-              [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
-    auto piece = [&](double t1, double t2) {
-      const double x1 = ax + t1 * dx, y1 = ay + t1 * dy, x2 = ax + t2 * dx, y2 = ay + t2 * dy;
-      covered += 0.5 * (x1 * y2 - x2 * y1);
-    };
-    // Void pieces of the edge (the complement of the covered ones) move with the edge's
-    // ends: weight 1 - t for vertex e, t for vertex e + 1; outward normal -n_in.
-    const double len = std::sqrt(A);
-    auto void_piece = [&](double t1, double t2) {
-      if (!gradient || t2 <= t1) return;
-      const double w_end = 0.5 * (t2 * t2 - t1 * t1) * len, w_start = (t2 - t1) * len - w_end;
-      const int vs = vertex_index[e], ve = vertex_index[(e + 1) % 3];
-      gradient[2 * n + 2 * vs] -= w_start * edges[e].nx;
-      gradient[2 * n + 2 * vs + 1] -= w_start * edges[e].ny;
-      gradient[2 * n + 2 * ve] -= w_end * edges[e].nx;
-      gradient[2 * n + 2 * ve + 1] -= w_end * edges[e].ny;
-    };
-    double lo = 0, hi = -1, free_from = 0;
-    for (int k = 0; k < ni; ++k) {
-      if (in[k].lo > hi) {
-        if (hi > lo) {
-          piece(lo, hi);
-          void_piece(free_from, lo);
-          free_from = hi;
-        }
-        lo = in[k].lo;
-        hi = in[k].hi;
-      } else {
-        hi = std::max(hi, in[k].hi);
-      }
-    }
-    if (hi > lo) {
-      piece(lo, hi);
-      void_piece(free_from, lo);
-      free_from = hi;
-    }
-    void_piece(free_from, 1.0);
-  }
+  for (int k = 0; k < m; ++k) add_arc_coverage(k, edges, d.data(), disk_index.data(), m, covered, gradient);
+  for (int e = 0; e < 3; ++e) add_edge_coverage(e, px, py, edges, vertex_index, d.data(), m, n, covered, gradient);
   // Below ~1e-13 of the triangle the difference is round-off (a covered triangle).
   const double v = area - covered > 1e-13 * area ? area - covered : 0.0;
   if (gradient && !(v > 0 && v < area))

@@ -47,6 +47,105 @@ void share(double total, const std::vector<std::int32_t>& members, std::span<con
   out[members.back()] += total - given;
 }
 
+std::uint64_t pore_key(const PoreNetwork& net, std::size_t i) {
+  const auto f = net.pore_face[i];
+  return face_key(net.face_a[f], net.face_b[f], net.face_c[f]);
+}
+
+void pore_centroid(const PoreNetwork& net, const ParticleCoordinates& p, std::size_t i, double& cx, double& cy) {
+  const auto f = net.pore_face[i];
+  cx = (p.x[net.face_a[f]] + p.x[net.face_b[f]] + p.x[net.face_c[f]]) / 3.0;
+  cy = (p.y[net.face_a[f]] + p.y[net.face_b[f]] + p.y[net.face_c[f]]) / 3.0;
+}
+
+bool pore_contains(const PoreNetwork& net, const ParticleCoordinates& p, std::size_t i, double x, double y) {
+  const auto f = net.pore_face[i];
+  const std::int32_t v[3] = {net.face_a[f], net.face_b[f], net.face_c[f]};
+  for (int k = 0; k < 3; ++k) {
+    const auto a = v[k], b = v[(k + 1) % 3];
+    if ((p.x[b] - p.x[a]) * (y - p.y[a]) - (p.y[b] - p.y[a]) * (x - p.x[a]) < 0) return false;
+  }
+  return true;
+}
+
+// The new pore that takes vanished pore o's masses: the cavity (a fresh pore) its centroid
+// lies in, else the nearest new pore of any kind (a face trimmed at the boundary, or a
+// centroid on an edge), so the mass stays where it was; choosing among the fresh pores only
+// could send it across the specimen. A fallback is counted in `rep`.
+std::int32_t destination_pore(const PoreNetwork& old_net, const PoreNetwork& new_net, const ParticleCoordinates& p,
+                              std::int32_t o, const std::vector<std::int32_t>& fresh, RemeshReport& rep) {
+  double cx = 0, cy = 0;
+  pore_centroid(old_net, p, o, cx, cy);
+  std::int32_t target = -1;
+  for (std::size_t k = 0; k < fresh.size() && target < 0; ++k)
+    if (pore_contains(new_net, p, fresh[k], cx, cy)) target = fresh[k];
+  if (target >= 0) return target;
+  double distance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < new_net.pores(); ++i) {
+    double x = 0, y = 0;
+    pore_centroid(new_net, p, i, x, y);
+    const double d = std::hypot(x - cx, y - cy);
+    if (d < distance) { distance = d; target = static_cast<std::int32_t>(i); }
+  }
+  ++rep.fallbacks;
+  rep.max_fallback_distance = std::max(rep.max_fallback_distance, distance);
+  return target;
+}
+
+// Pools `seed` pores and their neighbours, then grows the pool ring by ring over the
+// channels until its volume holds the pooled masses at (within kDensityRise of) the
+// densities they had: a cavity without enough void (it lost void to the trimmed boundary
+// layer, or its disks cover it) must not squeeze what it received into a few small pores,
+// past the equation of state's dense limit. Masses and needs are shared in proportion to
+// volume.
+constexpr double kDensityRise = 1e-2;
+
+struct Pooling {
+  const std::vector<std::vector<std::int32_t>>& adjacent;  // pore adjacency over the channels
+  std::span<const double> volume;
+  std::vector<double>& need;
+  std::vector<double>& liquid;
+  std::vector<double>& gas;
+  std::vector<std::uint8_t> in_pool = std::vector<std::uint8_t>(volume.size(), 0);
+
+  void pool_and_share(std::vector<std::int32_t> pool, double ml, double mg, double vneed) {
+    for (auto i : pool) in_pool[i] = 1;
+    double vol = 0;
+    for (auto i : pool) {
+      vneed += need[i];
+      vol += volume[i];
+    }
+    std::vector<std::int32_t> ring = pool;
+    bool first = true;
+    while (!ring.empty() && (first || vol * (1.0 + kDensityRise) < vneed)) {
+      first = false;
+      std::vector<std::int32_t> next;
+      for (auto i : ring)
+        for (auto j : adjacent[i])
+          if (!in_pool[j]) {
+            in_pool[j] = 1;
+            next.push_back(j);
+            vneed += need[j];
+            vol += volume[j];
+          }
+      pool.insert(pool.end(), next.begin(), next.end());
+      ring = std::move(next);
+    }
+    for (auto i : pool) {
+      in_pool[i] = 0;
+      ml += liquid[i];
+      mg += gas[i];
+      liquid[i] = 0;
+      gas[i] = 0;
+      need[i] = 0;
+    }
+    std::sort(pool.begin(), pool.end());
+    share(ml, pool, volume, liquid);
+    share(mg, pool, volume, gas);
+    share(vneed, pool, volume, need);
+  }
+};
+
 }  // namespace
 
 RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const double> old_liquid,
@@ -60,10 +159,6 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
   new_gas.assign(nn, 0.0);
   if (nn == 0) return rep;
 
-  auto pore_key = [](const PoreNetwork& net, std::size_t i) {
-    const auto f = net.pore_face[i];
-    return face_key(net.face_a[f], net.face_b[f], net.face_c[f]);
-  };
   std::unordered_map<std::uint64_t, std::int32_t> index;
   index.reserve(2 * nn);
   for (std::size_t i = 0; i < nn; ++i) index.emplace(pore_key(new_net, i), static_cast<std::int32_t>(i));
@@ -98,47 +193,11 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
     if (!kept[a] && !kept[b]) uf.unite(a, b);
   }
 
-  auto centroid = [&](const PoreNetwork& net, std::size_t i, double& cx, double& cy) {
-    const auto f = net.pore_face[i];
-    cx = (p.x[net.face_a[f]] + p.x[net.face_b[f]] + p.x[net.face_c[f]]) / 3.0;
-    cy = (p.y[net.face_a[f]] + p.y[net.face_b[f]] + p.y[net.face_c[f]]) / 3.0;
-  };
-  auto contains = [&](std::size_t i, double x, double y) {
-    const auto f = new_net.pore_face[i];
-    const std::int32_t v[3] = {new_net.face_a[f], new_net.face_b[f], new_net.face_c[f]};
-    for (int k = 0; k < 3; ++k) {
-      const auto a = v[k], b = v[(k + 1) % 3];
-      if ((p.x[b] - p.x[a]) * (y - p.y[a]) - (p.y[b] - p.y[a]) * (x - p.x[a]) < 0) return false;
-    }
-    return true;
-  };
-  std::vector<double> fresh_x(fresh.size()), fresh_y(fresh.size());
-  for (std::size_t k = 0; k < fresh.size(); ++k) centroid(new_net, fresh[k], fresh_x[k], fresh_y[k]);
-
   // Mass received per cavity root, and direct deposits when there is no cavity.
   std::vector<double> cavity_liquid(nn, 0.0), cavity_gas(nn, 0.0), cavity_need(nn, 0.0);
   std::vector<std::uint8_t> received(nn, 0);
   for (auto o : vanished) {
-    double cx = 0, cy = 0;
-    centroid(old_net, o, cx, cy);
-    std::int32_t target = -1;
-    for (std::size_t k = 0; k < fresh.size() && target < 0; ++k)
-      if (contains(fresh[k], cx, cy)) target = fresh[k];
-    double distance = 0;
-    if (target < 0) {
-      // Outside every new pore (a face trimmed at the boundary, or a centroid on an edge):
-      // the nearest new pore of any kind, so the mass stays where it was. (Choosing among
-      // the new pores only could send it across the specimen.)
-      distance = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < nn; ++i) {
-        double x = 0, y = 0;
-        centroid(new_net, i, x, y);
-        const double d = std::hypot(x - cx, y - cy);
-        if (d < distance) { distance = d; target = static_cast<std::int32_t>(i); }
-      }
-      ++rep.fallbacks;
-      rep.max_fallback_distance = std::max(rep.max_fallback_distance, distance);
-    }
+    const std::int32_t target = destination_pore(old_net, new_net, p, o, fresh, rep);
     if (!kept[target]) {
       const auto root = uf.find(target);
       cavity_liquid[root] += old_liquid[o];
@@ -162,49 +221,7 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
     adjacent[a].push_back(b);
     adjacent[b].push_back(a);
   }
-  // Pools `seed` and its neighbours, then grows the pool ring by ring over the channels
-  // until its volume holds the pooled masses at (within kDensityRise of) the densities they
-  // had: a cavity without enough void (it lost void to the trimmed boundary layer, or its
-  // disks cover it) must not squeeze what it received into a few small pores, past the
-  // equation of state's dense limit. Masses and needs are shared in proportion to volume.
-  constexpr double kDensityRise = 1e-2;
-  std::vector<std::uint8_t> in_pool(nn, 0);
-  auto pool_and_share = [&](std::vector<std::int32_t> pool, double ml, double mg, double vneed) {
-    for (auto i : pool) in_pool[i] = 1;
-    double vol = 0;
-    for (auto i : pool) {
-      vneed += need[i];
-      vol += new_volume[i];
-    }
-    std::vector<std::int32_t> ring = pool;
-    bool first = true;
-    while (!ring.empty() && (first || vol * (1.0 + kDensityRise) < vneed)) {
-      first = false;
-      std::vector<std::int32_t> next;
-      for (auto i : ring)
-        for (auto j : adjacent[i])
-          if (!in_pool[j]) {
-            in_pool[j] = 1;
-            next.push_back(j);
-            vneed += need[j];
-            vol += new_volume[j];
-          }
-      pool.insert(pool.end(), next.begin(), next.end());
-      ring = std::move(next);
-    }
-    for (auto i : pool) {
-      in_pool[i] = 0;
-      ml += new_liquid[i];
-      mg += new_gas[i];
-      new_liquid[i] = 0;
-      new_gas[i] = 0;
-      need[i] = 0;
-    }
-    std::sort(pool.begin(), pool.end());
-    share(ml, pool, new_volume, new_liquid);
-    share(mg, pool, new_volume, new_gas);
-    share(vneed, pool, new_volume, need);
-  };
+  Pooling pooling{adjacent, new_volume, need, new_liquid, new_gas};
 
   // Share within cavities that can hold what they received.
   std::unordered_map<std::int32_t, std::vector<std::int32_t>> members;
@@ -227,13 +244,13 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
   }
   // Cavities that received nothing, or too much for their void: pool with the pores around.
   for (auto root : starving) {
-    pool_and_share(members[root], cavity_liquid[root], cavity_gas[root], cavity_need[root]);
+    pooling.pool_and_share(members[root], cavity_liquid[root], cavity_gas[root], cavity_need[root]);
     ++rep.refilled;
   }
   // Kept pores that took vanished mass directly (no cavity) and cannot hold it.
   for (std::size_t i = 0; i < nn; ++i)
     if (new_volume[i] * (1.0 + kDensityRise) < need[i] && need[i] > 0) {
-      pool_and_share({static_cast<std::int32_t>(i)}, 0.0, 0.0, 0.0);
+      pooling.pool_and_share({static_cast<std::int32_t>(i)}, 0.0, 0.0, 0.0);
       ++rep.refilled;
     }
   return rep;

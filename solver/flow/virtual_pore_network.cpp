@@ -31,62 +31,12 @@ using BarePoint = Regular::Bare_point;
 
 }  // namespace
 
-PoreNetwork build_pore_network(std::span<const double> x, std::span<const double> y,
-                               std::span<const double> radius, const PoreNetwork* previous) {
-  const std::size_t n = x.size();
-  if (y.size() != n || radius.size() != n)
-    throw std::invalid_argument("build_pore_network: x, y and radius differ in length");
-  PoreNetwork net;
-  std::vector<std::pair<WeightedPoint, std::int32_t>> points;
-  points.reserve(n);
-  for (std::size_t i = 0; i < n; ++i)
-    points.emplace_back(WeightedPoint(BarePoint(x[i], y[i]), radius[i] * radius[i]),
-                        static_cast<std::int32_t>(i));
-  Regular rt;
-  rt.insert(points.begin(), points.end());
-  net.hidden_particles = n - rt.number_of_vertices();
-  if (rt.dimension() < 2) {
-    net.neighbour_offset.assign(n + 1, 0);
-    net.incident_offset.assign(n + 1, 0);
-    return net;
-  }
+namespace {
 
-  // Faces.
-  std::int32_t nf = 0;
-  for (auto f : rt.finite_face_handles()) {
-    f->info() = nf++;
-    net.face_a.push_back(f->vertex(0)->info());
-    net.face_b.push_back(f->vertex(1)->info());
-    net.face_c.push_back(f->vertex(2)->info());
-  }
-  for (auto f : rt.all_face_handles())
-    if (rt.is_infinite(f)) f->info() = -1;
-  net.face_apex.assign(3 * static_cast<std::size_t>(nf), -1);
-  std::vector<std::uint8_t> on_hull(n, 0);
-  {
-    auto v = rt.incident_vertices(rt.infinite_vertex()), done = v;
-    do {
-      if (!rt.is_infinite(v)) on_hull[v->info()] = 1;
-    } while (++v != done);
-  }
-
-  // Edges, each once, with the faces on both sides.
-  for (auto f : rt.finite_face_handles()) {
-    const std::int32_t fi = f->info();
-    for (int k = 0; k < 3; ++k) {
-      auto g = f->neighbor(k);
-      if (!rt.is_infinite(g)) net.face_apex[3 * fi + k] = g->vertex(g->index(f))->info();
-      const std::int32_t gi = g->info();
-      if (gi >= 0 && gi < fi) continue;  // recorded from g
-      // CCW face: f lies left of vertex(k+1) -> vertex(k+2).
-      net.edge_a.push_back(f->vertex((k + 1) % 3)->info());
-      net.edge_b.push_back(f->vertex((k + 2) % 3)->info());
-      net.edge_left.push_back(fi);
-      net.edge_right.push_back(gi);
-    }
-  }
-
-  // Open edges, with the hysteresis against the previous network's states.
+// Open edges (a gap between the two disks), with the hysteresis against the previous
+// network's states.
+void mark_open_edges(PoreNetwork& net, std::span<const double> x, std::span<const double> y,
+                     std::span<const double> radius, const PoreNetwork* previous) {
   std::unordered_map<std::uint64_t, std::uint8_t> was_open;
   if (previous) {
     was_open.reserve(2 * previous->edges());
@@ -107,7 +57,13 @@ PoreNetwork build_pore_network(std::span<const double> x, std::span<const double
     }
   }
 
-  // Trimming: flood from the outside through open edges, within the outer layer.
+}
+
+// Trimming: flood from the outside through open edges, within the outer layer; returns the
+// faces trimmed (1) out of `nf`.
+std::vector<std::uint8_t> trim_outer_layer(const PoreNetwork& net, std::span<const double> x, std::span<const double> y,
+                                           std::span<const double> radius, const std::vector<std::uint8_t>& on_hull,
+                                           std::int32_t nf) {
   // A face belongs to the outer layer when it has a particle on the hull, or when it is a
   // sliver: its orthogonal circle (the circle orthogonal to its three disks, weights R^2) is
   // larger than its largest disk. Nearly collinear boundary particles give stacked slivers
@@ -169,6 +125,11 @@ PoreNetwork build_pore_network(std::span<const double> x, std::span<const double
     }
   }
 
+  return trimmed;
+}
+
+// The kept faces become pores; edges between two pores channels, those with one outer edges.
+void number_pores_and_channels(PoreNetwork& net, const std::vector<std::uint8_t>& trimmed, std::int32_t nf) {
   net.face_pore.assign(nf, -1);
   for (std::int32_t f = 0; f < nf; ++f) {
     if (trimmed[f]) {
@@ -185,7 +146,10 @@ PoreNetwork build_pore_network(std::span<const double> x, std::span<const double
     else if (l || r) net.outer_edge.push_back(static_cast<std::int32_t>(e));
   }
 
-  // Particle neighbours (CSR) from the edges.
+}
+
+// Particle neighbours and incident faces, in compressed rows, from the edges and faces.
+void index_particles(PoreNetwork& net, std::size_t n, std::int32_t nf) {
   net.neighbour_offset.assign(n + 1, 0);
   for (std::size_t e = 0; e < net.edges(); ++e) {
     ++net.neighbour_offset[net.edge_a[e] + 1];
@@ -211,6 +175,69 @@ PoreNetwork build_pore_network(std::span<const double> x, std::span<const double
   std::vector<std::int32_t> ipos(net.incident_offset.begin(), net.incident_offset.end() - 1);
   for (std::int32_t f = 0; f < nf; ++f)
     for (auto v : {net.face_a[f], net.face_b[f], net.face_c[f]}) net.incident_face[ipos[v]++] = f;
+}
+
+}  // namespace
+
+PoreNetwork build_pore_network(std::span<const double> x, std::span<const double> y,
+                               std::span<const double> radius, const PoreNetwork* previous) {
+  const std::size_t n = x.size();
+  if (y.size() != n || radius.size() != n)
+    throw std::invalid_argument("build_pore_network: x, y and radius differ in length");
+  PoreNetwork net;
+  std::vector<std::pair<WeightedPoint, std::int32_t>> points;
+  points.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    points.emplace_back(WeightedPoint(BarePoint(x[i], y[i]), radius[i] * radius[i]),
+                        static_cast<std::int32_t>(i));
+  Regular rt;
+  rt.insert(points.begin(), points.end());
+  net.hidden_particles = n - rt.number_of_vertices();
+  if (rt.dimension() < 2) {
+    net.neighbour_offset.assign(n + 1, 0);
+    net.incident_offset.assign(n + 1, 0);
+    return net;
+  }
+
+  // Faces.
+  std::int32_t nf = 0;
+  for (auto f : rt.finite_face_handles()) {
+    f->info() = nf++;
+    net.face_a.push_back(f->vertex(0)->info());
+    net.face_b.push_back(f->vertex(1)->info());
+    net.face_c.push_back(f->vertex(2)->info());
+  }
+  for (auto f : rt.all_face_handles())
+    if (rt.is_infinite(f)) f->info() = -1;
+  net.face_apex.assign(3 * static_cast<std::size_t>(nf), -1);
+  std::vector<std::uint8_t> on_hull(n, 0);
+  {
+    auto v = rt.incident_vertices(rt.infinite_vertex()), done = v;
+    do {
+      if (!rt.is_infinite(v)) on_hull[v->info()] = 1;
+    } while (++v != done);
+  }
+
+  // Edges, each once, with the faces on both sides.
+  for (auto f : rt.finite_face_handles()) {
+    const std::int32_t fi = f->info();
+    for (int k = 0; k < 3; ++k) {
+      auto g = f->neighbor(k);
+      if (!rt.is_infinite(g)) net.face_apex[3 * fi + k] = g->vertex(g->index(f))->info();
+      const std::int32_t gi = g->info();
+      if (gi >= 0 && gi < fi) continue;  // recorded from g
+      // CCW face: f lies left of vertex(k+1) -> vertex(k+2).
+      net.edge_a.push_back(f->vertex((k + 1) % 3)->info());
+      net.edge_b.push_back(f->vertex((k + 2) % 3)->info());
+      net.edge_left.push_back(fi);
+      net.edge_right.push_back(gi);
+    }
+  }
+
+  mark_open_edges(net, x, y, radius, previous);
+  const std::vector<std::uint8_t> trimmed = trim_outer_layer(net, x, y, radius, on_hull, nf);
+  number_pores_and_channels(net, trimmed, nf);
+  index_particles(net, n, nf);
   return net;
 }
 

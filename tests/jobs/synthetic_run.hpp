@@ -44,6 +44,54 @@ struct SyntheticRun {
   }
 };
 
+// Snapshot `label` at curve row `row`: displacements growing with the row; `wet` adds the
+// fluid (with vapour fractions when `vapour`) on the first 400 particles.
+inline Snapshot synthetic_snapshot(const RunHeader& h, const std::vector<CurvePoint>& curve, const std::string& label,
+                                   size_t row, bool wet, bool vapour) {
+  const size_t n = h.x.size();
+  Snapshot s;
+  s.label = label;
+  s.time = curve[row].time;
+  s.strain = curve[row].strain;
+  s.stress = curve[row].stress;
+  for (size_t i = 0; i < n; ++i) {
+    const double d = 1e-9 * static_cast<double>(i) * static_cast<double>(row + 1);
+    s.ux.push_back(d);
+    s.uy.push_back(2 * d);
+    s.x.push_back(h.x[i] + d);
+    s.y.push_back(h.y[i] + 2 * d);
+    s.rotation.push_back(1e-4 * static_cast<double>(i % 17));
+    s.vx.push_back(1e-3 * static_cast<double>(i % 11));
+    s.vy.push_back(-1e-3 * static_cast<double>(i % 9));
+  }
+  for (size_t b = 0; b + 1 < n; ++b)
+    s.bond_intact.push_back(static_cast<std::uint8_t>(b >= row / 2));
+  if (wet) {
+    FluidSnapshot& f = s.fluid;
+    for (size_t p = 0; p + 2 < std::min<size_t>(n, 400); ++p) {
+      f.pore_a.push_back(static_cast<std::int32_t>(p));
+      f.pore_b.push_back(static_cast<std::int32_t>(p + 1));
+      f.pore_c.push_back(static_cast<std::int32_t>(p + 2));
+      f.pore_x.push_back(h.x[p] + 3e-4);
+      f.pore_y.push_back(h.y[p] + 3e-4);
+      f.pressure.push_back(1e5 + 10.0 * static_cast<double>(p));
+      f.liquid_fraction.push_back(0.3 + 1e-3 * static_cast<double>(p % 100));
+      if (vapour)
+        f.vapour_fraction.push_back(p % 5 == 0 ? 1e-2 * static_cast<double>(p % 50) : 0.0);
+      f.velocity_x.push_back(1e-5 * static_cast<double>(p));
+      f.velocity_y.push_back(-1e-5 * static_cast<double>(p));
+      f.volume.push_back(1e-10 * static_cast<double>(p + 1));
+    }
+    for (size_t c = 0; c + 1 < f.pore_a.size(); ++c) {
+      f.channel_pore_a.push_back(static_cast<std::int32_t>(c));
+      f.channel_pore_b.push_back(static_cast<std::int32_t>(c + 1));
+      f.channel_aperture.push_back(4.5e-7 + 1e-9 * static_cast<double>(c));
+      f.channel_type.push_back(static_cast<std::uint8_t>(1 + c % 3));
+    }
+  }
+  return s;
+}
+
 // `particles` >= 8; `curve_points` rows of the curve.
 inline SyntheticRun make_synthetic_run(size_t particles = 5000, size_t curve_points = 9000) {
   SyntheticRun r;
@@ -107,53 +155,9 @@ inline SyntheticRun make_synthetic_run(size_t particles = 5000, size_t curve_poi
     r.breaks.push_back(b);
   }
 
-  const auto make_snapshot = [&](const std::string& label, size_t row, bool wet,
-                                 bool vapour) {
-    Snapshot s;
-    s.label = label;
-    s.time = r.curve[row].time;
-    s.strain = r.curve[row].strain;
-    s.stress = r.curve[row].stress;
-    for (size_t i = 0; i < n; ++i) {
-      const double d = 1e-9 * static_cast<double>(i) * static_cast<double>(row + 1);
-      s.ux.push_back(d);
-      s.uy.push_back(2 * d);
-      s.x.push_back(h.x[i] + d);
-      s.y.push_back(h.y[i] + 2 * d);
-      s.rotation.push_back(1e-4 * static_cast<double>(i % 17));
-      s.vx.push_back(1e-3 * static_cast<double>(i % 11));
-      s.vy.push_back(-1e-3 * static_cast<double>(i % 9));
-    }
-    for (size_t b = 0; b + 1 < n; ++b)
-      s.bond_intact.push_back(static_cast<std::uint8_t>(b >= row / 2));
-    if (wet) {
-      FluidSnapshot& f = s.fluid;
-      for (size_t p = 0; p + 2 < std::min<size_t>(n, 400); ++p) {
-        f.pore_a.push_back(static_cast<std::int32_t>(p));
-        f.pore_b.push_back(static_cast<std::int32_t>(p + 1));
-        f.pore_c.push_back(static_cast<std::int32_t>(p + 2));
-        f.pore_x.push_back(h.x[p] + 3e-4);
-        f.pore_y.push_back(h.y[p] + 3e-4);
-        f.pressure.push_back(1e5 + 10.0 * static_cast<double>(p));
-        f.liquid_fraction.push_back(0.3 + 1e-3 * static_cast<double>(p % 100));
-        if (vapour)
-          f.vapour_fraction.push_back(p % 5 == 0 ? 1e-2 * static_cast<double>(p % 50) : 0.0);
-        f.velocity_x.push_back(1e-5 * static_cast<double>(p));
-        f.velocity_y.push_back(-1e-5 * static_cast<double>(p));
-        f.volume.push_back(1e-10 * static_cast<double>(p + 1));
-      }
-      for (size_t c = 0; c + 1 < f.pore_a.size(); ++c) {
-        f.channel_pore_a.push_back(static_cast<std::int32_t>(c));
-        f.channel_pore_b.push_back(static_cast<std::int32_t>(c + 1));
-        f.channel_aperture.push_back(4.5e-7 + 1e-9 * static_cast<double>(c));
-        f.channel_type.push_back(static_cast<std::uint8_t>(1 + c % 3));
-      }
-    }
-    return s;
-  };
-  r.snapshots.push_back(make_snapshot("initial", 0, false, false));
-  r.snapshots.push_back(make_snapshot("peak", curve_points / 2, true, true));
-  r.snapshots.push_back(make_snapshot("strain_0.0050pct", curve_points - 1, true, false));
+  r.snapshots.push_back(synthetic_snapshot(h, r.curve, "initial", 0, false, false));
+  r.snapshots.push_back(synthetic_snapshot(h, r.curve, "peak", curve_points / 2, true, true));
+  r.snapshots.push_back(synthetic_snapshot(h, r.curve, "strain_0.0050pct", curve_points - 1, true, false));
 
   ForceNetwork& fn = r.network;
   fn.time = r.curve[curve_points / 2].time;

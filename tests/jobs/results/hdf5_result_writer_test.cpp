@@ -184,7 +184,15 @@ TEST_F(Hdf5ResultLayout, GroupsDatasetsAndAttributes) {
   const auto mode = hdf5::read_array<std::uint8_t>(id, "breaks/mode");
   EXPECT_EQ(mode[0], 2);  // break 0 is a shear break
   EXPECT_EQ(mode[1], 1);
+}
 
+TEST_F(Hdf5ResultLayout, SnapshotsForceNetworkAndSummary) {
+  hdf5::Lock lock;
+  hdf5::Handle f(H5Fopen(path_->c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(f.valid());
+  const hid_t id = f.get();
+  const size_t n = run_->header.x.size();
+  const size_t m = run_->header.bond_a.size();
   const Snapshot& s = run_->snapshots[1];
   hdf5::Handle g = hdf5::open_group(id, "snapshots/001_peak");
   EXPECT_EQ(hdf5::read_attribute_string(g.get(), "label"), "peak");
