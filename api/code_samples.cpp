@@ -54,8 +54,8 @@ const std::map<std::string, Sample>& samples() {
       {"submitStudy", {"/api/v1/studies",
                        json{{"base", {{"strain_rate_per_s", 1.0}, {"width_mm", 10}, {"height_mm", 10}}},
                             {"sweep", {{"saturation", {0.0, 1.0}}, {"seed", {1, 2}}}}},
-                       "study = client.study(base={\"strain_rate_per_s\": 1.0, \"width_mm\": 10, \"height_mm\": 10},\n"
-                       "                     sweep={\"saturation\": [0.0, 1.0], \"seed\": [1, 2]})\n"
+                       "study = client.submit_study(base={\"strain_rate_per_s\": 1.0, \"width_mm\": 10, \"height_mm\": 10},\n"
+                       "                            sweep={\"saturation\": [0.0, 1.0], \"seed\": [1, 2]})\n"
                        "print(study.id, study.data[\"job_count\"], \"jobs\")"}},
       {"getStudy", {"/api/v1/studies/1", nullptr,
                     "study = client.get_study(1)\nprint(study.status, len(study.jobs()), \"jobs\")"}},

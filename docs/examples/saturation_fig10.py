@@ -37,7 +37,7 @@ def main():
     with open(args.study) as f:
         spec = json.load(f)
     client = porodem.Client(args.server, token=args.token)
-    study = client.study(base=spec.get("base", {}), sweep=spec["sweep"])
+    study = client.submit_study(base=spec.get("base", {}), sweep=spec["sweep"])
     print(f"study {study.id}: {study.data['job_count']} jobs ({study.data.get('reused', 0)} reused)")
     study.wait()
     if study.status != "succeeded":

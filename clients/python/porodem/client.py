@@ -79,7 +79,7 @@ class Client:
         return Job(self, self._http.json("DELETE", f"/api/v1/jobs/{int(job_id)}?purge=true"))
 
     # Studies
-    def study(self, base=None, sweep=None, kind="tension", recompute=False):
+    def submit_study(self, base=None, sweep=None, kind="tension", recompute=False):
         """Submits a study: `base` fields and `sweep` axes (field -> list of values)."""
         body = {"base": base or {}, "sweep": sweep or {}}
         if kind != "tension":
@@ -87,6 +87,11 @@ class Client:
         if recompute:
             body["recompute"] = True
         return Study(self, self._http.json("POST", "/api/v1/studies", body))
+
+    def study(self, base=None, sweep=None, kind="tension", recompute=False):
+        """The first name of submit_study(), kept for the scripts written with it: it submits,
+        unlike job(), which fetches; new code says submit_study()."""
+        return self.submit_study(base=base, sweep=sweep, kind=kind, recompute=recompute)
 
     def get_study(self, study_id):
         return Study(self, self._http.json("GET", f"/api/v1/studies/{int(study_id)}"))

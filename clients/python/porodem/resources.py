@@ -277,4 +277,4 @@ class Calibration(_Resource):
         """Starts a study from the calibrated set: `sweep` and `base` overrides as keywords."""
         base = dict(self.result_parameters or {})
         base.update(overrides.pop("base", {}))
-        return self._client.study(base=base, **overrides)
+        return self._client.submit_study(base=base, **overrides)

@@ -36,7 +36,7 @@ def test_hdf5_download_and_result(client, tmp_path):
 
 
 def test_study_waits_and_summarises(client):
-    study = client.study(base=TINY, sweep={"seed": [21, 22], "saturation": [0.0]})
+    study = client.submit_study(base=TINY, sweep={"seed": [21, 22], "saturation": [0.0]})
     assert isinstance(study, porodem.Study)
     study.wait(progress=False, timeout=180)
     assert study.status == "succeeded"
