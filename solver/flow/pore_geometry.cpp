@@ -160,18 +160,12 @@ std::size_t refresh_pore_geometry(const PoreNetwork& net, const ParticleCoordina
       g.volume[i] = std::max(0.0, v);
     }
   }
-  if (evaluated == 0) {
-    update_centre_distances(net, p, g);
-    return 0;
-  }
+  update_centre_distances(net, p, g);
+  if (evaluated == 0) return 0;
   for (std::size_t k = 0; k < net.channel_edge.size(); ++k) {
     const std::size_t e = net.channel_edge[k];
-    if (g.evaluated[net.face_pore[net.edge_left[e]]] || g.evaluated[net.face_pore[net.edge_right[e]]]) {
+    if (g.evaluated[net.face_pore[net.edge_left[e]]] || g.evaluated[net.face_pore[net.edge_right[e]]])
       evaluate_channel(net, p, g, k);
-    } else {
-      const double ex = p.x[net.edge_b[e]] - p.x[net.edge_a[e]], ey = p.y[net.edge_b[e]] - p.y[net.edge_a[e]];
-      g.centre_distance[k] = std::sqrt(ex * ex + ey * ey);
-    }
   }
   return evaluated;
 }
