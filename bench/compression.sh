@@ -9,7 +9,10 @@
 #         halved, seeds 1-3, both rates: f_c change against dry, pore pressure, cavitation,
 #         water drift.
 #   sens: seed 1, 1.0 1/s, C and mu_c halved and doubled: what sets f_c / f_t.
-# Usage: bench/compression.sh [dry|wet|sens|all] [BUILD_DIR] [OUT_DIR]
+#   tait: test compression, sealed, saturation 1.0 with the Tait liquid (water's measured
+#         bulk modulus, 2.2 GPa, against Peng-Robinson's 7.2 GPa): how much of the saturated
+#         pore pressure and f_c change the liquid's stiffness sets (not part of "all").
+# Usage: bench/compression.sh [dry|wet|sens|tait|all] [BUILD_DIR] [OUT_DIR]
 #        (defaults: dry, build, BUILD_DIR/compression)
 # RATES="1.0" restricts the rates; SEEDS="1 2" the seeds; RERUN=1 runs finished cases again;
 # extra porodem flags in PORODEM_FLAGS (e.g. "--threads 2"). The table: python3
@@ -65,6 +68,15 @@ if [[ "$part" == sens || "$part" == all ]]; then
     run_case "sens_${1}_${2}_compression" --test compression --seed 1 --strain_rate_per_s 1.0 \
       --max_strain_percent "$compression_strain" --"$1" "$2"
     run_case "sens_${1}_${2}_tension" --test tension --seed 1 --strain_rate_per_s 1.0 --"$1" "$2"
+  done
+fi
+if [[ "$part" == tait ]]; then
+  for rate in $rates; do
+    for seed in ${SEEDS:-1 2 3}; do
+      run_case "wet_s1.0_tait_seed${seed}_rate${rate}" --test compression --seed "$seed" \
+        --strain_rate_per_s "$rate" --max_strain_percent "$compression_strain" \
+        --saturation 1.0 --boundary sealed --liquid_eos tait
+    done
   done
 fi
 python3 "$root/bench/tabulate_compression.py" "$out"
