@@ -10,7 +10,9 @@
 #   bench_dirs DIR OUT [NAME]  bench_build DIR, then out = OUT (a script's OUT_DIR argument)
 #                         or, when it is empty, $build/NAME; creates it;
 #   bench_check_porodem   exits 2 with "missing $porodem: cmake --build $build --target
-#                         porodem" unless $porodem is executable ($build defaults to its folder).
+#                         porodem" unless $porodem is executable ($build defaults to its folder);
+#   bench_defaults NAME=VALUE...  each NAME keeps its value from the environment or, when it
+#                         is unset or empty, takes VALUE (a script's documented defaults).
 # Each script keeps its own arguments, defaults and environment variables; this file reads
 # none of them.
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -31,4 +33,12 @@ bench_dirs() {  # [BUILD_DIR] [OUT_DIR] [NAME: the default OUT_DIR, under BUILD_
   bench_build "${1:-}"
   out="${2:-$build/${3:-}}"
   mkdir -p "$out"
+}
+
+bench_defaults() {  # NAME=VALUE...
+  local setting name
+  for setting in "$@"; do
+    name="${setting%%=*}"
+    [[ -n "${!name:-}" ]] || printf -v "$name" '%s' "${setting#*=}"
+  done
 }

@@ -15,10 +15,7 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 bench_dirs "${1:-}" "${2:-}" checkpoint-bench
 cache="$build/bench/specimens"
-SIZES="${SIZES:-50 200 500}"
-STEPS="${STEPS:-1024}"
-REPEATS="${REPEATS:-3}"
-QS="${QS:-1}"
+bench_defaults SIZES="50 200 500" STEPS=1024 REPEATS=3 QS=1
 mkdir -p "$cache"
 results="$out/results.jsonl"
 : >"$results"

@@ -18,13 +18,8 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 reference="${1:?usage: bench/code_guard.sh REFERENCE_PORODEM [BUILD_DIR] [OUT_DIR]}"
 bench_dirs "${2:-}" "${3:-}" code_guard
-RATES="${RATES:-1.0}"
-SEEDS="${SEEDS:-1 2 3}"
-SATS="${SATS:-0 0.5 1.0}"
-BOUNDARIES="${BOUNDARIES:-sealed drained}"
-JOBS="${JOBS:-2}"
-HALF_DT="${HALF_DT:-1}"
-KEY="${KEY:-fluid_pore_evaluations}"
+bench_defaults RATES=1.0 SEEDS="1 2 3" SATS="0 0.5 1.0" BOUNDARIES="sealed drained" JOBS=2 \
+  HALF_DT=1 KEY=fluid_pore_evaluations
 # shellcheck source=bench/guard_runs.sh
 source "$root/bench/guard_runs.sh"
 cp "$reference" "$out/porodem_reference.new" && mv "$out/porodem_reference.new" "$out/porodem_reference"

@@ -21,11 +21,7 @@ set -euo pipefail
 # shellcheck source=bench/bench_env.sh
 source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 bench_dirs "${1:-}" "${2:-}" density_scaling_guard
-SEEDS="${SEEDS:-1 2 3}"
-SATS="${SATS:-0 0.5 1.0}"
-BOUNDARIES="${BOUNDARIES:-sealed}"
-JOBS="${JOBS:-2}"
-HALF_DT="${HALF_DT:-1}"
+bench_defaults SEEDS="1 2 3" SATS="0 0.5 1.0" BOUNDARIES=sealed JOBS=2 HALF_DT=1
 # shellcheck source=bench/guard_runs.sh
 source "$root/bench/guard_runs.sh"
 # shellcheck disable=SC2317  # called by guard_cases

@@ -24,12 +24,8 @@ set -euo pipefail
 # shellcheck source=bench/bench_env.sh
 source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 bench_dirs "${1:-}" "${2:-}" fluid_scheme_guard
-RATES="${RATES:-0.01 1.0}"
-SATS="${SATS:-1.0 0.5}"
-JOBS="${JOBS:-2}"
-SEEDS="${SEEDS:-1 2 3}"
-QS_SEEDS="${QS_SEEDS:-1}"
-HALF_RATES="${HALF_RATES:-1.0}"
+bench_defaults RATES="0.01 1.0" SATS="1.0 0.5" JOBS=2 SEEDS="1 2 3" QS_SEEDS=1 \
+  HALF_RATES=1.0
 # shellcheck source=bench/guard_runs.sh
 source "$root/bench/guard_runs.sh"
 jobs_list=()

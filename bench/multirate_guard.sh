@@ -21,14 +21,8 @@ set -euo pipefail
 # shellcheck source=bench/bench_env.sh
 source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 bench_dirs "${1:-}" "${2:-}" multirate_guard
-RATES="${RATES:-0.01 1.0}"
-SEEDS="${SEEDS:-1 2 3}"
-SATS="${SATS:-0 0.5 1.0}"
-BOUNDARIES="${BOUNDARIES:-sealed drained}"
-FLOW_SOLVE_STEPS="${FLOW_SOLVE_STEPS:-20}"
-JOBS="${JOBS:-2}"
-HALF_DT="${HALF_DT:-0}"
-REFERENCE_DIR="${REFERENCE_DIR:-}"
+bench_defaults RATES="0.01 1.0" SEEDS="1 2 3" SATS="0 0.5 1.0" BOUNDARIES="sealed drained" \
+  FLOW_SOLVE_STEPS=20 JOBS=2 HALF_DT=0 REFERENCE_DIR=
 # shellcheck source=bench/guard_runs.sh
 source "$root/bench/guard_runs.sh"
 # shellcheck disable=SC2317  # called by guard_cases

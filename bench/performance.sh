@@ -27,11 +27,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 bench_dirs "${1:-}" "${2:-}" performance
 bench="$build/bench/dem_step_bench"
 cache="$build/bench/specimens"
-REPEATS="${REPEATS:-3}"
-QS="${QS:-1}"
-SCALE_SIZES="${SCALE_SIZES:-200 500}"
-SCALE_STEPS="${SCALE_STEPS:-400}"
-FLAGS="${FLAGS:-}"
+bench_defaults REPEATS=3 QS=1 SCALE_SIZES="200 500" SCALE_STEPS=400 FLAGS=
 mkdir -p "$cache"
 for exe in "$bench" /usr/bin/time; do
   [[ -x "$exe" ]] || { echo "missing $exe (cmake --build $build --target porodem dem_step_bench; apt install time)" >&2; exit 2; }
