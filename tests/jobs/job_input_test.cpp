@@ -18,13 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class BuildStamp : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -41,7 +34,7 @@ class BuildStamp : public ::testing::Test {
     const std::string cmd = "cmake -DSOURCE_DIR=" + tree_.string() + " -DOUT_DIR=" + (tree_ / "out").string() +
                             " -DPROJECT_VERSION=9.9.9 '-DBUILD_CONFIG=" + config + "' -P " + script;
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    return read(tree_ / "out" / "porodem" / "solver_identity.hpp");
+    return testing::file_contents(tree_ / "out" / "porodem" / "solver_identity.hpp");
   }
   fs::path tree_;
 };
@@ -49,7 +42,7 @@ class BuildStamp : public ::testing::Test {
 TEST_F(BuildStamp, SolverIdentityFollowsTheSolverSourcesOnly) {
   const std::string first = stamp();
   EXPECT_NE(first.find("#define PORODEM_SOLVER_ID \""), std::string::npos) << first;
-  EXPECT_NE(read(tree_ / "out" / "porodem" / "version.hpp").find("\"9.9.9+"), std::string::npos);
+  EXPECT_NE(testing::file_contents(tree_ / "out" / "porodem" / "version.hpp").find("\"9.9.9+"), std::string::npos);
   // Outside the solver: same identity, results stay shareable.
   std::ofstream(tree_ / "jobs" / "queue.cpp") << "int queue() { return 2; }\n";
   EXPECT_EQ(stamp(), first);

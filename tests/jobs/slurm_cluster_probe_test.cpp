@@ -19,13 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class SlurmProbe : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -55,14 +48,14 @@ class SlurmProbe : public ::testing::Test {
 };
 
 TEST_F(SlurmProbe, VerdictNamesSlurmdsReasonAndOnlyCiFails) {
-  EXPECT_EQ(probe("-u CI"), 0) << read(dir_ + "/out");
-  const std::string verdict = read(dir_ + "/probe/verdict");
+  EXPECT_EQ(probe("-u CI"), 0) << testing::file_contents(dir_ + "/out");
+  const std::string verdict = testing::file_contents(dir_ + "/probe/verdict");
   EXPECT_EQ(verdict.rfind("unavailable: slurmd did not start", 0), 0u) << verdict;
   EXPECT_NE(verdict.find("slurmd initialization failed"), std::string::npos) << verdict;
 
-  EXPECT_EQ(probe("CI=true"), 1) << read(dir_ + "/out");
-  EXPECT_NE(read(dir_ + "/out").find("CI=true and the cluster did not start"), std::string::npos);
-  EXPECT_NE(read(dir_ + "/out").find("slurmd initialization failed"), std::string::npos);
+  EXPECT_EQ(probe("CI=true"), 1) << testing::file_contents(dir_ + "/out");
+  EXPECT_NE(testing::file_contents(dir_ + "/out").find("CI=true and the cluster did not start"), std::string::npos);
+  EXPECT_NE(testing::file_contents(dir_ + "/out").find("slurmd initialization failed"), std::string::npos);
 }
 
 TEST(SlurmProbeVerdict, UnavailableIsTakenAsItIsOkAndMissingAreNot) {

@@ -1,7 +1,10 @@
-// A fresh, empty folder under the build's test-output folder, per test.
+// A fresh, empty folder under the build's test-output folder, per test, and the content of a
+// file the code under test wrote there.
 #pragma once
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -26,6 +29,14 @@ inline std::string fresh_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
+}
+
+// A file's bytes as they are ("" when it cannot be read).
+inline std::string file_contents(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace porodem::testing

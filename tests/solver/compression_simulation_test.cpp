@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 
 #include "flow/liquid_eos.hpp"
 #include "parameters.hpp"
@@ -24,11 +23,7 @@ test::MemorySink run(const Parameters& p) {
 
 // 20 x 20 mm, no notch, the dynamic rate: 264 particles.
 Parameters small(const std::string& test) {
-  Parameters p;
-  p.width_mm = 20;
-  p.height_mm = 20;
-  p.notch_particles = 0;
-  p.notch_depth_mm = 0;
+  Parameters p = test::square_specimen(20, 0);
   p.strain_rate_per_s = 1.0;
   p.seed = 3;
   p.test = test;
@@ -36,8 +31,7 @@ Parameters small(const std::string& test) {
 }
 
 TEST(TensionRegression, DryCurvesAndSummariesAreBitIdenticalToBeforeTheCompressionTest) {
-  std::ifstream in(std::string(PORODEM_TEST_DATA) + "/solver/tension_regression_reference.json");
-  const auto ref = nlohmann::json::parse(in);
+  const auto ref = test::data_file("solver/tension_regression_reference.json");
   for (const auto& r : ref["runs"]) {
     nlohmann::json j = ref["params"];
     j["seed"] = r["seed"];
@@ -154,12 +148,7 @@ TEST(CompressionTest, RunsToFailureAndReportsTheCompressionFigures) {
 TEST(CompressionTest, PlatenFrictionOnlyWithCompression) {
   Parameters p;
   p.platen_friction = 0.5;
-  try {
-    validate(p);
-    FAIL() << "accepted platen_friction with tension";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.field(), "platen_friction");
-  }
+  test::expect_parameter_error([&] { validate(p); }, "platen_friction");  // with tension
   EXPECT_THROW(set_field(p, "test", nlohmann::json("shear")), ParameterError);
   set_field(p, "test", nlohmann::json("compression"));
   EXPECT_NO_THROW(validate(p));

@@ -15,11 +15,7 @@ namespace porodem {
 namespace {
 
 Parameters small_saturated() {
-  const auto& ref = test::reference()["tension"];
-  Parameters p;
-  p.width_mm = p.height_mm = ref["width_mm"].get<double>();
-  p.strain_rate_per_s = ref["strain_rate_per_s"].get<double>();
-  p.seed = 2;
+  Parameters p = test::reference_specimen(2);
   p.saturation = 1.0;
   return p;
 }
@@ -51,6 +47,16 @@ test::MemorySink run(const Parameters& p) {
   test::MemorySink sink;
   run_tension_test(p, nullptr, sink, RunControl{});
   return sink;
+}
+
+// Where no cell follows undrained, `flow_solve_steps` must change nothing: the curves of `p`
+// as it is to the bit, and no undrained step.
+void expect_untouched_by_multirate(Parameters p, std::int64_t flow_solve_steps) {
+  const test::MemorySink as_is = run(p);
+  p.flow_solve_steps = flow_solve_steps;
+  const test::MemorySink multi = run(p);
+  expect_identical_curves(as_is, multi);
+  EXPECT_EQ(multi.summary.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
 }
 
 TEST(MultiRateCoupling, GivesTheAnswerOfAFlowSolveAtEveryStep) {
@@ -126,11 +132,7 @@ TEST(MultiRateCoupling, PartlySaturatedRunsAreUntouched) {
   Parameters p = small_saturated();
   p.saturation = 0.5;
   p.max_strain_percent = 0.01;
-  const test::MemorySink a = run(p);
-  p.flow_solve_steps = 20;
-  const test::MemorySink b = run(p);
-  expect_identical_curves(a, b);
-  EXPECT_EQ(b.summary.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
+  expect_untouched_by_multirate(p, 20);
 }
 
 TEST(MultiRateCoupling, FieldRangeAndTheExplicitScheme) {
@@ -138,18 +140,10 @@ TEST(MultiRateCoupling, FieldRangeAndTheExplicitScheme) {
   Parameters p = small_saturated();
   p.fluid_scheme = "explicit";
   p.max_strain_percent = 0.004;
-  const test::MemorySink a = run(p);
-  p.flow_solve_steps = 10;
-  const test::MemorySink b = run(p);
-  expect_identical_curves(a, b);
-  EXPECT_EQ(b.summary.extra["fluid_undrained_steps"].get<std::int64_t>(), 0);
+  expect_untouched_by_multirate(p, 10);
   for (const auto& bad : {nlohmann::json(-1), nlohmann::json(1001), nlohmann::json(2.5)}) {
-    try {
-      parameters_from_json({{"flow_solve_steps", bad}});
-      FAIL() << "accepted " << bad.dump();
-    } catch (const ParameterError& e) {
-      EXPECT_EQ(e.field(), "flow_solve_steps");
-    }
+    SCOPED_TRACE(bad.dump());
+    test::expect_parameter_error([&] { parameters_from_json({{"flow_solve_steps", bad}}); }, "flow_solve_steps");
   }
   EXPECT_EQ(to_model(parameters_from_json({{"flow_solve_steps", 10}})).fluid.flow_solve_steps, 10);
   // auto (0, the default): 20 where the loading is quasi-static by the density scaling's

@@ -7,6 +7,7 @@
 
 #include "model_parameters.hpp"
 #include "parameters.hpp"
+#include "solver/test_support.hpp"
 #include "specimen/initial_state.hpp"
 
 namespace porodem {
@@ -72,13 +73,9 @@ TEST(Parameters, StoredParametersRoundTrip) {
 TEST(Parameters, GaugeLengthMustFitBetweenTheBoundaryRows) {
   EXPECT_DOUBLE_EQ(to_model(Parameters{}).loading.gauge_length, 25e-3);  // 0 = H0 / 2
   EXPECT_DOUBLE_EQ(to_model(parameters_from_json({{"gauge_length_mm", 30.0}})).loading.gauge_length, 30e-3);
-  try {
-    parameters_from_json({{"gauge_length_mm", 47.0}});  // above 50 - 2 x 1.8
-    FAIL() << "accepted a gauge longer than the specimen allows";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.field(), "gauge_length_mm");
-    EXPECT_NE(std::string(e.what()).find("46.4"), std::string::npos) << e.what();
-  }
+  // A gauge longer than the specimen allows: above 50 - 2 x 1.8.
+  test::expect_parameter_error([] { parameters_from_json({{"gauge_length_mm", 47.0}}); }, "gauge_length_mm",
+                               "46.4");
 }
 
 // The estimate a job's time limit uses is the solver's rule applied to the extreme sizes:

@@ -21,11 +21,7 @@ namespace porodem {
 namespace {
 
 Parameters small_run() {
-  const auto& ref = test::reference()["tension"];
-  Parameters p;
-  p.width_mm = p.height_mm = ref["width_mm"].get<double>();
-  p.strain_rate_per_s = ref["strain_rate_per_s"].get<double>();
-  p.seed = 3;
+  Parameters p = test::reference_specimen(3);
   p.snapshot_interval_strain_percent = 0.01;  // periodic snapshots before and after the checkpoint
   return p;
 }

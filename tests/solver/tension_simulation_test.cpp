@@ -6,9 +6,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "model_parameters.hpp"
 #include "parameters.hpp"
@@ -19,15 +19,7 @@
 namespace porodem {
 namespace {
 
-Parameters small_dynamic() {
-  const auto& ref = test::reference()["tension"];
-  Parameters p;
-  p.width_mm = ref["width_mm"].get<double>();
-  p.height_mm = p.width_mm;
-  p.strain_rate_per_s = ref["strain_rate_per_s"].get<double>();
-  p.seed = 2;
-  return p;
-}
+Parameters small_dynamic() { return test::reference_specimen(2); }
 
 test::MemorySink run(const Parameters& p, const Specimen* given = nullptr) {
   test::MemorySink sink;
@@ -168,16 +160,22 @@ TEST(TensionTest, ThreadCountDoesNotChangeTheBits) {
   expect_identical(one, two);
 }
 
+// The summaries of `p` at time_step_safety 0.2 and at 0.1, which halves the DEM step.
+std::pair<Summary, Summary> at_dt_and_half_dt(Parameters p) {
+  p.time_step_safety = 0.2;
+  const Summary a = run(p).summary;
+  p.time_step_safety = 0.1;
+  const Summary b = run(p).summary;
+  EXPECT_NEAR(b.dt, 0.5 * a.dt, 1e-12 * a.dt);
+  return {a, b};
+}
+
 TEST(TensionTest, HalvedTimeStepGivesTheSameStrength) {
   const double tol = test::reference()["tension"]["dt_halving_rel_tolerance"].get<double>();
   Parameters p = small_dynamic();
   for (std::int64_t seed : {1, 3}) {
     p.seed = seed;
-    p.time_step_safety = 0.2;
-    const Summary a = run(p).summary;
-    p.time_step_safety = 0.1;
-    const Summary b = run(p).summary;
-    EXPECT_NEAR(b.dt, 0.5 * a.dt, 1e-12 * a.dt);
+    const auto [a, b] = at_dt_and_half_dt(p);
     EXPECT_NEAR(b.tensile_strength / a.tensile_strength, 1.0, tol) << "seed " << seed;
   }
 }
@@ -186,18 +184,10 @@ TEST(TensionTest, HalvedTimeStepGivesTheSameWetStrength) {
   // The coupled run converges in dt too: the fluid sub-cycles on its own stable step, so
   // halving the DEM step changes how often the fluid is advanced and its forces applied.
   const double tol = test::reference()["tension"]["dt_halving_rel_tolerance"].get<double>();
-  Parameters p = small_dynamic();
-  p.width_mm = 10;
-  p.height_mm = 10;
-  p.notch_depth_mm = 2;
-  p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
+  Parameters p = test::square_specimen(10, 2, small_dynamic());
   for (double saturation : {0.5, 1.0}) {
     p.saturation = saturation;
-    p.time_step_safety = 0.2;
-    const Summary a = run(p).summary;
-    p.time_step_safety = 0.1;
-    const Summary b = run(p).summary;
-    EXPECT_NEAR(b.dt, 0.5 * a.dt, 1e-12 * a.dt);
+    const auto [a, b] = at_dt_and_half_dt(p);
     EXPECT_GT(a.dt_fluid, 0.0);
     EXPECT_NEAR(b.tensile_strength / a.tensile_strength, 1.0, tol) << "saturation " << saturation;
     // The saturated case cavitates (the convergence covers the phase change).
@@ -266,11 +256,7 @@ TEST(TensionTest, CsvExportedSpecimenRunsBitIdentically) {
 TEST(TensionTest, WetRunCouplesThePoreFluid) {
   // Fully saturated small specimen, a short dynamic run: the fluid plugs in (totals in the
   // curve, pores in the snapshots), the sealed specimen keeps its liquid mass.
-  Parameters p = small_dynamic();
-  p.width_mm = 10;
-  p.height_mm = 10;
-  p.notch_depth_mm = 2;
-  p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
+  Parameters p = test::square_specimen(10, 2, small_dynamic());
   p.saturation = 1.0;
   p.max_strain_percent = 0.004;
   const test::MemorySink s = run(p);
@@ -302,8 +288,7 @@ TEST(TensionTest, CavitationOffReproducesTheModelWithoutPhaseChange) {
   // Curves recorded with the coupled model as it was before cavitation (the data file names
   // the commit), with the explicit fluid scheme it had then; cavitation off must give every
   // value bit for bit, through 45 remeshes.
-  std::ifstream in(std::string(PORODEM_TEST_DATA) + "/solver/cavitation_off_reference.json");
-  const auto ref = nlohmann::json::parse(in);
+  const auto ref = test::data_file("solver/cavitation_off_reference.json");
   for (const auto& r : ref["runs"]) {
     nlohmann::json j = ref["params"];
     j["saturation"] = r["saturation"];
@@ -325,8 +310,7 @@ TEST(TensionTest, ImplicitFluidAgreesWithTheExplicitReferenceAndIgnoresTheThread
   // DEM step) against the explicit one (sub-steps of 2e-8 s); bench/fluid_scheme_guard.sh
   // does this on the default specimen.
   const double tol = test::reference()["tension"]["implicit_fluid_rel_tolerance"].get<double>();
-  std::ifstream in(std::string(PORODEM_TEST_DATA) + "/solver/cavitation_off_reference.json");
-  nlohmann::json j = nlohmann::json::parse(in)["params"];
+  nlohmann::json j = test::data_file("solver/cavitation_off_reference.json")["params"];
   j["saturation"] = 1.0;
   j["fluid_scheme"] = "explicit";
   const test::MemorySink reference = run(parameters_from_json(j));
@@ -345,8 +329,7 @@ TEST(TensionTest, ImplicitFluidAgreesWithTheExplicitReferenceAndIgnoresTheThread
 TEST(TensionTest, SaturatedRunCavitatesAndHoldsAtTheVapourPressure) {
   // The same saturated specimen with cavitation on (the default): vapour forms, no pore goes
   // below p_cav, the water is conserved, and the suction no longer doubles the strength.
-  std::ifstream in(std::string(PORODEM_TEST_DATA) + "/solver/cavitation_off_reference.json");
-  const auto ref = nlohmann::json::parse(in);
+  const auto ref = test::data_file("solver/cavitation_off_reference.json");
   nlohmann::json j = ref["params"];
   j["saturation"] = 1.0;
   const test::MemorySink on = run(parameters_from_json(j));

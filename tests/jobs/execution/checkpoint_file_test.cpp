@@ -33,12 +33,6 @@ RunCheckpoint sample(std::size_t state_bytes = 1000) {
   return c;
 }
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 void write_all(const fs::path& p, const std::string& bytes) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
   out << bytes;
@@ -81,7 +75,7 @@ TEST(CheckpointFile, ForeignTruncatedCorruptAndUnrelatedFilesAreRefused) {
   const Parameters params;
   const fs::path good = dir / "good";
   write_checkpoint_file(good, sample(), params);
-  const std::string bytes = read_all(good);
+  const std::string bytes = testing::file_contents(good);
   const auto header_end = bytes.find('\n');
   auto refused = [&](const std::string& content) {
     const fs::path p = dir / "bad";

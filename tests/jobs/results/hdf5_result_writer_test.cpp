@@ -17,19 +17,13 @@
 #include "jobs/results/result_file.hpp"
 #include "jobs/results/result_layout.hpp"
 #include "jobs/synthetic_run.hpp"
+#include "jobs/temp_dir.hpp"
 
 namespace porodem {
 namespace {
 
 namespace fs = std::filesystem;
 using testing::SyntheticRun;
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(Hdf5ResultWriter, FileAppearsUnderItsNameOnlyAtFinish) {
   const auto dir = testing::fresh_test_folder();
@@ -387,7 +381,7 @@ void expect_balanced_xml(const std::string& xml) {
 
 TEST_F(Hdf5ResultLayout, XdmfIsWellFormedAndReferencesExistingDatasets) {
   const fs::path xdmf = path_->parent_path() / "run.xdmf";
-  const std::string text = read_text(xdmf);
+  const std::string text = testing::file_contents(xdmf);
   expect_balanced_xml(text);
 
   const std::regex item(
@@ -509,8 +503,8 @@ TEST_F(Hdf5ResultLayout, ReadableWithH5dump) {
   const std::string cmd = "h5dump -A " + file + " > " + out.string() + " 2>&1 && " +
                           "h5dump -d /curve/stress -d /snapshots/001_peak/fluid/pressure " +
                           file + " >> " + out.string() + " 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(out);
-  const std::string dump = read_text(out);
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << testing::file_contents(out);
+  const std::string dump = testing::file_contents(out);
   EXPECT_NE(dump.find("ATTRIBUTE \"complete\""), std::string::npos);
   EXPECT_NE(dump.find("DATASET \"/curve/stress\""), std::string::npos);
   EXPECT_NE(dump.find("\"softened\""), std::string::npos);

@@ -8,16 +8,13 @@
 #include "jobs/results/result_file.hpp"
 #include "jobs/synthetic_run.hpp"
 #include "solver/simulation.hpp"
+#include "solver/test_support.hpp"
 
 namespace porodem {
 namespace {
 
 Parameters tiny_specimen() {
-  Parameters p;
-  p.width_mm = 8.0;
-  p.height_mm = 8.0;
-  p.notch_depth_mm = 1.0;
-  p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
+  Parameters p = test::square_specimen(8, 1);
   p.max_strain_percent = 0.03;
   p.snapshot_interval_strain_percent = 0.01;
   return p;

@@ -40,13 +40,9 @@ TEST(DensityScaling, FieldTakesAutoOrAFactor) {
   EXPECT_TRUE(std::isnan(p.density_scaling));
   EXPECT_TRUE(std::isnan(parameters_from_json(to_json(p)).density_scaling));  // stored jobs round-trip
   for (const auto& bad : {nlohmann::json(0.5), nlohmann::json("fast"), nlohmann::json(nullptr)}) {
-    try {
-      parameters_from_json({{"density_scaling", bad}});
-      FAIL() << "accepted " << bad.dump();
-    } catch (const ParameterError& e) {
-      EXPECT_EQ(e.field(), "density_scaling");
-      EXPECT_NE(std::string(e.what()).find("\"auto\""), std::string::npos) << e.what();
-    }
+    SCOPED_TRACE(bad.dump());
+    test::expect_parameter_error([&] { parameters_from_json({{"density_scaling", bad}}); }, "density_scaling",
+                                 "\"auto\"");
   }
   // The schema offers both.
   const auto s = parameters_schema()["properties"]["density_scaling"];
@@ -56,11 +52,7 @@ TEST(DensityScaling, FieldTakesAutoOrAFactor) {
 }
 
 TEST(DensityScaling, FourTimesTheMassDoublesTheStepAndKeepsPhysicalTime) {
-  const auto& ref = test::reference()["tension"];
-  Parameters p;
-  p.width_mm = p.height_mm = ref["width_mm"].get<double>();
-  p.strain_rate_per_s = ref["strain_rate_per_s"].get<double>();
-  p.seed = 2;
+  Parameters p = test::reference_specimen(2);
   p.stop_stress_fraction = 0;
   p.max_strain_percent = 0.004;  // elastic: before any full-strength bond breaks
   test::MemorySink a, b;

@@ -34,11 +34,7 @@ struct EnergyRun {
 };
 
 EnergyRun run(double damping, int steps) {
-  Parameters prm;
-  prm.width_mm = 12;
-  prm.height_mm = 12;
-  prm.notch_depth_mm = 0;
-  prm.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
+  Parameters prm = test::square_specimen(12, 0);
   prm.seed = 5;
   const ModelParameters m = to_model(prm);
   const Specimen s = generate_specimen(m.specimen);

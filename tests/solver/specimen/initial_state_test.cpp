@@ -200,12 +200,7 @@ TEST(InitialState, ResidualRunIsDeterministicAndThreadIndependent) {
 TEST(InitialState, BondingStressNarrowsTheS2SChannels) {
   // B1: a loaded S2S channel is narrower than h0, so the permeability falls with sigma_b.
   auto kappa = [](double sigma_b) {
-    Parameters p = small(sigma_b);
-    p.width_mm = 8;
-    p.height_mm = 8;
-    p.notch_depth_mm = 0;
-    p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
-    return run_permeability_test(p, {});
+    return run_permeability_test(test::square_specimen(8, 0, small(sigma_b)), {});
   };
   const auto free = kappa(0), loaded = kappa(20);
   EXPECT_TRUE(free.at("converged").get<bool>());
@@ -217,13 +212,8 @@ TEST(InitialState, BondingStressNarrowsTheS2SChannels) {
 
 TEST(InitialState, BondingStressNeedsTheResidualState) {
   Parameters p = small(0);
-  p.bonding_stress_mpa = 5;
-  try {
-    to_model(p);
-    FAIL() << "bonding_stress_mpa with stress_free must be refused";
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.field(), "bonding_stress_mpa");
-  }
+  p.bonding_stress_mpa = 5;  // on the stress-free state
+  test::expect_parameter_error([&] { to_model(p); }, "bonding_stress_mpa");
 }
 
 TEST(InitialState, SaturatedRunOnAResidualSpecimenEndsAndConservesWater) {

@@ -5,18 +5,14 @@
 
 #include "model_parameters.hpp"
 #include "parameters.hpp"
+#include "solver/test_support.hpp"
 #include "specimen/specimen_csv.hpp"
 
 namespace porodem {
 namespace {
 
 Specimen sample() {
-  Parameters p;
-  p.width_mm = 12;
-  p.height_mm = 12;
-  p.notch_depth_mm = 2;
-  p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
-  return generate_specimen(to_model(p).specimen);
+  return generate_specimen(to_model(test::square_specimen(12, 2)).specimen);
 }
 
 TEST(SpecimenCsv, RoundTripIsBitExact) {

@@ -16,12 +16,8 @@ namespace porodem {
 namespace {
 
 SpecimenParameters small(double size_mm, std::uint64_t seed) {
-  Parameters p;
-  p.width_mm = size_mm;
-  p.height_mm = size_mm;
+  Parameters p = test::square_specimen(size_mm, std::min(2.5, 0.2 * size_mm));
   p.seed = static_cast<std::int64_t>(seed);
-  p.notch_depth_mm = std::min(2.5, 0.2 * size_mm);
-  p.notch_particles = 0;  // the depth notch (set_field does this for JSON and flags)
   return to_model(p).specimen;
 }
 
