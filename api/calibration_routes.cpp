@@ -10,9 +10,8 @@ namespace porodem::api {
 Response Api::calibrations_collection(const Request& r, const Target& t) {
   allow(r, {"GET", "POST"});
   if (is_get(r)) {
-    const auto limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
-    const auto offset = query_count(t, "offset", 0, INT64_MAX / 2);
-    return Response::json(200, calibrations_.list(limit, offset));
+    const Page page = query_page(t, options_.max_list);
+    return Response::json(200, calibrations_.list(page.limit, page.offset));
   }
   const nlohmann::json created = calibrations_.submit(parse_body(r));
   Response resp = Response::json(201, created);

@@ -65,15 +65,12 @@ Response Api::jobs_collection(const Request& r, const Target& t) {
                "status must be queued, running, succeeded, failed or cancelled", "status");
     }
     f.study_id = query_id(t, "study");
-    f.limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
-    f.offset = query_count(t, "offset", 0, INT64_MAX / 2);
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& j : service_.jobs(f)) list.push_back(job_json(j));
+    const Page page = query_page(t, options_.max_list);
+    f.limit = page.limit;
+    f.offset = page.offset;
     JobFilter all = f;
-    return Response::json(200, {{"jobs", list},
-                                {"total", service_.count_jobs(all)},
-                                {"limit", f.limit},
-                                {"offset", f.offset}});
+    auto to_json = [this](const JobRecord& j) { return job_json(j); };
+    return Response::json(200, page_json("jobs", service_.jobs(f), to_json, service_.count_jobs(all), page));
   }
   nlohmann::json body = parse_body(r);
   const JobKind kind = take_kind(body);

@@ -12,15 +12,12 @@ namespace porodem::api {
 Response Api::reproductions_collection(const Request& r, const Target& t) {
   allow(r, {"GET", "POST"});
   if (is_get(r)) {
-    const auto limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
-    const auto offset = query_count(t, "offset", 0, INT64_MAX / 2);
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& rec : service_.reproductions(limit, offset))
-      list.push_back(reproduction_to_json(rec, reproduction_jobs(service_, rec), false));
-    return Response::json(200, {{"reproductions", list},
-                                {"total", service_.count_reproductions()},
-                                {"limit", limit},
-                                {"offset", offset}});
+    const Page page = query_page(t, options_.max_list);
+    auto to_json = [&](const ReproductionRecord& rec) {
+      return reproduction_to_json(rec, reproduction_jobs(service_, rec), false);
+    };
+    return Response::json(200, page_json("reproductions", service_.reproductions(page.limit, page.offset), to_json,
+                                         service_.count_reproductions(), page));
   }
   const ReproductionRecord rec = submit_reproduction(service_, parse_body(r));
   Response out = Response::json(201, reproduction_to_json(rec, reproduction_jobs(service_, rec), true));

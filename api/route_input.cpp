@@ -61,6 +61,11 @@ std::int64_t query_count(const Target& t, const std::string& name, std::int64_t 
   return static_cast<std::int64_t>(*v);
 }
 
+Page query_page(const Target& t, std::size_t max_list) {
+  return {query_count(t, "limit", 100, static_cast<std::int64_t>(max_list)),
+          query_count(t, "offset", 0, INT64_MAX / 2)};
+}
+
 std::optional<std::int64_t> query_id(const Target& t, const std::string& name) {
   auto it = t.query.find(name);
   if (it == t.query.end()) return std::nullopt;

@@ -4,10 +4,12 @@
 // Internal to api/.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -37,6 +39,19 @@ std::optional<double> query_number(const Target& t, const std::string& name);
 std::int64_t query_count(const Target& t, const std::string& name, std::int64_t fallback,
                          std::int64_t max);
 std::optional<std::int64_t> query_id(const Target& t, const std::string& name);
+// The page a list route answers: ?limit= (default 100, at most `max_list`) rows from ?offset=.
+struct Page {
+  std::int64_t limit, offset;
+};
+Page query_page(const Target& t, std::size_t max_list);
+// A list route's answer: {name: each of `records` as to_json gives it, total, limit, offset}.
+template <class Records, class ToJson>
+nlohmann::json page_json(const char* name, const Records& records, ToJson&& to_json, std::int64_t total,
+                         const Page& page) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& record : records) rows.push_back(to_json(record));
+  return {{name, std::move(rows)}, {"total", total}, {"limit", page.limit}, {"offset", page.offset}};
+}
 // ?format=csv|json, else the Accept header.
 bool wants_csv(const Request& r, const Target& t);
 

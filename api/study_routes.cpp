@@ -51,15 +51,10 @@ nlohmann::json study_to_json(const StudyRecord& s, const StatusCounts& c,
 Response Api::studies_collection(const Request& r, const Target& t) {
   allow(r, {"GET", "POST"});
   if (is_get(r)) {
-    const auto limit = query_count(t, "limit", 100, static_cast<std::int64_t>(options_.max_list));
-    const auto offset = query_count(t, "offset", 0, INT64_MAX / 2);
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& s : service_.studies(limit, offset))
-      list.push_back(study_to_json(s, service_.status_counts(s.id), nullptr));
-    return Response::json(200, {{"studies", list},
-                                {"total", service_.count_studies()},
-                                {"limit", limit},
-                                {"offset", offset}});
+    const Page page = query_page(t, options_.max_list);
+    auto to_json = [&](const StudyRecord& s) { return study_to_json(s, service_.status_counts(s.id), nullptr); };
+    return Response::json(200, page_json("studies", service_.studies(page.limit, page.offset), to_json,
+                                         service_.count_studies(), page));
   }
   nlohmann::json body = parse_body(r);
   const JobKind kind = take_kind(body);
