@@ -98,21 +98,22 @@ Response Api::route(const Request& request) {
   if (seg.size() < 3 || seg[0] != "api" || seg[1] != "v1")
     refuse(404, "not_found", "no route " + target.path);
   const std::string& what = seg[2];
-  if (what == "jobs") {
-    if (seg.size() == 3) return jobs_collection(request, target);
-    return job_resource(request, target, seg);
-  }
-  if (what == "studies") {
-    if (seg.size() == 3) return studies_collection(request, target);
-    return study_resource(request, target, seg);
-  }
-  if (what == "calibrations") {
-    if (seg.size() == 3) return calibrations_collection(request, target);
-    return calibration_resource(request, target, seg);
-  }
-  if (what == "reproductions") {
-    if (seg.size() == 3) return reproductions_collection(request, target);
-    return reproduction_resource(request, target, seg);
+  // /api/v1/NAME is the collection, /api/v1/NAME/... one of its resources.
+  struct Collection {
+    const char* name;
+    Response (Api::*collection)(const Request&, const Target&);
+    Response (Api::*resource)(const Request&, const Target&, const std::vector<std::string>&);
+  };
+  static constexpr Collection kCollections[] = {
+      {"jobs", &Api::jobs_collection, &Api::job_resource},
+      {"studies", &Api::studies_collection, &Api::study_resource},
+      {"calibrations", &Api::calibrations_collection, &Api::calibration_resource},
+      {"reproductions", &Api::reproductions_collection, &Api::reproduction_resource},
+  };
+  for (const auto& c : kCollections) {
+    if (what != c.name) continue;
+    if (seg.size() == 3) return (this->*c.collection)(request, target);
+    return (this->*c.resource)(request, target, seg);
   }
   if (seg.size() == 3 && what == "events") {
     allow(request, {"GET"});
