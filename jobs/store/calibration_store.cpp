@@ -35,38 +35,20 @@ std::int64_t JobStore::insert_calibration(const nlohmann::json& request, const n
 }
 
 std::optional<CalibrationRecord> JobStore::calibration(std::int64_t id) {
-  std::lock_guard lock(read_mutex_);
-  auto s = reader_.prepare(std::string("SELECT ") + kCalibrationColumns +
-                           " FROM calibrations WHERE id = ?1");
-  s.bind(1, id);
-  if (!s.step()) return std::nullopt;
-  return read_calibration(s);
+  return find_row("calibrations", kCalibrationColumns, id, read_calibration);
 }
 
 std::vector<CalibrationRecord> JobStore::calibrations(std::int64_t limit, std::int64_t offset) {
-  std::lock_guard lock(read_mutex_);
-  auto s = reader_.prepare(std::string("SELECT ") + kCalibrationColumns +
-                           " FROM calibrations ORDER BY id LIMIT ?1 OFFSET ?2");
-  s.bind(1, limit).bind(2, offset);
-  std::vector<CalibrationRecord> out;
-  while (s.step()) out.push_back(read_calibration(s));
-  return out;
+  return page_rows("calibrations", kCalibrationColumns, "id", limit, offset, read_calibration);
 }
 
-std::int64_t JobStore::count_calibrations() {
-  std::lock_guard lock(read_mutex_);
-  auto s = reader_.prepare("SELECT COUNT(*) FROM calibrations");
-  s.step();
-  return s.integer(0);
-}
+std::int64_t JobStore::count_calibrations() { return count_rows("calibrations"); }
 
 std::vector<CalibrationRecord> JobStore::running_calibrations() {
   std::lock_guard lock(read_mutex_);
   auto s = reader_.prepare(std::string("SELECT ") + kCalibrationColumns +
                            " FROM calibrations WHERE status = 'running' ORDER BY id");
-  std::vector<CalibrationRecord> out;
-  while (s.step()) out.push_back(read_calibration(s));
-  return out;
+  return read_rows(s, read_calibration);
 }
 
 bool JobStore::update_calibration_state(std::int64_t id, const nlohmann::json& state) {

@@ -311,6 +311,8 @@ std::int64_t JobStore::count_jobs(const JobFilter& filter) {
 }
 
 namespace {
+constexpr const char* kStudyColumns = "id, kind, base, sweep, job_count, created_at";
+
 StudyRecord read_study(Statement& s) {
   StudyRecord r;
   r.id = s.integer(0);
@@ -324,28 +326,18 @@ StudyRecord read_study(Statement& s) {
 }  // namespace
 
 std::optional<StudyRecord> JobStore::study(std::int64_t id) {
-  std::lock_guard lock(read_mutex_);
-  auto s = reader_.prepare(
-      "SELECT id, kind, base, sweep, job_count, created_at FROM studies WHERE id = ?1");
-  s.bind(1, id);
-  if (!s.step()) return std::nullopt;
-  return read_study(s);
+  return find_row("studies", kStudyColumns, id, read_study);
 }
 
 std::vector<StudyRecord> JobStore::studies(std::int64_t limit, std::int64_t offset) {
-  std::lock_guard lock(read_mutex_);
-  auto s = reader_.prepare(
-      "SELECT id, kind, base, sweep, job_count, created_at FROM studies ORDER BY id "
-      "LIMIT ?1 OFFSET ?2");
-  s.bind(1, limit).bind(2, offset);
-  std::vector<StudyRecord> out;
-  while (s.step()) out.push_back(read_study(s));
-  return out;
+  return page_rows("studies", kStudyColumns, "id", limit, offset, read_study);
 }
 
-std::int64_t JobStore::count_studies() {
+std::int64_t JobStore::count_studies() { return count_rows("studies"); }
+
+std::int64_t JobStore::count_rows(const char* table) {
   std::lock_guard lock(read_mutex_);
-  auto s = reader_.prepare("SELECT COUNT(*) FROM studies");
+  auto s = reader_.prepare(std::string("SELECT COUNT(*) FROM ") + table);
   s.step();
   return s.integer(0);
 }

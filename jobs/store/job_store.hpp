@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "jobs/job_record.hpp"
@@ -147,6 +148,36 @@ class JobStore {
                           const std::string& message, const nlohmann::json& state);
 
  private:
+  // How the record tables (studies, reproductions, calibrations) are read, under read_mutex_:
+  // the row with this id, a page of rows in `order`, how many rows there are; `read` makes
+  // a record of a row of `columns`.
+  template <class Read>
+  auto find_row(const char* table, const char* columns, std::int64_t id, Read read)
+      -> std::optional<decltype(read(std::declval<Statement&>()))> {
+    std::lock_guard lock(read_mutex_);
+    auto s = reader_.prepare(std::string("SELECT ") + columns + " FROM " + table + " WHERE id = ?1");
+    s.bind(1, id);
+    if (!s.step()) return std::nullopt;
+    return read(s);
+  }
+  template <class Read>
+  auto page_rows(const char* table, const char* columns, const char* order, std::int64_t limit,
+                 std::int64_t offset, Read read) {
+    std::lock_guard lock(read_mutex_);
+    auto s = reader_.prepare(std::string("SELECT ") + columns + " FROM " + table + " ORDER BY " + order +
+                             " LIMIT ?1 OFFSET ?2");
+    s.bind(1, limit).bind(2, offset);
+    return read_rows(s, read);
+  }
+  std::int64_t count_rows(const char* table);
+  // Every row still to come of `s`, each made a record by `read`.
+  template <class Read>
+  static auto read_rows(Statement& s, Read read) {
+    std::vector<decltype(read(s))> out;
+    while (s.step()) out.push_back(read(s));
+    return out;
+  }
+
   void migrate();
   std::int64_t insert_locked(const NewJob& job, const JobRecord* source, const std::string& now);
   JobRecord read_job(Statement& s);

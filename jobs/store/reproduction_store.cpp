@@ -29,29 +29,13 @@ std::int64_t JobStore::insert_reproduction(const nlohmann::json& request, const 
 }
 
 std::optional<ReproductionRecord> JobStore::reproduction(std::int64_t id) {
-  std::lock_guard lock(read_mutex_);
-  auto s = reader_.prepare(std::string("SELECT ") + kReproductionColumns +
-                           " FROM reproductions WHERE id = ?1");
-  s.bind(1, id);
-  if (!s.step()) return std::nullopt;
-  return read_reproduction(s);
+  return find_row("reproductions", kReproductionColumns, id, read_reproduction);
 }
 
 std::vector<ReproductionRecord> JobStore::reproductions(std::int64_t limit, std::int64_t offset) {
-  std::lock_guard lock(read_mutex_);
-  auto s = reader_.prepare(std::string("SELECT ") + kReproductionColumns +
-                           " FROM reproductions ORDER BY id DESC LIMIT ?1 OFFSET ?2");
-  s.bind(1, limit).bind(2, offset);
-  std::vector<ReproductionRecord> out;
-  while (s.step()) out.push_back(read_reproduction(s));
-  return out;
+  return page_rows("reproductions", kReproductionColumns, "id DESC", limit, offset, read_reproduction);
 }
 
-std::int64_t JobStore::count_reproductions() {
-  std::lock_guard lock(read_mutex_);
-  auto s = reader_.prepare("SELECT COUNT(*) FROM reproductions");
-  s.step();
-  return s.integer(0);
-}
+std::int64_t JobStore::count_reproductions() { return count_rows("reproductions"); }
 
 }  // namespace porodem
