@@ -68,6 +68,20 @@ std::vector<double> rates_of(const json& items, const char* key = "strain_rate_p
 
 // ---- the figures --------------------------------------------------------------------------
 
+// The job curves of `curves` at `rate` as lines of `p` against the strain (y: the column
+// `y_key`), each in the legend by its label and job; the halved viscosity's dashed.
+void add_job_curves(Panel& p, const json& curves, double rate, const char* y_key) {
+  std::size_t i = 0;
+  for (const auto& c : curves) {
+    if (number_of(c, "strain_rate_per_s") != rate) continue;
+    Line l{text_of(c, "label") + " (job " + text_of(c, "job_id") + ")", colour(i++), doubles(c.at("strain_percent")),
+           doubles(c.at(y_key))};
+    if (text_of(c, "study") == "halved_viscosity") l.dashed = true;
+    p.legend.push_back({l.label, l.colour, l.dashed});
+    p.lines.push_back(std::move(l));
+  }
+}
+
 std::string stress_strain_svg(const json& figures, const json& ref) {
   const json& dry = ref.at("dry");
   const double ft = dry.at("tensile_strength_mpa").at("value").get<double>();
@@ -82,15 +96,7 @@ std::string stress_strain_svg(const json& figures, const json& ref) {
     p.y_label = "vertical stress sigma_y [MPa]";
     p.y_min = 0;
     p.x_min = 0;
-    std::size_t i = 0;
-    for (const auto& c : figures.at("curves")) {
-      if (number_of(c, "strain_rate_per_s") != rate) continue;
-      Line l{text_of(c, "label") + " (job " + text_of(c, "job_id") + ")", colour(i++), doubles(c.at("strain_percent")),
-             doubles(c.at("stress_mpa"))};
-      if (text_of(c, "study") == "halved_viscosity") l.dashed = true;
-      p.legend.push_back({l.label, l.colour, l.dashed});
-      p.lines.push_back(std::move(l));
-    }
+    add_job_curves(p, figures.at("curves"), rate, "stress_mpa");
     // The paper's Fig. 2 as its numbers: f_t, E (a line from the origin to f_t), the
     // strain-at-peak range.
     p.hlines.push_back({ft, kPaper});
@@ -169,15 +175,7 @@ std::string pressure_svg(const json& figures, const json& ref) {
     p.x_label = "vertical strain eps_y [%]";
     p.y_label = "mean pore pressure [MPa]";
     p.x_min = 0;
-    std::size_t i = 0;
-    for (const auto& c : wet) {
-      if (number_of(c, "strain_rate_per_s") != rate) continue;
-      Line l{text_of(c, "label") + " (job " + text_of(c, "job_id") + ")", colour(i++), doubles(c.at("strain_percent")),
-             doubles(c.at("mean_pressure_mpa"))};
-      if (text_of(c, "study") == "halved_viscosity") l.dashed = true;
-      p.legend.push_back({l.label, l.colour, l.dashed});
-      p.lines.push_back(std::move(l));
-    }
+    add_job_curves(p, wet, rate, "mean_pressure_mpa");
     p.hlines.push_back({0.1, "#888888", true});
     p.legend.push_back({"P0 = 0.1 MPa (initial pressure)", "#888888", true});
     if (rate < 0.1) {
