@@ -61,36 +61,19 @@ void print_job(const json& job) {
 // Follows the job's events until it has finished; falls back to polling when the stream
 // breaks (a restarting server). Returns the final job JSON.
 json wait_for_job(const HttpClient& client, std::int64_t id, bool quiet) {
-  const std::string path = "/api/v1/jobs/" + std::to_string(id);
-  for (int attempt = 0;; ++attempt) {
-    std::string status;
-    try {
-      client.follow_events("/api/v1/events?job=" + std::to_string(id),
-                           [&](const std::string& type, const std::string& data) {
-                             const json e = json::parse(data, nullptr, false);
-                             if (!e.is_object()) return true;
-                             status = e.value("status", status);
-                             if (!quiet && (type == "progress" || type == "status")) {
-                               const auto& p = e.value("progress", json::object());
-                               std::cerr << "\rjob " << id << " " << status << " "
-                                         << fixed(p.value("fraction", 0.0) * 100.0, 1)
-                                         << " %, stress " << fixed(p.value("stress_mpa", json()), 3)
-                                         << " MPa, eta " << fixed(p.value("eta_s", json()), 0)
-                                         << " s   " << std::flush;
-                             }
-                             return !finished(status);
-                           });
-    } catch (const std::exception&) {
-      // The stream broke; look at the job itself below.
+  std::string status;
+  return follow_until_finished(client, "job", id, quiet, [&](const std::string& type, const std::string& data) {
+    const json e = json::parse(data, nullptr, false);
+    if (!e.is_object()) return true;
+    status = e.value("status", status);
+    if (!quiet && (type == "progress" || type == "status")) {
+      const auto& p = e.value("progress", json::object());
+      std::cerr << "\rjob " << id << " " << status << " " << fixed(p.value("fraction", 0.0) * 100.0, 1)
+                << " %, stress " << fixed(p.value("stress_mpa", json()), 3) << " MPa, eta "
+                << fixed(p.value("eta_s", json()), 0) << " s   " << std::flush;
     }
-    const auto r = client.request("GET", path);
-    if (r.status == 200 && finished(r.json().value("status", ""))) {
-      if (!quiet) std::cerr << "\n";
-      return r.json();
-    }
-    if (r.status == 404) throw std::runtime_error("job " + std::to_string(id) + " is gone");
-    std::this_thread::sleep_for(std::chrono::milliseconds(std::min(2000, 200 * (attempt + 1))));
-  }
+    return !finished(status);
+  });
 }
 
 void print_study_summary(const json& summary) {

@@ -37,7 +37,6 @@ std::string largest_error(const json& calibration) {
 
 // Follows a calibration's events until it has stopped (polling when the stream breaks).
 json wait_for_calibration(const HttpClient& client, std::int64_t id, bool quiet) {
-  const std::string path = "/api/v1/calibrations/" + std::to_string(id);
   auto print = [&](const json& c) {
     if (quiet) return;
     const auto& p = c.value("progress", json::object());
@@ -46,27 +45,13 @@ json wait_for_calibration(const HttpClient& client, std::int64_t id, bool quiet)
               << p.value("jobs_done", 0) << "/" << p.value("jobs_total", 0)
               << " jobs, last error " << largest_error(c) << "   " << std::flush;
   };
-  for (int attempt = 0;; ++attempt) {
-    try {
-      client.follow_events("/api/v1/events?calibration=" + std::to_string(id),
-                           [&](const std::string& type, const std::string& data) {
-                             if (type != "calibration") return true;
-                             const json c = json::parse(data, nullptr, false);
-                             if (!c.is_object()) return true;
-                             print(c);
-                             return !finished(c.value("status", ""));
-                           });
-    } catch (const std::exception&) {
-      // The stream broke (a restarting server); the calibration itself decides below.
-    }
-    const auto r = client.request("GET", path);
-    if (r.status == 200 && finished(r.json().value("status", ""))) {
-      if (!quiet) std::cerr << "\n";
-      return r.json();
-    }
-    if (r.status == 404) throw std::runtime_error("calibration " + std::to_string(id) + " is gone");
-    std::this_thread::sleep_for(std::chrono::milliseconds(std::min(2000, 200 * (attempt + 1))));
-  }
+  return follow_until_finished(client, "calibration", id, quiet, [&](const std::string& type, const std::string& data) {
+    if (type != "calibration") return true;
+    const json c = json::parse(data, nullptr, false);
+    if (!c.is_object()) return true;
+    print(c);
+    return !finished(c.value("status", ""));
+  });
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
 // The shared parts of the REST client commands (client_session.hpp).
 #include "cli/client_session.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
+#include <thread>
 
 #include "cli/parameter_flags.hpp"
 
@@ -85,6 +89,26 @@ std::int64_t parse_id(const std::string& text, const char* what) {
   const long long v = std::strtoll(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || v <= 0) throw UsageError(std::string(what) + " must be an id, got \"" + text + "\"");
   return v;
+}
+
+nlohmann::json follow_until_finished(
+    const server::HttpClient& client, const std::string& noun, std::int64_t id, bool quiet,
+    const std::function<bool(const std::string& type, const std::string& data)>& on_event) {
+  const std::string path = "/api/v1/" + noun + "s/" + std::to_string(id);
+  for (int attempt = 0;; ++attempt) {
+    try {
+      client.follow_events("/api/v1/events?" + noun + "=" + std::to_string(id), on_event);
+    } catch (const std::exception&) {
+      // The stream broke; the resource itself decides below.
+    }
+    const auto r = client.request("GET", path);
+    if (r.status == 200 && finished(r.json().value("status", ""))) {
+      if (!quiet) std::cerr << "\n";
+      return r.json();
+    }
+    if (r.status == 404) throw std::runtime_error(noun + " " + std::to_string(id) + " is gone");
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::min(2000, 200 * (attempt + 1))));
+  }
 }
 
 bool finished(const std::string& status) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -43,6 +44,15 @@ std::int64_t parse_id(const std::string& text, const char* what);
 
 // Whether a job or study status is final.
 bool finished(const std::string& status);
+
+// Follows the events of /api/v1/<noun>s/<id> (/api/v1/events?<noun>=<id>), each handed to
+// `on_event` until it returns false, then reads the resource and returns it once it has
+// finished; when the stream breaks (a restarting server) or ends before, follows it again, a
+// little later each time. Throws when the resource is gone (404). `quiet`: no newline on
+// stderr at the end (the caller printed no progress line).
+nlohmann::json follow_until_finished(
+    const server::HttpClient& client, const std::string& noun, std::int64_t id, bool quiet,
+    const std::function<bool(const std::string& type, const std::string& data)>& on_event);
 
 // A number with `digits` decimals, "-" when not a number.
 std::string fixed(const nlohmann::json& v, int digits);
