@@ -210,18 +210,12 @@ int submit_command(const Args& args) {
 int study_command(const Args& args) {
   return guarded("study", [&]() -> int {
     const auto a = parse_client_args(args, {"server", "token"}, {"wait", "json", "recompute"});
-    if (a.help || a.positional.size() != 1) {
-      std::cout << "usage: porodem study FILE.json [--server URL] [--wait] [--json] [--recompute]\n"
-                   "  FILE.json holds {\"base\": {...}, \"sweep\": {\"saturation\": [...], ...}}\n"
-                << kClientFlags
-                << "  --wait        follow the study and print its summary table at the end\n"
-                   "  --json        print the study (or with --wait its summary) as JSON\n";
-      return a.help ? 0 : 2;
-    }
-    std::ifstream in(a.positional[0]);
-    if (!in) throw UsageError("cannot read \"" + a.positional[0] + "\"");
-    json body = json::parse(in, nullptr, false);
-    if (!body.is_object()) throw UsageError("\"" + a.positional[0] + "\" must hold a JSON object");
+    if (a.help || a.positional.size() != 1)
+      return client_usage(a, "usage: porodem study FILE.json [--server URL] [--wait] [--json] [--recompute]\n"
+                             "  FILE.json holds {\"base\": {...}, \"sweep\": {\"saturation\": [...], ...}}\n",
+                             "  --wait        follow the study and print its summary table at the end\n"
+                             "  --json        print the study (or with --wait its summary) as JSON\n");
+    json body = read_json_object(a.positional[0]);
     if (a.switches.count("recompute")) body["recompute"] = true;
     const auto client = client_for(a.options);
     const auto r = client.request("POST", "/api/v1/studies", body.dump());
@@ -253,35 +247,45 @@ int study_command(const Args& args) {
   });
 }
 
+namespace {
+
+// What `porodem status` and `cancel` name by ID: a job, with --study a study, with
+// --calibration a calibration.
+struct Named {
+  enum Kind { job, study, calibration } kind;
+  std::int64_t id;
+  std::string path;  // its resource
+};
+
+Named named_by(const ClientArgs& a) {
+  const Named::Kind kind = a.switches.count("calibration") ? Named::calibration
+                           : a.switches.count("study")     ? Named::study
+                                                           : Named::job;
+  static constexpr const char* kWhat[] = {"the job", "the study", "the calibration"};
+  static constexpr const char* kCollection[] = {"jobs", "studies", "calibrations"};
+  const std::int64_t id = parse_id(a.positional[0], kWhat[kind]);
+  return {kind, id, std::string("/api/v1/") + kCollection[kind] + "/" + std::to_string(id)};
+}
+
+}  // namespace
+
 int status_command(const Args& args) {
   return guarded("status", [&]() -> int {
     const auto a = parse_client_args(args, {"server", "token"}, {"json", "study", "calibration"});
-    if (a.help || a.positional.size() != 1) {
-      std::cout << "usage: porodem status ID [--study | --calibration] [--server URL] [--json]\n"
-                   "  ID is a job id, a study id with --study, a calibration id with --calibration\n"
-                << kClientFlags;
-      return a.help ? 0 : 2;
-    }
-    if (a.switches.count("calibration")) {
-      const auto id = parse_id(a.positional[0], "the calibration");
-      const auto r = client_for(a.options).request("GET", "/api/v1/calibrations/" + std::to_string(id));
-      if (r.status != 200) return report_error("status", r);
-      if (a.switches.count("json")) std::cout << r.json().dump(2) << "\n";
-      else print_calibration(r.json());
-      return 0;
-    }
-    const bool study = a.switches.count("study") > 0;
-    const auto id = parse_id(a.positional[0], study ? "the study" : "the job");
-    const auto client = client_for(a.options);
-    const auto r = client.request("GET", std::string("/api/v1/") + (study ? "studies/" : "jobs/") +
-                                             std::to_string(id));
+    if (a.help || a.positional.size() != 1)
+      return client_usage(a, "usage: porodem status ID [--study | --calibration] [--server URL] [--json]\n"
+                             "  ID is a job id, a study id with --study, a calibration id with --calibration\n");
+    const Named named = named_by(a);
+    const auto r = client_for(a.options).request("GET", named.path);
     if (r.status != 200) return report_error("status", r);
     const json j = r.json();
     if (a.switches.count("json")) {
       std::cout << j.dump(2) << "\n";
-    } else if (study) {
+    } else if (named.kind == Named::calibration) {
+      print_calibration(j);
+    } else if (named.kind == Named::study) {
       const auto& c = j["counts"];
-      std::cout << "study " << id << ": " << j.value("status", "") << ", " << j.value("job_count", 0)
+      std::cout << "study " << named.id << ": " << j.value("status", "") << ", " << j.value("job_count", 0)
                 << " jobs: " << c.value("succeeded", 0) << " succeeded, " << c.value("running", 0)
                 << " running, " << c.value("queued", 0) << " queued, " << c.value("failed", 0)
                 << " failed, " << c.value("cancelled", 0) << " cancelled\n";
@@ -295,28 +299,18 @@ int status_command(const Args& args) {
 int cancel_command(const Args& args) {
   return guarded("cancel", [&]() -> int {
     const auto a = parse_client_args(args, {"server", "token"}, {"study", "calibration"});
-    if (a.help || a.positional.size() != 1) {
-      std::cout << "usage: porodem cancel ID [--study | --calibration] [--server URL]\n"
-                   "  cancels a queued or running job, with --study every job of a study, with\n"
-                   "  --calibration a calibration (and the jobs of its current iteration)\n"
-                << kClientFlags;
-      return a.help ? 0 : 2;
-    }
-    if (a.switches.count("calibration")) {
-      const auto id = parse_id(a.positional[0], "the calibration");
-      const auto r = client_for(a.options).request("DELETE", "/api/v1/calibrations/" + std::to_string(id));
-      if (r.status != 200) return report_error("cancel", r);
-      std::cout << "calibration " << id << ": " << r.json().value("status", "") << "\n";
-      return 0;
-    }
-    const bool study = a.switches.count("study") > 0;
-    const auto id = parse_id(a.positional[0], study ? "the study" : "the job");
-    const auto client = client_for(a.options);
-    const auto r = client.request("DELETE", std::string("/api/v1/") + (study ? "studies/" : "jobs/") +
-                                                std::to_string(id));
+    if (a.help || a.positional.size() != 1)
+      return client_usage(a, "usage: porodem cancel ID [--study | --calibration] [--server URL]\n"
+                             "  cancels a queued or running job, with --study every job of a study, with\n"
+                             "  --calibration a calibration (and the jobs of its current iteration)\n");
+    const Named named = named_by(a);
+    const auto r = client_for(a.options).request("DELETE", named.path);
     if (r.status != 200) return report_error("cancel", r);
-    if (study) std::cout << "study " << id << ": " << r.json().value("cancelled", 0) << " jobs cancelled\n";
-    else std::cout << "job " << id << ": " << r.json().value("status", "") << "\n";
+    if (named.kind == Named::study)
+      std::cout << "study " << named.id << ": " << r.json().value("cancelled", 0) << " jobs cancelled\n";
+    else
+      std::cout << (named.kind == Named::calibration ? "calibration " : "job ") << named.id << ": "
+                << r.json().value("status", "") << "\n";
     return 0;
   });
 }
@@ -326,14 +320,11 @@ int continue_command(const Args& args) {
     const auto a = parse_client_args(args, {"server", "token", "max_strain_percent", "stop_stress_fraction"},
                                      {"wait", "json", "keep-final-state"});
     if (a.help || a.positional.size() != 1 ||
-        (!a.options.count("max_strain_percent") && !a.options.count("stop_stress_fraction"))) {
-      std::cout << "usage: porodem continue ID --max_strain_percent X [--stop_stress_fraction F]\n"
-                   "                        [--keep-final-state] [--wait] [--json] [--server URL]\n"
-                   "  takes the finished job ID (submitted with keep_final_state) further, as a new\n"
-                   "  job whose result equals one run to the new end\n"
-                << kClientFlags;
-      return a.help ? 0 : 2;
-    }
+        (!a.options.count("max_strain_percent") && !a.options.count("stop_stress_fraction")))
+      return client_usage(a, "usage: porodem continue ID --max_strain_percent X [--stop_stress_fraction F]\n"
+                             "                        [--keep-final-state] [--wait] [--json] [--server URL]\n"
+                             "  takes the finished job ID (submitted with keep_final_state) further, as a new\n"
+                             "  job whose result equals one run to the new end\n");
     const auto id = parse_id(a.positional[0], "the job");
     json body = json::object();
     for (const char* k : {"max_strain_percent", "stop_stress_fraction"})
@@ -360,13 +351,10 @@ int continue_command(const Args& args) {
 int fetch_command(const Args& args) {
   return guarded("fetch", [&]() -> int {
     const auto a = parse_client_args(args, {"server", "token", "curve", "h5"}, {});
-    if (a.help || a.positional.size() != 1 || (!a.options.count("curve") && !a.options.count("h5"))) {
-      std::cout << "usage: porodem fetch ID --curve OUT.csv | --h5 OUT.h5 [--server URL]\n"
-                   "  --curve FILE  the stress-strain curve as CSV (SI units)\n"
-                   "  --h5 FILE     the HDF5 result file\n"
-                << kClientFlags;
-      return a.help ? 0 : 2;
-    }
+    if (a.help || a.positional.size() != 1 || (!a.options.count("curve") && !a.options.count("h5")))
+      return client_usage(a, "usage: porodem fetch ID --curve OUT.csv | --h5 OUT.h5 [--server URL]\n"
+                             "  --curve FILE  the stress-strain curve as CSV (SI units)\n"
+                             "  --h5 FILE     the HDF5 result file\n");
     const auto id = parse_id(a.positional[0], "the job");
     const auto client = client_for(a.options);
     const std::string base = "/api/v1/jobs/" + std::to_string(id);

@@ -59,20 +59,14 @@ json wait_for_calibration(const HttpClient& client, std::int64_t id, bool quiet)
 int calibrate_command(const Args& args) {
   return guarded("calibrate", [&]() -> int {
     const auto a = parse_client_args(args, {"server", "token"}, {"wait", "json"});
-    if (a.help || a.positional.size() != 1) {
-      std::cout << "usage: porodem calibrate FILE.json [--server URL] [--wait] [--json]\n"
-                   "  FILE.json holds {\"base\": {...}, \"free\": [\"contact_modulus_gpa\", ...],\n"
-                   "                   \"targets\": {\"elastic_modulus_gpa\": 16, ...}, \"seeds\": [1, 2, 3],\n"
-                   "                   \"tolerance\": 0.02, \"max_iterations\": 12}\n"
-                << kClientFlags
-                << "  --wait        follow the calibration and print its iterations and result\n"
-                   "  --json        print the calibration as JSON\n";
-      return a.help ? 0 : 2;
-    }
-    std::ifstream in(a.positional[0]);
-    if (!in) throw UsageError("cannot read \"" + a.positional[0] + "\"");
-    const json body = json::parse(in, nullptr, false);
-    if (!body.is_object()) throw UsageError("\"" + a.positional[0] + "\" must hold a JSON object");
+    if (a.help || a.positional.size() != 1)
+      return client_usage(a, "usage: porodem calibrate FILE.json [--server URL] [--wait] [--json]\n"
+                             "  FILE.json holds {\"base\": {...}, \"free\": [\"contact_modulus_gpa\", ...],\n"
+                             "                   \"targets\": {\"elastic_modulus_gpa\": 16, ...}, \"seeds\": [1, 2, 3],\n"
+                             "                   \"tolerance\": 0.02, \"max_iterations\": 12}\n",
+                             "  --wait        follow the calibration and print its iterations and result\n"
+                             "  --json        print the calibration as JSON\n");
+    const json body = read_json_object(a.positional[0]);
     const auto client = client_for(a.options);
     const auto r = client.request("POST", "/api/v1/calibrations", body.dump());
     if (r.status != 201) return report_error("calibrate", r);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -89,6 +90,19 @@ std::int64_t parse_id(const std::string& text, const char* what) {
   const long long v = std::strtoll(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || v <= 0) throw UsageError(std::string(what) + " must be an id, got \"" + text + "\"");
   return v;
+}
+
+int client_usage(const ClientArgs& a, const char* synopsis, const char* own_flags) {
+  std::cout << synopsis << kClientFlags << own_flags;
+  return a.help ? 0 : 2;
+}
+
+nlohmann::json read_json_object(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UsageError("cannot read \"" + path + "\"");
+  nlohmann::json body = nlohmann::json::parse(in, nullptr, false);
+  if (!body.is_object()) throw UsageError("\"" + path + "\" must hold a JSON object");
+  return body;
 }
 
 nlohmann::json follow_until_finished(

@@ -32,12 +32,21 @@ struct ClientArgs {
 ClientArgs parse_client_args(const Args& args, const std::set<std::string>& options,
                              const std::set<std::string>& switches);
 
+// Prints a client command's usage: `synopsis` (its usage line and arguments), the --server
+// and --token flags, then `own_flags`. Returns the exit status: 0 for --help, else 2 (a wrong
+// call).
+int client_usage(const ClientArgs& a, const char* synopsis, const char* own_flags = "");
+
 // The client for --server URL (env PORODEM_SERVER, default http://127.0.0.1:8080) and
 // --token T (env PORODEM_TOKEN).
 server::HttpClient client_for(const std::map<std::string, std::string>& options);
 
 // A refusal from the service, as the user should read it; exit status 1 (2 for a 400).
 int report_error(const char* command, const server::ClientResponse& r);
+
+// The JSON object in the file `path` (a request body); throws UsageError when it cannot be
+// read or holds anything else.
+nlohmann::json read_json_object(const std::string& path);
 
 // A positive id from the command line; throws UsageError naming `what`.
 std::int64_t parse_id(const std::string& text, const char* what);
