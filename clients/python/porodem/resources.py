@@ -39,6 +39,11 @@ class Curve(Mapping):
         return f"Curve(job {self.job_id}, {n} points, columns {list(self._columns)})"
 
 
+def _field(name, doc=None):
+    """A read-only attribute that is the resource's JSON field `name` (None when absent)."""
+    return property(lambda self: self.data.get(name), doc=doc)
+
+
 class _Resource:
     """Something the service runs: `data` is its last JSON; refresh() reads it again."""
     _path = ""
@@ -52,9 +57,7 @@ class _Resource:
     def id(self):
         return self.data["id"]
 
-    @property
-    def status(self):
-        return self.data.get("status")
+    status = _field("status")
 
     @property
     def finished(self):
@@ -136,13 +139,9 @@ class Job(_Resource):
     _path = "/api/v1/jobs"
     _events = "job"
 
-    @property
-    def summary(self):
-        return self.data.get("summary")
+    summary = _field("summary")
 
-    @property
-    def params(self):
-        return self.data.get("params")
+    params = _field("params")
 
     def _progress_text(self):
         p = self.data.get("progress") or {}
@@ -170,10 +169,8 @@ class Job(_Resource):
         self.data = self._client.purge(self.id).data
         return self
 
-    @property
-    def resumed_from_step(self):
-        """The step its latest run continued from a checkpoint (None: never resumed)."""
-        return self.data.get("resumed_from_step")
+    resumed_from_step = _field(
+        "resumed_from_step", "The step its latest run continued from a checkpoint (None: never resumed).")
 
     def continue_to(self, max_strain_percent=None, stop_stress_fraction=None, keep_final_state=False):
         """A new job that takes this finished one (submitted with keep_final_state) to a later
@@ -244,23 +241,17 @@ class Calibration(_Resource):
     _path = "/api/v1/calibrations"
     _events = "calibration"
 
-    @property
-    def parameters(self):
-        """The calibrated values of the free parameters (the latest guess while running)."""
-        return self.data.get("parameters")
+    parameters = _field(
+        "parameters", "The calibrated values of the free parameters (the latest guess while running).")
 
     @property
     def iterations(self):
         return self.data.get("iterations") or []
 
-    @property
-    def result_parameters(self):
-        """The whole calibrated parameter set: a study's base, ready to use."""
-        return self.data.get("result_parameters")
+    result_parameters = _field(
+        "result_parameters", "The whole calibrated parameter set: a study's base, ready to use.")
 
-    @property
-    def stop_reason(self):
-        return self.data.get("stop_reason")
+    stop_reason = _field("stop_reason")
 
     def _progress_text(self):
         p = self.data.get("progress") or {}
