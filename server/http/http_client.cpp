@@ -102,6 +102,21 @@ http::request<http::string_body> make_request(const ServerUrl& url, const std::s
   return req;
 }
 
+// GET `target` on a new connection `c` and read the answer's header into `parser`, its body
+// left to the caller to read as it comes (a file, an event stream): no size limit.
+template <class Body>
+void get_header(Connection& c, const ServerUrl& url, const std::string& token, int timeout_s,
+                const std::string& target, const api::Headers& headers, beast::flat_buffer& buffer,
+                http::response_parser<Body>& parser) {
+  connect(c, url, timeout_s);
+  auto req = make_request(url, token, "GET", target, {}, headers);
+  beast::error_code ec = c.run([&](auto handler) { http::async_write(c.stream, req, handler); });
+  if (ec) throw std::runtime_error("sending to " + url.text() + " failed: " + ec.message());
+  parser.body_limit(std::numeric_limits<std::uint64_t>::max());  // boost::none misbehaves in 1.74
+  ec = c.run([&](auto handler) { http::async_read_header(c.stream, buffer, parser, handler); });
+  if (ec) throw std::runtime_error("reading the answer to " + target + " from " + url.text() + " failed: " + ec.message());
+}
+
 }  // namespace
 
 ClientResponse HttpClient::request(const std::string& method, const std::string& target,
@@ -130,16 +145,10 @@ ClientResponse HttpClient::request(const std::string& method, const std::string&
 
 int HttpClient::download(const std::string& target, const std::string& file) const {
   Connection c;
-  connect(c, url_, timeout_s_);
-  beast::error_code ec;
-  auto req = make_request(url_, token_, "GET", target, {}, {});
-  ec = c.run([&](auto handler) { http::async_write(c.stream, req, handler); });
-  if (ec) throw std::runtime_error("sending to " + url_.text() + " failed: " + ec.message());
   beast::flat_buffer buffer;
   http::response_parser<http::file_body> parser;
-  parser.body_limit(std::numeric_limits<std::uint64_t>::max());  // boost::none misbehaves in 1.74
-  ec = c.run([&](auto handler) { http::async_read_header(c.stream, buffer, parser, handler); });
-  if (ec) throw std::runtime_error("reading the answer to " + target + " from " + url_.text() + " failed: " + ec.message());
+  get_header(c, url_, token_, timeout_s_, target, {}, buffer, parser);
+  beast::error_code ec;
   const int status = static_cast<int>(parser.get().result_int());
   if (status != 200) return status;
   const std::string part = file + ".part";
@@ -159,16 +168,10 @@ void HttpClient::follow_events(
     const std::string& target,
     const std::function<bool(const std::string&, const std::string&)>& on_event) const {
   Connection c;
-  connect(c, url_, timeout_s_);
-  beast::error_code ec;
-  auto req = make_request(url_, token_, "GET", target, {}, {{"Accept", "text/event-stream"}});
-  ec = c.run([&](auto handler) { http::async_write(c.stream, req, handler); });
-  if (ec) throw std::runtime_error("sending to " + url_.text() + " failed: " + ec.message());
   beast::flat_buffer buffer;
   http::response_parser<http::empty_body> parser;
-  parser.body_limit(std::numeric_limits<std::uint64_t>::max());  // boost::none misbehaves in 1.74
-  ec = c.run([&](auto handler) { http::async_read_header(c.stream, buffer, parser, handler); });
-  if (ec) throw std::runtime_error("reading the answer to " + target + " from " + url_.text() + " failed: " + ec.message());
+  get_header(c, url_, token_, timeout_s_, target, {{"Accept", "text/event-stream"}}, buffer, parser);
+  beast::error_code ec;
   if (parser.get().result_int() != 200)
     throw std::runtime_error("event stream " + target + " answered " +
                              std::to_string(parser.get().result_int()));
