@@ -5,12 +5,14 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <string>
 #include <thread>
 
 #include "jobs/fake_solver.hpp"
 #include "jobs/results/hdf5_result_writer.hpp"
 #include "jobs/job_service.hpp"
 #include "jobs/execution/local_executor.hpp"
+#include "jobs/store/sqlite_database.hpp"
 #include "jobs/temp_dir.hpp"
 
 namespace porodem::testing {
@@ -43,6 +45,18 @@ inline bool wait_until(const std::function<bool()>& done, double timeout_s = 20)
 inline bool job_has_status(JobService& s, std::int64_t id, JobStatus status) {
   auto j = s.job(id);
   return j && j->status == status;
+}
+
+// After a load: the store's database passes SQLite's integrity check and holds no job twice
+// (the load gave every job a seed of its own).
+inline void expect_store_intact(const std::string& database_path) {
+  Database db(database_path);
+  auto check = db.prepare("PRAGMA integrity_check");
+  ASSERT_TRUE(check.step());
+  EXPECT_EQ(check.text(0), "ok");
+  auto per_seed = db.prepare("SELECT COUNT(*), COUNT(DISTINCT seed) FROM jobs");
+  ASSERT_TRUE(per_seed.step());
+  EXPECT_EQ(per_seed.integer(0), per_seed.integer(1));
 }
 
 }  // namespace porodem::testing

@@ -279,13 +279,7 @@ TEST_F(Loopback, ManyConcurrentClientsGetWellFormedAnswers) {
   const auto counts = service_->store().status_counts();
   EXPECT_EQ(counts.total(), created + 1);
   EXPECT_EQ(counts.failed + counts.queued + counts.running, 0);
-  Database db(dir_ + "/data/porodem.db");
-  auto check = db.prepare("PRAGMA integrity_check");
-  ASSERT_TRUE(check.step());
-  EXPECT_EQ(check.text(0), "ok");
-  auto dup = db.prepare("SELECT COUNT(*) FROM (SELECT seed FROM jobs GROUP BY seed HAVING COUNT(*) > 1)");
-  ASSERT_TRUE(dup.step());
-  EXPECT_EQ(dup.integer(0), 0);
+  porodem::testing::expect_store_intact(dir_ + "/data/porodem.db");
 }
 
 TEST(ServerUrl, Parses) {

@@ -217,14 +217,7 @@ TEST(ServeEndToEnd, ConcurrentClientsAndBadInputKeepTheStoreConsistent) {
   EXPECT_EQ(c.request("GET", "/healthz").status, 200);
   const json all = c.request("GET", "/api/v1/jobs?limit=1000").json();
   EXPECT_EQ(all["total"], created + 1);
-
-  Database db(dir + "/data/porodem.db");
-  auto check = db.prepare("PRAGMA integrity_check");
-  ASSERT_TRUE(check.step());
-  EXPECT_EQ(check.text(0), "ok");
-  auto per_seed = db.prepare("SELECT COUNT(*), COUNT(DISTINCT seed) FROM jobs");
-  ASSERT_TRUE(per_seed.step());
-  EXPECT_EQ(per_seed.integer(0), per_seed.integer(1));
+  porodem::testing::expect_store_intact(dir + "/data/porodem.db");
 }
 
 TEST(ServeEndToEnd, SigtermStopsGracefullyAndTheJobRunsAgain) {
