@@ -32,6 +32,7 @@
 #include "jobs/execution/process.hpp"
 #include "jobs/execution/slurm_executor.hpp"
 #include "jobs/slurm_test_cluster.hpp"
+#include "jobs/temp_dir.hpp"
 
 namespace porodem::testing {
 
@@ -163,10 +164,7 @@ class SlurmExecutorTest : public ::testing::Test {
 
   // A file of a job's folder ("" when absent).
   std::string job_file(const SlurmExecutor& ex, std::int64_t id, const std::string& name) const {
-    std::ifstream in(ex.cluster().job_dir(id) / name);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
+    return file_contents(ex.cluster().job_dir(id) / name);
   }
 
   // Slurm holds a requeued job back for two minutes (Reason BeginTime); the tests let it
@@ -183,6 +181,38 @@ class SlurmExecutorTest : public ::testing::Test {
 
   static std::string show_job(const std::string& slurm_id) {
     return run_process({"scontrol", "show", "job", slurm_id}, 30).out;
+  }
+
+  // Submits `job`, the stand-in's checkpointing run (seed 5xxx), and waits until it runs.
+  void start_checkpointing_run(SlurmExecutor& ex, Recorder& rec, const JobSpec& job) const {
+    using namespace std::chrono_literals;
+    ex.submit(job);
+    ex.start(rec);
+    ASSERT_TRUE(wait_for([&] { return job_file(ex, job.id, "task.log").find("checkpointing run") != std::string::npos; },
+                         30s));
+  }
+
+  // Job 1 of the checkpointing run, interrupted on the cluster: the service has
+  // heard so once, its checkpoint holds step 4096 and nothing says the task ended.
+  void expect_interrupted_with_checkpoint(const SlurmExecutor& ex, Recorder& rec) const {
+    using namespace std::chrono_literals;
+    ASSERT_TRUE(wait_for([&] { return rec.count("interrupted 1") == 1; }, 20s)) << ::testing::PrintToString(rec.events);
+    EXPECT_EQ(job_file(ex, 1, "result.h5.checkpoint"), "4096\n") << "the state, kept for the next run";
+    EXPECT_FALSE(std::filesystem::exists(ex.cluster().job_dir(1) / "exit"))
+        << "nothing says the task ended: " << job_file(ex, 1, "exit");
+  }
+
+  // Then, requeued: its next run continued the checkpoint and succeeded, the one result.
+  void expect_resumed_to_success(const SlurmExecutor& ex, Recorder& rec) const {
+    using namespace std::chrono_literals;
+    ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s)) << ::testing::PrintToString(rec.events);
+    {
+      std::lock_guard l(rec.m);
+      ASSERT_EQ(rec.events, (std::vector<std::string>{"start 1", "interrupted 1", "start 1", "success 1"}))
+          << rec.errors[1];
+      EXPECT_EQ(rec.summaries[1].value("resumed_from_step", -1), 4096);
+    }
+    EXPECT_TRUE(std::filesystem::exists(ex.cluster().result_path(1)));
   }
 
   std::filesystem::path dir_, fake_;

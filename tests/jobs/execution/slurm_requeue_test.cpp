@@ -27,29 +27,21 @@ TEST_F(SlurmExecutorTest, TaskWarnedOfItsTimeLimitCheckpointsRequeuesItselfAndRe
   Recorder rec;
   JobSpec job = spec(1, 5000);
   job.checkpoint_interval_s = 42;
-  ex.submit(job);
-  ex.start(rec);
-  ASSERT_TRUE(wait_for([&] { return job_file(ex, 1, "task.log").find("checkpointing run") != std::string::npos; }, 30s));
+  ASSERT_NO_FATAL_FAILURE(start_checkpointing_run(ex, rec, job));
   const std::string task = ex.slurm_id(1);
   EXPECT_NE(job_file(ex, 1, "fake-args").find("--checkpoint result.h5.checkpoint --checkpoint-interval 42"),
             std::string::npos) << job_file(ex, 1, "fake-args");
   ASSERT_EQ(run_process({"scancel", "--signal=USR1", "--batch", task}, 30).exit_status, 0);
 
-  ASSERT_TRUE(wait_for([&] { return rec.count("interrupted 1") == 1; }, 20s)) << ::testing::PrintToString(rec.events);
-  EXPECT_EQ(job_file(ex, 1, "result.h5.checkpoint"), "4096\n") << "the state, kept for the next run";
-  EXPECT_FALSE(fs::exists(ex.cluster().job_dir(1) / "exit")) << "nothing says the task ended: " << job_file(ex, 1, "exit");
+  ASSERT_NO_FATAL_FAILURE(expect_interrupted_with_checkpoint(ex, rec));
   EXPECT_NE(job_file(ex, 1, "task.log").find("requeueing Slurm job"), std::string::npos) << job_file(ex, 1, "task.log");
   end_requeue_hold(task);
 
-  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s)) << ::testing::PrintToString(rec.events);
+  ASSERT_NO_FATAL_FAILURE(expect_resumed_to_success(ex, rec));
   {
     std::lock_guard l(rec.m);
-    ASSERT_EQ(rec.events, (std::vector<std::string>{"start 1", "interrupted 1", "start 1", "success 1"}))
-        << rec.errors[1];
-    EXPECT_EQ(rec.summaries[1].value("resumed_from_step", -1), 4096);
     EXPECT_EQ(rec.resumed_from_step[1], 4096) << "the resume, reported to the service";
   }
-  EXPECT_TRUE(fs::exists(ex.cluster().result_path(1)));
   EXPECT_FALSE(fs::exists(ex.cluster().job_dir(1) / "result.h5.checkpoint"));
   EXPECT_EQ(slurm_state(task), "COMPLETED");
   EXPECT_NE(show_job(task).find("Restarts=1"), std::string::npos) << show_job(task);
@@ -62,9 +54,7 @@ TEST_F(SlurmExecutorTest, RefusedRequeueFailsTheJobSayingSo) {
   settings_.extra_sbatch_args = {"--no-requeue"};
   SlurmExecutor ex(settings_);
   Recorder rec;
-  ex.submit(spec(1, 5000));
-  ex.start(rec);
-  ASSERT_TRUE(wait_for([&] { return job_file(ex, 1, "task.log").find("checkpointing run") != std::string::npos; }, 30s));
+  ASSERT_NO_FATAL_FAILURE(start_checkpointing_run(ex, rec, spec(1, 5000)));
   ASSERT_EQ(run_process({"scancel", "--signal=USR1", "--batch", ex.slurm_id(1)}, 30).exit_status, 0);
   ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
   ASSERT_EQ(rec.count("failure 1"), 1) << ::testing::PrintToString(rec.events);
@@ -80,27 +70,18 @@ TEST_F(SlurmExecutorTest, RefusedRequeueFailsTheJobSayingSo) {
 TEST_F(SlurmExecutorTest, PreemptedTaskIsRequeuedBySlurmAndResumes) {
   SlurmExecutor ex(settings_);
   Recorder rec;
-  ex.submit(spec(1, 5000));
-  ex.start(rec);
-  ASSERT_TRUE(wait_for([&] { return job_file(ex, 1, "task.log").find("checkpointing run") != std::string::npos; }, 30s));
+  ASSERT_NO_FATAL_FAILURE(start_checkpointing_run(ex, rec, spec(1, 5000)));
   const std::string task = ex.slurm_id(1);
   const auto urgent = run_process({"sbatch", "--parsable", "--partition=urgent", "--cpus-per-task=4",
                                    "--output=/dev/null", "--wrap=sleep 1"}, 30);
   ASSERT_EQ(urgent.exit_status, 0) << urgent.err;
 
-  ASSERT_TRUE(wait_for([&] { return rec.count("interrupted 1") == 1; }, 20s)) << ::testing::PrintToString(rec.events);
-  EXPECT_EQ(job_file(ex, 1, "result.h5.checkpoint"), "4096\n");
-  EXPECT_FALSE(fs::exists(ex.cluster().job_dir(1) / "exit")) << job_file(ex, 1, "exit");
+  ASSERT_NO_FATAL_FAILURE(expect_interrupted_with_checkpoint(ex, rec));
   EXPECT_EQ(job_file(ex, 1, "task.log").find("requeueing"), std::string::npos) << "Slurm requeued it, not the task";
   ASSERT_TRUE(wait_for([&] { return slurm_state(trim(urgent.out)) == "COMPLETED"; }, 20s));
   end_requeue_hold(task);
 
-  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s)) << ::testing::PrintToString(rec.events);
-  std::lock_guard l(rec.m);
-  ASSERT_EQ(rec.events, (std::vector<std::string>{"start 1", "interrupted 1", "start 1", "success 1"}))
-      << rec.errors[1];
-  EXPECT_EQ(rec.summaries[1].value("resumed_from_step", -1), 4096);
-  EXPECT_TRUE(fs::exists(ex.cluster().result_path(1)));
+  ASSERT_NO_FATAL_FAILURE(expect_resumed_to_success(ex, rec));
 }
 
 // TERM to the whole task is also what scancel sends: the checkpoint porodem writes then must
@@ -108,9 +89,7 @@ TEST_F(SlurmExecutorTest, PreemptedTaskIsRequeuedBySlurmAndResumes) {
 TEST_F(SlurmExecutorTest, ScancelIsNotUndoneByTheCheckpoint) {
   SlurmExecutor ex(settings_);
   Recorder rec;
-  ex.submit(spec(1, 5000));
-  ex.start(rec);
-  ASSERT_TRUE(wait_for([&] { return job_file(ex, 1, "task.log").find("checkpointing run") != std::string::npos; }, 30s));
+  ASSERT_NO_FATAL_FAILURE(start_checkpointing_run(ex, rec, spec(1, 5000)));
   const std::string task = ex.slurm_id(1);
   ASSERT_EQ(run_process({"scancel", task}, 30).exit_status, 0);
   ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
