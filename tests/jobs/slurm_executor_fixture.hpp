@@ -183,6 +183,21 @@ class SlurmExecutorTest : public ::testing::Test {
     return run_process({"scontrol", "show", "job", slurm_id}, 30).out;
   }
 
+  // Submits `job` alone and starts `ex`; returns once the service has heard the job start, or
+  // end (30 s at most).
+  void start_alone(SlurmExecutor& ex, Recorder& rec, const JobSpec& job) const {
+    using namespace std::chrono_literals;
+    ex.submit(job);
+    ex.start(rec);
+    ASSERT_TRUE(wait_for([&] { return rec.count("start " + std::to_string(job.id)) == 1; }, 30s));
+  }
+  void run_alone_to_end(SlurmExecutor& ex, Recorder& rec, const JobSpec& job) const {
+    using namespace std::chrono_literals;
+    ex.submit(job);
+    ex.start(rec);
+    ASSERT_TRUE(wait_for([&] { return rec.ended(job.id); }, 30s));
+  }
+
   // Submits `job`, the stand-in's checkpointing run (seed 5xxx), and waits until it runs.
   void start_checkpointing_run(SlurmExecutor& ex, Recorder& rec, const JobSpec& job) const {
     using namespace std::chrono_literals;

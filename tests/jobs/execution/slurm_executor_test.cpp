@@ -62,9 +62,7 @@ TEST_F(SlurmExecutorTest, StudyRunsAsOneThrottledArrayWithProgressAndResults) {
 TEST_F(SlurmExecutorTest, ProgressFromTheRunsStderrLineWithoutAProgressFile) {
   SlurmExecutor ex(settings_);
   Recorder rec;
-  ex.submit(spec(1, 4000));
-  ex.start(rec);
-  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
+  ASSERT_NO_FATAL_FAILURE(run_alone_to_end(ex, rec, spec(1, 4000)));
   ASSERT_EQ(rec.count("success 1"), 1) << rec.errors[1];
   std::lock_guard l(rec.m);
   ASSERT_TRUE(rec.last_progress.count(1));
@@ -79,9 +77,7 @@ TEST_F(SlurmExecutorTest, ProgressFromTheRunsStderrLineWithoutAProgressFile) {
 TEST_F(SlurmExecutorTest, CancelReachesScancel) {
   SlurmExecutor ex(settings_);
   Recorder rec;
-  ex.submit(spec(1, 3000));
-  ex.start(rec);
-  ASSERT_TRUE(wait_for([&] { return rec.count("start 1") == 1; }, 30s));
+  ASSERT_NO_FATAL_FAILURE(start_alone(ex, rec, spec(1, 3000)));
   const std::string slurm_id = ex.slurm_id(1);
   ASSERT_EQ(slurm_state(slurm_id), "RUNNING");
   const auto t0 = std::chrono::steady_clock::now();
@@ -163,9 +159,7 @@ TEST_F(SlurmExecutorTest, CancelWhileQueuedOnTheClusterStopsItBeforeItRuns) {
 TEST_F(SlurmExecutorTest, TaskKilledOnTheClusterFailsWithStateAndLogTail) {
   SlurmExecutor ex(settings_);
   Recorder rec;
-  ex.submit(spec(1, 3000));
-  ex.start(rec);
-  ASSERT_TRUE(wait_for([&] { return rec.count("start 1") == 1; }, 30s));
+  ASSERT_NO_FATAL_FAILURE(start_alone(ex, rec, spec(1, 3000)));
   ASSERT_TRUE(wait_for([&] { return fs::exists(ex.cluster().job_dir(1) / "task.log") &&
                                     fs::file_size(ex.cluster().job_dir(1) / "task.log") > 0; }, 10s));
   // What the kernel's OOM killer or an administrator on the node does: SIGKILL to every
@@ -187,9 +181,7 @@ TEST_F(SlurmExecutorTest, TaskKilledOnTheClusterFailsWithStateAndLogTail) {
 TEST_F(SlurmExecutorTest, CancelledOnTheClusterIsAFailureNotAUserCancel) {
   SlurmExecutor ex(settings_);
   Recorder rec;
-  ex.submit(spec(1, 3000));
-  ex.start(rec);
-  ASSERT_TRUE(wait_for([&] { return rec.count("start 1") == 1; }, 30s));
+  ASSERT_NO_FATAL_FAILURE(start_alone(ex, rec, spec(1, 3000)));
   ASSERT_EQ(run_process({"scancel", ex.slurm_id(1)}, 30).exit_status, 0);
   ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
   ASSERT_EQ(rec.count("failure 1"), 1);
@@ -200,9 +192,7 @@ TEST_F(SlurmExecutorTest, CancelledOnTheClusterIsAFailureNotAUserCancel) {
 TEST_F(SlurmExecutorTest, FailingRunShowsExitStatusAndLogTail) {
   SlurmExecutor ex(settings_);
   Recorder rec;
-  ex.submit(spec(7, 2000));
-  ex.start(rec);
-  ASSERT_TRUE(wait_for([&] { return rec.ended(7); }, 30s));
+  ASSERT_NO_FATAL_FAILURE(run_alone_to_end(ex, rec, spec(7, 2000)));
   ASSERT_EQ(rec.count("failure 7"), 1);
   const std::string& error = rec.errors[7];
   EXPECT_NE(error.find("exited with status 3"), std::string::npos) << error;
@@ -215,9 +205,7 @@ TEST_F(SlurmExecutorTest, SbatchRefusalFailsTheJobsWithSlurmsMessage) {
   settings_.partition = "no-such-partition";
   SlurmExecutor ex(settings_);
   Recorder rec;
-  ex.submit(spec(1, 1001));
-  ex.start(rec);
-  ASSERT_TRUE(wait_for([&] { return rec.ended(1); }, 30s));
+  ASSERT_NO_FATAL_FAILURE(run_alone_to_end(ex, rec, spec(1, 1001)));
   ASSERT_EQ(rec.count("failure 1"), 1);
   EXPECT_NE(rec.errors[1].find("invalid partition"), std::string::npos) << rec.errors[1];
 }
