@@ -5,7 +5,7 @@
 // sits in its group, collapsed, whose title says how many of its fields differ from the
 // defaults. Validation is the API's: its message is shown at the field it names.
 import { api } from './api.js';
-import { h } from './dom.js';
+import { h, clear, note } from './dom.js';
 import { unitText, num } from './format.js';
 
 let setPromise = null;
@@ -17,6 +17,24 @@ function parameterSet() {
 export const parameterTable = () => parameterSet().then((s) => s.fields);
 // The paper's cases (GET /parameters "presets"): [{name, label, description, params, sweep}].
 export const presetList = () => parameterSet().then((s) => s.presets);
+
+// A form page that needs the parameter table: `title` and a loading note until every promise
+// of `loads` has resolved, then render(root, ...their values); an error takes the note's
+// place. Returns the page's cleanup, after which a late answer renders nothing.
+export function parameterPage(root, title, loads, render) {
+  clear(root, h('h1', { tabindex: '-1' }, title), note('Loading the parameter table…'));
+  let alive = true;
+  Promise.all(loads).then((values) => { if (alive) render(root, ...values); })
+    .catch((e) => { if (alive) clear(root, h('h1', null, title), note(`Could not load the parameters: ${e.message}`, 'error')); });
+  return () => { alive = false; };
+}
+
+// How a form over base parameters ends: their heading and `hint`, the fields, the line for
+// the API's refusal and the submit button.
+export function baseParametersAndSubmit(hint, fields, formError, submit) {
+  return [h('h2', null, 'Base parameters'), h('p', { class: 'hint' }, hint), fields.element, formError,
+    h('p', { class: 'actions' }, submit)];
+}
 
 // The leading fields, in the table's order (primary 1 first).
 export function primaryFields(table, exclude = []) {

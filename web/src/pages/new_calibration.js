@@ -3,17 +3,12 @@
 // limit, over base parameters. The API validates; its message is shown at the field it names.
 import { api } from '../api.js';
 import { h, clear, note } from '../dom.js';
-import { parameterFields, parameterTable } from '../params.js';
+import { baseParametersAndSubmit, parameterFields, parameterPage, parameterTable } from '../params.js';
 import { unitText } from '../format.js';
 import { parseList } from '../sweep.js';
 
 export function newCalibration(root) {
-  clear(root, h('h1', { tabindex: '-1' }, 'New calibration'), note('Loading the parameter table…'));
-  let alive = true;
-  Promise.all([parameterTable(), api.calibrationTable()])
-    .then(([table, cal]) => { if (alive) render(root, table, cal); })
-    .catch((e) => { if (alive) clear(root, h('h1', null, 'New calibration'), note(`Could not load the parameters: ${e.message}`, 'error')); });
-  return () => { alive = false; };
+  return parameterPage(root, 'New calibration', [parameterTable(), api.calibrationTable()], render);
 }
 
 function render(root, table, cal) {
@@ -67,11 +62,8 @@ function render(root, table, cal) {
         h('p', { class: 'hint', id: 'cal-tolerance-hint' }, `Relative: 0.02 = every target within 2 %; ${lim.min_tolerance ?? 0.001} – ${lim.max_tolerance ?? 0.5}.`), errorFor('tolerance')),
       h('div', { class: 'field' }, h('label', { for: 'cal-max_iterations' }, h('code', null, 'max_iterations')), iterations,
         h('p', { class: 'hint', id: 'cal-max_iterations-hint' }, `Stop after this many iterations; 1 – ${lim.max_iterations ?? 30}.`), errorFor('max_iterations'))),
-    h('h2', null, 'Base parameters'),
-    h('p', { class: 'hint' }, 'Every job of the calibration starts from these; the free parameters start at their value here. For quick iterations use the dynamic rate (strain_rate_per_s 1.0).'),
-    fields.element,
-    formError,
-    h('p', { class: 'actions' }, submit));
+    baseParametersAndSubmit('Every job of the calibration starts from these; the free parameters start at their value here. For quick iterations use the dynamic rate (strain_rate_per_s 1.0).',
+      fields, formError, submit));
 
   clear(root,
     h('h1', { tabindex: '-1' }, 'New calibration'),

@@ -4,14 +4,10 @@
 // values; a refusal is shown at the field it names.
 import { api } from '../api.js';
 import { h, clear, note } from '../dom.js';
-import { parameterFields, parameterTable, presetList, presetButtons } from '../params.js';
+import { parameterFields, parameterPage, parameterTable, presetList, presetButtons } from '../params.js';
 
 export function newJob(root) {
-  clear(root, h('h1', { tabindex: '-1' }, 'New job'), note('Loading the parameter table…'));
-  let alive = true;
-  Promise.all([parameterTable(), presetList().catch(() => [])]).then(([table, presets]) => { if (alive) render(root, table, presets); })
-    .catch((e) => { if (alive) clear(root, h('h1', null, 'New job'), note(`Could not load the parameters: ${e.message}`, 'error')); });
-  return () => { alive = false; };
+  return parameterPage(root, 'New job', [parameterTable(), presetList().catch(() => [])], render);
 }
 
 function render(root, table, presets) {

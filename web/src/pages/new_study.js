@@ -4,16 +4,13 @@
 // paper's cases fill both.
 import { api } from '../api.js';
 import { h, clear, note } from '../dom.js';
-import { parameterFields, parameterTable, presetList, presetButtons, primaryFields } from '../params.js';
+import { baseParametersAndSubmit, parameterFields, parameterPage, parameterTable, presetList, presetButtons,
+  primaryFields } from '../params.js';
 import { unitText } from '../format.js';
 import { parseList, expandRange, jobCount } from '../sweep.js';
 
 export function newStudy(root) {
-  clear(root, h('h1', { tabindex: '-1' }, 'New study'), note('Loading the parameter table…'));
-  let alive = true;
-  Promise.all([parameterTable(), presetList().catch(() => [])]).then(([table, presets]) => { if (alive) render(root, table, presets); })
-    .catch((e) => { if (alive) clear(root, h('h1', null, 'New study'), note(`Could not load the parameters: ${e.message}`, 'error')); });
-  return () => { alive = false; };
+  return parameterPage(root, 'New study', [parameterTable(), presetList().catch(() => [])], render);
 }
 
 function render(root, table, presets) {
@@ -33,11 +30,8 @@ function render(root, table, presets) {
     presetButtons(presets, applyPreset, 'study'),
     h('fieldset', { class: 'sweep' }, h('legend', null, 'Sweep (every combination of the axes’ values)'),
       axisList, h('p', { class: 'actions' }, addButton), h('p', { class: 'count-line' }, count)),
-    h('h2', null, 'Base parameters'),
-    h('p', { class: 'hint' }, 'Every job of the study starts from these; a swept field takes its values from its axis.'),
-    fields.element,
-    formError,
-    h('p', { class: 'actions' }, submit));
+    baseParametersAndSubmit('Every job of the study starts from these; a swept field takes its values from its axis.',
+      fields, formError, submit));
 
   clear(root,
     h('h1', { tabindex: '-1' }, 'New study'),
