@@ -19,12 +19,7 @@ using nlohmann::json;
 // tenfold change of them would move it by less than 12 %.
 constexpr double kMinSlope = 0.05;
 
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
+std::string number(double v) { return significant(v, 4); }
 
 const CalibrationTarget& target_named(const std::string& name) {
   for (const auto& t : calibration_targets())
@@ -227,6 +222,13 @@ CalibrationRequest parse_calibration_request(const json& body) {
   return r;
 }
 
+std::string significant(double v, int digits) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
 std::vector<std::vector<double>> prior_jacobian(const CalibrationRequest& request) {
   std::vector<std::vector<double>> j;
   for (const auto& [name, value] : request.targets) {
@@ -239,12 +241,10 @@ std::vector<std::vector<double>> prior_jacobian(const CalibrationRequest& reques
 
 CalibrationStep next_calibration_step(const CalibrationRequest& request,
                                       std::vector<std::vector<double>> jacobian,
-                                      const std::vector<double>* u_prev,
-                                      const std::vector<double>* r_prev,
-                                      const std::vector<double>& u_last,
-                                      const std::vector<double>& r_last,
-                                      const std::vector<double>& u_best,
-                                      const std::vector<double>& r_best) {
+                                      const CalibrationPoint* previous, const CalibrationPoint& last,
+                                      const CalibrationPoint& best) {
+  const std::vector<double>& u_best = best.u;
+  const std::vector<double>& r_best = best.r;
   const auto m = static_cast<Eigen::Index>(request.targets.size());
   const auto n = static_cast<Eigen::Index>(request.free.size());
   Eigen::MatrixXd J(m, n);
@@ -262,10 +262,10 @@ CalibrationStep next_calibration_step(const CalibrationRequest& request,
            " (best so far " + number(measured(i)) + " " + std::string(t.unit) + ")";
   };
 
-  if (u_prev && r_prev) {
+  if (previous) {
     // Broyden's rank-one update: the Jacobian now reproduces the response along the last step.
-    const Eigen::VectorXd du = vec(u_last) - vec(*u_prev);
-    const Eigen::VectorXd dr = vec(r_last) - vec(*r_prev);
+    const Eigen::VectorXd du = vec(last.u) - vec(previous->u);
+    const Eigen::VectorXd dr = vec(last.r) - vec(previous->r);
     if (du.squaredNorm() > 1e-12) J += (dr - J * du) * du.transpose() / du.squaredNorm();
     for (Eigen::Index i = 0; i < m; ++i)
       if (std::abs(r_best[i]) > log_tol && J.row(i).norm() < kMinSlope) {

@@ -60,27 +60,29 @@ struct CalibrationRequest {
 CalibrationRequest parse_calibration_request(const nlohmann::json& body);
 
 // The iteration's state in log space: u = log(free values), r = log(measured / target).
+struct CalibrationPoint {
+  std::vector<double> u, r;
+};
 struct CalibrationStep {
   std::vector<double> u;                    // where the next iteration runs
   std::vector<std::vector<double>> jacobian;  // targets x free, after the update
   std::optional<std::string> unreachable;   // set: stop, and why
 };
 
+// A number to `digits` significant digits, as the calibration's messages show it.
+std::string significant(double v, int digits);
+
 // The prior Jacobian of this request (targets x free).
 std::vector<std::vector<double>> prior_jacobian(const CalibrationRequest& request);
 
 // The next guess from the best point so far. `jacobian` is updated (Broyden) with the last
-// step (u_prev -> u_last, r_prev -> r_last) when `u_prev` is given. The step is the least
+// step (previous -> last) when `previous` is given. The step is the least
 // squares solution of J du = -r (damped), at most a factor kMaxStepFactor per parameter,
 // clamped to each field's range; `unreachable` says which target cannot be reached and why.
 inline constexpr double kMaxStepFactor = 3.0;
 CalibrationStep next_calibration_step(const CalibrationRequest& request,
                                       std::vector<std::vector<double>> jacobian,
-                                      const std::vector<double>* u_prev,
-                                      const std::vector<double>* r_prev,
-                                      const std::vector<double>& u_last,
-                                      const std::vector<double>& r_last,
-                                      const std::vector<double>& u_best,
-                                      const std::vector<double>& r_best);
+                                      const CalibrationPoint* previous, const CalibrationPoint& last,
+                                      const CalibrationPoint& best);
 
 }  // namespace porodem

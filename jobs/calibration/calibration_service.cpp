@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "jobs/calibration/calibration.hpp"
@@ -19,12 +19,7 @@ using nlohmann::json;
 // than the tolerance): stop rather than spend the remaining iterations.
 constexpr int kStallIterations = 3;
 
-std::string percent(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << 100.0 * v << " %";
-  return s.str();
-}
+std::string percent(double v) { return significant(100.0 * v, 3) + " %"; }
 
 std::vector<double> log_values(const CalibrationRequest& r, const json& parameters) {
   std::vector<double> u;
@@ -369,18 +364,14 @@ void CalibrationService::next_iteration(Pass& pass, const std::string& best_text
   const std::size_t best = state["best"].get<std::size_t>();
   const json& best_it = state["iterations"][best];
   // The Broyden update uses the step that led here: from iteration `from` to this one.
-  std::vector<double> u_prev, r_prev;
-  const bool has_prev = !current["from"].is_null();
-  if (has_prev) {
-    const json& from = state["iterations"][current["from"].get<std::size_t>()];
-    u_prev = log_values(request, from["parameters"]);
-    r_prev = residuals(request, from);
-  }
+  auto point = [&](const json& iteration) {
+    return CalibrationPoint{log_values(request, iteration["parameters"]), residuals(request, iteration)};
+  };
+  std::optional<CalibrationPoint> previous;
+  if (!current["from"].is_null()) previous = point(state["iterations"][current["from"].get<std::size_t>()]);
   const auto jacobian = state["jacobian"].get<std::vector<std::vector<double>>>();
-  const CalibrationStep step = next_calibration_step(
-      request, jacobian, has_prev ? &u_prev : nullptr, has_prev ? &r_prev : nullptr,
-      log_values(request, current["parameters"]), residuals(request, current),
-      log_values(request, best_it["parameters"]), residuals(request, best_it));
+  const CalibrationStep step = next_calibration_step(request, jacobian, previous ? &*previous : nullptr,
+                                                     point(current), point(best_it));
   state["jacobian"] = step.jacobian;
   if (step.unreachable)
     return finish(pass, JobStatus::failed, "unreachable", *step.unreachable + "; " + best_text, state);

@@ -110,7 +110,7 @@ TEST(Calibration, ALinearResponseIsHitInOneStep) {
   // E = 0.6 E_c: log-linear with slope 1, as the prior says.
   const auto r = parse_calibration_request(kValid);
   const double u0 = std::log(27.0), r0 = std::log(0.6 * 27.0 / 16.0);
-  const auto step = next_calibration_step(r, prior_jacobian(r), nullptr, nullptr, {u0}, {r0}, {u0}, {r0});
+  const auto step = next_calibration_step(r, prior_jacobian(r), nullptr, {{u0}, {r0}}, {{u0}, {r0}});
   ASSERT_FALSE(step.unreachable);
   EXPECT_NEAR(std::exp(step.u[0]), 16.0 / 0.6, 1e-9);
 }
@@ -121,7 +121,8 @@ TEST(Calibration, BroydenLearnsTheSlopeAndTheStepIsBounded) {
   auto response = [](double u) { return std::log(std::sqrt(std::exp(u)) / 100.0); };
   const std::vector<double> u0{std::log(27.0)}, r0{response(u0[0])};
   const std::vector<double> u1{u0[0] + 0.3}, r1{response(u1[0])};
-  const auto step = next_calibration_step(r, prior_jacobian(r), &u0, &r0, u1, r1, u1, r1);
+  const CalibrationPoint p0{u0, r0}, p1{u1, r1};
+  const auto step = next_calibration_step(r, prior_jacobian(r), &p0, p1, p1);
   ASSERT_FALSE(step.unreachable);
   EXPECT_NEAR(step.jacobian[0][0], 0.5, 1e-9);
   // The exact answer is E_c = 10000: far beyond a factor of 3, so the step stops at 3x.
@@ -131,7 +132,8 @@ TEST(Calibration, BroydenLearnsTheSlopeAndTheStepIsBounded) {
 TEST(Calibration, ATargetThatDoesNotRespondIsOutOfReach) {
   const auto r = parse_calibration_request(with("targets", {{"elastic_modulus_gpa", 100.0}}));
   const std::vector<double> u0{std::log(27.0)}, u1{std::log(81.0)}, res{std::log(10.0 / 100.0)};
-  const auto step = next_calibration_step(r, prior_jacobian(r), &u0, &res, u1, res, u1, res);
+  const CalibrationPoint p0{u0, res}, p1{u1, res};
+  const auto step = next_calibration_step(r, prior_jacobian(r), &p0, p1, p1);
   ASSERT_TRUE(step.unreachable);
   EXPECT_NE(step.unreachable->find("elastic_modulus_gpa"), std::string::npos) << *step.unreachable;
   EXPECT_NE(step.unreachable->find("hardly responds"), std::string::npos) << *step.unreachable;
@@ -141,7 +143,7 @@ TEST(Calibration, ATargetPastTheFieldsRangeIsOutOfReach) {
   // At the maximum contact modulus and still too soft.
   const auto r = parse_calibration_request(with("targets", {{"elastic_modulus_gpa", 1e6}}));
   const std::vector<double> u{std::log(1000.0)}, res{std::log(600.0 / 1e6)};
-  const auto step = next_calibration_step(r, prior_jacobian(r), nullptr, nullptr, u, res, u, res);
+  const auto step = next_calibration_step(r, prior_jacobian(r), nullptr, {u, res}, {u, res});
   ASSERT_TRUE(step.unreachable);
   EXPECT_NE(step.unreachable->find("above its maximum 1000 GPa"), std::string::npos) << *step.unreachable;
 }
@@ -153,7 +155,7 @@ TEST(Calibration, TwoTargetsTwoFreeParameters) {
   EXPECT_EQ(r.targets[0].first, "elastic_modulus_gpa");
   const std::vector<double> u{std::log(27.0), std::log(24.0)};
   const std::vector<double> res{std::log(20.0 / 16.0), std::log(3.0 / 2.7)};
-  const auto step = next_calibration_step(r, prior_jacobian(r), nullptr, nullptr, u, res, u, res);
+  const auto step = next_calibration_step(r, prior_jacobian(r), nullptr, {u, res}, {u, res});
   ASSERT_FALSE(step.unreachable);
   EXPECT_NEAR(std::exp(step.u[0]), 27.0 * 16.0 / 20.0, 1e-6);
   EXPECT_NEAR(std::exp(step.u[1]), 24.0 * 2.7 / 3.0, 1e-6);
