@@ -50,6 +50,12 @@ JobRunner model_runner(Model model, int steps = 4, int step_ms = 1) {
 
 const json kTiny = {{"width_mm", 8}, {"height_mm", 8}, {"strain_rate_per_s", 1.0}};
 
+// A calibration of the contact modulus alone to E = `e_gpa` over `seeds`, from `base`.
+json modulus_request(double e_gpa, const json& seeds, const json& base = kTiny) {
+  return {{"base", base}, {"free", {"contact_modulus_gpa"}}, {"targets", {{"elastic_modulus_gpa", e_gpa}}},
+          {"seeds", seeds}};
+}
+
 class Calibrations : public ::testing::Test {
  protected:
   void open(JobRunner runner, const std::string& dir = "") {
@@ -203,8 +209,8 @@ TEST_F(Calibrations, AnUnreachableTargetStopsWithItsReason) {
 
 TEST_F(Calibrations, StopsAtTheIterationLimit) {
   open(model_runner(Model{}));
-  const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
-                     {"targets", {{"elastic_modulus_gpa", 300.0}}}, {"seeds", {2}}, {"max_iterations", 2}};
+  json body = modulus_request(300.0, json::array({2}));
+  body["max_iterations"] = 2;
   const json c = wait_stopped(calibrations_->submit(body)["id"].get<std::int64_t>());
   EXPECT_EQ(c["status"], "failed");
   EXPECT_EQ(c["stop_reason"], "iteration_limit");
@@ -216,8 +222,7 @@ TEST_F(Calibrations, AFailedJobStopsItWithTheJobsError) {
   open(model_runner(Model{}));
   json base = kTiny;
   base["damping"] = 0.99;  // the fake solver "diverges"
-  const json body = {{"base", base}, {"free", {"contact_modulus_gpa"}},
-                     {"targets", {{"elastic_modulus_gpa", 20.0}}}, {"seeds", {2}}};
+  const json body = modulus_request(20.0, json::array({2}), base);
   const json c = wait_stopped(calibrations_->submit(body)["id"].get<std::int64_t>());
   EXPECT_EQ(c["status"], "failed");
   EXPECT_EQ(c["stop_reason"], "jobs_failed");
@@ -227,8 +232,8 @@ TEST_F(Calibrations, AFailedJobStopsItWithTheJobsError) {
 TEST_F(Calibrations, SurvivesARestartMidRun) {
   // Slow jobs: the service stops while the second iteration runs.
   open(model_runner(Model{}, 200, 10));
-  const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
-                     {"targets", {{"elastic_modulus_gpa", 30.0}}}, {"seeds", {1, 2}}, {"tolerance", 0.005}};
+  json body = modulus_request(30.0, json::array({1, 2}));
+  body["tolerance"] = 0.005;
   const auto id = calibrations_->submit(body)["id"].get<std::int64_t>();
   ASSERT_TRUE(wait_until([&] {
     const json its = calibrations_->get(id)->at("iterations");
@@ -247,8 +252,7 @@ TEST_F(Calibrations, SurvivesARestartMidRun) {
 
 TEST_F(Calibrations, CancelStopsItsJobsAndEventsFollowIt) {
   open(model_runner(Model{}, 500, 10));
-  const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
-                     {"targets", {{"elastic_modulus_gpa", 30.0}}}, {"seeds", {1, 2}}};
+  const json body = modulus_request(30.0, json::array({1, 2}));
   const auto id = calibrations_->submit(body)["id"].get<std::int64_t>();
   auto events = service_->events().subscribe(std::nullopt, std::nullopt, id);
   ASSERT_TRUE(wait_until([&] {
@@ -291,8 +295,7 @@ TEST_F(Calibrations, AStoredRequestNoLongerValidStopsInsteadOfRetrying) {
 
 TEST_F(Calibrations, AtMostAFewRunAtOnce) {
   open(model_runner(Model{}, 500, 10));
-  const json body = {{"base", kTiny}, {"free", {"contact_modulus_gpa"}},
-                     {"targets", {{"elastic_modulus_gpa", 30.0}}}, {"seeds", {1}}};
+  const json body = modulus_request(30.0, json::array({1}));
   for (std::size_t i = 0; i < kMaxRunningCalibrations; ++i) calibrations_->submit(body);
   try {
     calibrations_->submit(body);
