@@ -187,27 +187,37 @@ TEST_F(ResultFileTest, BreaksAllAndFilteredByStrain) {
   EXPECT_EQ(f.breaks(1.0, 2.0)["count"].get<int>(), 0);
 }
 
+// The writer's complete file of `r` at `path`.
+void write_result_file(const std::string& path, const SyntheticRun& r) {
+  Hdf5ResultWriter w(path);
+  r.play(w);
+  w.finish(r.summary);
+}
+
+// Changes the result file at `path` behind the writer's back (to what an older version
+// wrote, or a broken file): edit(the open file).
+template <class Edit>
+void edit_hdf5_file(const std::string& path, Edit edit) {
+  hdf5::Lock lock;
+  hdf5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(f.valid());
+  edit(f.get());
+}
+
 // Files written before the break columns' units were settled have no unit attribute on
 // bond, particle_a, particle_b and mode: the reader answers them the same, units included.
 TEST(ResultFileErrors, BreaksReadAlikeWithoutUnitAttributes) {
   const auto dir = testing::fresh_test_folder();
   const std::string path = (dir / "older.h5").string();
   const SyntheticRun r = testing::make_synthetic_run(40, 30);
-  {
-    Hdf5ResultWriter w(path);
-    r.play(w);
-    w.finish(r.summary);
-  }
+  write_result_file(path, r);
   const nlohmann::json now = ResultFile::open(path).breaks();
   EXPECT_EQ(now["units"], nlohmann::json({"s", "1", "1", "1", "1", "m", "m", "tension|shear",
                                           "true|false"}));
-  {
-    hdf5::Lock lock;
-    hdf5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
-    ASSERT_TRUE(f.valid());
+  ASSERT_NO_FATAL_FAILURE(edit_hdf5_file(path, [](hid_t f) {
     for (const char* d : {"breaks/bond", "breaks/particle_a", "breaks/particle_b", "breaks/mode"})
-      ASSERT_GE(H5Adelete_by_name(f.get(), d, "unit", H5P_DEFAULT), 0) << d;
-  }
+      ASSERT_GE(H5Adelete_by_name(f, d, "unit", H5P_DEFAULT), 0) << d;
+  }));
   EXPECT_EQ(ResultFile::open(path).breaks(), now);
 }
 
@@ -353,6 +363,15 @@ TEST_F(ResultFileTest, UnknownSnapshotIsNotFound) {
   EXPECT_EQ(reason_of([&] { f.snapshot(".."); }), Reason::not_found);
 }
 
+// A new HDF5 file at `path` whose root `write_root` fills (not through the writer).
+template <class WriteRoot>
+void write_hdf5_file(const std::filesystem::path& path, WriteRoot write_root) {
+  hdf5::Lock lock;
+  hdf5::Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(f.valid());
+  write_root(f.get());
+}
+
 TEST(ResultFileErrors, MissingForeignAndIncompleteFiles) {
   const auto dir = testing::fresh_test_folder();
   EXPECT_EQ(reason_of([&] { ResultFile::open((dir / "absent.h5").string()); }), Reason::missing);
@@ -364,25 +383,16 @@ TEST(ResultFileErrors, MissingForeignAndIncompleteFiles) {
 
   // HDF5, but no PoroDEM format tag.
   const auto foreign = dir / "foreign.h5";
-  {
-    hdf5::Lock lock;
-    hdf5::Handle f(H5Fcreate(foreign.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                   H5Fclose);
-    ASSERT_TRUE(f.valid());
-  }
+  ASSERT_NO_FATAL_FAILURE(write_hdf5_file(foreign, [](hid_t) {}));
   EXPECT_EQ(reason_of([&] { ResultFile::open(foreign.string()); }), Reason::invalid);
 
   // What a killed run's .part holds, renamed by hand: the format tag and complete = 0.
   const auto killed = dir / "killed.h5";
-  {
-    hdf5::Lock lock;
-    hdf5::Handle f(H5Fcreate(killed.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                   H5Fclose);
-    ASSERT_TRUE(f.valid());
-    hdf5::write_attribute(f.get(), "format", std::string("porodem-result"));
-    hdf5::write_attribute(f.get(), "format_version", std::int64_t{1});
-    hdf5::write_attribute(f.get(), "complete", std::int64_t{0});
-  }
+  ASSERT_NO_FATAL_FAILURE(write_hdf5_file(killed, [](hid_t f) {
+    hdf5::write_attribute(f, "format", std::string("porodem-result"));
+    hdf5::write_attribute(f, "format_version", std::int64_t{1});
+    hdf5::write_attribute(f, "complete", std::int64_t{0});
+  }));
   EXPECT_EQ(reason_of([&] { ResultFile::open(killed.string()); }), Reason::incomplete);
 }
 
@@ -410,19 +420,11 @@ TEST(ResultFileErrors, FileWithoutVapourDataReadsZeros) {
   const auto dir = testing::fresh_test_folder();
   const std::string path = (dir / "older.h5").string();
   const SyntheticRun r = testing::make_synthetic_run(40, 30);
-  {
-    Hdf5ResultWriter w(path);
-    r.play(w);
-    w.finish(r.summary);
-  }
-  {
-    hdf5::Lock lock;
-    hdf5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
-    ASSERT_TRUE(f.valid());
-    for (const char* d : {"curve/vapour_mass", "curve/vapour_fraction",
-                          "snapshots/001_peak/fluid/vapour_fraction"})
-      ASSERT_GE(H5Ldelete(f.get(), d, H5P_DEFAULT), 0) << d;
-  }
+  write_result_file(path, r);
+  ASSERT_NO_FATAL_FAILURE(edit_hdf5_file(path, [](hid_t f) {
+    for (const char* d : {"curve/vapour_mass", "curve/vapour_fraction", "snapshots/001_peak/fluid/vapour_fraction"})
+      ASSERT_GE(H5Ldelete(f, d, H5P_DEFAULT), 0) << d;
+  }));
   {
     const ResultFile f = ResultFile::open(path);
     const nlohmann::json c = f.curve();
@@ -447,11 +449,8 @@ TEST(ResultFileErrors, FileWithoutVapourDataReadsZeros) {
               nlohmann::json(std::vector<double>(pores["count"].get<size_t>(), 0.0)));
   }
   // Any other missing column is still a broken file.
-  {
-    hdf5::Lock lock;
-    hdf5::Handle h(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
-    ASSERT_GE(H5Ldelete(h.get(), "curve/gas_mass", H5P_DEFAULT), 0);
-  }
+  ASSERT_NO_FATAL_FAILURE(
+      edit_hdf5_file(path, [](hid_t f) { ASSERT_GE(H5Ldelete(f, "curve/gas_mass", H5P_DEFAULT), 0); }));
   EXPECT_EQ(reason_of([&] { ResultFile::open(path).curve(); }), Reason::invalid);
 }
 
