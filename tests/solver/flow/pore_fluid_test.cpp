@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "flow/darcy_permeability.hpp"
@@ -204,37 +206,62 @@ TEST(PoreFluid, SealedMassIsConservedThroughRemeshesWithTheExplicitScheme) {
   sealed_jiggle_run(1.0, 2e-8, static_cast<int>(ref().at("remeshes")), 4, FluidScheme::explicit_euler);
 }
 
-TEST(Remesh, UnchangedFacesKeepTheirMasses) {
-  // Square lattice: two different tiny perturbations triangulate many squares differently.
-  auto p = test::square_packing(6, 6, 1.2e-3, 0.66e-3);
+// The pore networks of `p` (a square lattice) before and after a remesh: `p` jiggled off its
+// lattice, then once more.
+std::pair<PoreNetwork, PoreNetwork> remeshed_networks(test::Packing& p) {
   const auto x0 = p.x, y0 = p.y;
   test::Random rng(9);
   jiggle(p, x0, y0, rng);
-  const auto a = build_pore_network(p.x, p.y, p.radius);
-  std::vector<double> ml(a.pores()), mg(a.pores());
-  for (std::size_t i = 0; i < a.pores(); ++i) {
-    ml[i] = 1.0 + static_cast<double>(i);
-    mg[i] = 0.5 * static_cast<double>(i);
-  }
+  PoreNetwork before = build_pore_network(p.x, p.y, p.radius);
   jiggle(p, x0, y0, rng);
-  const auto b = build_pore_network(p.x, p.y, p.radius);
-  const ParticleCoordinates pc{p.x, p.y, p.radius};
+  return {std::move(before), build_pore_network(p.x, p.y, p.radius)};
+}
+
+// The volumes of a network's pores on the particles `pc`.
+std::vector<double> pore_volumes(const PoreNetwork& n, const ParticleCoordinates& pc) {
   PoreGeometry g;
-  compute_pore_geometry(b, pc, g);
-  PoreGeometry ga;
-  compute_pore_geometry(a, pc, ga);
-  const auto& old_volume = ga.volume;
-  std::vector<double> nl, ng;
-  const auto rep = transfer_pore_masses(a, ml, mg, old_volume, b, pc, g.volume, nl, ng);
-  EXPECT_GT(rep.vanished, 0u);
-  EXPECT_GT(rep.kept, a.pores() / 4);
+  compute_pore_geometry(n, pc, g);
+  return g.volume;
+}
+
+// The faces (face_key) of a network's pores.
+std::set<std::uint64_t> pore_faces(const PoreNetwork& n) {
+  std::set<std::uint64_t> faces;
+  for (std::size_t i = 0; i < n.pores(); ++i) {
+    const auto f = n.pore_face[i];
+    faces.insert(face_key(n.face_a[f], n.face_b[f], n.face_c[f]));
+  }
+  return faces;
+}
+
+// The transfer kept every phase's total mass: the new masses (nl, ng) sum to the old (ml, mg).
+void expect_masses_kept(const std::vector<double>& ml, const std::vector<double>& mg,
+                        const std::vector<double>& nl, const std::vector<double>& ng, double rel_tol) {
   double sl = 0, sg = 0, tl = 0, tg = 0;
   for (double m : ml) sl += m;
   for (double m : mg) sg += m;
   for (double m : nl) tl += m;
   for (double m : ng) tg += m;
-  EXPECT_NEAR(tl, sl, 1e-14 * sl);
-  EXPECT_NEAR(tg, sg, 1e-14 * sg);
+  EXPECT_NEAR(tl, sl, rel_tol * sl);
+  EXPECT_NEAR(tg, sg, rel_tol * sg);
+}
+
+TEST(Remesh, UnchangedFacesKeepTheirMasses) {
+  // Square lattice: two different tiny perturbations triangulate many squares differently.
+  auto p = test::square_packing(6, 6, 1.2e-3, 0.66e-3);
+  const auto [a, b] = remeshed_networks(p);
+  std::vector<double> ml(a.pores()), mg(a.pores());
+  for (std::size_t i = 0; i < a.pores(); ++i) {
+    ml[i] = 1.0 + static_cast<double>(i);
+    mg[i] = 0.5 * static_cast<double>(i);
+  }
+  const ParticleCoordinates pc{p.x, p.y, p.radius};
+  const std::vector<double> old_volume = pore_volumes(a, pc), new_volume = pore_volumes(b, pc);
+  std::vector<double> nl, ng;
+  const auto rep = transfer_pore_masses(a, ml, mg, old_volume, b, pc, new_volume, nl, ng);
+  EXPECT_GT(rep.vanished, 0u);
+  EXPECT_GT(rep.kept, a.pores() / 4);
+  expect_masses_kept(ml, mg, nl, ng, 1e-14);
   std::map<std::uint64_t, double> old_mass;
   for (std::size_t i = 0; i < a.pores(); ++i) {
     const auto f = a.pore_face[i];
@@ -257,17 +284,8 @@ TEST(Remesh, CavityWhoseVanishedPoresHeldNoMassIsRefilled) {
   // cavity, the cavity counted as filled and kept zero masses of both phases (P = 0, zero
   // compliance, zero stable step). It must be refilled from its neighbours instead.
   auto p = test::square_packing(6, 6, 1.2e-3, 0.66e-3);
-  const auto x0 = p.x, y0 = p.y;
-  test::Random rng(9);
-  jiggle(p, x0, y0, rng);
-  const auto a = build_pore_network(p.x, p.y, p.radius);
-  jiggle(p, x0, y0, rng);
-  const auto b = build_pore_network(p.x, p.y, p.radius);
-  std::map<std::uint64_t, int> new_faces;
-  for (std::size_t i = 0; i < b.pores(); ++i) {
-    const auto f = b.pore_face[i];
-    new_faces[face_key(b.face_a[f], b.face_b[f], b.face_c[f])] = 1;
-  }
+  const auto [a, b] = remeshed_networks(p);
+  const auto new_faces = pore_faces(b);
   // Kept pores hold water and air; every vanished one is void-less (no mass).
   std::vector<double> ml(a.pores(), 0.0), mg(a.pores(), 0.0);
   std::size_t empty_vanished = 0;
@@ -282,24 +300,14 @@ TEST(Remesh, CavityWhoseVanishedPoresHeldNoMassIsRefilled) {
   }
   ASSERT_GT(empty_vanished, 0u);
   const ParticleCoordinates pc{p.x, p.y, p.radius};
-  PoreGeometry g;
-  compute_pore_geometry(b, pc, g);
-  PoreGeometry ga;
-  compute_pore_geometry(a, pc, ga);
-  const auto& old_volume = ga.volume;
+  const std::vector<double> old_volume = pore_volumes(a, pc), new_volume = pore_volumes(b, pc);
   std::vector<double> nl, ng;
-  const auto rep = transfer_pore_masses(a, ml, mg, old_volume, b, pc, g.volume, nl, ng);
+  const auto rep = transfer_pore_masses(a, ml, mg, old_volume, b, pc, new_volume, nl, ng);
   ASSERT_GT(rep.created, 0u);
   EXPECT_GT(rep.refilled, 0u);
-  double sl = 0, sg = 0, tl = 0, tg = 0;
-  for (double m : ml) sl += m;
-  for (double m : mg) sg += m;
-  for (double m : nl) tl += m;
-  for (double m : ng) tg += m;
-  EXPECT_NEAR(tl, sl, 1e-14 * sl);
-  EXPECT_NEAR(tg, sg, 1e-14 * sg);
+  expect_masses_kept(ml, mg, nl, ng, 1e-14);
   for (std::size_t i = 0; i < b.pores(); ++i) {
-    if (!(g.volume[i] > 0)) continue;
+    if (!(new_volume[i] > 0)) continue;
     EXPECT_GT(nl[i], 0.0) << "new pore " << i << " left without liquid";
     EXPECT_GT(ng[i], 0.0) << "new pore " << i << " left without gas";
   }
@@ -312,27 +320,16 @@ TEST(Remesh, CavityThatLostVoidPoolsUntilItHoldsWhatItReceivedAtTheOldDensity) {
   // water reached ~2000 kg/m3, past the EOS dense limit (P = inf, zero stable step). The
   // receiving pool must grow until the mass fits at (about) the density it had.
   auto p = test::square_packing(14, 14, 1.2e-3, 0.66e-3);
-  const auto x0 = p.x, y0 = p.y;
-  test::Random rng(9);
-  jiggle(p, x0, y0, rng);
-  const auto a = build_pore_network(p.x, p.y, p.radius);
-  jiggle(p, x0, y0, rng);
-  const auto b = build_pore_network(p.x, p.y, p.radius);
+  const auto [a, b] = remeshed_networks(p);
   const ParticleCoordinates pc{p.x, p.y, p.radius};
-  PoreGeometry g, ga;
-  compute_pore_geometry(b, pc, g);
-  compute_pore_geometry(a, pc, ga);
-  std::map<std::uint64_t, int> new_faces;
-  for (std::size_t i = 0; i < b.pores(); ++i) {
-    const auto f = b.pore_face[i];
-    new_faces[face_key(b.face_a[f], b.face_b[f], b.face_c[f])] = 1;
-  }
+  const std::vector<double> before_volume = pore_volumes(a, pc), new_volume = pore_volumes(b, pc);
+  const auto new_faces = pore_faces(b);
   double mean = 0;
-  for (double v : ga.volume) mean += v;
-  mean /= static_cast<double>(ga.volume.size());
+  for (double v : before_volume) mean += v;
+  mean /= static_cast<double>(before_volume.size());
   // Every pore at rho_l = 1000, rho_g = 1.2 kg/m3 (saturation 0.7); one vanished pore had
   // three mean pores more void than the new network has room for.
-  std::vector<double> old_volume(ga.volume), ml(a.pores()), mg(a.pores());
+  std::vector<double> old_volume(before_volume), ml(a.pores()), mg(a.pores());
   bool enlarged = false;
   for (std::size_t i = 0; i < a.pores(); ++i) {
     const auto f = a.pore_face[i];
@@ -346,20 +343,14 @@ TEST(Remesh, CavityThatLostVoidPoolsUntilItHoldsWhatItReceivedAtTheOldDensity) {
   }
   ASSERT_TRUE(enlarged);
   std::vector<double> nl, ng;
-  const auto rep = transfer_pore_masses(a, ml, mg, old_volume, b, pc, g.volume, nl, ng);
+  const auto rep = transfer_pore_masses(a, ml, mg, old_volume, b, pc, new_volume, nl, ng);
   EXPECT_GT(rep.refilled, 0u);
-  double sl = 0, sg = 0, tl = 0, tg = 0;
-  for (double m : ml) sl += m;
-  for (double m : mg) sg += m;
-  for (double m : nl) tl += m;
-  for (double m : ng) tg += m;
-  EXPECT_NEAR(tl, sl, 1e-12 * sl);
-  EXPECT_NEAR(tg, sg, 1e-12 * sg);
+  expect_masses_kept(ml, mg, nl, ng, 1e-12);
   for (std::size_t i = 0; i < b.pores(); ++i) {
     EXPECT_GE(nl[i], 0.0);
     EXPECT_GE(ng[i], 0.0);
-    if (!(g.volume[i] > 0)) continue;
-    EXPECT_LE(nl[i] / g.volume[i], 1.02 * 700.0) << "new pore " << i << " overfilled";
+    if (!(new_volume[i] > 0)) continue;
+    EXPECT_LE(nl[i] / new_volume[i], 1.02 * 700.0) << "new pore " << i << " overfilled";
   }
 }
 
