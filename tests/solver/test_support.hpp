@@ -56,7 +56,9 @@ void expect_parameter_error(F&& refused, const std::string& field, const std::st
     ADD_FAILURE() << "accepted: no ParameterError naming " << field;
   } catch (const ParameterError& e) {
     EXPECT_EQ(e.field(), field);
-    if (!words.empty()) EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    if (!words.empty()) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
   }
 }
 
