@@ -11,17 +11,14 @@ set -euo pipefail
 # shellcheck source=bench/bench_env.sh
 source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 bench_dirs "${1:-build}" "${2:-bench/results/saturated_robustness}"  # relative to the working folder
-seeds="${SEEDS:-20 21 22 23 24 25 26 27 28 29}"
-sats="${SATS:-0.9 0.95 0.99 1.0}"
-rate="${RATE:-1.0}"
-jobs="${JOBS:-1}"
-fluid_scheme="${FLUID_SCHEME:-implicit}"
+bench_defaults SEEDS="20 21 22 23 24 25 26 27 28 29" SATS="0.9 0.95 0.99 1.0" RATE=1.0 JOBS=1 \
+  FLUID_SCHEME=implicit
 porodem="$(cd "$build" && pwd)/porodem"
 
 run_case() {
   local seed=$1 sat=$2 name="seed${1}_sat${2}"
   [[ -s "$out/$name.json" || -s "$out/$name.err" ]] && return 0
-  if "$porodem" run --seed "$seed" --saturation "$sat" --strain_rate_per_s "$rate" --fluid_scheme "$fluid_scheme" \
+  if "$porodem" run --seed "$seed" --saturation "$sat" --strain_rate_per_s "$RATE" --fluid_scheme "$FLUID_SCHEME" \
        --out "$out/$name.h5" --json >"$out/$name.json.part" 2>"$out/$name.log"; then
     mv "$out/$name.json.part" "$out/$name.json"
   else
@@ -31,9 +28,9 @@ run_case() {
   rm -f "$out/$name.h5" "$out/$name.xdmf"
 }
 export -f run_case
-export porodem out rate fluid_scheme
-for seed in $seeds; do for sat in $sats; do echo "$seed $sat"; done; done |
-  xargs -P "$jobs" -L 1 bash -c 'run_case $0 $1'
+export porodem out RATE FLUID_SCHEME
+for seed in $SEEDS; do for sat in $SATS; do echo "$seed $sat"; done; done |
+  xargs -P "$JOBS" -L 1 bash -c 'run_case $0 $1'
 
 python3 - "$out" <<'PY'
 import glob, json, os, re, sys
