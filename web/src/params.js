@@ -29,6 +29,12 @@ export function parameterPage(root, title, loads, render) {
   return () => { alive = false; };
 }
 
+// A new-item page once loaded: its title, the lede (text or nodes) that says what it makes,
+// and the form.
+export function showFormPage(root, title, lede, form) {
+  clear(root, h('h1', { tabindex: '-1' }, title), h('p', { class: 'lede' }, lede), form);
+}
+
 // How a form over base parameters ends: their heading and `hint`, the fields, the line for
 // the API's refusal and the submit button.
 export function baseParametersAndSubmit(hint, fields, formError, submit) {

@@ -3,7 +3,7 @@
 // limit, over base parameters. The API validates; its message is shown at the field it names.
 import { api } from '../api.js';
 import { h, clear, note } from '../dom.js';
-import { baseParametersAndSubmit, parameterFields, parameterPage, parameterTable } from '../params.js';
+import { baseParametersAndSubmit, parameterFields, parameterPage, parameterTable, showFormPage } from '../params.js';
 import { unitText } from '../format.js';
 import { parseList } from '../sweep.js';
 
@@ -65,9 +65,8 @@ function render(root, table, cal) {
     baseParametersAndSubmit('Every job of the calibration starts from these; the free parameters start at their value here. For quick iterations use the dynamic rate (strain_rate_per_s 1.0).',
       fields, formError, submit));
 
-  clear(root,
-    h('h1', { tabindex: '-1' }, 'New calibration'),
-    h('p', { class: 'lede' }, 'A calibration varies the free micro-parameters until the specimen’s figures, averaged over the seeds, match the targets: each iteration is a study over the seeds, the next guess a Broyden step in log space. It stops within the tolerance, at the iteration limit, or when a target is out of reach, and says which.'),
+  showFormPage(root, 'New calibration',
+    'A calibration varies the free micro-parameters until the specimen’s figures, averaged over the seeds, match the targets: each iteration is a study over the seeds, the next guess a Broyden step in log space. It stops within the tolerance, at the iteration limit, or when a target is out of reach, and says which.',
     form);
 
   function body() {

@@ -4,7 +4,7 @@
 // values; a refusal is shown at the field it names.
 import { api } from '../api.js';
 import { h, clear, note } from '../dom.js';
-import { parameterFields, parameterPage, parameterTable, presetList, presetButtons } from '../params.js';
+import { parameterFields, parameterPage, parameterTable, showFormPage, presetList, presetButtons } from '../params.js';
 
 export function newJob(root) {
   return parameterPage(root, 'New job', [parameterTable(), presetList().catch(() => [])], render);
@@ -25,9 +25,8 @@ function render(root, table, presets) {
     formError,
     h('p', { class: 'actions' }, submit, h('button', { type: 'reset', onclick: () => { fields.clearErrors(); clear(formError); setTimeout(fields.updateCounts); } }, 'Reset to defaults')));
 
-  clear(root,
-    h('h1', { tabindex: '-1' }, 'New job'),
-    h('p', { class: 'lede' }, 'Defaults are the paper’s (Table 1 and the model notes): a 50 × 50 mm specimen of about 1,600 spheres. The fields this service’s question turns on come first; the rest are in the groups below, closed, each saying how many of its fields you changed. Only the fields you change are sent. Saturation 0 runs pure DEM; above 0 the pore fluid is coupled in. The saturation series is a study: ', h('a', { href: '#/studies/new' }, 'New study'), '.'),
+  showFormPage(root, 'New job',
+    ['Defaults are the paper’s (Table 1 and the model notes): a 50 × 50 mm specimen of about 1,600 spheres. The fields this service’s question turns on come first; the rest are in the groups below, closed, each saying how many of its fields you changed. Only the fields you change are sent. Saturation 0 runs pure DEM; above 0 the pore fluid is coupled in. The saturation series is a study: ', h('a', { href: '#/studies/new' }, 'New study'), '.'],
     form);
 
   async function onSubmit(e) {

@@ -4,8 +4,10 @@
 // paper's cases fill both.
 import { api } from '../api.js';
 import { h, clear, note } from '../dom.js';
-import { baseParametersAndSubmit, parameterFields, parameterPage, parameterTable, presetList, presetButtons,
-  primaryFields } from '../params.js';
+import {
+  baseParametersAndSubmit, parameterFields, parameterPage, parameterTable, showFormPage, presetList, presetButtons,
+  primaryFields,
+} from '../params.js';
 import { unitText } from '../format.js';
 import { parseList, expandRange, jobCount } from '../sweep.js';
 
@@ -33,9 +35,8 @@ function render(root, table, presets) {
     baseParametersAndSubmit('Every job of the study starts from these; a swept field takes its values from its axis.',
       fields, formError, submit));
 
-  clear(root,
-    h('h1', { tabindex: '-1' }, 'New study'),
-    h('p', { class: 'lede' }, 'A study runs every combination of the sweep values (for the paper’s Figs. 9 and 10: saturation 0, 0.3, 0.5, 0.7, 1.0 at both rates, several seeds) and summarises f_t, the strain at the peak and E with their spread over the seeds.'),
+  showFormPage(root, 'New study',
+    'A study runs every combination of the sweep values (for the paper’s Figs. 9 and 10: saturation 0, 0.3, 0.5, 0.7, 1.0 at both rates, several seeds) and summarises f_t, the strain at the peak and E with their spread over the seeds.',
     form);
   addAxis('saturation');
   updateCount();
