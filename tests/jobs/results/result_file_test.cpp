@@ -247,13 +247,10 @@ TEST_F(ResultFileTest, SnapshotParticlesBondsAndFluid) {
     EXPECT_EQ(j["strain"].get<double>(), s.strain);
     const auto& p = j["particles"];
     EXPECT_EQ(p["count"].get<size_t>(), s.x.size());
-    expect_rounded(s.x, p["x"]);
-    expect_rounded(s.y, p["y"]);
-    expect_rounded(s.ux, p["ux"]);
-    expect_rounded(s.uy, p["uy"]);
-    expect_rounded(s.rotation, p["rotation"]);
-    expect_rounded(s.vx, p["vx"]);
-    expect_rounded(s.vy, p["vy"]);
+    for (const auto& [column, name] : {std::pair{&Snapshot::x, "x"}, {&Snapshot::y, "y"}, {&Snapshot::ux, "ux"},
+                                        {&Snapshot::uy, "uy"}, {&Snapshot::rotation, "rotation"},
+                                        {&Snapshot::vx, "vx"}, {&Snapshot::vy, "vy"}})
+      expect_rounded(s.*column, p[name]);
     expect_rounded(run().header.radius, p["radius"]);
     expect_ints(run().header.role, p["role"]);
     expect_ints(run().header.weak, p["weak"]);
@@ -268,17 +265,15 @@ TEST_F(ResultFileTest, SnapshotParticlesBondsAndFluid) {
     expect_ints(fl.pore_a, pores["a"]);
     expect_ints(fl.pore_b, pores["b"]);
     expect_ints(fl.pore_c, pores["c"]);
-    expect_rounded(fl.pore_x, pores["x"]);
-    expect_rounded(fl.pore_y, pores["y"]);
-    expect_rounded(fl.pressure, pores["pressure"]);
-    expect_rounded(fl.liquid_fraction, pores["liquid_fraction"]);
+    for (const auto& [column, name] :
+         {std::pair{&FluidSnapshot::pore_x, "x"}, {&FluidSnapshot::pore_y, "y"}, {&FluidSnapshot::pressure, "pressure"},
+          {&FluidSnapshot::liquid_fraction, "liquid_fraction"}, {&FluidSnapshot::velocity_x, "velocity_x"},
+          {&FluidSnapshot::velocity_y, "velocity_y"}, {&FluidSnapshot::volume, "volume"}})
+      expect_rounded(fl.*column, pores[name]);
     // A fluid model without cavitation leaves vapour_fraction empty: read back as zeros.
     expect_rounded(fl.vapour_fraction.empty() ? std::vector<double>(fl.pore_a.size(), 0.0)
                                               : fl.vapour_fraction,
                    pores["vapour_fraction"]);
-    expect_rounded(fl.velocity_x, pores["velocity_x"]);
-    expect_rounded(fl.velocity_y, pores["velocity_y"]);
-    expect_rounded(fl.volume, pores["volume"]);
     const auto& ch = j["fluid"]["channels"];
     EXPECT_EQ(ch["count"].get<size_t>(), fl.channel_pore_a.size());
     expect_ints(fl.channel_pore_a, ch["pore_a"]);
