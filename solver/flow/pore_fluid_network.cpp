@@ -254,7 +254,8 @@ void PoreFluid::State::remesh(const ParticleCoordinates& pc, const InteractionVi
   triangulate(pc, &old_net);
   std::vector<double> new_liquid, new_gas;
   const auto report = transfer_pore_masses(old_net, old_liquid, old_gas, old_volume, net, pc,
-                                           geom.volume, new_liquid, new_gas);
+                                           geom.volume, new_liquid, new_gas,
+                                           eos.liquid.density(kKeptPoreMaxPressure));
   stats.remeshed_pores += static_cast<std::int64_t>(report.vanished);
   stats.pooled_cavities += static_cast<std::int64_t>(report.refilled);
   stats.remesh_fallbacks += static_cast<std::int64_t>(report.fallbacks);

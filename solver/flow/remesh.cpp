@@ -152,7 +152,8 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
                                   std::span<const double> old_gas, std::span<const double> old_volume,
                                   const PoreNetwork& new_net, const ParticleCoordinates& p,
                                   std::span<const double> new_volume,
-                                  std::vector<double>& new_liquid, std::vector<double>& new_gas) {
+                                  std::vector<double>& new_liquid, std::vector<double>& new_gas,
+                                  double max_liquid_density) {
   RemeshReport rep;
   const std::size_t nn = new_net.pores();
   new_liquid.assign(nn, 0.0);
@@ -174,7 +175,10 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
       kept[it->second] = 1;
       new_liquid[it->second] += old_liquid[i];
       new_gas[it->second] += old_gas[i];
-      need[it->second] = new_volume[it->second];
+      // Water that its shrunk void cannot hold (below) needs the volume it filled.
+      const bool squeezed = old_liquid[i] > max_liquid_density * new_volume[it->second];
+      need[it->second] = squeezed ? old_volume[i] : new_volume[it->second];
+      rep.squeezed += squeezed ? 1 : 0;
       ++rep.kept;
     } else {
       vanished.push_back(static_cast<std::int32_t>(i));
@@ -247,7 +251,8 @@ RemeshReport transfer_pore_masses(const PoreNetwork& old_net, std::span<const do
     pooling.pool_and_share(members[root], cavity_liquid[root], cavity_gas[root], cavity_need[root]);
     ++rep.refilled;
   }
-  // Kept pores that took vanished mass directly (no cavity) and cannot hold it.
+  // Kept pores that took vanished mass directly (no cavity) or were squeezed, and cannot
+  // hold what they have.
   for (std::size_t i = 0; i < nn; ++i)
     if (new_volume[i] * (1.0 + kDensityRise) < need[i] && need[i] > 0) {
       pooling.pool_and_share({static_cast<std::int32_t>(i)}, 0.0, 0.0, 0.0);

@@ -10,6 +10,7 @@
 
 #include "flow/darcy_permeability.hpp"
 #include "flow/fluid_forces.hpp"
+#include "flow/liquid_eos.hpp"
 #include "flow/remesh.hpp"
 #include "flow/two_layer_channel.hpp"
 #include "flow_test_support.hpp"
@@ -351,6 +352,49 @@ TEST(Remesh, CavityThatLostVoidPoolsUntilItHoldsWhatItReceivedAtTheOldDensity) {
     EXPECT_GE(ng[i], 0.0);
     if (!(new_volume[i] > 0)) continue;
     EXPECT_LE(nl[i] / new_volume[i], 1.02 * 700.0) << "new pore " << i << " overfilled";
+  }
+}
+
+TEST(Remesh, KeptPoreWhoseVoidShrankPoolsWhatItHeldAtTheOldDensity) {
+  // Regression (compression, saturation 0.5, quasi-static, seed 3: "the fluid cannot advance
+  // ... at inf Pa"): at a remesh that changed no face, one kept pore's void, re-evaluated
+  // exactly, was a third smaller than the volume its masses had filled; keeping its masses
+  // put its water at 1510 kg/m3, past the EOS dense limit (P = inf, zero stable step). Like a
+  // cavity that lost void, it must pool with its neighbours until the masses fit.
+  auto p = test::square_packing(14, 14, 1.2e-3, 0.66e-3);
+  const auto [a, b] = remeshed_networks(p);
+  const ParticleCoordinates pc{p.x, p.y, p.radius};
+  const std::vector<double> new_volume = pore_volumes(b, pc);
+  // The new network's own pores as the old ones (every face kept), each full of water at
+  // 1000 kg/m3 with a trace of air, one of them in 1.5 times the void it has now.
+  std::vector<double> old_volume(new_volume), ml(b.pores()), mg(b.pores());
+  std::size_t shrunk = b.pores();
+  for (std::size_t i = 0; i < b.pores() && shrunk == b.pores(); ++i)
+    if (new_volume[i] > 0) shrunk = i;
+  ASSERT_LT(shrunk, b.pores());
+  old_volume[shrunk] *= 1.5;
+  for (std::size_t i = 0; i < b.pores(); ++i) {
+    ml[i] = 1000.0 * old_volume[i];
+    mg[i] = 1e-3 * old_volume[i];
+  }
+  // Without a density bound (as before the fix) the pore keeps 1500 kg/m3 of water.
+  std::vector<double> nl, ng;
+  transfer_pore_masses(b, ml, mg, old_volume, b, pc, new_volume, nl, ng);
+  EXPECT_DOUBLE_EQ(nl[shrunk] / new_volume[shrunk], 1500.0);
+  // The water at 1 GPa (Peng-Robinson, 293.15 K) bounds it.
+  const double max_density = LiquidEos(LiquidEosKind::peng_robinson, 293.15).density(kKeptPoreMaxPressure);
+  EXPECT_GT(max_density, 1000.0);
+  EXPECT_LT(max_density, 1500.0);
+  const auto rep = transfer_pore_masses(b, ml, mg, old_volume, b, pc, new_volume, nl, ng, max_density);
+  EXPECT_EQ(rep.squeezed, 1u);
+  EXPECT_EQ(rep.kept, b.pores());
+  EXPECT_EQ(rep.vanished, 0u);
+  EXPECT_GT(rep.refilled, 0u);
+  expect_masses_kept(ml, mg, nl, ng, 1e-12);
+  for (std::size_t i = 0; i < b.pores(); ++i) {
+    EXPECT_GE(nl[i], 0.0);
+    if (!(new_volume[i] > 0)) continue;
+    EXPECT_LE(nl[i] / new_volume[i], 1.02 * 1000.0) << "new pore " << i << " overfilled";
   }
 }
 
