@@ -2,14 +2,14 @@
 // (tests/jobs/slurm_cluster.sh): a stand-in for the porodem binary whose behaviour the job's
 // seed picks, so that each case (quick success, failure with a log, a long run to cancel or
 // kill) takes seconds:
-//   seed 1xxx: progress, then success after (seed - 1000) / 10 s, summary {"f": seed}
-//   seed 2xxx: three lines on stderr, exit status 3
-//   seed 3xxx: runs for a minute (to be cancelled or killed)
-//   seed 4xxx: no progress file, but porodem run's progress line on stderr; success after 2 s
-//   seed 5xxx: a checkpointing run, as `porodem run --checkpoint FILE` behaves: on USR1 or
-//              TERM it writes FILE ("4096", the step) and exits 75; started again with FILE
-//              there, it continues (progress and summary say "resumed_from_step": 4096),
-//              succeeds after 1.5 s and deletes FILE. Its arguments go to fake-args.
+//   seeds 1000-1999: progress, then success after (seed - 1000) / 10 s, summary {"f": seed}
+//   seeds 2000-2999: three lines on stderr, exit status 3
+//   seeds 3000-3999: runs for a minute (to be cancelled or killed)
+//   seeds 4000-4999: no progress file, but porodem run's progress line on stderr; success after 2 s
+//   seeds 5000-5999: a checkpointing run, as `porodem run --checkpoint FILE` behaves: on USR1 or
+//                   TERM it writes FILE ("4096", the step) and exits 75; started again with FILE
+//                   there, it continues (progress and summary say "resumed_from_step": 4096),
+//                   succeeds after 1.5 s and deletes FILE. Its arguments go to fake-args.
 // Recorder keeps everything the executor tells the service; SlurmExecutorTest skips (or fails
 // under CI=true) where the cluster does not run (jobs/slurm_test_cluster.hpp).
 #pragma once
@@ -198,7 +198,7 @@ class SlurmExecutorTest : public ::testing::Test {
     ASSERT_TRUE(wait_for([&] { return rec.ended(job.id); }, 30s));
   }
 
-  // Submits `job`, the stand-in's checkpointing run (seed 5xxx), and waits until it runs.
+  // Submits `job`, the stand-in's checkpointing run (seeds 5000-5999), and waits until it runs.
   void start_checkpointing_run(SlurmExecutor& ex, Recorder& rec, const JobSpec& job) const {
     using namespace std::chrono_literals;
     ex.submit(job);

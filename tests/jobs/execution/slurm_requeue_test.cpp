@@ -1,5 +1,5 @@
 // A Slurm task interrupted before it ends (warned of its time limit, preempted, scancelled)
-// on the one-node cluster with the stand-in porodem's checkpointing run (seed 5xxx): it
+// on the one-node cluster with the stand-in porodem's checkpointing run (seeds 5000-5999): it
 // checkpoints and is requeued and resumes, or, where that is refused or a user cancelled it,
 // it ends saying so.
 #include <gtest/gtest.h>
