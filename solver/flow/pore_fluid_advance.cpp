@@ -132,7 +132,6 @@ bool PoreFluid::State::follow_deformation(const ParticleView& pv) {
   switch (followed) {
     case UndrainedFollow::followed: ++stats.undrained_steps; return false;
     case UndrainedFollow::beyond_linear_range: ++stats.early_solves_linear_range; break;
-    case UndrainedFollow::cavity_closed: ++stats.early_solves_cavity_closed; break;
   }
   ++stats.early_solves;
   return true;
@@ -204,7 +203,7 @@ double PoreFluid::State::advance_implicit(double dt) {
     channel_conductances(mu, cells, channels, threads);
     implicit_step.solve(h, cells, channels, implicit_pressure);
     cells.pressure.swap(implicit_pressure);
-    channel_flows(mu, cells, channels, threads);
+    channel_flows(mu, cells, channels, threads, Conductances::current);
     update_masses(h, cells, channels, scratch, threads);
     update_states_and_holds();
     ++stats.fluid_steps;

@@ -294,12 +294,14 @@ void channel_conductances(const Viscosities& mu, const FluidCells& cells, FluidC
   for (std::int64_t k = 0; k < n; ++k) refresh_conductance(mu, cells, ch, static_cast<std::size_t>(k));
 }
 
-void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads) {
+void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads,
+                   Conductances conductances) {
   const auto n = static_cast<std::int64_t>(ch.size());
   threads = loop_threads(threads, ch.size());
+  const bool refresh = conductances == Conductances::refresh;
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::int64_t k = 0; k < n; ++k) {
-    refresh_conductance(mu, cells, ch, static_cast<std::size_t>(k));
+    if (refresh) refresh_conductance(mu, cells, ch, static_cast<std::size_t>(k));
     const std::int32_t a = ch.cell_a[k], b = ch.cell_b[k];
     const double cq = ch.liquid_conductance[k], cp = ch.gas_conductance[k];
     const double grad = (cells.pressure[a] - cells.pressure[b]) / ch.length[k];
@@ -430,11 +432,10 @@ void update_states(const PhaseEos& eos, FluidCells& cells, int threads) {
   threads = loop_threads(threads, cells.size());
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::int64_t i = 0; i < n; ++i) {
-    // A held cell is reset to its pressure right after (hold_pressures) at this liquid
-    // fraction: it must not cavitate, or the reservoir would turn the cavity into air.
+    // A held cell's whole state is set by hold_pressures, which follows.
+    if (cells.held[i]) continue;
     const double w = cells.water_mass[i], a = cells.air_mass[i], v = cells.volume[i];
-    const auto s = cells.held[i] ? equal_pressure_state(eos, w, a, v, cells.liquid_fraction[i])
-                                 : cell_state(eos, w, a, v, cells.liquid_fraction[i]);
+    const auto s = cell_state(eos, w, a, v, cells.liquid_fraction[i]);
     cells.liquid_fraction[i] = s.liquid_fraction;
     cells.pressure[i] = s.pressure;
     cells.compliance[i] = s.compliance;
@@ -445,10 +446,19 @@ void update_states(const PhaseEos& eos, FluidCells& cells, int threads) {
 }
 
 void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added, double& gas_added) {
+  // The reservoirs share a few pressures (one per drained side, mostly P0): their phases'
+  // densities and moduli, root solves, are computed once per pressure met in a row.
+  double p_last = std::numeric_limits<double>::quiet_NaN(), rq = 0, rp = 0, kq = 0, kp = 0;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (!cells.held[i]) continue;
     const double p = cells.held_pressure[i];
-    const double rq = eos.liquid.density(p), rp = eos.gas.density(p);
+    if (!(p == p_last)) {
+      p_last = p;
+      rq = eos.liquid.density(p);
+      rp = eos.gas.density(p);
+      kq = eos.liquid.bulk_modulus(rq);
+      kp = eos.gas.bulk_modulus(rp);
+    }
     const double a = cells.held_liquid_fraction[i];
     cells.liquid_fraction[i] = a;
     const double mq = a * rq * cells.volume[i], mp = (1.0 - a) * rp * cells.volume[i];
@@ -462,7 +472,7 @@ void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added
     cells.liquid_density[i] = rq;
     cells.gas_density[i] = rp;
     cells.vapour_mass[i] = 0;  // a reservoir above p_cav holds no vapour
-    cells.compliance[i] = a / eos.liquid.bulk_modulus(rq) + (1.0 - a) / eos.gas.bulk_modulus(rp);
+    cells.compliance[i] = a / kq + (1.0 - a) / kp;
   }
 }
 

@@ -173,8 +173,12 @@ CellEquilibrium cell_state(const PhaseEos& eos, double water_mass, double air_ma
 // The loops below take a thread count: each writes only its own cell's or channel's entries
 // in a fixed order, so the results are bit-identical for any count.
 
-// Step 1.
-void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads = 1);
+// Step 1. `current`: the caller has just computed the conductances (channel_conductances)
+// and no liquid fraction or aperture has changed since, as after an implicit pressure solve,
+// which moves only pressures: their refresh is skipped.
+enum class Conductances : std::uint8_t { refresh, current };
+void channel_flows(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads = 1,
+                   Conductances conductances = Conductances::refresh);
 // Only the conductances of step 1 (ch.conductance and the cached c_q, c_p), no flows.
 void channel_conductances(const Viscosities& mu, const FluidCells& cells, FluidChannels& ch, int threads = 1);
 
@@ -197,7 +201,8 @@ void describe(Archive& a, MassBalanceScratch& s) {  // checkpoints (state_archiv
 // Steps 2 and 3.
 void update_masses(double dt, FluidCells& cells, const FluidChannels& ch, MassBalanceScratch& s,
                    int threads = 1);
-// Step 5 for every cell (cell_state; uses cells.volume as V^{n+1}).
+// Step 5 for every free cell (cell_state; uses cells.volume as V^{n+1}); a held cell is left
+// to hold_pressures, which sets its whole state from its reservoir.
 void update_states(const PhaseEos& eos, FluidCells& cells, int threads = 1);
 // Step 6. Adds the mass put in (negative: taken out) to the two totals.
 void hold_pressures(const PhaseEos& eos, FluidCells& cells, double& liquid_added, double& gas_added);

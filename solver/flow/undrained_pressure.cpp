@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace porodem {
+
+namespace {
+constexpr double kInfinityPressure = std::numeric_limits<double>::infinity();
+}  // namespace
 
 void gather_cell_gradients(const PoreGeometry& g, std::span<const std::int32_t> pore_cell,
                            std::size_t cells, CellGradients& out) {
@@ -49,7 +54,7 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
   t.cells.clear();
   t.vapour_volume.clear();
   t.compliance.clear();
-  t.holds_air.clear();
+  t.air_volume.clear();
   for (std::size_t c = 0; c < cells.size(); ++c) {
     if (!follows_undrained(cells, c, max_compliance)) continue;
     const bool cavity = cells.vapour_mass[c] > 0;
@@ -62,7 +67,8 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
     // kTraceAirPressure is a trace: the closed cell is then the water's spring.
     const double air = cells.air_mass[c] + cells.air_mass_carry[c];
     const double air_volume = air > 0 ? air / cavitation.air_density : 0.0;  // at p_cav [m3]
-    t.holds_air.push_back(air_volume > kTraceAirPressure * cells.volume[c] * compliance ? 1 : 0);
+    const bool holds_air = cavity && air_volume > kTraceAirPressure * cells.volume[c] * compliance;
+    t.air_volume.push_back(holds_air ? air_volume : 0.0);
   }
   const std::size_t n = p.x.size();
   t.position_solve.resize(2 * n);
@@ -70,7 +76,6 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
     t.position_solve[2 * j] = p.x[j];
     t.position_solve[2 * j + 1] = p.y[j];
   }
-  t.displacement.assign(2 * n, 0.0);
   t.pressure_change.assign(t.cells.size(), 0.0);
   t.volume_weighted_pressure_change = 0;
   t.force.assign(2 * n, 0.0);
@@ -79,16 +84,14 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
 UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& gradients,
                                  const Cavitation& cavitation, const ParticleCoordinates& p,
                                  double thickness, UndrainedTracking& t) {
-  const std::size_t np = p.x.size();
-  double* const d = t.displacement.data();
+  // One pass per cell over its particles' gradients, while they are in cache: its volume
+  // change since the solve, its pressure change, then that pressure's forces.
   const double* const x0 = t.position_solve.data();
-  for (std::size_t j = 0; j < np; ++j) {
-    d[2 * j] = p.x[j] - x0[2 * j];
-    d[2 * j + 1] = p.y[j] - x0[2 * j + 1];
-  }
   const std::int32_t* const start = gradients.start.data();
   const std::int32_t* const particle = gradients.particle.data();
   const double* const grad = gradients.gradient.data();
+  double* const f = t.force.data();
+  std::fill(t.force.begin(), t.force.end(), 0.0);
   const std::size_t nf = t.cells.size();
   double weighted = 0;
   for (std::size_t i = 0; i < nf; ++i) {
@@ -96,7 +99,7 @@ UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& g
     double dv = 0;
     for (auto e = start[c]; e < start[c + 1]; ++e) {
       const auto j = particle[e];
-      dv += grad[2 * e] * d[2 * j] + grad[2 * e + 1] * d[2 * j + 1];
+      dv += grad[2 * e] * (p.x[j] - x0[2 * j]) + grad[2 * e + 1] * (p.y[j] - x0[2 * j + 1]);
     }
     const double vs = cells.volume[c];
     const bool cavity = t.vapour_volume[i] > 0;
@@ -105,32 +108,42 @@ UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& g
     const double stiffness = 1.0 / (vs * t.compliance[i]);  // [Pa/m3]
     double dp = 0;
     if (cavity) {
-      // A cavity: at p_cav until the compression has taken its vapour volume. Closed, one
-      // with air is as stiff as its air: the solve, not the liquid's law, says how stiff.
+      // A cavity: at p_cav until the compression has taken its vapour volume; closed, its
+      // water and trapped air are squeezed together.
       const double squeezed = -t.vapour_volume[i] - dv;
-      if (squeezed > 0 && t.holds_air[i]) return UndrainedFollow::cavity_closed;
-      dp = std::max(0.0, squeezed * stiffness);
+      const double air = t.air_volume[i];
+      if (squeezed > 0 && air > 0)
+        dp = closed_cavity_pressure(squeezed, air, vs - t.vapour_volume[i] - air, t.compliance[i],
+                                    cavitation.gas_pressure) - cells.pressure[c];
+      else
+        dp = std::max(0.0, squeezed * stiffness);
     } else {
       dp = -dv * stiffness;
       if (cavitation.enabled) dp = std::max(dp, cavitation.pressure - cells.pressure[c]);
     }
     t.pressure_change[i] = dp;
     weighted += vs * dp;
-  }
-  t.volume_weighted_pressure_change = weighted;
-  double* const f = t.force.data();
-  std::fill(t.force.begin(), t.force.end(), 0.0);
-  for (std::size_t i = 0; i < nf; ++i) {
-    const double w = t.pressure_change[i] * thickness;
+    const double w = dp * thickness;
     if (w == 0) continue;
-    const auto c = t.cells[i];
     for (auto e = start[c]; e < start[c + 1]; ++e) {
       const auto j = particle[e];
       f[2 * j] += w * grad[2 * e];
       f[2 * j + 1] += w * grad[2 * e + 1];
     }
   }
+  t.volume_weighted_pressure_change = weighted;
   return UndrainedFollow::followed;
+}
+
+double closed_cavity_pressure(double squeezed, double air_volume, double water_volume,
+                              double compliance, double gas_pressure) {
+  // a x^2 + b x - c = 0 for x = P - p_g >= 0; the root in the form that does not cancel.
+  const double a = std::max(0.0, water_volume) * compliance;
+  const double b = air_volume + a * gas_pressure - squeezed, c = squeezed * gas_pressure;
+  if (!(c > 0)) return gas_pressure;
+  if (!(a > 0)) return b < 0 ? kInfinityPressure : gas_pressure + c / b;
+  const double root = std::sqrt(b * b + 4 * a * c);
+  return gas_pressure + (b >= 0 ? 2 * c / (b + root) : (root - b) / (2 * a));
 }
 
 // Gershgorin's bound on the undrained stiffness: a followed cell c without vapour is the rank-one

@@ -30,14 +30,23 @@
 // holding a trace of air, as in the pores a drained boundary feeds, follows, and a partly
 // saturated one does not); every other cell keeps its solved pressure, as every cell does
 // with flow_solve_steps = 1 (its compliance lets the advances lie far apart anyway). Every
-// cavity follows: at p_cav until it closes. Two events end the linear picture, and
-// follow_undrained() then asks for a flow solve at once instead of waiting for the next one:
-// a followed cell's volume changes by more than kLinearVolumeChange x V_s (the
-// linearisation's range), or a cavity holding air closes (how stiff it then is, is the
-// air's: the solve's business; a trace of air, whose whole volume at p_cav squeezed into the
-// water would change the pressure by less than kTraceAirPressure, leaves the closed cavity
-// the water's spring, as the pores a drained boundary feeds hold). A growing cavity has no linear range to leave: its pressure
-// is p_cav however far it opens, and only its compression (toward closing) is bounded.
+// cavity follows: at p_cav until it closes. A cavity that holds air and closes is then the
+// spring of its water and its trapped air together, the air on its isotherm from the
+// cavity's gas pressure p_g (Cavitation::gas_pressure; the ideal gas, which PR air is to
+// 1e-4 below 1 MPa):
+//
+//   s = V_a (1 - p_g / P) + V_w C (P - p_g),  P >= p_g                (closed_cavity_pressure)
+//
+// s the volume squeezed past the vapour's [m3], V_a the air's volume at p_g (its mass over
+// Cavitation::air_density) [m3], V_w = V_s - V_vapour - V_a the water's [m3]: the positive
+// root of a quadratic in P - p_g. A trace of air, whose whole volume at p_cav squeezed
+// into the water would change the pressure by less than kTraceAirPressure, is left out
+// (V_a = 0): the closed cavity is then the water's spring alone, as the pores a drained
+// boundary feeds hold. One event ends the picture, and follow_undrained() then asks for a
+// flow solve at once instead of waiting for the next one: a followed cell's volume changes
+// by more than kLinearVolumeChange x V_s (the linearisation's range). A growing cavity has
+// no linear range to leave: its pressure is p_cav however far it opens, and only its
+// compression (toward closing) is bounded.
 #pragma once
 
 #include <cstdint>
@@ -74,9 +83,8 @@ struct UndrainedTracking {
   std::vector<std::int32_t> cells;         // followed cells
   std::vector<double> vapour_volume;       // per followed cell: its cavity at the solve [m3]
   std::vector<double> compliance;          // per followed cell: C [1/Pa]
-  std::vector<std::uint8_t> holds_air;     // per followed cell
+  std::vector<double> air_volume;          // per followed cavity: V_a at p_g, 0 for a trace [m3]
   std::vector<double> position_solve;      // particle positions at the solve, (x, y) [m]
-  std::vector<double> displacement;        // per particle since the solve, (x, y) [m] (scratch)
   std::vector<double> pressure_change;     // per followed cell, dP [Pa]
   double volume_weighted_pressure_change = 0;  // sum of V_s dP [Pa m3] (the mean pressure's)
   std::vector<double> force;               // per particle, the forces of dP, (x, y) [N]
@@ -86,7 +94,7 @@ struct UndrainedTracking {
 template <class Archive>
 void describe(Archive& a, UndrainedTracking& t) {  // checkpoints (state_archive.hpp)
   a("cells", t.cells), a("vapour_volume", t.vapour_volume), a("compliance", t.compliance);
-  a("holds_air", t.holds_air), a("position_solve", t.position_solve), a("displacement", t.displacement);
+  a("air_volume", t.air_volume), a("position_solve", t.position_solve);
   a("pressure_change", t.pressure_change);
   a("volume_weighted_pressure_change", t.volume_weighted_pressure_change), a("force", t.force);
 }
@@ -102,7 +110,7 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
                               const ParticleCoordinates& p, UndrainedTracking& t);
 
 // Why follow_undrained() asks for a flow solve now, or that it does not (`followed`).
-enum class UndrainedFollow : std::uint8_t { followed, beyond_linear_range, cavity_closed };
+enum class UndrainedFollow : std::uint8_t { followed, beyond_linear_range };
 
 // One DEM step after the solve: dP of every followed cell and its forces into t.force.
 // Returns `followed` when t.force holds this step's forces, else the event that needs a flow
@@ -110,6 +118,12 @@ enum class UndrainedFollow : std::uint8_t { followed, beyond_linear_range, cavit
 UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& gradients,
                       const Cavitation& cavitation, const ParticleCoordinates& p, double thickness,
                       UndrainedTracking& t);
+
+// The pressure of a closed cavity squeezed by `squeezed` past its vapour volume [Pa]: its
+// air (`air_volume` at `gas_pressure`) on the isotherm and its water (`water_volume`, of
+// compliance `compliance`) at one pressure (the law above). Without air, the water's line.
+double closed_cavity_pressure(double squeezed, double air_volume, double water_volume,
+                              double compliance, double gas_pressure);
 
 // Largest spring constant the followed cells without vapour put on one particle [N/m], Gershgorin's
 // bound on their undrained stiffness: the stiffness the DEM step must also resolve.

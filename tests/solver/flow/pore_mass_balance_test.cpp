@@ -156,9 +156,11 @@ TEST(PoreMassBalance, HeldCellsKeepTheReservoirsLiquidFraction) {
   s.cells.held[0] = 1;
   s.cells.held_pressure[0] = 1e5;
   s.cells.held_liquid_fraction[0] = 1.0;
-  s.cells.air_mass[0] += 1e-12;  // vapour arrived; update_states would see alpha < 1
-  update_states(eos(), s.cells);
-  ASSERT_LT(s.cells.liquid_fraction[0], 1.0);
+  s.cells.air_mass[0] += 1e-12;  // vapour arrived: its own state would have alpha < 1
+  const double alpha_before = s.cells.liquid_fraction[0], p_before = s.cells.pressure[0];
+  update_states(eos(), s.cells);  // leaves the held cell to hold_pressures
+  EXPECT_EQ(s.cells.liquid_fraction[0], alpha_before);
+  EXPECT_EQ(s.cells.pressure[0], p_before);
   double l = 0, g = 0;
   hold_pressures(eos(), s.cells, l, g);
   EXPECT_EQ(s.cells.liquid_fraction[0], 1.0);

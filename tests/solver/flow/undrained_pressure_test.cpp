@@ -39,6 +39,7 @@ struct OnePore {
     cells.compliance[0] = kCompliance;
     cav.enabled = true;
     cav.pressure = kPcav;
+    cav.gas_pressure = kPcav;
     cav.liquid_compliance = kCompliance;
     cav.air_density = 0.028;  // air at p_cav, 20 C [kg/m3]
   }
@@ -103,8 +104,9 @@ TEST(UndrainedPressure, StretchedPastTheCavitationPressureItStaysThere) {
 
 // A cavity squeezed past its vapour volume closes within the step: without air, or with a
 // trace (1e-18 kg: 3.6e-17 m3 at p_cav, 7 Pa squeezed into the water), the water is then
-// compressed by the rest; with air (1e-15 kg: 7.1 kPa), how stiff it is is the solve's to say.
-TEST(UndrainedPressure, CavitySqueezedPastItsVapourClosesOrAsksForASolveWithAir) {
+// compressed by the rest; with air (1e-15 kg: 3.6e-14 m3), the water and the air together
+// (closed_cavity_pressure), with no solve asked for.
+TEST(UndrainedPressure, CavitySqueezedPastItsVapourClosesOntoItsWaterAndAir) {
   for (const double air : {0.0, 1e-18, 1e-15}) {
     SCOPED_TRACE(air);
     OnePore c;
@@ -117,15 +119,42 @@ TEST(UndrainedPressure, CavitySqueezedPastItsVapourClosesOrAsksForASolveWithAir)
     c.x[1] -= 0.5 * vapour / 3e-4;
     ASSERT_TRUE(c.follow(t));
     EXPECT_EQ(t.pressure_change[0], 0.0);
-    // Twice the vapour volume.
-    c.x[1] -= 1.5 * vapour / 3e-4;
+    // The vapour volume and 2 % of it more: the air (3.6e-14 m3) is squeezed to about half.
+    c.x[1] -= 0.52 * vapour / 3e-4;
+    ASSERT_TRUE(c.follow(t));
+    const double squeezed = 0.02 * vapour;
     if (air > 1e-16) {
-      EXPECT_EQ(c.follow_result(t), UndrainedFollow::cavity_closed);
+      const double va = air / c.cav.air_density;
+      const double p = closed_cavity_pressure(squeezed, va, kVolume - vapour - va, kCompliance, kPcav);
+      EXPECT_NEAR(t.pressure_change[0], p - kPcav, 1e-5 * (p - kPcav));
+      // Softer than the water alone, and at least what the air alone would reach at the
+      // water's share: between the two springs.
+      EXPECT_LT(t.pressure_change[0], squeezed / (kVolume * kCompliance));
+      EXPECT_GT(t.pressure_change[0], kPcav * squeezed / va);
     } else {
-      ASSERT_TRUE(c.follow(t));
-      const double dp = vapour / (kVolume * kCompliance);
-      EXPECT_NEAR(t.pressure_change[0], dp, 1e-6 * dp);
+      const double dp = squeezed / (kVolume * kCompliance);
+      EXPECT_NEAR(t.pressure_change[0], dp, 1e-5 * dp);
     }
+  }
+}
+
+// The closed cavity's law: the defining equation s = V_a (1 - p_g / P) + V_w C (P - p_g)
+// holds at the root, its two ends are Boyle's law and the water's line, and it is monotone.
+TEST(UndrainedPressure, ClosedCavityPressureSolvesTheAirAndWaterBalance) {
+  const double va = 3.6e-14, vw = kVolume, pg = kPcav;
+  // No water compliance: Boyle, p_g V_a / (V_a - s).
+  EXPECT_NEAR(closed_cavity_pressure(0.5 * va, va, vw, 0.0, pg), 2 * pg, 1e-12 * pg);
+  // No air: the water's line.
+  EXPECT_NEAR(closed_cavity_pressure(1e-13, 0.0, vw, kCompliance, pg), pg + 1e-13 / (vw * kCompliance), 1e-9 * pg);
+  EXPECT_EQ(closed_cavity_pressure(0.0, va, vw, kCompliance, pg), pg);
+  double last = pg;
+  for (const double s : {1e-16, 1e-15, 1e-14, 3e-14, 3.6e-14, 1e-13, 1e-12}) {
+    SCOPED_TRACE(s);
+    const double p = closed_cavity_pressure(s, va, vw, kCompliance, pg);
+    const double balance = va * (1 - pg / p) + vw * kCompliance * (p - pg);
+    EXPECT_NEAR(balance, s, 1e-9 * s);
+    EXPECT_GT(p, last);
+    last = p;
   }
 }
 
