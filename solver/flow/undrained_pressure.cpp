@@ -76,6 +76,7 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
     t.position_solve[2 * j] = p.x[j];
     t.position_solve[2 * j + 1] = p.y[j];
   }
+  t.displacement.assign(2 * n, 0.0);
   t.pressure_change.assign(t.cells.size(), 0.0);
   t.volume_weighted_pressure_change = 0;
   t.force.assign(2 * n, 0.0);
@@ -84,14 +85,16 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
 UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& gradients,
                                  const Cavitation& cavitation, const ParticleCoordinates& p,
                                  double thickness, UndrainedTracking& t) {
-  // One pass per cell over its particles' gradients, while they are in cache: its volume
-  // change since the solve, its pressure change, then that pressure's forces.
+  const std::size_t np = p.x.size();
+  double* const d = t.displacement.data();
   const double* const x0 = t.position_solve.data();
+  for (std::size_t j = 0; j < np; ++j) {
+    d[2 * j] = p.x[j] - x0[2 * j];
+    d[2 * j + 1] = p.y[j] - x0[2 * j + 1];
+  }
   const std::int32_t* const start = gradients.start.data();
   const std::int32_t* const particle = gradients.particle.data();
   const double* const grad = gradients.gradient.data();
-  double* const f = t.force.data();
-  std::fill(t.force.begin(), t.force.end(), 0.0);
   const std::size_t nf = t.cells.size();
   double weighted = 0;
   for (std::size_t i = 0; i < nf; ++i) {
@@ -99,7 +102,7 @@ UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& g
     double dv = 0;
     for (auto e = start[c]; e < start[c + 1]; ++e) {
       const auto j = particle[e];
-      dv += grad[2 * e] * (p.x[j] - x0[2 * j]) + grad[2 * e + 1] * (p.y[j] - x0[2 * j + 1]);
+      dv += grad[2 * e] * d[2 * j] + grad[2 * e + 1] * d[2 * j + 1];
     }
     const double vs = cells.volume[c];
     const bool cavity = t.vapour_volume[i] > 0;
@@ -123,15 +126,20 @@ UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& g
     }
     t.pressure_change[i] = dp;
     weighted += vs * dp;
-    const double w = dp * thickness;
+  }
+  t.volume_weighted_pressure_change = weighted;
+  double* const f = t.force.data();
+  std::fill(t.force.begin(), t.force.end(), 0.0);
+  for (std::size_t i = 0; i < nf; ++i) {
+    const double w = t.pressure_change[i] * thickness;
     if (w == 0) continue;
+    const auto c = t.cells[i];
     for (auto e = start[c]; e < start[c + 1]; ++e) {
       const auto j = particle[e];
       f[2 * j] += w * grad[2 * e];
       f[2 * j + 1] += w * grad[2 * e + 1];
     }
   }
-  t.volume_weighted_pressure_change = weighted;
   return UndrainedFollow::followed;
 }
 
