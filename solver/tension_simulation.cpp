@@ -419,7 +419,8 @@ Summary summarize(const LoadedSpecimen& loaded, const DemModel& dem, const Fluid
     s.extra["flow_solve_steps"] = coupling.flow_solve_steps();
     s.extra["fluid_undrained_steps"] = st.undrained_steps;
     s.extra["fluid_early_solves"] = st.early_solves;
-    s.extra["fluid_early_solves_linear_range"] = st.early_solves_linear_range;
+    // The one event that brings a solve forward since e1ea173; the key stays for scripts.
+    s.extra["fluid_early_solves_linear_range"] = st.early_solves;
     // The undrained stiffness against the stiffest bond the DEM step is chosen for
     // (dem/time_step.hpp): the step's margin with the pore water included.
     s.extra["fluid_undrained_stiffness_ratio"] = st.max_undrained_stiffness / coupling.largest_bond_stiffness();

@@ -92,9 +92,6 @@ struct FluidStatistics {
   // liquid cells followed their volume undrained, and flow solves brought forward by a
   // volume change beyond the linear bound.
   std::int64_t undrained_steps = 0, early_solves = 0;
-  // The early solves by their event: a cell beyond the linear range (the only one since a
-  // closing cavity with air follows its air's isotherm, undrained_pressure.hpp).
-  std::int64_t early_solves_linear_range = 0;
   // Largest undrained spring constant of the gas-free liquid cells on one particle, at the
   // initial state and every remesh (Gershgorin's bound, undrained_pressure.hpp) [N/m].
   double max_undrained_stiffness = 0;
@@ -119,7 +116,6 @@ void describe(Archive& a, FluidStatistics& s) {  // checkpoints (state_archive.h
   a("stable_time_step", s.advance_interval), a("last_sub_step", s.last_sub_step);
   a("held_liquid_added", s.held_liquid_added), a("held_gas_added", s.held_gas_added);
   a("undrained_steps", s.undrained_steps), a("early_solves", s.early_solves);
-  a("early_solves_linear_range", s.early_solves_linear_range);
   a("max_undrained_stiffness", s.max_undrained_stiffness);
   a("min_pressure", s.min_pressure), a("max_vapour_fraction", s.max_vapour_fraction);
   a("max_vapour_mass", s.max_vapour_mass), a("min_phase_mass", s.min_phase_mass);

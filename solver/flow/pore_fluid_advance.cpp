@@ -129,11 +129,11 @@ bool PoreFluid::State::follow_deformation(const ParticleView& pv) {
   // The volumes follow the particles to first order, as between exact evaluations.
   const auto followed = follow_undrained(cells, cell_gradients, eos.cavitation, coordinates(pv), thickness, undrained);
   stats.time_fluid += seconds_since(t0);
-  switch (followed) {
-    case UndrainedFollow::followed: ++stats.undrained_steps; return false;
-    case UndrainedFollow::beyond_linear_range: ++stats.early_solves_linear_range; break;
+  if (followed == UndrainedFollow::followed) {
+    ++stats.undrained_steps;
+    return false;
   }
-  ++stats.early_solves;
+  ++stats.early_solves;  // the linear range left (undrained_pressure.hpp: the one event)
   return true;
 }
 
