@@ -64,11 +64,32 @@ if [[ "$serve" == 1 ]]; then
     curl -sf "http://127.0.0.1:$serve_port/healthz" >/dev/null 2>&1 && break
     sleep 0.2
   done
-  for c in "${cases[@]}"; do
-    read -r seed rate sat mu boundary <<<"$c"
-    fields="{\"seed\": $seed, \"strain_rate_per_s\": $rate, \"saturation\": $sat, \"liquid_viscosity_pa_s\": $mu, \"boundary\": \"$boundary\", \"cavitation\": \"$cavitation\"${fluid_scheme:+, \"fluid_scheme\": \"$fluid_scheme\"}${notch_particles:+, \"notch_particles\": $notch_particles}${flow_solve_steps:+, \"flow_solve_steps\": $flow_solve_steps}}"
-    echo "seed${seed}_rate${rate}_sat${sat}_mu${mu}_${boundary} $fields"
-  done | python3 "$(dirname "$0")/serve_jobs.py" "http://127.0.0.1:$serve_port" "$out" | tee "$out/serve_wall.json"
+  # Submitted as a user would, as studies (a study is a product of axes, so three: the wet
+  # cases, the halved viscosity, the dry runs), each queued by the service longest job
+  # first; serve_jobs.py names every job of them by its case below.
+  common="\"cavitation\": \"$cavitation\"${fluid_scheme:+, \"fluid_scheme\": \"$fluid_scheme\"}${notch_particles:+, \"notch_particles\": $notch_particles}${flow_solve_steps:+, \"flow_solve_steps\": $flow_solve_steps}"
+  list() { local IFS=,; echo "[$*]"; }
+  wet_sats=()
+  for sat in $sats; do [[ "$sat" == 0 ]] || wet_sats+=("$sat"); done
+  bounds=()
+  for b in $boundaries; do bounds+=("\"$b\""); done
+  axes="\"seed\": $(list $seeds), \"strain_rate_per_s\": $(list $rates)"
+  {
+    if (( ${#wet_sats[@]} )); then
+      echo "@study {\"base\": {$common, \"liquid_viscosity_pa_s\": 10.02e-4}, \"sweep\": {$axes, \"saturation\": $(list "${wet_sats[@]}"), \"boundary\": $(list "${bounds[@]}")}}"
+    fi
+    if [[ "$halved" == 1 ]]; then
+      echo "@study {\"base\": {$common, \"saturation\": 1.0, \"liquid_viscosity_pa_s\": 5.01e-4}, \"sweep\": {$axes, \"boundary\": $(list "${bounds[@]}")}}"
+    fi
+    if [[ " $sats " == *" 0 "* ]]; then
+      echo "@study {\"base\": {$common, \"saturation\": 0, \"boundary\": \"sealed\", \"liquid_viscosity_pa_s\": 10.02e-4}, \"sweep\": {$axes}}"
+    fi
+    for c in "${cases[@]}"; do
+      read -r seed rate sat mu boundary <<<"$c"
+      fields="{\"seed\": $seed, \"strain_rate_per_s\": $rate, \"saturation\": $sat, \"liquid_viscosity_pa_s\": $mu, \"boundary\": \"$boundary\", \"cavitation\": \"$cavitation\"${fluid_scheme:+, \"fluid_scheme\": \"$fluid_scheme\"}${notch_particles:+, \"notch_particles\": $notch_particles}${flow_solve_steps:+, \"flow_solve_steps\": $flow_solve_steps}}"
+      echo "seed${seed}_rate${rate}_sat${sat}_mu${mu}_${boundary} $fields"
+    done
+  } | python3 "$(dirname "$0")/serve_jobs.py" "http://127.0.0.1:$serve_port" "$out" | tee "$out/serve_wall.json"
   python3 "$(dirname "$0")/tabulate_wet_study.py" "$out"
   if [[ "$reproduce" == 1 ]]; then
     # The full reproduction on the same service: its sealed cases are the study's jobs

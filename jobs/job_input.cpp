@@ -46,6 +46,15 @@ double estimated_step_count(const Parameters& p) {
   return strain_per_step > 0 ? 1e-2 * p.max_strain_percent / strain_per_step : 0;
 }
 
+double relative_run_cost(JobKind kind, const Parameters& p) {
+  const double particles = estimated_particle_count(p);
+  if (kind == JobKind::permeability) return particles;
+  double fluid = 1.0;
+  if (p.saturation >= 1.0) fluid = p.boundary == "drained" ? 4.5 : 2.2;
+  else if (p.saturation > 0) fluid = 1.2;
+  return particles * estimated_step_count(p) * fluid;
+}
+
 double default_time_limit_s(JobKind kind, const Parameters& p) {
   constexpr double kSetUp = 600;
   constexpr double kWeek = 7 * 24 * 3600.0;

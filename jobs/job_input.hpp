@@ -45,6 +45,12 @@ std::string reuse_key(JobKind kind, const nlohmann::json& params);
 // About how many DEM steps a tension run of `p` takes (max strain over the strain per step,
 // the step from estimated_time_step, the solver's rule before the specimen is built).
 double estimated_step_count(const Parameters& p);
+// A job's cost relative to other jobs, the key by which a study's jobs are queued (longest
+// first, so that the study does not end on one long job running alone): estimated particles
+// x estimated DEM steps x the pore fluid's cost per particle-step, as measured on the paper's
+// study (bench/README.md, wet_study.sh): dry 1, partly saturated 1.2, saturated 2.2 sealed
+// and 4.5 drained. A ranking, not a prediction of seconds.
+double relative_run_cost(JobKind kind, const Parameters& p);
 // The wall-time limit a job gets when neither it nor the server sets one: ten times a
 // pessimistic estimate from the step and particle counts (wet runs cost more per step),
 // plus ten minutes for set-up; at most a week.

@@ -1,5 +1,6 @@
 #include "jobs/job_service.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -351,15 +352,18 @@ StudyCreated JobService::submit_study(JobKind kind, const nlohmann::json& base,
     study_id = store_->insert_study(kind, stored_base, expanded.sweep(), jobs, reuse, out.job_ids);
   }
   out.study = store_->study(study_id).value();
+  std::vector<std::pair<double, JobRecord>> fresh_jobs;  // (relative cost, job)
   for (std::size_t i = 0; i < out.job_ids.size(); ++i) {
-    const auto record = store_->job(out.job_ids[i]).value();
+    auto record = store_->job(out.job_ids[i]).value();
     events_.publish(status_event(record));
-    if (sources[i]) {
-      ++out.reused;
-    } else {
-      executor_->submit(spec_of(record));
-    }
+    if (sources[i]) ++out.reused;
+    else fresh_jobs.emplace_back(relative_run_cost(kind, expanded.jobs[i]), std::move(record));
   }
+  // Longest first: with W workers a study then ends about when its total work over W does,
+  // not on its longest job started last. Ties keep the product's order.
+  std::stable_sort(fresh_jobs.begin(), fresh_jobs.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [cost, record] : fresh_jobs) executor_->submit(spec_of(record));
   return out;
 }
 

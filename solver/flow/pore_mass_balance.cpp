@@ -230,6 +230,21 @@ CellEquilibrium two_phase_state(const First& first, const Second& second, double
 
 }  // namespace
 
+// A sufficient test (pore_mass_balance.hpp): f clearly positive just above alpha_c.
+bool equal_pressure_below_cavitation(const PhaseEos& eos, double mq, double mp, double v) {
+  const auto& first = eos.liquid;
+  const auto& second = eos.gas;
+  const double a = mq / (eos.cavitation.liquid_density * v) * (1.0 + 1e-11);
+  const double lo = mq / (first.max_density() * v);
+  double hi = 1.0 - mp / (second.max_density() * v);
+  if (first.min_density() > 0) hi = std::min(hi, mq / (first.min_density() * v));
+  if (!(a > lo && a < hi && 1.0 - a >= 1e-6)) return false;
+  double pq = 0, dq = 0, pp = 0, dpp = 0;
+  branch_pressure(first, mq / (a * v), pq, dq);
+  branch_pressure(second, mp / ((1.0 - a) * v), pp, dpp);
+  return pq < kInf && pp < kInf && pq - pp > 1.0;
+}
+
 CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, double v,
                                      double alpha_guess) {
   return two_phase_state(eos.liquid, eos.gas, mq, mp, v, alpha_guess);
@@ -237,9 +252,16 @@ CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, 
 
 CellEquilibrium cell_state(const PhaseEos& eos, double water, double air, double v,
                            double alpha_guess) {
-  CellEquilibrium s = equal_pressure_state(eos, water, air, v, alpha_guess);
   const Cavitation& cav = eos.cavitation;
-  if (!cav.enabled || !(v > 0) || !(water > 0) || s.pressure >= cav.pressure) return s;
+  // A cavity with air: its equal-pressure state, a root solve, would only be compared with
+  // p_cav, so the comparison is made without it where it is certain (bit-identical).
+  const bool cavity = cav.enabled && v > 0 && water > 0 && air > 0 &&
+                      equal_pressure_below_cavitation(eos, water, air, v);
+  CellEquilibrium s;
+  if (!cavity) {
+    s = equal_pressure_state(eos, water, air, v, alpha_guess);
+    if (!cav.enabled || !(v > 0) || !(water > 0) || s.pressure >= cav.pressure) return s;
+  }
   const double rq = cav.liquid_density, rv = cav.vapour_density, ra = cav.air_density;
   const double vapour =
       std::max(0.0, (v - water / rq - air / ra) / (1.0 / rv - 1.0 / rq));

@@ -158,6 +158,18 @@ struct CellEquilibrium {
 CellEquilibrium equal_pressure_state(const PhaseEos& eos, double liquid_mass, double gas_mass,
                                      double volume, double alpha_guess);
 
+// Whether the equal-pressure state of water_mass and air_mass in V (B23, cavitation on) lies
+// below p_cav, decided without solving it where the answer is certain; false where it is
+// not (the caller then solves). B23's residual f(alpha) = P_q(alpha) - P_p(alpha) falls with
+// alpha, and the liquid is at p_cav at alpha_c = m_q / (rho_q* V). If f is clearly positive
+// just above alpha_c, the root lies beyond it and every solve ends there, where the liquid
+// is lighter than at p_cav, so below p_cav. "Clearly": f above 1 Pa (a million times its
+// round-off, ~1e-6 Pa) at 1e-11 alpha_c above alpha_c (P_q 0.02 Pa below p_cav), with a gas
+// volume of at least 1e-6 V, so that f's slope there (at most ~1e10 Pa per unit alpha)
+// cannot stop a solve short of the root.
+bool equal_pressure_below_cavitation(const PhaseEos& eos, double water_mass, double air_mass,
+                                     double volume);
+
 // The state of a cell holding water_mass of water and air_mass of air in V: with cavitation
 // off (or when the all-liquid state is at or above p_cav) equal_pressure_state with all the
 // water liquid, so vapour condenses first on recompression. Below p_cav a cavity opens:

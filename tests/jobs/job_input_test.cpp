@@ -73,5 +73,25 @@ TEST(ReuseKey, InputsDecideNotTheVersionString) {
   EXPECT_EQ(std::string(solver_identity()).size(), 16u);
 }
 
+TEST(RelativeRunCost, RanksTheStudysKindsAsMeasured) {
+  auto cost = [](double saturation, const char* boundary, double rate, double width_mm = 50) {
+    Parameters p;
+    p.saturation = saturation;
+    p.boundary = boundary;
+    p.strain_rate_per_s = rate;
+    p.width_mm = width_mm;
+    return relative_run_cost(JobKind::tension, p);
+  };
+  // bench/README.md (wet_study.sh): drained saturated > sealed saturated > partly > dry.
+  EXPECT_GT(cost(1.0, "drained", 0.01), cost(1.0, "sealed", 0.01));
+  EXPECT_GT(cost(1.0, "sealed", 0.01), cost(0.5, "drained", 0.01));
+  EXPECT_EQ(cost(0.5, "drained", 0.01), cost(0.5, "sealed", 0.01));
+  EXPECT_GT(cost(0.3, "sealed", 0.01), cost(0.0, "sealed", 0.01));
+  // A hundred times the strain rate, a hundredth of the steps; twice the width, twice the
+  // particles.
+  EXPECT_NEAR(cost(1.0, "drained", 0.01) / cost(1.0, "drained", 1.0), 100.0, 1e-9);
+  EXPECT_NEAR(cost(0.0, "sealed", 0.01, 100) / cost(0.0, "sealed", 0.01), 2.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace porodem

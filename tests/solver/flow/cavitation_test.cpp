@@ -104,6 +104,43 @@ TEST(Cavitation, ATensileLimitHoldsTheLiquidAtItsPressure) {
 
 // All the water evaporated: a gas of vapour, below p_cav, whose pressure is PR's vapour
 // branch at its density.
+TEST(Cavitation, CavityWithAirIsDecidedExactlyAsTheEqualPressureSolveDecidesIt) {
+  // cell_state skips the equal-pressure solve where equal_pressure_below_cavitation says its
+  // pressure is below p_cav: that must never contradict the solve, from traces of air to 5 %
+  // of the volume, on both sides of p_cav down to a relative stretch of 1e-13; and a cell
+  // the solve leaves above p_cav keeps the solved state to the bit.
+  const PhaseEos eos = cavitating_eos();
+  const auto& cav = eos.cavitation;
+  const double v = 2e-12;
+  int shortcuts = 0, cavities = 0, liquids = 0;
+  for (double air_share : {1e-16, 1e-13, 1e-10, 1e-7, 1e-5, 1e-3, 0.05}) {
+    const double air = air_share * v * cav.air_density;
+    for (double stretch : {-2e-2, -1e-3, -1e-6, -1e-9, -1e-11, -1e-13, 0.0, 1e-13, 1e-11, 1e-9, 1e-6, 1e-3, 2e-2}) {
+      const double water = cav.liquid_density * v * (1.0 - air_share) * (1.0 + stretch);
+      for (double guess : {1.0, 1.0 - air_share, 0.5}) {
+        const CellEquilibrium solved = equal_pressure_state(eos, water, air, v, guess);
+        const CellEquilibrium got = cell_state(eos, water, air, v, guess);
+        if (equal_pressure_below_cavitation(eos, water, air, v)) {
+          ++shortcuts;
+          EXPECT_LT(solved.pressure, cav.pressure) << air_share << " " << stretch;
+        }
+        if (solved.pressure >= cav.pressure) {
+          ++liquids;
+          EXPECT_EQ(got.pressure, solved.pressure) << air_share << " " << stretch;
+          EXPECT_EQ(got.liquid_fraction, solved.liquid_fraction) << air_share << " " << stretch;
+          EXPECT_EQ(got.vapour_mass, 0.0);
+        } else {
+          ++cavities;
+          EXPECT_LE(got.pressure, cav.pressure) << air_share << " " << stretch;
+        }
+      }
+    }
+  }
+  EXPECT_GT(shortcuts, 30);
+  EXPECT_GT(cavities, shortcuts);  // near the threshold it solves
+  EXPECT_GT(liquids, 30);
+}
+
 TEST(Cavitation, AllVapourCellIsAGas) {
   const PhaseEos eos = cavitating_eos();
   const double v = 1e-8, water = 0.5 * eos.cavitation.vapour_density * v;
