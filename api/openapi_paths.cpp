@@ -163,6 +163,11 @@ void study_paths(json& paths) {
                          return r;
                        }());
     op["requestBody"] = {{"required", true}, {"content", json_content(ref("StudyRequest"))}};
+    op["description"] =
+        "The job ids follow the product's order (the last axis fastest); the jobs are queued "
+        "longest first, by a relative cost (estimated particles x DEM steps x the pore fluid's "
+        "measured cost per particle-step), so that a study does not end on one long job "
+        "running alone. Separate submissions keep the order they came in.";
     paths["/api/v1/studies"]["post"] = op;
   }
   const json study_id = json::array({id_param("study")});

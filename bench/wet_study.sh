@@ -10,7 +10,8 @@
 #        NOTCH_PARTICLES=0 give the tables made before issues 19 and 20),
 #        SERVE=1: through `porodem serve --workers JOBS` on a fresh data folder
 #        (OUT_DIR/serve-data, port SERVE_PORT, default 18123) instead of `porodem run`
-#        processes, printing the wall time from the first submission to the last job done
+#        processes, submitted as three studies (the service queues each longest job
+#        first), printing the wall time from the first submission to the last job done
 #        (issue 20's target: the whole study within 20 minutes); then, unless REPRODUCE=0,
 #        `porodem reproduce` (the full report) on that service, whose sealed cases are the
 #        study's own jobs, and bench/validation_rows.py puts its rows into docs/VALIDATION.md
