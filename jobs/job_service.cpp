@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <set>
+#include <tuple>
 
 #include <sys/statvfs.h>
 
@@ -59,9 +60,13 @@ void JobService::start() {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(fs::path(options_.data_dir) / "results", ec))
     if (entry.path().extension() == ".part" || entry.path().extension() == ".tmp") fs::remove(entry.path(), ec);
+  // (study or none, cost, job) in id order; a study's jobs have consecutive ids (one insert).
+  std::vector<std::tuple<std::optional<std::int64_t>, double, JobSpec>> queued;
   for (const auto& r : store_->queued_jobs()) {
     try {
-      executor_->submit(spec_of(r));
+      JobSpec spec = spec_of(r);
+      const double cost = relative_run_cost(spec.kind, spec.params);
+      queued.emplace_back(r.study_id, cost, std::move(spec));
     } catch (const std::exception& e) {
       // Stored by an older version whose fields this one no longer accepts.
       store_->mark_running(r.id, "");
@@ -69,6 +74,14 @@ void JobService::start() {
                           "invalid_parameters");
     }
   }
+  // Each study's jobs longest first again, as submit_study queued them; the rest in id order.
+  for (auto first = queued.begin(); first != queued.end();) {
+    auto last = std::find_if(first, queued.end(), [&](const auto& q) { return std::get<0>(q) != std::get<0>(*first); });
+    if (std::get<0>(*first))
+      std::stable_sort(first, last, [](const auto& a, const auto& b) { return std::get<1>(a) > std::get<1>(b); });
+    first = last;
+  }
+  for (auto& q : queued) executor_->submit(std::move(std::get<2>(q)));
   executor_->start(*this);
   {
     std::lock_guard lock(watch_mutex_);

@@ -200,41 +200,66 @@ TEST(JobService, StudyRunsItsProductAndSummarisesOverSeeds) {
   EXPECT_EQ(service->store().status_counts(again.study.id).succeeded, 6);
 }
 
-TEST(JobService, StudyQueuesItsLongestJobsFirst) {
-  // One worker runs the jobs in the order they were queued: the recorder sees that order.
+// A runner that keeps the parameters of every job it is given, in the order it gets them.
+struct RunOrder {
   std::mutex m;
   std::vector<Parameters> ran;
-  JobRunner record = [&, inner = testing::fake_runner()](const JobSpec& job, ResultSink& sink,
-                                                          const RunControl& control) {
-    {
-      std::lock_guard lock(m);
-      ran.push_back(job.params);
-    }
-    return inner(job, sink, control);
-  };
-  auto service = make_service(testing::fresh_dir("svc"), 1, record);
+  JobRunner runner() {
+    return [this, inner = testing::fake_runner()](const JobSpec& job, ResultSink& sink, const RunControl& control) {
+      {
+        std::lock_guard lock(m);
+        ran.push_back(job.params);
+      }
+      return inner(job, sink, control);
+    };
+  }
+  // The drained saturated quasi-static run first, the dry dynamic ones last, none out of order.
+  void expect_longest_first(std::size_t jobs) {
+    std::lock_guard lock(m);
+    ASSERT_EQ(ran.size(), jobs);
+    EXPECT_EQ(ran.front().saturation, 1.0);
+    EXPECT_EQ(ran.front().boundary, "drained");
+    EXPECT_EQ(ran.front().strain_rate_per_s, 0.01);
+    EXPECT_EQ(ran.back().saturation, 0.0);
+    EXPECT_EQ(ran.back().strain_rate_per_s, 1.0);
+    for (std::size_t i = 1; i < ran.size(); ++i)
+      EXPECT_GE(relative_run_cost(JobKind::tension, ran[i - 1]), relative_run_cost(JobKind::tension, ran[i])) << i;
+  }
+};
+
+const nlohmann::json kKindsSweep = {{"strain_rate_per_s", {1.0, 0.01}},
+                                    {"saturation", {0.0, 0.5, 1.0}},
+                                    {"boundary", {"sealed", "drained"}}};
+
+TEST(JobService, StudyQueuesItsLongestJobsFirst) {
+  // One worker runs the jobs in the order they were queued.
+  RunOrder order;
+  auto service = make_service(testing::fresh_dir("svc"), 1, order.runner());
   service->start();
-  const auto created = service->submit_study(
-      JobKind::tension, {{"width_mm", 8}, {"height_mm", 8}},
-      {{"strain_rate_per_s", {1.0, 0.01}}, {"saturation", {0.0, 0.5, 1.0}}, {"boundary", {"sealed", "drained"}}},
-      false);
+  const auto created = service->submit_study(JobKind::tension, {{"width_mm", 8}, {"height_mm", 8}}, kKindsSweep, false);
   ASSERT_EQ(created.job_ids.size(), 12u);
   for (auto id : created.job_ids)
     ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
-  std::lock_guard lock(m);
-  ASSERT_EQ(ran.size(), 12u);
-  // The drained saturated quasi-static run first, the dry dynamic ones last, none out of order.
-  EXPECT_EQ(ran.front().saturation, 1.0);
-  EXPECT_EQ(ran.front().boundary, "drained");
-  EXPECT_EQ(ran.front().strain_rate_per_s, 0.01);
-  EXPECT_EQ(ran.back().saturation, 0.0);
-  EXPECT_EQ(ran.back().strain_rate_per_s, 1.0);
-  for (std::size_t i = 1; i < ran.size(); ++i)
-    EXPECT_GE(relative_run_cost(JobKind::tension, ran[i - 1]), relative_run_cost(JobKind::tension, ran[i])) << i;
-  // The study's job ids stay in the product's order (the first axis slowest).
+  order.expect_longest_first(12);
+  // The study's job ids stay in the product's order (the first values first).
   const auto first = service->job(created.job_ids.front()).value();
   EXPECT_EQ(first.params["strain_rate_per_s"], 1.0);
   EXPECT_EQ(first.params["saturation"], 0.0);
+}
+
+TEST(JobService, AStudyQueuedAtAStopIsQueuedLongestFirstAgainOnTheNextStart) {
+  const auto dir = testing::fresh_dir("svc");
+  std::vector<std::int64_t> ids;
+  {
+    // Never started: every job stays queued in the store.
+    auto service = make_service(dir, 1);
+    ids = service->submit_study(JobKind::tension, {{"width_mm", 8}, {"height_mm", 8}}, kKindsSweep, false).job_ids;
+  }
+  RunOrder order;
+  auto service = make_service(dir, 1, order.runner());
+  service->start();
+  for (auto id : ids) ASSERT_TRUE(wait_until([&] { return job_has_status(*service, id, JobStatus::succeeded); }));
+  order.expect_longest_first(12);
 }
 
 TEST(JobService, CancelStudyCancelsEveryUnfinishedJob) {
