@@ -110,6 +110,39 @@ double branch_compliance(double rho, double dp) {
   return dp > 0 ? 1.0 / (rho * dp) : kInf;
 }
 
+// B23's bracket in alpha for masses mq (first) and mp (second) in v: the first phase below
+// its densest, the second below its densest, the first above its lightest.
+template <class First, class Second>
+void b23_bracket(const First& first, const Second& second, double mq, double mp, double v,
+                 double& lo, double& hi) {
+  lo = mq / (first.max_density() * v);
+  hi = 1.0 - mp / (second.max_density() * v);
+  if (first.min_density() > 0) hi = std::min(hi, mq / (first.min_density() * v));
+}
+
+// B23's residual f(alpha) = P_first - P_second and its slope; +inf (-inf) where the first
+// (second) phase is past its dense end.
+template <class First, class Second>
+void b23_residual(const First& first, const Second& second, double mq, double mp, double v,
+                  double a, double& fv, double& dv) {
+  double pq = 0, dq = 0, pp = 0, dpp = 0;
+  const double rq = mq / (a * v), rp = mp / ((1.0 - a) * v);
+  branch_pressure(first, rq, pq, dq);
+  branch_pressure(second, rp, pp, dpp);
+  if (pq == kInf) {
+    fv = kInf;
+    dv = -kInf;
+    return;
+  }
+  if (pp == kInf) {
+    fv = -kInf;
+    dv = -kInf;
+    return;
+  }
+  fv = pq - pp;
+  dv = -dq * rq / a - dpp * rp / (1.0 - a);
+}
+
 // B23 + B10 for two phases on the branches `first` (the volume fraction alpha) and
 // `second`: the liquid and air, or (all water evaporated) the vapour and air.
 template <class First, class Second>
@@ -146,29 +179,9 @@ CellEquilibrium two_phase_state(const First& first, const Second& second, double
     s.liquid_density = 0;
     return s;
   }
-  // Bracket: liquid density below its maximum, gas density below its maximum, liquid
-  // density above its branch minimum.
-  const double lo = mq / (first.max_density() * v);
-  double hi = 1.0 - mp / (second.max_density() * v);
-  if (first.min_density() > 0) hi = std::min(hi, mq / (first.min_density() * v));
-  auto f = [&](double a, double& fv, double& dv) {
-    double pq = 0, dq = 0, pp = 0, dpp = 0;
-    const double rq = mq / (a * v), rp = mp / ((1.0 - a) * v);
-    branch_pressure(first, rq, pq, dq);
-    branch_pressure(second, rp, pp, dpp);
-    if (pq == kInf) {
-      fv = kInf;
-      dv = -kInf;
-      return;
-    }
-    if (pp == kInf) {
-      fv = -kInf;
-      dv = -kInf;
-      return;
-    }
-    fv = pq - pp;
-    dv = -dq * rq / a - dpp * rp / (1.0 - a);
-  };
+  double lo = 0, hi = 0;
+  b23_bracket(first, second, mq, mp, v, lo, hi);
+  auto f = [&](double a, double& fv, double& dv) { b23_residual(first, second, mq, mp, v, a, fv, dv); };
   if (!(hi > lo)) {
     // Both phases compressed to their dense limits: no state fits the volume. Split the
     // volume in proportion to the phases' densest volumes and report the divergent pressure.
@@ -232,17 +245,13 @@ CellEquilibrium two_phase_state(const First& first, const Second& second, double
 
 // A sufficient test (pore_mass_balance.hpp): f clearly positive just above alpha_c.
 bool equal_pressure_below_cavitation(const PhaseEos& eos, double mq, double mp, double v) {
-  const auto& first = eos.liquid;
-  const auto& second = eos.gas;
   const double a = mq / (eos.cavitation.liquid_density * v) * (1.0 + 1e-11);
-  const double lo = mq / (first.max_density() * v);
-  double hi = 1.0 - mp / (second.max_density() * v);
-  if (first.min_density() > 0) hi = std::min(hi, mq / (first.min_density() * v));
+  double lo = 0, hi = 0;
+  b23_bracket(eos.liquid, eos.gas, mq, mp, v, lo, hi);
   if (!(a > lo && a < hi && 1.0 - a >= 1e-6)) return false;
-  double pq = 0, dq = 0, pp = 0, dpp = 0;
-  branch_pressure(first, mq / (a * v), pq, dq);
-  branch_pressure(second, mp / ((1.0 - a) * v), pp, dpp);
-  return pq < kInf && pp < kInf && pq - pp > 1.0;
+  double fv = 0, dv = 0;
+  b23_residual(eos.liquid, eos.gas, mq, mp, v, a, fv, dv);
+  return fv < kInf && fv > 1.0;
 }
 
 CellEquilibrium equal_pressure_state(const PhaseEos& eos, double mq, double mp, double v,
