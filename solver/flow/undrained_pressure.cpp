@@ -76,7 +76,6 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
     t.position_solve[2 * j] = p.x[j];
     t.position_solve[2 * j + 1] = p.y[j];
   }
-  t.displacement.assign(2 * n, 0.0);
   t.pressure_change.assign(t.cells.size(), 0.0);
   t.volume_weighted_pressure_change = 0;
   t.force.assign(2 * n, 0.0);
@@ -86,6 +85,7 @@ UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& g
                                  const Cavitation& cavitation, const ParticleCoordinates& p,
                                  double thickness, UndrainedTracking& t) {
   const std::size_t np = p.x.size();
+  t.displacement.resize(2 * np);  // scratch, not checkpointed: sized here
   double* const d = t.displacement.data();
   const double* const x0 = t.position_solve.data();
   for (std::size_t j = 0; j < np; ++j) {

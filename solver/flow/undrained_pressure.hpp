@@ -85,7 +85,7 @@ struct UndrainedTracking {
   std::vector<double> compliance;          // per followed cell: C [1/Pa]
   std::vector<double> air_volume;          // per followed cavity: V_a at p_g, 0 for a trace [m3]
   std::vector<double> position_solve;      // particle positions at the solve, (x, y) [m]
-  std::vector<double> displacement;        // per particle since the solve, (x, y) [m] (scratch)
+  std::vector<double> displacement;        // per particle since the solve, (x, y) [m] (scratch of each follow)
   std::vector<double> pressure_change;     // per followed cell, dP [Pa]
   double volume_weighted_pressure_change = 0;  // sum of V_s dP [Pa m3] (the mean pressure's)
   std::vector<double> force;               // per particle, the forces of dP, (x, y) [N]
@@ -95,7 +95,7 @@ struct UndrainedTracking {
 template <class Archive>
 void describe(Archive& a, UndrainedTracking& t) {  // checkpoints (state_archive.hpp)
   a("cells", t.cells), a("vapour_volume", t.vapour_volume), a("compliance", t.compliance);
-  a("air_volume", t.air_volume), a("position_solve", t.position_solve), a("displacement", t.displacement);
+  a("air_volume", t.air_volume), a("position_solve", t.position_solve);
   a("pressure_change", t.pressure_change);
   a("volume_weighted_pressure_change", t.volume_weighted_pressure_change), a("force", t.force);
 }
