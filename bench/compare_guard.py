@@ -43,6 +43,8 @@ print(f"| alpha_q | boundary | seed | {key} | f_t unscaled / {cand} [MPa] | f_t 
 print("|" + " --- |" * 13)
 for sat, boundary in cases:
     seeds = sorted(n for s, b, n, k in runs if (s, b, k) == (sat, boundary, "unscaled") and (s, b, n, cand) in runs)
+    if not seeds:  # references kept from another guard's run, without candidates here
+        continue
     acc = {k: [] for k in ("ft_u", "ft_a", "e_u", "e_a", "p_u", "p_a", "ft_h", "p_h")}
     for n in seeds:
         u, a = runs[(sat, boundary, n, "unscaled")], runs[(sat, boundary, n, cand)]

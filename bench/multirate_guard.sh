@@ -8,7 +8,7 @@
 # For each rate (RATES, default "0.01 1.0"), boundary (BOUNDARIES, default "sealed drained"),
 # saturation (SATS, default "0 0.5 1.0") and seed (SEEDS, default "1 2 3") it runs
 # `porodem run` with flow_solve_steps 1 (`unscaled`) and M (`multirate`, M = FLOW_SOLVE_STEPS,
-# default 20), 1 thread, and the multirate run of the first seed, the last saturation and the
+# default 20, with `--flow_between_solves BETWEEN_SOLVES` where that is set), 1 thread, and the multirate run of the first seed, the last saturation and the
 # first boundary with 2 threads. A dry run has no fluid, so flow_solve_steps cannot touch it:
 # its reference stands for the candidate too (a link), and it is run once, sealed. HALF_DT=1
 # adds the reference at half its time step (time_step_safety 0.1), the noise floor
@@ -22,7 +22,8 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/bench_env.sh"
 bench_dirs "${1:-}" "${2:-}" multirate_guard
 bench_defaults RATES="0.01 1.0" SEEDS="1 2 3" SATS="0 0.5 1.0" BOUNDARIES="sealed drained" \
-  FLOW_SOLVE_STEPS=20 JOBS=2 HALF_DT=0 REFERENCE_DIR=
+  FLOW_SOLVE_STEPS=20 BETWEEN_SOLVES= JOBS=2 HALF_DT=0 REFERENCE_DIR=
+candidate_flags="--flow_solve_steps $FLOW_SOLVE_STEPS${BETWEEN_SOLVES:+ --flow_between_solves $BETWEEN_SOLVES}"
 # shellcheck source=bench/guard_runs.sh
 source "$root/bench/guard_runs.sh"
 # shellcheck disable=SC2317  # called by guard_cases
@@ -36,11 +37,12 @@ multirate_case() {
   if [[ "$sat" == 0 ]]; then
     for ext in json h5; do ln -sf "$(basename "${base}")_unscaled.$ext" "$out/${base}_multirate.$ext"; done
   else
-    jobs_list+=("run ${base}_multirate $common --flow_solve_steps $FLOW_SOLVE_STEPS --threads 1")
+    jobs_list+=("run ${base}_multirate $common $candidate_flags --threads 1")
   fi
   guard_half_dt "--flow_solve_steps 1 --time_step_safety 0.1 --threads 1"
 }
 guard_cases multirate_case "$RATES" "--density_scaling 1"
 guard_run_jobs
-guard_check multirate flow_solve_steps "flow_solve_steps $FLOW_SOLVE_STEPS against 1" \
-  --density_scaling 1 --flow_solve_steps "$FLOW_SOLVE_STEPS" --threads 2
+# shellcheck disable=SC2086  # candidate_flags: several words
+guard_check multirate flow_solve_steps "$candidate_flags against flow_solve_steps 1" \
+  --density_scaling 1 $candidate_flags --threads 2

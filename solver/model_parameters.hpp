@@ -70,6 +70,10 @@ enum class FluidBoundary { sealed, drained };
 // stability limit (the paper's scheme), or one linearly implicit pressure step per advance
 // (flow/implicit_pressure.hpp).
 enum class FluidScheme { explicit_euler, implicit_euler };
+// Multi-rate coupling, between two flow solves: each followed cell undrained
+// (flow/undrained_pressure.hpp), or with the flow on the last solve's conductances
+// (flow/flow_between_solves.hpp).
+enum class BetweenSolves { undrained, linear_flow };
 
 struct FluidParameters {
   bool enabled = false;               // saturation > 0
@@ -109,6 +113,7 @@ struct FluidParameters {
   // flow/undrained_pressure.hpp); between them gas-free liquid cells follow their own volume
   // undrained. 1: a solve wherever the advance interval allows (every step when saturated) [-].
   std::int64_t flow_solve_steps = 1;
+  BetweenSolves between_solves = BetweenSolves::undrained;
 };
 
 struct ModelParameters {

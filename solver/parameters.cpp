@@ -164,6 +164,12 @@ std::vector<FieldSpec> build_fields() {
           "loading is quasi-static (at least 900 elastic wave transits to 0.02 % strain, the "
           "density scaling's criterion), else 1 (the explicit scheme always solves at every "
           "advance)");
+  choice("flow_between_solves", &P::flow_between_solves, {"auto", "none", "linear"}, "fluid",
+         "multi-rate coupling (flow_solve_steps > 1), between two flow solves: none (each pore "
+         "holding only liquid follows its own volume change undrained), linear (water also "
+         "flows between pores on the last solve's conductances, a linear implicit step from it); "
+         "auto: none where the loading is quasi-static (the criterion of flow_solve_steps), "
+         "else linear");
   real("pressure_difference_mpa", &P::pressure_difference_mpa, 1e-6, 10, "MPa", "permeability",
        "pressure difference across the permeability specimen");
 
@@ -255,6 +261,7 @@ std::vector<FieldSpec> build_fields() {
   cite("fluid_scheme", "ours (section 5.12a; explicit is the paper's scheme)");
   cite("implicit_step_ratio", "ours (section 5.12a)");
   cite("flow_solve_steps", "ours (section 5.12b; 0 = auto)");
+  cite("flow_between_solves", "ours (section 5.12c; auto = none quasi-static, else linear)");
   cite("pressure_difference_mpa", "ours");
   for (const auto& row : f)
     if (row.source.empty()) throw std::logic_error("parameter table: field " + std::string(row.name) + " has no source");
@@ -630,6 +637,11 @@ ModelParameters to_model(const Parameters& p) {
                             ? p.flow_solve_steps
                             : auto_flow_solve_steps(p.strain_rate_per_s, p.height_mm * 1e-3,
                                                     p.contact_modulus_gpa * 1e9, p.density_kg_m3);
+  const bool quasi_static =
+      quasi_static_loading(p.strain_rate_per_s, p.height_mm * 1e-3, p.contact_modulus_gpa * 1e9, p.density_kg_m3);
+  fl.between_solves = p.flow_between_solves == "linear" || (p.flow_between_solves == "auto" && !quasi_static)
+                          ? BetweenSolves::linear_flow
+                          : BetweenSolves::undrained;
   fl.cavitation_pressure = p.cavitation_pressure_mpa * 1e6;  // NaN stays NaN
   return m;
 }

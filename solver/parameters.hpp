@@ -91,6 +91,7 @@ struct Parameters {
   std::string fluid_scheme = "implicit";       // implicit | explicit (the paper's scheme)
   double implicit_step_ratio = 1000;           // implicit: longest fluid step / explicit limit
   std::int64_t flow_solve_steps = 0;           // implicit: DEM steps between two flow solves; 0 auto
+  std::string flow_between_solves = "auto";    // auto | none (cells undrained) | linear
 
   // Permeability test (section 3)
   double pressure_difference_mpa = 0.01;

@@ -208,7 +208,8 @@ class FluidCoupling {
     const ParticleView pv = particle_view(p);
     // Between two advances liquid cells may follow their volume undrained (multi-rate
     // coupling), which can bring the next advance forward.
-    if (schedule_.due(step) || fluid_->follow_deformation(pv)) {
+    if (schedule_.due(step) ||
+        fluid_->follow_deformation(pv, static_cast<double>(schedule_.steps_to_integrate(step)) * dt_)) {
       fluid_->advance(static_cast<double>(schedule_.steps_to_integrate(step)) * dt_, pv, interaction_view(it));
       schedule_.advanced(step, choose_interval());
     }

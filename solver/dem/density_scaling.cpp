@@ -18,11 +18,13 @@ double auto_density_scaling(double strain_rate, double height, double contact_mo
   return std::clamp(std::floor(ratio * ratio), 1.0, kMaxDensityScaling);
 }
 
+bool quasi_static_loading(double strain_rate, double height, double contact_modulus, double density) {
+  return loading_wave_transits(strain_rate, height, contact_modulus, density) >= kDensityScalingTransits;
+}
+
 std::int64_t auto_flow_solve_steps(double strain_rate, double height, double contact_modulus,
                                    double density) {
-  return loading_wave_transits(strain_rate, height, contact_modulus, density) >= kDensityScalingTransits
-             ? kQuasiStaticFlowSolveSteps
-             : 1;
+  return quasi_static_loading(strain_rate, height, contact_modulus, density) ? kQuasiStaticFlowSolveSteps : 1;
 }
 
 }  // namespace porodem

@@ -34,6 +34,9 @@ double auto_density_scaling(double strain_rate, double height, double contact_mo
 // coupling's guarded M where the loading is quasi-static (N_1 >= 900, unscaled), else 1. At
 // 1.0 1/s the guard's pressure curve differed by up to 3.4 % of its range at M = 20.
 inline constexpr std::int64_t kQuasiStaticFlowSolveSteps = 20;
+// The density scaling's criterion at f = 1: N_1 >= 900 transits (the auto of
+// flow_solve_steps and flow_between_solves).
+bool quasi_static_loading(double strain_rate, double height, double contact_modulus, double density);
 std::int64_t auto_flow_solve_steps(double strain_rate, double height, double contact_modulus,
                                    double density);
 

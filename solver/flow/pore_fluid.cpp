@@ -59,8 +59,8 @@ void PoreFluid::advance(double dt, const ParticleView& particles, const Interact
   state_->advance(dt, particles, interactions);
 }
 
-bool PoreFluid::follow_deformation(const ParticleView& particles) {
-  return state_->follow_deformation(particles);
+bool PoreFluid::follow_deformation(const ParticleView& particles, double since_advance) {
+  return state_->follow_deformation(particles, since_advance);
 }
 
 void PoreFluid::add_forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy,

@@ -166,7 +166,8 @@ class PoreFluid {
   // > 1): liquid cells follow their volume change undrained (undrained_pressure.hpp). Returns
   // true when the fluid must be advanced now instead (a cell's volume changed beyond the
   // linear bound); false when add_forces() holds this step's forces.
-  bool follow_deformation(const ParticleView& particles);
+  // `since_advance`: the time since the last advance [s].
+  bool follow_deformation(const ParticleView& particles, double since_advance);
   // Add the pressure (B26, B27) and channel shear (B25, B28) forces, gauge pressure P - P0.
   void add_forces(const ParticleView& particles, std::span<double> fx, std::span<double> fy,
                   std::span<double> torque) const;

@@ -123,11 +123,15 @@ void PoreFluid::State::start_tracking(const ParticleCoordinates& pc) {
   for (auto c : undrained.cells) tracked[c] = 1;
 }
 
-bool PoreFluid::State::follow_deformation(const ParticleView& pv) {
+bool PoreFluid::State::follow_deformation(const ParticleView& pv, double since_solve) {
   if (!multi_rate() || !undrained.active()) return false;
   const auto t0 = Clock::now();
   // The volumes follow the particles to first order, as between exact evaluations.
-  const auto followed = follow_undrained(cells, cell_gradients, eos.cavitation, coordinates(pv), thickness, undrained);
+  const bool with_flow = params.between_solves == BetweenSolves::linear_flow;
+  const auto followed =
+      follow_undrained(cells, cell_gradients, eos.cavitation, coordinates(pv), thickness, undrained, !with_flow);
+  if (with_flow && followed == UndrainedFollow::followed)
+    follow_with_flow(since_solve, cells, channels, cell_gradients, thickness, flow_between, undrained);
   stats.time_fluid += seconds_since(t0);
   if (followed == UndrainedFollow::followed) {
     ++stats.undrained_steps;

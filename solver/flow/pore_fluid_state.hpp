@@ -22,6 +22,7 @@
 
 #include "flow/pore_fluid.hpp"
 #include "flow/channel_aperture.hpp"
+#include "flow/flow_between_solves.hpp"
 #include "flow/fluid_forces.hpp"
 #include "flow/implicit_pressure.hpp"
 #include "flow/pore_geometry.hpp"
@@ -183,7 +184,9 @@ struct PoreFluid::State {
 
   void start_tracking(const ParticleCoordinates& pc);
 
-  bool follow_deformation(const ParticleView& pv);
+  // `since_solve`: the time since the last advance [s] (the flow between solves integrates it).
+  bool follow_deformation(const ParticleView& pv, double since_solve);
+  FlowBetweenSolves flow_between;  // scratch of flow_between_solves = linear
 
   // Cells at least 1 / kStiffCellRatio as stiff as the liquid at P0 follow undrained.
   static constexpr double kStiffCellRatio = 100;

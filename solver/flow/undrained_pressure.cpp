@@ -81,9 +81,12 @@ void start_undrained_tracking(const FluidCells& cells, std::span<const double> v
   t.force.assign(2 * n, 0.0);
 }
 
-UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& gradients,
-                                 const Cavitation& cavitation, const ParticleCoordinates& p,
-                                 double thickness, UndrainedTracking& t) {
+namespace {
+// The follow, instantiated apart for the two uses so that the undrained one, the
+// quasi-static runs' hot loop, carries none of the storage the flow between solves needs.
+template <bool kWithForces>
+UndrainedFollow follow(const FluidCells& cells, const CellGradients& gradients, const Cavitation& cavitation,
+                       const ParticleCoordinates& p, double thickness, UndrainedTracking& t) {
   const std::size_t np = p.x.size();
   t.displacement.resize(2 * np);  // scratch, not checkpointed: sized here
   double* const d = t.displacement.data();
@@ -96,6 +99,8 @@ UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& g
   const std::int32_t* const particle = gradients.particle.data();
   const double* const grad = gradients.gradient.data();
   const std::size_t nf = t.cells.size();
+  if constexpr (!kWithForces) t.storage.resize(nf);  // scratch, not checkpointed
+  constexpr double kHeld = std::numeric_limits<double>::infinity();
   double weighted = 0;
   for (std::size_t i = 0; i < nf; ++i) {
     const auto c = t.cells[i];
@@ -110,24 +115,35 @@ UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& g
       return UndrainedFollow::beyond_linear_range;
     const double stiffness = 1.0 / (vs * t.compliance[i]);  // [Pa/m3]
     double dp = 0;
+    double storage = vs * t.compliance[i];  // [m3/Pa]
     if (cavity) {
       // A cavity: at p_cav until the compression has taken its vapour volume; closed, its
       // water and trapped air are squeezed together.
       const double squeezed = -t.vapour_volume[i] - dv;
       const double air = t.air_volume[i];
-      if (squeezed > 0 && air > 0)
-        dp = closed_cavity_pressure(squeezed, air, vs - t.vapour_volume[i] - air, t.compliance[i],
-                                    cavitation.gas_pressure) - cells.pressure[c];
-      else
+      if (squeezed > 0 && air > 0) {
+        const double water = vs - t.vapour_volume[i] - air;
+        const double closed = closed_cavity_pressure(squeezed, air, water, t.compliance[i], cavitation.gas_pressure);
+        dp = closed - cells.pressure[c];
+        // ds/dP of the law: the air's isotherm and the water's line.
+        storage = air * cavitation.gas_pressure / (closed * closed) + std::max(0.0, water) * t.compliance[i];
+      } else {
         dp = std::max(0.0, squeezed * stiffness);
+        if (!(squeezed > 0)) storage = kHeld;
+      }
     } else {
       dp = -dv * stiffness;
-      if (cavitation.enabled) dp = std::max(dp, cavitation.pressure - cells.pressure[c]);
+      if (cavitation.enabled && dp <= cavitation.pressure - cells.pressure[c]) {
+        dp = cavitation.pressure - cells.pressure[c];
+        storage = kHeld;
+      }
     }
+    if constexpr (!kWithForces) t.storage[i] = storage;
     t.pressure_change[i] = dp;
     weighted += vs * dp;
   }
   t.volume_weighted_pressure_change = weighted;
+  if constexpr (!kWithForces) return UndrainedFollow::followed;
   double* const f = t.force.data();
   std::fill(t.force.begin(), t.force.end(), 0.0);
   for (std::size_t i = 0; i < nf; ++i) {
@@ -141,6 +157,14 @@ UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& g
     }
   }
   return UndrainedFollow::followed;
+}
+}  // namespace
+
+UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& gradients,
+                                 const Cavitation& cavitation, const ParticleCoordinates& p,
+                                 double thickness, UndrainedTracking& t, bool with_forces) {
+  return with_forces ? follow<true>(cells, gradients, cavitation, p, thickness, t)
+                     : follow<false>(cells, gradients, cavitation, p, thickness, t);
 }
 
 double closed_cavity_pressure(double squeezed, double air_volume, double water_volume,

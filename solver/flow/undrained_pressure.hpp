@@ -87,6 +87,9 @@ struct UndrainedTracking {
   std::vector<double> position_solve;      // particle positions at the solve, (x, y) [m]
   std::vector<double> displacement;        // per particle since the solve, (x, y) [m] (scratch of each follow)
   std::vector<double> pressure_change;     // per followed cell, dP [Pa]
+  // per followed cell, dV/dP of its law at this step [m3/Pa]; +inf where the pressure is
+  // held at p_cav (an open cavity, or water stretched to p_cav) (scratch of each follow)
+  std::vector<double> storage;
   double volume_weighted_pressure_change = 0;  // sum of V_s dP [Pa m3] (the mean pressure's)
   std::vector<double> force;               // per particle, the forces of dP, (x, y) [N]
   bool active() const { return !cells.empty(); }
@@ -115,10 +118,11 @@ enum class UndrainedFollow : std::uint8_t { followed, beyond_linear_range };
 
 // One DEM step after the solve: dP of every followed cell and its forces into t.force.
 // Returns `followed` when t.force holds this step's forces, else the event that needs a flow
-// solve now. `cavitation.enabled` selects the law.
+// solve now. `cavitation.enabled` selects the law. `with_forces` false: dP only (the flow
+// between solves, flow_between_solves.hpp, computes the forces of its own pressures).
 UndrainedFollow follow_undrained(const FluidCells& cells, const CellGradients& gradients,
                       const Cavitation& cavitation, const ParticleCoordinates& p, double thickness,
-                      UndrainedTracking& t);
+                      UndrainedTracking& t, bool with_forces = true);
 
 // The pressure of a closed cavity squeezed by `squeezed` past its vapour volume [Pa]: its
 // air (`air_volume` at `gas_pressure`) on the isotherm and its water (`water_volume`, of
