@@ -161,10 +161,14 @@ TEST(RunCheckpoint, DrainedSaturatedRunOnTwoThreadsResumesBitIdentical) {
 }
 
 TEST(RunCheckpoint, MultiRateCouplingResumesBitIdentical) {
-  Parameters p = small_run();
-  p.saturation = 1.0;
-  p.flow_solve_steps = 10;  // undrained tracking state at the checkpoint
-  expect_resumed_identical(p, 0.55);
+  for (const char* between : {"none", "linear"}) {
+    SCOPED_TRACE(between);
+    Parameters p = small_run();
+    p.saturation = 1.0;
+    p.flow_solve_steps = 10;  // undrained tracking state at the checkpoint
+    p.flow_between_solves = between;
+    expect_resumed_identical(p, 0.55);
+  }
 }
 
 TEST(RunCheckpoint, ResumedRunReportsTheWallTimeOfBothSegments) {
