@@ -6,43 +6,34 @@
 
 namespace porodem {
 
-namespace {
-// The solve reads P*, C and which cells are cavities (fixed) from the cells: the followed
-// state is swapped in for the call and out again, whatever the call does.
-struct SwappedIn {
-  FluidCells& cells;
-  FlowBetweenSolves& s;
-  SwappedIn(FluidCells& c, FlowBetweenSolves& scratch) : cells(c), s(scratch) { swap(); }
-  ~SwappedIn() { swap(); }
-  SwappedIn(const SwappedIn&) = delete;
-  SwappedIn& operator=(const SwappedIn&) = delete;
-  void swap() {
-    cells.pressure.swap(s.start_pressure);
-    cells.compliance.swap(s.compliance);
-    cells.vapour_mass.swap(s.fixed);
-  }
-};
-}  // namespace
-
-void follow_with_flow(double elapsed, FluidCells& cells, const FluidChannels& channels,
+void follow_with_flow(double elapsed, const FluidCells& cells, const FluidChannels& channels,
                       const CellGradients& gradients, double thickness, FlowBetweenSolves& scratch,
                       UndrainedTracking& t) {
   if (!(elapsed > 0)) throw std::invalid_argument("follow_with_flow: the time since the solve must be positive");
   const std::size_t n = cells.size();
+  // The solve's system (implicit_pressure.cpp) with the followed cells' P*, storage and
+  // fixed pressures in place of the cells' own.
   scratch.start_pressure.assign(cells.pressure.begin(), cells.pressure.end());
   scratch.compliance.assign(cells.compliance.begin(), cells.compliance.end());
-  scratch.fixed.assign(cells.vapour_mass.begin(), cells.vapour_mass.end());
+  scratch.fixed.resize(n);
+  scratch.fixed_pressure.resize(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    scratch.fixed[c] = fixed_in_pressure_step(cells, c);
+    scratch.fixed_pressure[c] = fixed_step_pressure(cells, c);
+  }
   for (std::size_t i = 0; i < t.cells.size(); ++i) {
     const auto c = static_cast<std::size_t>(t.cells[i]);
-    scratch.start_pressure[c] += t.pressure_change[i];
-    const bool held = !(t.storage[i] < std::numeric_limits<double>::infinity());
-    scratch.fixed[c] = held ? 1.0 : 0.0;  // the solve fixes a cell holding vapour
-    if (!held) scratch.compliance[c] = t.storage[i] / cells.volume[c];
+    const double p = cells.pressure[c] + t.pressure_change[i];
+    const bool at_cavitation = !(t.storage[i] < std::numeric_limits<double>::infinity());
+    scratch.start_pressure[c] = p;
+    scratch.fixed_pressure[c] = p;
+    scratch.fixed[c] = at_cavitation;  // a cavity that has closed takes part in the flow
+    if (!at_cavitation) scratch.compliance[c] = t.storage[i] / cells.volume[c];
   }
-  {
-    const SwappedIn followed(cells, scratch);
-    scratch.step.solve(elapsed, cells, channels, scratch.pressure);
-  }
+  scratch.step.solve(elapsed,
+                     PressureStepCells{cells.volume, scratch.compliance, scratch.start_pressure, scratch.fixed,
+                                       scratch.fixed_pressure},
+                     channels, scratch.pressure);
   auto& change = scratch.pressure;  // P - P_s from here on
   double weighted = 0;
   for (std::size_t c = 0; c < n; ++c) {

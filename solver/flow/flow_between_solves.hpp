@@ -30,6 +30,7 @@
 // virtual work of B26 (fluid_forces.hpp): F_k += t (P_i - P_s,i) grad_k.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "flow/implicit_pressure.hpp"
@@ -43,16 +44,16 @@ struct FlowBetweenSolves {
   ImplicitPressureStep step;           // its own system and counters, apart from the solve's
   std::vector<double> start_pressure;  // P* per cell [Pa]
   std::vector<double> compliance;      // per cell, the followed law's dV/dP over V_s [1/Pa]
-  std::vector<double> fixed;           // per cell, > 0 where the pressure is fixed
+  std::vector<std::uint8_t> fixed;     // per cell, 1 where the pressure is fixed
+  std::vector<double> fixed_pressure;  // per fixed cell, its pressure [Pa]
   std::vector<double> pressure;        // P per cell, then P - P_s [Pa]
 };
 
 // One DEM step `elapsed` [s] (> 0) after the solve, after follow_undrained() has put each
 // followed cell's dP_u and storage into t: the forces of every cell's P - P_s into t.force,
 // and sum V_s (P - P_s) into t.volume_weighted_pressure_change. `cells` is the solve's state
-// (its pressure is P_s; the followed state is swapped in for the solve and out again);
-// `channels` holds the solve's conductances.
-void follow_with_flow(double elapsed, FluidCells& cells, const FluidChannels& channels,
+// (its pressure is P_s), `channels` holds the solve's conductances.
+void follow_with_flow(double elapsed, const FluidCells& cells, const FluidChannels& channels,
                       const CellGradients& gradients, double thickness, FlowBetweenSolves& scratch,
                       UndrainedTracking& t);
 

@@ -28,21 +28,21 @@ struct ImplicitPressureStep::Factor {
     return static_cast<int>(std::lower_bound(inner + begin, inner + end, row) - inner);
   }
 
-  bool matches(const FluidCells& c, const FluidChannels& ch) const {
-    return analysed && cells == c.size() && cell_a == ch.cell_a && cell_b == ch.cell_b;
+  bool matches(std::size_t c, const FluidChannels& ch) const {
+    return analysed && cells == c && cell_a == ch.cell_a && cell_b == ch.cell_b;
   }
 
-  void build(const FluidCells& c, const FluidChannels& ch) {
-    const auto n = static_cast<int>(c.size());
+  void build(std::size_t c, const FluidChannels& ch) {
+    const auto n = static_cast<int>(c);
     std::vector<Eigen::Triplet<double, int>> entries;
-    entries.reserve(c.size() + ch.size());
+    entries.reserve(c + ch.size());
     for (int i = 0; i < n; ++i) entries.emplace_back(i, i, 1.0);
     for (std::size_t k = 0; k < ch.size(); ++k)
       entries.emplace_back(std::max(ch.cell_a[k], ch.cell_b[k]), std::min(ch.cell_a[k], ch.cell_b[k]), 1.0);
     a = Matrix(n, n);
     a.setFromTriplets(entries.begin(), entries.end());
     a.makeCompressed();
-    diagonal.resize(c.size());
+    diagonal.resize(c);
     for (int i = 0; i < n; ++i) diagonal[i] = position(i, i);
     coupling.resize(ch.size());
     for (std::size_t k = 0; k < ch.size(); ++k)
@@ -50,7 +50,7 @@ struct ImplicitPressureStep::Factor {
     ldlt.analyzePattern(a);
     cell_a = ch.cell_a;
     cell_b = ch.cell_b;
-    cells = c.size();
+    cells = c;
     analysed = true;
     rhs.resize(n);
     solution.resize(n);
@@ -121,23 +121,31 @@ bool conjugate_gradients(const ImplicitPressureStep::System& sys, ImplicitPressu
 
 }  // namespace
 
+bool fixed_in_pressure_step(const FluidCells& cells, std::size_t i) {
+  const double c = cells.compliance[i], p = cells.pressure[i];
+  return cells.held[i] || !(cells.volume[i] > 0) || !std::isfinite(c) || !std::isfinite(p) || cells.vapour_mass[i] > 0;
+}
+
 void ImplicitPressureStep::solve(double h, const FluidCells& cells, const FluidChannels& ch,
                                  std::vector<double>& pressure) {
-  if (!(h > 0)) throw std::invalid_argument("ImplicitPressureStep: the step must be positive");
   const std::size_t n = cells.size();
-  // A cell whose pressure the flow cannot move within the step is a fixed value: held
-  // cells; cavities (a cell holding vapour stays at p_cav while its vapour takes up the
-  // flow: treated as liquid it would take far too little); cells whose compliance is
-  // infinite (gas at its branch minimum) or whose state is not finite (the caller reports
-  // a compressed-past-the-EOS cell after the step).
-  auto& fixed = fixed_;
-  fixed.assign(n, 0);
+  fixed_input_.resize(n);
+  fixed_pressure_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double c = cells.compliance[i], p = cells.pressure[i];
-    fixed[i] = cells.held[i] || !(cells.volume[i] > 0) || !std::isfinite(c) || !std::isfinite(p) ||
-               cells.vapour_mass[i] > 0;
+    fixed_input_[i] = fixed_in_pressure_step(cells, i);
+    fixed_pressure_[i] = fixed_step_pressure(cells, i);
   }
-  auto fixed_pressure = [&](std::size_t i) { return cells.held[i] ? cells.held_pressure[i] : cells.pressure[i]; };
+  solve(h, PressureStepCells{cells.volume, cells.compliance, cells.pressure, fixed_input_, fixed_pressure_}, ch,
+        pressure);
+}
+
+void ImplicitPressureStep::solve(double h, const PressureStepCells& cells, const FluidChannels& ch,
+                                 std::vector<double>& pressure) {
+  if (!(h > 0)) throw std::invalid_argument("ImplicitPressureStep: the step must be positive");
+  const std::size_t n = cells.volume.size();
+  auto& fixed = fixed_;
+  fixed.assign(cells.fixed.begin(), cells.fixed.end());
+  auto fixed_pressure = [&](std::size_t i) { return cells.fixed_pressure[i]; };
   // Conductance sums and the fixed neighbours' share of the right-hand side, per cell.
   auto& diagonal = diagonal_;
   auto& rhs = rhs_;
@@ -158,7 +166,7 @@ void ImplicitPressureStep::solve(double h, const FluidCells& cells, const FluidC
   }
   pressure.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    pressure[i] = fixed_pressure(i);  // the fixed values, and P* as the free cells' first guess
+    pressure[i] = fixed[i] ? fixed_pressure(i) : cells.start[i];  // the fixed values, and P* as the free cells' first guess
     if (fixed[i]) continue;
     // A rigid cell (zero compliance: liquid at its dense end) is held to P* by a storage
     // of 1e-12 of its channels' conductance, so that a group of them cut off from every
@@ -169,7 +177,7 @@ void ImplicitPressureStep::solve(double h, const FluidCells& cells, const FluidC
       continue;
     }
     diagonal[i] += storage;
-    rhs[i] += storage * cells.pressure[i];
+    rhs[i] += storage * cells.start[i];
   }
   // The free cells' system in compact indices.
   auto& sys = system_;
@@ -204,7 +212,7 @@ void ImplicitPressureStep::solve(double h, const FluidCells& cells, const FluidC
       if (index[i] >= 0) pressure[i] = sys.start[static_cast<std::size_t>(index[i])];
   } else {
     ++direct_solves_;
-    solve_directly(cells, ch, pressure);
+    solve_directly(n, ch, pressure);
   }
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(pressure[i]))
@@ -212,11 +220,9 @@ void ImplicitPressureStep::solve(double h, const FluidCells& cells, const FluidC
                                "in cell " + std::to_string(i) + " (fluid_scheme = implicit)");
 }
 
-void ImplicitPressureStep::solve_directly(const FluidCells& cells, const FluidChannels& ch,
-                                          std::vector<double>& pressure) {
+void ImplicitPressureStep::solve_directly(std::size_t n, const FluidChannels& ch, std::vector<double>& pressure) {
   auto& f = *factor_;
-  if (!f.matches(cells, ch)) f.build(cells, ch);
-  const std::size_t n = cells.size();
+  if (!f.matches(n, ch)) f.build(n, ch);
   double* value = f.a.valuePtr();
   std::fill(value, value + f.a.nonZeros(), 0.0);
   for (std::size_t k = 0; k < ch.size(); ++k) {

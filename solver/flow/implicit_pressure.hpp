@@ -27,11 +27,30 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "flow/pore_mass_balance.hpp"
 
 namespace porodem {
+
+// The system's cells, one entry each: V [m3] and C [1/Pa] (the storage V C), P* [Pa] (the free
+// cells' right-hand side and first guess), and the cells fixed at a pressure [Pa].
+struct PressureStepCells {
+  std::span<const double> volume, compliance, start;
+  std::span<const std::uint8_t> fixed;
+  std::span<const double> fixed_pressure;
+};
+
+// Whether the solve of `cells` holds cell i at a value, and the value: held cells at their
+// held pressure; cavities (a cell holding vapour stays at p_cav while its vapour takes up the
+// flow: treated as liquid it would take far too little), cells without volume, and cells
+// whose compliance is infinite (gas at its branch minimum) or whose state is not finite (the
+// caller reports a compressed-past-the-EOS cell after the step) at their pressure.
+bool fixed_in_pressure_step(const FluidCells& cells, std::size_t i);
+inline double fixed_step_pressure(const FluidCells& cells, std::size_t i) {
+  return cells.held[i] ? cells.held_pressure[i] : cells.pressure[i];
+}
 
 class ImplicitPressureStep {
  public:
@@ -44,6 +63,9 @@ class ImplicitPressureStep {
   // G_f of the current state. Writes P^{n+1} into `pressure`. Throws std::runtime_error
   // naming the reason when the direct solve fails or a pressure is not finite.
   void solve(double h, const FluidCells& cells, const FluidChannels& ch, std::vector<double>& pressure);
+  // The same system for cells given one by one (the flow between solves,
+  // flow_between_solves.hpp, whose storage and fixed cells are not the cells' own).
+  void solve(double h, const PressureStepCells& cells, const FluidChannels& ch, std::vector<double>& pressure);
 
   // Conjugate-gradient iterations and direct (Cholesky) solves so far.
   std::int64_t iterations() const { return iterations_; }
@@ -71,11 +93,12 @@ class ImplicitPressureStep {
   };
 
  private:
-  void solve_directly(const FluidCells& cells, const FluidChannels& ch, std::vector<double>& pressure);
+  void solve_directly(std::size_t cells, const FluidChannels& ch, std::vector<double>& pressure);
 
   struct Factor;
   std::unique_ptr<Factor> factor_;
-  std::vector<std::uint8_t> fixed_;
+  std::vector<std::uint8_t> fixed_, fixed_input_;
+  std::vector<double> fixed_pressure_;
   std::vector<double> diagonal_, rhs_;
   std::vector<std::int32_t> compact_;
   System system_;
