@@ -9,7 +9,10 @@ namespace porodem {
 
 double s2s_aperture(const ApertureLaw& law, double normal_force, double rs) {
   const double sigma_n = std::max(0.0, normal_force) / (rs * rs);
-  return law.beta * (law.h_inf + (law.h0 - law.h_inf) * std::exp(-1.5e-7 * sigma_n));
+  // exp(-0) is exactly 1: a contact without compression (most bonds of a tension test) needs
+  // no exp.
+  const double closure = sigma_n > 0 ? std::exp(-1.5e-7 * sigma_n) : 1.0;
+  return law.beta * (law.h_inf + (law.h0 - law.h_inf) * closure);
 }
 
 double t2t_aperture(const ApertureLaw& law, double free_gap, double sin_omega) {

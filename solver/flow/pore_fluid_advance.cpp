@@ -49,11 +49,13 @@ double PoreFluid::State::vapour_volume(std::size_t c) const {
   return gas_volume * vv / (vv + va);
 }
 
+double PoreFluid::State::implicit_floor() const {
+  return multi_rate() && undrained.active() ? coupling_step * static_cast<double>(params.flow_solve_steps)
+                                            : coupling_step;
+}
+
 double PoreFluid::State::advance_interval(double stable) const {
-  const double floor = multi_rate() && undrained.active()
-                           ? coupling_step * static_cast<double>(params.flow_solve_steps)
-                           : coupling_step;
-  const double wanted = implicit() ? std::max(stable, floor) : stable;
+  const double wanted = implicit() ? std::max(stable, implicit_floor()) : stable;
   return std::min(wanted, deformation_limit);
 }
 
@@ -242,8 +244,10 @@ void PoreFluid::State::advance(double dt, const ParticleView& particles_view, co
   if (multi_rate()) start_tracking(pc);
   update_deformation_limit(dt, particles_view);
   // The explicit sub-steps left their last stable step; after implicit steps it is the
-  // limit with the conductances of their last flows.
-  if (implicit_steps) stable = params.time_step_safety * stability_limit(cells, channels, scratch);
+  // limit with the conductances of their last flows, unless the deformation limit is below
+  // the implicit floor: the interval is then that limit whatever the stable step (skipped).
+  if (implicit_steps)
+    stable = deformation_limit <= implicit_floor() ? 0.0 : params.time_step_safety * stability_limit(cells, channels, scratch);
   stats.advance_interval = advance_interval(stable);
   track_extremes();
   compute_forces(pc);

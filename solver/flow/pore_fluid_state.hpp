@@ -153,6 +153,7 @@ struct PoreFluid::State {
   // Multi-rate coupling: while liquid cells follow their volume between solves, the floor is
   // flow_solve_steps coupling steps.
   double advance_interval(double stable) const;
+  double implicit_floor() const;  // the implicit scheme's least interval [s]
   bool multi_rate() const { return implicit() && params.flow_solve_steps > 1; }
   UndrainedTracking undrained;
   double coupling_step = 0;
