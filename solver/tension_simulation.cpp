@@ -206,8 +206,9 @@ class FluidCoupling {
     if (!fluid_) return;
     const auto t0 = Clock::now();
     const ParticleView pv = particle_view(p);
-    // Between two advances liquid cells may follow their volume undrained (multi-rate
-    // coupling), which can bring the next advance forward.
+    // Between two advances liquid cells may follow their volume (multi-rate coupling, the
+    // time since the advance for the flow between solves), which can bring the next advance
+    // forward.
     if (schedule_.due(step) ||
         fluid_->follow_deformation(pv, static_cast<double>(schedule_.steps_to_integrate(step)) * dt_)) {
       fluid_->advance(static_cast<double>(schedule_.steps_to_integrate(step)) * dt_, pv, interaction_view(it));

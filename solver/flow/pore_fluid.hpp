@@ -163,7 +163,8 @@ class PoreFluid {
   // Advance the fluid by dt (sub-steps internally if dt exceeds the stable step).
   void advance(double dt, const ParticleView& particles, const InteractionView& interactions);
   // The DEM step after the contact forces of a step without an advance (flow_solve_steps
-  // > 1): liquid cells follow their volume change undrained (undrained_pressure.hpp). Returns
+  // > 1): liquid cells follow their volume change undrained (undrained_pressure.hpp), with
+  // flow_between_solves = linear also flowing between cells (flow_between_solves.hpp). Returns
   // true when the fluid must be advanced now instead (a cell's volume changed beyond the
   // linear bound); false when add_forces() holds this step's forces.
   // `since_advance`: the time since the last advance [s].
